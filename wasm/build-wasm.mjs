@@ -1,0 +1,51 @@
+#!/usr/bin/env node
+// Builds the core for the browser: cargo (wasm32, release) → version check → wasm-bindgen
+// --target web into web/src/wasm/pkg (generated, gitignored). Skips work when the output is
+// newer than every source file.
+import { execFileSync, spawnSync } from 'node:child_process';
+import { existsSync, readdirSync, statSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const crate = dirname(fileURLToPath(import.meta.url));
+const root = join(crate, '..');
+const outDir = join(root, 'web', 'src', 'wasm', 'pkg');
+const wasmOut = join(crate, 'target', 'wasm32-unknown-unknown', 'release', 'handseg.wasm');
+
+function newest(dir) {
+  let t = 0;
+  for (const e of readdirSync(dir, { withFileTypes: true })) {
+    const p = join(dir, e.name);
+    t = Math.max(t, e.isDirectory() ? newest(p) : statSync(p).mtimeMs);
+  }
+  return t;
+}
+
+function run(cmd, args) {
+  const r = spawnSync(cmd, args, { stdio: 'inherit', cwd: crate });
+  if (r.status !== 0) {
+    console.error(`[build-wasm] ${cmd} ${args.join(' ')} failed`);
+    process.exit(1);
+  }
+}
+
+const glue = join(outDir, 'handseg_bg.wasm');
+const sources = Math.max(newest(join(crate, 'src')), statSync(join(crate, 'Cargo.toml')).mtimeMs,
+  statSync(join(crate, 'Cargo.lock')).mtimeMs);
+if (existsSync(glue) && statSync(glue).mtimeMs > sources && !process.argv.includes('--force')) {
+  console.log('[build-wasm] up to date');
+  process.exit(0);
+}
+
+run('cargo', ['build', '--lib', '--release', '--target', 'wasm32-unknown-unknown']);
+
+const lock = execFileSync('cargo', ['metadata', '--format-version', '1', '--locked'],
+  { cwd: crate, encoding: 'utf8', maxBuffer: 64 << 20 });
+const pinned = JSON.parse(lock).packages.find((p) => p.name === 'wasm-bindgen')?.version;
+const cli = execFileSync('wasm-bindgen', ['--version'], { encoding: 'utf8' }).trim();
+if (!pinned || !cli.endsWith(pinned)) {
+  console.error(`[build-wasm] wasm-bindgen crate ${pinned} but CLI "${cli}": run \`npm run setup\``);
+  process.exit(1);
+}
+run('wasm-bindgen', ['--target', 'web', '--out-dir', outDir, '--out-name', 'handseg', wasmOut]);
+console.log(`[build-wasm] ${(statSync(glue).size / 1024).toFixed(0)} KiB → ${outDir}`);
