@@ -44,7 +44,7 @@ async function suite(name, fn) {
 }
 
 await suite('rust', async (done) => {
-  const { code, out } = await run('cargo', ['test', '--manifest-path', 'wasm/Cargo.toml', '--release'],
+  const { code, out } = await run('cargo', ['test', '--manifest-path', 'wasm/Cargo.toml'],
     { CARGO_TERM_COLOR: 'never' });
   let p = 0, f = 0, s = 0;
   for (const m of out.matchAll(/test result: \w+\. (\d+) passed; (\d+) failed; (\d+) ignored/g)) {
