@@ -14,3 +14,8 @@
 
 #[cfg(target_arch = "wasm32")]
 pub mod api;
+
+pub mod features;
+pub mod interval;
+pub mod metrics;
+pub mod neighbours;
