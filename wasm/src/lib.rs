@@ -16,6 +16,7 @@
 pub mod api;
 
 pub mod features;
+pub mod graspdb14;
 pub mod interval;
 pub mod metrics;
 pub mod neighbours;
