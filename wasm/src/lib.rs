@@ -20,3 +20,5 @@ pub mod graspdb14;
 pub mod interval;
 pub mod metrics;
 pub mod neighbours;
+pub mod segment;
+pub mod sssm;

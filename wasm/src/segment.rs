@@ -1,0 +1,359 @@
+//! Segments from the contours (paper §4.2–4.3, method.md §4 steps 3–6): candidate intervals
+//! with the ignoreband, the merge within and across the two candidate lists, the
+//! reprojection test, and two optional steps beyond the paper (§7's over-segmentation).
+//!
+//! Decisions on the open points (each a field of [`SegmentParams`] where a user could want
+//! the other choice):
+//! - **Candidates** (step 3): with the upper contour `e`, row `i` gives `[i, e_i]` when
+//!   `e_i − e_{i−1} > B`; with the lower contour `s`, scanned back to front, row `i` gives
+//!   `[s_i, i]` when `s_{i+1} − s_i > B`. At the borders the virtual neighbours are
+//!   `e_{−1} = −1` and `s_n = n` (a square that starts at frame 0 is a jump from "nothing"),
+//!   so a rest at the very start or end of a trial appears in both lists.
+//! - **Overlap rule** (step 4, "overlap one another by more than half their widths"):
+//!   [`OverlapRule::Each`] (the overlap exceeds half of each width — the literal plural,
+//!   default) or [`OverlapRule::Smaller`] (half of the smaller width).
+//! - **Merging within a list**: intervals sorted by start frame; each is merged with the
+//!   last kept interval when the rule holds (and reprojection accepts), the pass repeated
+//!   until nothing merges. The merge of two intervals is their hull.
+//! - **Merging the two lists** ("keep every interval that existed in both lists"): every
+//!   pair (end-list interval, start-list interval) that satisfies the overlap rule yields
+//!   its hull, if reprojection accepts it (an identical pair is kept as it is); intervals
+//!   without a partner are dropped.
+//! - **Reprojection** (step 5, the "extended" merge): a merge is performed only if the hull
+//!   square `[a, b]²` is populated by at least `reprojection_threshold` (0.95),
+//!   `Σ_{i∈[a,b]} |S_i ∩ [a,b]| / (b − a + 1)²`, diagonal included.
+//! - **Result**: the kept intervals are merged once more by the same rule; where two still
+//!   overlap, both are cut at the middle of the overlap (an interval inside another is
+//!   dropped), so segments are disjoint and sorted.
+//! - **Beyond the paper** (issue 3 point 7, both off for `paper`): `merge_neighbours_density`
+//!   merges consecutive segments whose hull square is populated at least that much (heals a
+//!   rest or grasp that a gap split); `min_segment_frames` drops shorter segments.
+use crate::interval::Interval;
+use serde::{Deserialize, Serialize};
+
+/// When two intervals overlap "by more than half their widths" (paper §4.3).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum OverlapRule {
+    /// The overlap exceeds half the width of each interval.
+    #[default]
+    Each,
+    /// The overlap exceeds half the width of the smaller interval.
+    Smaller,
+}
+
+impl OverlapRule {
+    /// True when `a` and `b` overlap enough to be merged.
+    pub fn holds(self, a: &Interval, b: &Interval) -> bool {
+        let o2 = 2 * a.overlap(b);
+        match self {
+            OverlapRule::Each => o2 > a.len() && o2 > b.len(),
+            OverlapRule::Smaller => o2 > a.len().min(b.len()),
+        }
+    }
+}
+
+/// Parameters of the segmentation from contours (paper §4.2–4.3; module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct SegmentParams {
+    /// Ignoreband B in frames: contour jumps of at most B are ignored (paper: 4).
+    pub ignoreband_frames: usize,
+    /// Which overlap counts as "more than half their widths".
+    pub overlap_rule: OverlapRule,
+    /// Check merges against the SSSM (the paper's extended merge step).
+    pub reprojection: bool,
+    /// Minimum populated fraction of a merged square (paper: 0.95).
+    pub reprojection_threshold: f64,
+    /// Merge consecutive segments whose hull square is populated at least this much
+    /// (beyond the paper; `None` = off).
+    pub merge_neighbours_density: Option<f64>,
+    /// Drop segments shorter than this many frames (beyond the paper; 0 = off).
+    pub min_segment_frames: usize,
+}
+
+impl Default for SegmentParams {
+    fn default() -> SegmentParams {
+        SegmentParams {
+            ignoreband_frames: 4,
+            overlap_rule: OverlapRule::Each,
+            reprojection: true,
+            reprojection_threshold: 0.95,
+            merge_neighbours_density: None,
+            min_segment_frames: 0,
+        }
+    }
+}
+
+/// Every intermediate list of one segmentation, for display and debugging.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SegmentTrace {
+    /// Candidates from the upper contour (`[i, e_i]`), by start frame.
+    pub end_candidates: Vec<Interval>,
+    /// Candidates from the lower contour (`[s_i, i]`), by start frame.
+    pub start_candidates: Vec<Interval>,
+    /// The end-list candidates after merging within the list.
+    pub end_merged: Vec<Interval>,
+    /// The start-list candidates after merging within the list.
+    pub start_merged: Vec<Interval>,
+    /// The final segments: sorted, disjoint.
+    pub segments: Vec<Interval>,
+}
+
+/// Candidate intervals (paper §4.2; method.md §4 step 3) from the contours `start`/`end`
+/// (inclusive frame indices, see [`crate::sssm::Contours`]): `(end list, start list)`,
+/// each sorted by start frame, half-open.
+pub fn candidates(start: &[usize], end: &[usize], ignoreband_frames: usize) -> (Vec<Interval>, Vec<Interval>) {
+    let b = ignoreband_frames as i64;
+    let mut from_end = Vec::new();
+    let mut prev = -1i64;
+    for (i, &e) in end.iter().enumerate() {
+        if e as i64 - prev > b {
+            from_end.push(Interval::inclusive(i, e));
+        }
+        prev = e as i64;
+    }
+    let mut from_start = Vec::new();
+    let mut next = start.len() as i64;
+    for (i, &s) in start.iter().enumerate().rev() {
+        if next - s as i64 > b {
+            from_start.push(Interval::inclusive(s, i));
+        }
+        next = s as i64;
+    }
+    from_start.sort();
+    (from_end, from_start)
+}
+
+/// Merges intervals of one list that satisfy `rule` and that `accept` allows (module docs):
+/// sorted by start, each merged into the last kept one, repeated until nothing merges.
+pub fn merge_within(list: &[Interval], rule: OverlapRule, accept: &mut dyn FnMut(Interval) -> bool) -> Vec<Interval> {
+    let mut v: Vec<Interval> = list.to_vec();
+    v.sort();
+    v.dedup();
+    loop {
+        let mut changed = false;
+        let mut out: Vec<Interval> = Vec::with_capacity(v.len());
+        for q in v {
+            if let Some(p) = out.last_mut() {
+                if rule.holds(p, &q) {
+                    let h = p.hull(&q);
+                    if accept(h) {
+                        *p = h;
+                        changed = true;
+                        continue;
+                    }
+                }
+            }
+            out.push(q);
+        }
+        out.sort();
+        out.dedup();
+        v = out;
+        if !changed {
+            return v;
+        }
+    }
+}
+
+/// Merges the two (already merged) lists: every overlapping pair's hull that `accept`
+/// allows; unpaired intervals are dropped (paper §4.3, module docs).
+pub fn merge_lists(a: &[Interval], b: &[Interval], rule: OverlapRule, accept: &mut dyn FnMut(Interval) -> bool) -> Vec<Interval> {
+    let mut out = Vec::new();
+    for p in a {
+        for q in b {
+            if rule.holds(p, q) {
+                let h = p.hull(q);
+                if p == q || accept(h) {
+                    out.push(h);
+                }
+            }
+        }
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// Cuts overlapping sorted intervals at the middle of each overlap; drops intervals
+/// inside the previous one and empty ones.
+fn make_disjoint(list: Vec<Interval>) -> Vec<Interval> {
+    let mut out: Vec<Interval> = Vec::with_capacity(list.len());
+    for mut q in list {
+        if let Some(p) = out.last_mut() {
+            if q.end_frame <= p.end_frame {
+                continue;
+            }
+            if q.start_frame < p.end_frame {
+                let mid = (q.start_frame + p.end_frame) / 2;
+                p.end_frame = mid;
+                q.start_frame = mid;
+            }
+        }
+        out.push(q);
+    }
+    out.retain(|s| !s.is_empty());
+    out
+}
+
+/// The whole step from contours to segments (paper §4.2–4.3). `density` returns the
+/// populated fraction of a square `I × I` of the SSSM (for reprojection and the
+/// neighbour merge; see [`crate::sssm::Sssm::square_density`]).
+pub fn segment(start: &[usize], end: &[usize], density: &mut dyn FnMut(Interval) -> f64, p: &SegmentParams) -> SegmentTrace {
+    let (end_candidates, start_candidates) = candidates(start, end, p.ignoreband_frames);
+    let mut accept = |iv: Interval| !p.reprojection || density(iv) >= p.reprojection_threshold;
+    let end_merged = merge_within(&end_candidates, p.overlap_rule, &mut accept);
+    let start_merged = merge_within(&start_candidates, p.overlap_rule, &mut accept);
+    let both = merge_lists(&end_merged, &start_merged, p.overlap_rule, &mut accept);
+    let mut segments = make_disjoint(merge_within(&both, p.overlap_rule, &mut accept));
+    if let Some(threshold) = p.merge_neighbours_density {
+        let mut k = 0;
+        while k + 1 < segments.len() {
+            let h = segments[k].hull(&segments[k + 1]);
+            if density(h) >= threshold {
+                segments[k] = h;
+                segments.remove(k + 1);
+            } else {
+                k += 1;
+            }
+        }
+    }
+    if p.min_segment_frames > 0 {
+        segments.retain(|s| s.len() >= p.min_segment_frames);
+    }
+    SegmentTrace { end_candidates, start_candidates, end_merged, start_merged, segments }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sssm::tests::lists_from_picture;
+    use crate::sssm::{Monotone, Sssm};
+
+    fn iv(a: usize, b: usize) -> Interval {
+        Interval::new(a, b)
+    }
+
+    #[test]
+    fn overlap_rules() {
+        // [0,10) and [6,20): overlap 4; half of 10 is 5, of 14 is 7.
+        assert!(!OverlapRule::Each.holds(&iv(0, 10), &iv(6, 20)));
+        assert!(!OverlapRule::Smaller.holds(&iv(0, 10), &iv(6, 20)));
+        // [0,10) and [4,30): overlap 6 > 5 but not > 13.
+        assert!(!OverlapRule::Each.holds(&iv(0, 10), &iv(4, 30)));
+        assert!(OverlapRule::Smaller.holds(&iv(0, 10), &iv(4, 30)));
+        assert!(OverlapRule::Each.holds(&iv(0, 10), &iv(2, 11)));
+        assert!(!OverlapRule::Each.holds(&iv(0, 10), &iv(10, 20)));
+    }
+
+    #[test]
+    fn candidates_with_the_ignoreband() {
+        // Two ideal squares [0,5] and [8,13] in 14 frames, band ±1 outside them.
+        let end = vec![5, 5, 5, 5, 5, 5, 7, 8, 13, 13, 13, 13, 13, 13];
+        let start = vec![0, 0, 0, 0, 0, 0, 5, 6, 8, 8, 8, 8, 8, 8];
+        let (e, s) = candidates(&start, &end, 2);
+        assert_eq!(e, vec![iv(0, 6), iv(8, 14)]);
+        assert_eq!(s, vec![iv(0, 6), iv(8, 14)]);
+        // The inner jumps are 5 frames (8 → 13 up, 5 → 0 down); the border jumps are the
+        // square widths (−1 → 5 and 14 → 8, i.e. 6). B = 4 keeps all, B = 5 only the borders.
+        let (e, s) = candidates(&start, &end, 4);
+        assert_eq!(e, vec![iv(0, 6), iv(8, 14)]);
+        assert_eq!(s, vec![iv(0, 6), iv(8, 14)]);
+        let (e, s) = candidates(&start, &end, 5);
+        assert_eq!(e, vec![iv(0, 6)]);
+        assert_eq!(s, vec![iv(8, 14)]);
+    }
+
+    #[test]
+    fn merge_within_and_across() {
+        let mut yes = |_: Interval| true;
+        // [0,10) and [2,12) merge; [11,20) overlaps the hull [0,12) by 1 only.
+        let m = merge_within(&[iv(2, 12), iv(0, 10), iv(11, 20), iv(0, 10)], OverlapRule::Each, &mut yes);
+        assert_eq!(m, vec![iv(0, 12), iv(11, 20)]);
+        // Chained merges need the repeated pass: [0,10)+[3,14) → [0,14), then [6,16).
+        let m = merge_within(&[iv(0, 10), iv(3, 14), iv(6, 16)], OverlapRule::Each, &mut yes);
+        assert_eq!(m, vec![iv(0, 16)]);
+        // A refusing reprojection keeps them apart.
+        let mut no = |_: Interval| false;
+        let m = merge_within(&[iv(0, 10), iv(2, 12)], OverlapRule::Each, &mut no);
+        assert_eq!(m, vec![iv(0, 10), iv(2, 12)]);
+        // Across: [0,10)~[1,10) → [0,10); [20,30) has no partner; [40,50)=[40,50).
+        let a = [iv(0, 10), iv(20, 30), iv(40, 50)];
+        let b = [iv(1, 10), iv(40, 50), iv(60, 70)];
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, &mut yes), vec![iv(0, 10), iv(40, 50)]);
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, &mut no), vec![iv(40, 50)]);
+        assert_eq!(make_disjoint(vec![iv(0, 10), iv(6, 20), iv(8, 12), iv(20, 20)]), vec![iv(0, 8), iv(8, 20)]);
+    }
+
+    /// A symmetric picture: band |i − j| ≤ 1, full squares `blocks`, minus the `holes`
+    /// (and their mirror cells).
+    fn picture(n: usize, blocks: &[(usize, usize)], holes: &[(usize, usize)]) -> Vec<String> {
+        (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| {
+                        let hole = holes.iter().any(|&(a, b)| (a, b) == (i, j) || (b, a) == (i, j));
+                        let on = i.abs_diff(j) <= 1 || blocks.iter().any(|&(a, b)| (a..b).contains(&i) && (a..b).contains(&j));
+                        if on && !hole { '#' } else { '.' }
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    fn run(holes: &[(usize, usize)], p: &SegmentParams, mode: Monotone, gap: usize) -> SegmentTrace {
+        let pic = picture(30, &[(0, 8), (13, 21), (25, 30)], holes);
+        let rows: Vec<&str> = pic.iter().map(String::as_str).collect();
+        let s = Sssm::from_lists(lists_from_picture(&rows), 1.0);
+        let c = s.contours(gap, mode);
+        segment(&c.start, &c.end, &mut |iv| s.square_density(iv), p)
+    }
+
+    const ALL: [Monotone; 3] = [Monotone::RunningMax, Monotone::Outer, Monotone::Inner];
+
+    #[test]
+    fn ideal_squares_are_found_by_every_reading() {
+        let p = SegmentParams { ignoreband_frames: 2, ..SegmentParams::default() };
+        for mode in ALL {
+            let t = run(&[], &p, mode, 0);
+            assert_eq!(t.end_candidates, vec![iv(0, 8), iv(13, 21), iv(25, 30)], "{mode:?}");
+            assert_eq!(t.start_candidates, t.end_candidates, "{mode:?}");
+            assert_eq!(t.segments, vec![iv(0, 8), iv(13, 21), iv(25, 30)], "{mode:?}");
+        }
+    }
+
+    #[test]
+    fn a_hole_in_the_grasp_square() {
+        // Cells (16,17)/(17,16) empty: the strict row runs of rows 16 and 17 break there.
+        let holes = [(16, 17)];
+        let each = SegmentParams { ignoreband_frames: 2, ..SegmentParams::default() };
+        // method.md's running max heals the upper contour but not the lower one: the start
+        // list splits the grasp into [13,17) + [17,21), neither overlaps [13,21) by more than
+        // half of each width, so the grasp is lost under the `Each` rule ...
+        let t = run(&holes, &each, Monotone::RunningMax, 0);
+        assert_eq!(t.start_candidates, vec![iv(0, 8), iv(13, 17), iv(17, 21), iv(25, 30)]);
+        assert_eq!(t.end_candidates, vec![iv(0, 8), iv(13, 21), iv(25, 30)]);
+        assert_eq!(t.segments, vec![iv(0, 8), iv(25, 30)]);
+        // ... and kept under `Smaller`, the hull [13,21) being 62/64 ≥ 95 % populated.
+        let smaller = SegmentParams { overlap_rule: OverlapRule::Smaller, ..each };
+        let t = run(&holes, &smaller, Monotone::RunningMax, 0);
+        assert_eq!(t.segments, vec![iv(0, 8), iv(13, 21), iv(25, 30)]);
+        // At a 97 % threshold the reprojection refuses that merge.
+        let strict = SegmentParams { reprojection_threshold: 0.97, ..smaller };
+        assert_eq!(run(&holes, &strict, Monotone::RunningMax, 0).segments, vec![iv(0, 8), iv(25, 30)]);
+        // The outer contours heal both sequences.
+        assert_eq!(run(&holes, &each, Monotone::Outer, 0).segments, vec![iv(0, 8), iv(13, 21), iv(25, 30)]);
+        // The inner contours split the grasp in two (the over-segmentation of paper §7) ...
+        let t = run(&holes, &each, Monotone::Inner, 0);
+        assert_eq!(t.segments, vec![iv(0, 8), iv(13, 17), iv(17, 21), iv(25, 30)]);
+        // ... which the neighbour merge heals, and so does tolerating single missing cells.
+        let heal = SegmentParams { merge_neighbours_density: Some(0.9), ..each };
+        assert_eq!(run(&holes, &heal, Monotone::Inner, 0).segments, vec![iv(0, 8), iv(13, 21), iv(25, 30)]);
+        for mode in ALL {
+            assert_eq!(run(&holes, &each, mode, 1).segments, vec![iv(0, 8), iv(13, 21), iv(25, 30)], "{mode:?}");
+        }
+        // A minimum length drops the short pieces.
+        let min = SegmentParams { min_segment_frames: 5, ..each };
+        assert_eq!(run(&holes, &min, Monotone::Inner, 0).segments, vec![iv(0, 8), iv(25, 30)]);
+    }
+}
