@@ -17,6 +17,7 @@ pub mod api;
 
 pub mod features;
 pub mod graspdb14;
+pub mod hand_model;
 pub mod interval;
 pub mod metrics;
 pub mod neighbours;
