@@ -272,9 +272,8 @@ impl Trial {
 
     /// The [`N_SENSORS`] values of frame `i` (empty if `i` is out of range).
     pub fn frame(&self, i: usize) -> &[f64] {
-        self.angles_rad
-            .get(i * N_SENSORS..(i + 1) * N_SENSORS)
-            .unwrap_or(&[])
+        let Some(start) = i.checked_mul(N_SENSORS) else { return &[] };
+        self.angles_rad.get(start..start.saturating_add(N_SENSORS)).unwrap_or(&[])
     }
 
     /// Duration from the first to the last frame, seconds.
@@ -694,7 +693,7 @@ pub fn write_trial(t: &Trial) -> String {
         + (start.second * 1e5).round() as i64;
     let mut out = String::with_capacity(t.n_frames() * 240);
     for (i, &ts) in t.time_s.iter().enumerate() {
-        let units = start_units + (ts * 1e5).round() as i64;
+        let units = start_units.saturating_add((ts * 1e5).round() as i64);
         let day_units = 86_400 * 100_000;
         let (y, mo, d) = civil_from_days(start_day + units.div_euclid(day_units));
         let in_day = units.rem_euclid(day_units);
@@ -849,7 +848,10 @@ mod tests {
         assert_eq!(t.frame(0)[0], -0.68112);
         assert_eq!(t.frame(1)[0], 0.5);
         assert_eq!(t.frame(0)[22], 0.1176);
-        assert!(t.frame(2).is_empty());
+        assert!(t.frame(2).is_empty() && t.frame(usize::MAX).is_empty());
+        let mut odd = t.clone();
+        odd.time_s = vec![f64::MAX, f64::NAN];
+        let _ = write_trial(&odd);
         assert_eq!(t.switch, vec![1, 1]);
         assert!((t.time_s[1] - 0.015).abs() < 1e-9);
         assert_eq!(t.units, AngleUnits::Radians);
