@@ -15,11 +15,14 @@
 #[cfg(target_arch = "wasm32")]
 pub mod api;
 
+pub mod bench;
 pub mod features;
 pub mod graspdb14;
 pub mod hand_model;
 pub mod interval;
 pub mod metrics;
 pub mod neighbours;
+pub mod pipeline;
+pub mod raster;
 pub mod segment;
 pub mod sssm;

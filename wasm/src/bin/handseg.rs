@@ -6,13 +6,50 @@ use handseg::graspdb14::{
     MAX_TEXT_BYTES,
 };
 use serde_json::{json, Value};
+use std::alloc::{GlobalAlloc, Layout, System};
 use std::collections::BTreeMap;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-fn usage() -> &'static str {
-    "usage: handseg <command> [args]\n\n\
-     commands:\n  \
-     info [--json] TRIAL.txt…   frames, duration, sample rate, metadata and annotation\n"
+#[path = "handseg/segment_cli.rs"]
+mod segment_cli;
+
+/// The system allocator, counting live and peak heap bytes for `handseg bench`.
+struct CountingAlloc;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            PEAK.fetch_max(live, Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) };
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAlloc = CountingAlloc;
+
+fn usage() -> String {
+    format!(
+        "usage: handseg <command> [args]\n\n\
+         commands:\n  \
+         info [--json] TRIAL.txt…   frames, duration, sample rate, metadata and annotation\n  \
+         segment TRIAL.txt          segments (rests, grasps) and cuts (paper §4)\n  \
+         evaluate TRIAL.txt…        measures against the annotations beside the trials (paper §6.2)\n  \
+         bench TRIAL.txt…           per-stage timings and peak heap on long trials made from these\n                             \
+         [--frames 300,1000,10000,100000] [--search kd-tree,brute-force,band] [--max-full-frames N]\n\n\
+         segmentation options (segment, evaluate, bench):\n{}",
+        segment_cli::OPTIONS_HELP
+    )
 }
 
 /// Command-line arguments after the subcommand: `--flag`, `--option value` (or
@@ -67,6 +104,14 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Some("info") => cmd_info(rest),
+        Some("segment") => segment_cli::segment(rest).map(|()| ExitCode::SUCCESS),
+        Some("evaluate") => segment_cli::evaluate(rest).map(|()| ExitCode::SUCCESS),
+        Some("bench") => segment_cli::bench(
+            rest,
+            &|| (LIVE.load(Ordering::Relaxed), PEAK.load(Ordering::Relaxed)),
+            &|| PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed),
+        )
+        .map(|()| ExitCode::SUCCESS),
         Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
     };
     match result {

@@ -1,0 +1,590 @@
+//! THE orchestration of paper §4 that the command line and the browser (`api.rs`) both
+//! call, so they can never disagree:
+//! trial → joint positions → 15-D points → stacked features → neighbour sets → SSSM →
+//! contours → segments (→ scores against an annotation, paper §6.2).
+//!
+//! [`SegmentationJob`] runs it in steps (`step(max_rows)` returns [`Progress`]) so a worker
+//! can post progress and stay cancellable; [`segment_points`] and [`segment_trial`] run
+//! it at once. [`Params`] (serde, every field defaulted) holds every choice; [`Method`]
+//! picks a preset for the choices the paper leaves open, and any field can override it.
+use crate::features::{self, FeatureError, DEFAULT_OFFSETS, POINT_DIM};
+use crate::graspdb14::{AngleUnits, Annotation, Trial};
+use crate::hand_model::{self, HandModel, WristMode};
+use crate::interval::Interval;
+use crate::metrics::{self, OverlapReading, Summary, TrialScores};
+use crate::neighbours::{search_radius_mm, NeighbourError, NeighbourSearch, SearchMethod};
+use crate::segment::{self, OverlapRule, SegmentParams, SegmentTrace};
+use crate::sssm::{Contours, Monotone, Sssm};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Longest trial (frames) for which [`Search::Auto`] builds the full neighbour lists;
+/// longer trials use the banded SSSM. At the real trials' ~20 % density 5 000 frames are
+/// 5·10⁶ list entries (40 MB).
+pub const AUTO_FULL_LISTS_MAX_FRAMES: usize = 5_000;
+
+/// A preset for the open choices of the method (issue 3: `paper`, `paper-nr`, `handseg`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The paper's method with the reprojection test (paper §4.3 "extended").
+    Paper,
+    /// The paper's method without reprojection ("nr", paper Table 2).
+    PaperNr,
+    /// Our default: the paper plus the improvements that beat it (README, issue 3 point 7).
+    #[default]
+    Handseg,
+}
+
+impl Method {
+    /// The method named `paper`, `paper-nr` or `handseg`.
+    pub fn parse(name: &str) -> Option<Method> {
+        match name {
+            "paper" => Some(Method::Paper),
+            "paper-nr" => Some(Method::PaperNr),
+            "handseg" => Some(Method::Handseg),
+            _ => None,
+        }
+    }
+
+    /// The name as the command line spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Paper => "paper",
+            Method::PaperNr => "paper-nr",
+            Method::Handseg => "handseg",
+        }
+    }
+}
+
+/// How the SSSM is built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Search {
+    /// Full kd-tree lists up to [`AUTO_FULL_LISTS_MAX_FRAMES`] frames, banded beyond.
+    #[default]
+    Auto,
+    /// Full lists by kd-tree (paper §4.2).
+    KdTree,
+    /// Full lists by brute force.
+    BruteForce,
+    /// Banded SSSM: only the runs around the diagonal and the squares the merge asks for.
+    Band,
+}
+
+/// The wrist mode of the hand model (method.md §2), serde-friendly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Wrist {
+    /// Wrist flexion and abduction applied (default).
+    #[default]
+    Full,
+    /// Wrist rotations skipped.
+    FixedRoot,
+}
+
+impl Wrist {
+    /// `full` or `fixed-root`.
+    pub fn parse(name: &str) -> Option<Wrist> {
+        match name {
+            "full" => Some(Wrist::Full),
+            "fixed-root" => Some(Wrist::FixedRoot),
+            _ => None,
+        }
+    }
+
+    fn mode(self) -> WristMode {
+        match self {
+            Wrist::Full => WristMode::Full,
+            Wrist::FixedRoot => WristMode::FixedRoot,
+        }
+    }
+}
+
+/// Every parameter of the segmentation (README "Segmentation"). `None` fields take the
+/// value of the [`Method`] preset ([`Params::resolved`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Params {
+    /// The preset for the open choices.
+    pub method: Method,
+    /// Search radius constant R in mm; r = R·√N (paper §4.2; method.md §3). Default 4.25.
+    pub radius_const_mm: f64,
+    /// Ignoreband B in frames (paper §4.2). Default 4.
+    pub ignoreband_frames: usize,
+    /// Time-stacking offsets in frames (paper §4.1). Default −6, −1, 0, 1, 6.
+    pub offsets: Vec<i32>,
+    /// Hand-model wrist mode (method.md §2). Default full.
+    pub wrist: Wrist,
+    /// How the SSSM is built. Default auto.
+    pub search: Search,
+    /// Reprojection on/off (paper §4.3); `None`: on for `paper`/`handseg`, off for `paper-nr`.
+    pub reprojection: Option<bool>,
+    /// Reprojection threshold (paper §4.3: 0.95).
+    pub reprojection_threshold: f64,
+    /// Contour gap tolerance in cells (0 = strict); `None`: the preset's.
+    pub max_gap: Option<usize>,
+    /// Contour monotonicity reading; `None`: the preset's.
+    pub monotone: Option<Monotone>,
+    /// "More than half their widths" reading; `None`: the preset's.
+    pub overlap_rule: Option<OverlapRule>,
+    /// Merge consecutive segments whose hull square is at least this populated
+    /// (`Some(0.0)` or below disables it); `None`: the preset's.
+    pub merge_neighbours_density: Option<f64>,
+    /// Minimum segment length in frames (0 = off); `None`: the preset's.
+    pub min_segment_frames: Option<usize>,
+    /// Overlap union reading for scores (paper §6.2).
+    pub overlap_reading: OverlapReading,
+}
+
+impl Default for Params {
+    fn default() -> Params {
+        Params {
+            method: Method::default(),
+            radius_const_mm: 4.25,
+            ignoreband_frames: 4,
+            offsets: DEFAULT_OFFSETS.to_vec(),
+            wrist: Wrist::Full,
+            search: Search::Auto,
+            reprojection: None,
+            reprojection_threshold: 0.95,
+            max_gap: None,
+            monotone: None,
+            overlap_rule: None,
+            merge_neighbours_density: None,
+            min_segment_frames: None,
+            overlap_reading: OverlapReading::BestIou,
+        }
+    }
+}
+
+/// The contour and segment parameters after applying the method preset.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Resolved {
+    /// Contour gap tolerance in cells.
+    pub max_gap: usize,
+    /// Contour monotonicity reading.
+    pub monotone: Monotone,
+    /// Everything from contours to segments.
+    pub segment: SegmentParams,
+}
+
+/// The `handseg` preset (issue 3 point 7). An improvement enters it only when it beats
+/// `paper` on the real annotated trial AND on the generated database; README "Beyond the
+/// paper" lists the comparison. Until then each choice is the paper's.
+const HANDSEG_MAX_GAP: usize = 0;
+const HANDSEG_MONOTONE: Monotone = Monotone::RunningMax;
+const HANDSEG_OVERLAP_RULE: OverlapRule = OverlapRule::Each;
+const HANDSEG_MERGE_NEIGHBOURS: Option<f64> = None;
+const HANDSEG_MIN_SEGMENT_FRAMES: usize = 0;
+
+impl Params {
+    /// The parameters for `method` with everything else at its default.
+    pub fn for_method(method: Method) -> Params {
+        Params { method, ..Params::default() }
+    }
+
+    /// Applies the method preset to the fields left `None`.
+    pub fn resolved(&self) -> Resolved {
+        let (gap, mono, rule, merge, min_len, reproject) = match self.method {
+            Method::Paper => (0, Monotone::RunningMax, OverlapRule::Each, None, 0, true),
+            Method::PaperNr => (0, Monotone::RunningMax, OverlapRule::Each, None, 0, false),
+            Method::Handseg => {
+                (HANDSEG_MAX_GAP, HANDSEG_MONOTONE, HANDSEG_OVERLAP_RULE, HANDSEG_MERGE_NEIGHBOURS, HANDSEG_MIN_SEGMENT_FRAMES, true)
+            }
+        };
+        let merge = match self.merge_neighbours_density {
+            Some(d) if d > 0.0 => Some(d),
+            Some(_) => None,
+            None => merge,
+        };
+        Resolved {
+            max_gap: self.max_gap.unwrap_or(gap),
+            monotone: self.monotone.unwrap_or(mono),
+            segment: SegmentParams {
+                ignoreband_frames: self.ignoreband_frames,
+                overlap_rule: self.overlap_rule.unwrap_or(rule),
+                reprojection: self.reprojection.unwrap_or(reproject),
+                reprojection_threshold: self.reprojection_threshold,
+                merge_neighbours_density: merge,
+                min_segment_frames: self.min_segment_frames.unwrap_or(min_len),
+            },
+        }
+    }
+
+    fn check(&self) -> Result<(), PipelineError> {
+        if !(self.radius_const_mm.is_finite() && self.radius_const_mm > 0.0) {
+            return Err(PipelineError::Params(format!("radius constant R = {} mm must be a positive number", self.radius_const_mm)));
+        }
+        if self.offsets.is_empty() {
+            return Err(PipelineError::Params("the offset list is empty".into()));
+        }
+        if !(0.0..=1.0).contains(&self.reprojection_threshold) {
+            return Err(PipelineError::Params(format!("reprojection threshold {} is not in [0, 1]", self.reprojection_threshold)));
+        }
+        Ok(())
+    }
+}
+
+/// Why a segmentation could not run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PipelineError {
+    /// A parameter out of range.
+    Params(String),
+    /// The trial cannot be turned into features (e.g. raw counts instead of radians).
+    Trial(String),
+    /// Feature building failed.
+    Features(FeatureError),
+    /// The neighbour search cannot run (e.g. unsupported dimension for the kd-tree).
+    Neighbours(NeighbourError),
+}
+
+impl fmt::Display for PipelineError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PipelineError::Params(m) => write!(f, "parameters: {m}"),
+            PipelineError::Trial(m) => write!(f, "{m}"),
+            PipelineError::Features(e) => write!(f, "{e}"),
+            PipelineError::Neighbours(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for PipelineError {}
+
+impl From<FeatureError> for PipelineError {
+    fn from(e: FeatureError) -> PipelineError {
+        PipelineError::Features(e)
+    }
+}
+
+impl From<NeighbourError> for PipelineError {
+    fn from(e: NeighbourError) -> PipelineError {
+        PipelineError::Neighbours(e)
+    }
+}
+
+/// The stage a [`SegmentationJob`] is in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Stage {
+    /// Fixed-radius neighbour search (full lists only).
+    Neighbours,
+    /// Row runs around the diagonal.
+    Contours,
+    /// Candidates, merges, reprojection.
+    Segments,
+    /// Finished; [`SegmentationJob::result`] holds the segmentation.
+    Done,
+}
+
+/// How far a job has come: `done` of `total` rows in `stage`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Progress {
+    /// The stage the next step will work on.
+    pub stage: Stage,
+    /// Rows done in this stage.
+    pub done: usize,
+    /// Rows in this stage.
+    pub total: usize,
+}
+
+/// One finished segmentation: the SSSM, its contours, every intermediate list, and the
+/// segments (paper §4). What the browser views draw.
+pub struct Segmentation {
+    /// Parameters after applying the method preset.
+    pub resolved: Resolved,
+    /// Stacked feature dimension N.
+    pub dim: usize,
+    /// Search radius r = R·√N in mm.
+    pub radius_mm: f64,
+    /// The SSSM (lists or banded).
+    pub sssm: Sssm,
+    /// Monotone contours per row.
+    pub contours: Contours,
+    /// Candidates, merged lists and final segments.
+    pub trace: SegmentTrace,
+}
+
+impl Segmentation {
+    /// Number of frames.
+    pub fn n_frames(&self) -> usize {
+        self.sssm.n_frames()
+    }
+
+    /// The segments (rests and grasps): sorted, disjoint, half-open.
+    pub fn segments(&self) -> &[Interval] {
+        &self.trace.segments
+    }
+
+    /// The cuts of the segments (paper §6.2, [`metrics::segments_to_cuts`]).
+    pub fn cuts(&self) -> Vec<usize> {
+        metrics::segments_to_cuts(self.segments(), self.n_frames())
+    }
+
+    /// Populated fraction of the full SSSM, when it is backed by full lists.
+    pub fn populated_fraction(&self) -> Option<f64> {
+        self.sssm.lists().map(|l| l.populated_fraction())
+    }
+}
+
+enum JobState {
+    Neighbours(Box<NeighbourSearch>),
+    Contours { sssm: Sssm, start: Vec<usize>, end: Vec<usize> },
+    Segments { sssm: Sssm, contours: Contours },
+    Done(Box<Segmentation>),
+    Taken,
+}
+
+/// The pipeline from features on, in steps (see module docs).
+pub struct SegmentationJob {
+    resolved: Resolved,
+    dim: usize,
+    radius_mm: f64,
+    n_frames: usize,
+    state: JobState,
+}
+
+impl SegmentationJob {
+    /// A job on per-frame 15-D points (frame-major `n_frames × 15`, mm, relative to the
+    /// wrist). Stacks them, and builds the kd-tree when the search needs one.
+    pub fn from_points(points_mm: &[f64], params: &Params) -> Result<SegmentationJob, PipelineError> {
+        params.check()?;
+        let stacked = features::stack(points_mm, POINT_DIM, &params.offsets)?;
+        let dim = POINT_DIM * params.offsets.len();
+        let n_frames = stacked.len() / dim;
+        let radius_mm = search_radius_mm(params.radius_const_mm, dim);
+        let lists = match params.search {
+            Search::Auto if n_frames <= AUTO_FULL_LISTS_MAX_FRAMES => Some(SearchMethod::KdTree),
+            Search::Auto | Search::Band => None,
+            Search::KdTree => Some(SearchMethod::KdTree),
+            Search::BruteForce => Some(SearchMethod::BruteForce),
+        };
+        let state = match lists {
+            Some(method) => JobState::Neighbours(Box::new(NeighbourSearch::new(&stacked, dim, radius_mm, method)?)),
+            None => {
+                if let Some(bad) = stacked.iter().find(|v| !v.is_finite()) {
+                    return Err(PipelineError::Features(FeatureError(format!("feature value {bad} is not finite"))));
+                }
+                JobState::Contours { sssm: Sssm::banded(stacked, dim, radius_mm), start: Vec::new(), end: Vec::new() }
+            }
+        };
+        Ok(SegmentationJob { resolved: params.resolved(), dim, radius_mm, n_frames, state })
+    }
+
+    /// A job on a trial: forward kinematics with `model` (method.md §2), the 15-D points
+    /// (paper §4.1), then [`SegmentationJob::from_points`]. Trials in raw counts are refused.
+    pub fn from_trial(trial: &Trial, model: &HandModel, params: &Params) -> Result<SegmentationJob, PipelineError> {
+        let points = trial_points_mm(trial, model, params.wrist)?;
+        SegmentationJob::from_points(&points, params)
+    }
+
+    /// Number of frames of the trial.
+    pub fn n_frames(&self) -> usize {
+        self.n_frames
+    }
+
+    /// Where the job stands, without working.
+    pub fn progress(&self) -> Progress {
+        match &self.state {
+            JobState::Neighbours(s) => Progress { stage: Stage::Neighbours, done: s.rows_done(), total: self.n_frames },
+            JobState::Contours { start, .. } => Progress { stage: Stage::Contours, done: start.len(), total: self.n_frames },
+            JobState::Segments { .. } => Progress { stage: Stage::Segments, done: 0, total: 1 },
+            JobState::Done(_) | JobState::Taken => Progress { stage: Stage::Done, done: 1, total: 1 },
+        }
+    }
+
+    /// Works on at most `max_rows` rows of the current stage (the segment stage is one
+    /// step); returns the progress after the step.
+    pub fn step(&mut self, max_rows: usize) -> Progress {
+        let state = std::mem::replace(&mut self.state, JobState::Taken);
+        self.state = match state {
+            JobState::Neighbours(mut search) => {
+                search.step(max_rows);
+                if search.is_done() {
+                    let sssm = Sssm::from_lists(search.finish(), self.radius_mm);
+                    JobState::Contours { sssm, start: Vec::with_capacity(self.n_frames), end: Vec::with_capacity(self.n_frames) }
+                } else {
+                    JobState::Neighbours(search)
+                }
+            }
+            JobState::Contours { sssm, mut start, mut end } => {
+                let from = start.len();
+                let to = from.saturating_add(max_rows.max(1)).min(self.n_frames);
+                for i in from..to {
+                    let (s, e) = sssm.row_run(i, self.resolved.max_gap);
+                    start.push(s);
+                    end.push(e);
+                }
+                if start.len() >= self.n_frames {
+                    let contours = Contours::from_runs(start, end, self.resolved.monotone);
+                    JobState::Segments { sssm, contours }
+                } else {
+                    JobState::Contours { sssm, start, end }
+                }
+            }
+            JobState::Segments { sssm, contours } => {
+                let trace = segment::segment(&contours.start, &contours.end, &mut |iv| sssm.square_density(iv), &self.resolved.segment);
+                JobState::Done(Box::new(Segmentation { resolved: self.resolved, dim: self.dim, radius_mm: self.radius_mm, sssm, contours, trace }))
+            }
+            done => done,
+        };
+        self.progress()
+    }
+
+    /// True when the segmentation is ready.
+    pub fn is_done(&self) -> bool {
+        matches!(self.state, JobState::Done(_))
+    }
+
+    /// The finished segmentation (None before the job is done).
+    pub fn result(&self) -> Option<&Segmentation> {
+        match &self.state {
+            JobState::Done(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// Runs the remaining steps and returns the segmentation.
+    pub fn finish(mut self) -> Segmentation {
+        while !self.is_done() {
+            self.step(usize::MAX);
+        }
+        match std::mem::replace(&mut self.state, JobState::Taken) {
+            JobState::Done(s) => *s,
+            // `step` leaves `Taken` only while it runs, and the loop above ends on `Done`.
+            _ => unreachable!("a finished job holds its segmentation"),
+        }
+    }
+}
+
+/// The per-frame 15-D points of a trial (paper §4.1): frame-major `n_frames × 15`, mm.
+pub fn trial_points_mm(trial: &Trial, model: &HandModel, wrist: Wrist) -> Result<Vec<f64>, PipelineError> {
+    if trial.units == AngleUnits::RawCounts {
+        return Err(PipelineError::Trial(format!(
+            "{}: the trial holds raw sensor counts, not radians; the hand model needs calibrated angles",
+            trial.name
+        )));
+    }
+    let joints = hand_model::trial_joint_positions_mm(model, &trial.angles_rad, wrist.mode());
+    Ok(features::points_from_joints(&joints, hand_model::N_JOINTS, &hand_model::FEATURE_JOINTS, 0)?)
+}
+
+/// Segments per-frame 15-D points at once (see [`SegmentationJob::from_points`]).
+pub fn segment_points(points_mm: &[f64], params: &Params) -> Result<Segmentation, PipelineError> {
+    Ok(SegmentationJob::from_points(points_mm, params)?.finish())
+}
+
+/// Segments a trial at once (see [`SegmentationJob::from_trial`]).
+pub fn segment_trial(trial: &Trial, model: &HandModel, params: &Params) -> Result<Segmentation, PipelineError> {
+    Ok(SegmentationJob::from_trial(trial, model, params)?.finish())
+}
+
+/// The reference segments (rests and grasps: labels starting with `.`) of an annotation.
+pub fn reference_segments(annotation: &Annotation) -> Vec<Interval> {
+    annotation
+        .intervals
+        .iter()
+        .filter(|a| a.is_segment())
+        .map(|a| Interval::new(a.start_frame, a.end_frame))
+        .collect()
+}
+
+/// One evaluated trial.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TrialEvaluation {
+    /// Trial name.
+    pub name: String,
+    /// Number of frames.
+    pub frames: usize,
+    /// Computed segments (half-open, 0-based).
+    pub segments: Vec<Interval>,
+    /// The measures against the annotation.
+    pub scores: TrialScores,
+}
+
+/// Segments a trial and scores it against its annotation (paper §6.2).
+pub fn evaluate_trial(trial: &Trial, annotation: &Annotation, model: &HandModel, params: &Params) -> Result<TrialEvaluation, PipelineError> {
+    let seg = segment_trial(trial, model, params)?;
+    let reference = reference_segments(annotation);
+    let scores = metrics::score_trial(&reference, seg.segments(), seg.n_frames(), params.overlap_reading);
+    Ok(TrialEvaluation { name: trial.name.clone(), frames: seg.n_frames(), segments: seg.segments().to_vec(), scores })
+}
+
+/// Mean ± std of the measures over evaluated trials (paper Table 2).
+pub fn summarise(trials: &[TrialEvaluation]) -> Summary {
+    let scores: Vec<TrialScores> = trials.iter().map(|t| t.scores.clone()).collect();
+    metrics::summarise(&scores)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// 15-D points of a synthetic motion: rest, linear move, hold, move back, rest.
+    fn rest_move_hold_points() -> Vec<f64> {
+        let mut x = Vec::new();
+        let mut push = |v: f64, frames: usize| x.extend(std::iter::repeat(v).take(frames));
+        push(0.0, 60);
+        let mut ramp: Vec<f64> = (0..40).map(|k| k as f64 * 2.5).collect();
+        let hold = 100.0;
+        let back: Vec<f64> = ramp.iter().rev().copied().collect();
+        x.append(&mut ramp);
+        x.extend(std::iter::repeat(hold).take(80));
+        x.extend(back);
+        x.extend(std::iter::repeat(0.0).take(60));
+        x.iter().flat_map(|&v| [v; POINT_DIM]).collect()
+    }
+
+    #[test]
+    fn presets_and_overrides() {
+        let p = Params::for_method(Method::PaperNr).resolved();
+        assert!(!p.segment.reprojection);
+        assert_eq!(p.max_gap, 0);
+        let q = Params { max_gap: Some(2), merge_neighbours_density: Some(0.0), ..Params::for_method(Method::Paper) }.resolved();
+        assert_eq!(q.max_gap, 2);
+        assert!(q.segment.reprojection);
+        assert_eq!(q.segment.merge_neighbours_density, None);
+        assert_eq!(Method::parse("paper-nr"), Some(Method::PaperNr));
+        assert_eq!(Method::parse("x"), None);
+        assert_eq!(Method::Handseg.name(), "handseg");
+        // Serde: every field defaulted, kebab-case names.
+        let p: Params = serde_json::from_str(r#"{"method": "paper", "search": "band", "radius_const_mm": 5.0}"#).unwrap();
+        assert_eq!((p.method, p.search, p.radius_const_mm, p.ignoreband_frames), (Method::Paper, Search::Band, 5.0, 4));
+    }
+
+    #[test]
+    fn synthetic_points_give_rest_hold_rest() {
+        let pts = rest_move_hold_points();
+        let n = pts.len() / POINT_DIM;
+        for search in [Search::Auto, Search::BruteForce, Search::Band] {
+            for method in [Method::Paper, Method::PaperNr, Method::Handseg] {
+                let seg = segment_points(&pts, &Params { search, ..Params::for_method(method) }).unwrap();
+                let s = seg.segments();
+                assert_eq!(s.len(), 3, "{search:?} {method:?}: {s:?}");
+                // The hold [100, 180) and the rests, within the 6-frame stacking reach.
+                assert!(s[0].start_frame == 0 && s[0].end_frame.abs_diff(60) <= 6, "{s:?}");
+                assert!(s[1].start_frame.abs_diff(100) <= 6 && s[1].end_frame.abs_diff(180) <= 6, "{s:?}");
+                assert!(s[2].end_frame == n && s[2].start_frame.abs_diff(220) <= 6, "{s:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn errors_name_the_problem() {
+        let pts = rest_move_hold_points();
+        let ten: Vec<i32> = (0..10).collect();
+        let e = segment_points(&pts, &Params { offsets: ten.clone(), search: Search::KdTree, ..Params::default() }).err().unwrap();
+        assert!(e.to_string().contains("supports stacked dimensions"), "{e}");
+        // The banded search takes any dimension.
+        assert!(segment_points(&pts, &Params { offsets: ten, search: Search::Band, ..Params::default() }).is_ok());
+        let e = segment_points(&pts, &Params { radius_const_mm: -1.0, ..Params::default() }).err().unwrap();
+        assert!(e.to_string().contains("radius"), "{e}");
+        let e = segment_points(&pts[..20], &Params::default()).err().unwrap();
+        assert!(matches!(e, PipelineError::Features(_)), "{e}");
+        let mut bad = pts.clone();
+        bad[3] = f64::NAN;
+        assert!(segment_points(&bad, &Params { search: Search::Band, ..Params::default() }).is_err());
+        assert!(segment_points(&bad, &Params::default()).is_err());
+    }
+}

@@ -1,0 +1,175 @@
+//! The segmentation (paper §4) and its measures (§6.2) on the database's real recordings,
+//! read from `../shared/data/graspdb14/` (never copied into the repository; absent in a
+//! user's clone, where these tests print `skipped:` and return).
+use handseg::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
+use handseg::graspdb14::{parse_annotation, parse_trial, Trial};
+use handseg::hand_model::HandModel;
+use handseg::interval::Interval;
+use handseg::metrics::overlap_union_ratio;
+use handseg::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
+use handseg::pipeline::{
+    evaluate_trial, reference_segments, segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist,
+};
+use handseg::sssm::{Monotone, Sssm};
+use std::path::PathBuf;
+
+const ANNOTATED: &str = "01_11_ex03-rad-004-grasp-su04.txt";
+const UNCONTROLLED: [&str; 2] = ["01_ex01-rad-002-grasp-su01.txt", "04_ex01-rad-045-grasp-su03.txt"];
+
+fn real_dir() -> Option<PathBuf> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/graspdb14");
+    dir.is_dir().then_some(dir)
+}
+
+fn load(dir: &std::path::Path, name: &str) -> Trial {
+    let text = std::fs::read_to_string(dir.join(name)).unwrap();
+    parse_trial(name, &text).unwrap()
+}
+
+fn stacked(trial: &Trial, wrist: Wrist) -> Vec<f64> {
+    let points = trial_points_mm(trial, &HandModel::graspdb14_default(), wrist).unwrap();
+    stack(&points, POINT_DIM, &DEFAULT_OFFSETS).unwrap()
+}
+
+#[test]
+fn kd_tree_and_band_equal_brute_force_on_real_trials() {
+    let Some(dir) = real_dir() else {
+        println!("skipped: ../shared/data/graspdb14 not found");
+        return;
+    };
+    for name in [ANNOTATED, UNCONTROLLED[0], UNCONTROLLED[1]] {
+        let trial = load(&dir, name);
+        for wrist in [Wrist::Full, Wrist::FixedRoot] {
+            let f = stacked(&trial, wrist);
+            let dim = POINT_DIM * DEFAULT_OFFSETS.len();
+            for radius_const in [3.5, 4.25, 5.5] {
+                let r = search_radius_mm(radius_const, dim);
+                let kd = neighbour_lists(&f, dim, r, SearchMethod::KdTree).unwrap();
+                let bf = neighbour_lists(&f, dim, r, SearchMethod::BruteForce).unwrap();
+                assert_eq!(kd.row_start, bf.row_start, "{name} {wrist:?} R={radius_const}");
+                assert_eq!(kd.cols, bf.cols, "{name} {wrist:?} R={radius_const}");
+                // The banded SSSM gives the same contours and square counts.
+                let full = Sssm::from_lists(kd, r);
+                let band = Sssm::banded(f.clone(), dim, r);
+                for gap in [0, 1] {
+                    for mode in [Monotone::RunningMax, Monotone::Outer, Monotone::Inner] {
+                        assert_eq!(full.contours(gap, mode), band.contours(gap, mode), "{name} gap {gap} {mode:?}");
+                    }
+                }
+                for iv in [Interval::new(0, 24), Interval::new(81, 164), Interval::new(30, 200)] {
+                    assert_eq!(full.square_count(iv), band.square_count(iv), "{name} {iv:?}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn populated_fraction_with_r_in_mm() {
+    let Some(dir) = real_dir() else {
+        println!("skipped: ../shared/data/graspdb14 not found");
+        return;
+    };
+    // method.md §3: with features in mm and R = 4.25, r ≈ 36.8 mm and about 17–20 % of the
+    // SSSM is populated. We measure 17.1 % on the annotated trial.
+    let trial = load(&dir, ANNOTATED);
+    let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &Params::for_method(Method::Paper)).unwrap();
+    assert!((seg.radius_mm - 36.806).abs() < 0.01, "r = {}", seg.radius_mm);
+    let frac = seg.populated_fraction().unwrap();
+    assert!((0.16..0.20).contains(&frac), "populated fraction {frac}");
+    // Read as centimetres (R = 42.5 mm) the matrix is nearly full: no structure.
+    let cm = Params { radius_const_mm: 42.5, ..Params::for_method(Method::Paper) };
+    let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &cm).unwrap();
+    assert!(seg.populated_fraction().unwrap() > 0.95);
+}
+
+#[test]
+fn annotated_trial_is_rest_grasp_rest_with_four_cuts() {
+    let Some(dir) = real_dir() else {
+        println!("skipped: ../shared/data/graspdb14 not found");
+        return;
+    };
+    let trial = load(&dir, ANNOTATED);
+    let annot_text = std::fs::read_to_string(dir.join("01_11_ex03-rad-004-grasp-su04_annot.txt")).unwrap();
+    let annotation = parse_annotation("annot", &annot_text, Some(trial.n_frames())).unwrap();
+    let reference = reference_segments(&annotation);
+    assert_eq!(reference, vec![Interval::new(0, 24), Interval::new(81, 164), Interval::new(233, 282)]);
+    let model = HandModel::graspdb14_default();
+    for method in [Method::Paper, Method::PaperNr, Method::Handseg] {
+        for wrist in [Wrist::Full, Wrist::FixedRoot] {
+            let params = Params { wrist, ..Params::for_method(method) };
+            let e = evaluate_trial(&trial, &annotation, &model, &params).unwrap();
+            assert_eq!(e.segments.len(), 3, "{method:?} {wrist:?}: {:?}", e.segments);
+            assert_eq!(e.scores.number_of_cuts, 4, "{method:?} {wrist:?}");
+            // Each found segment is the matching rest / grasp / rest.
+            for (found, want) in e.segments.iter().zip(&reference) {
+                assert!(overlap_union_ratio(found, want) > 0.6, "{method:?} {wrist:?}: {found:?} vs {want:?}");
+            }
+            // Paper Table 2: 0.838 ± 0.151 overlap union, 5.09 ± 6.85 frames.
+            assert!(e.scores.mean_overlap_union() > 0.8, "{method:?} {wrist:?}: {:?}", e.scores);
+            assert!(e.scores.mean_cut_localisation_frames() < 8.0, "{method:?} {wrist:?}: {:?}", e.scores);
+        }
+    }
+    // The values reported in the README (wrist full).
+    let paper = evaluate_trial(&trial, &annotation, &model, &Params::for_method(Method::Paper)).unwrap();
+    assert_eq!(paper.segments, vec![Interval::new(0, 17), Interval::new(76, 163), Interval::new(231, 282)]);
+    assert!((paper.scores.mean_overlap_union() - 0.874).abs() < 0.001);
+    assert_eq!(paper.scores.cut_localisation_frames, vec![7.0, 5.0, 1.0, 2.0]);
+}
+
+#[test]
+fn uncontrolled_trials_are_rest_grasp_rest_in_the_hand_frame() {
+    let Some(dir) = real_dir() else {
+        println!("skipped: ../shared/data/graspdb14 not found");
+        return;
+    };
+    // With the wrist rotations applied (wrist full) the transport's wrist flexion moves the
+    // finger points and splits the grasp of 01_ex01 (README); in the hand's own frame
+    // (fixed-root) every method finds rest → grasp → rest.
+    let model = HandModel::graspdb14_default();
+    for name in UNCONTROLLED {
+        let trial = load(&dir, name);
+        let n = trial.n_frames();
+        for method in [Method::Paper, Method::PaperNr, Method::Handseg] {
+            let params = Params { wrist: Wrist::FixedRoot, ..Params::for_method(method) };
+            let seg = segment_trial(&trial, &model, &params).unwrap();
+            let s = seg.segments();
+            assert_eq!(s.len(), 3, "{name} {method:?}: {s:?}");
+            assert_eq!(s[0].start_frame, 0, "{name} {method:?}: first rest starts the trial");
+            assert_eq!(s[2].end_frame, n, "{name} {method:?}: last rest ends the trial");
+            assert_eq!(seg.cuts().len(), 4, "{name} {method:?}");
+            // The grasp holds the most flexed frame (mean MCP/PIP flexion most negative).
+            let flex = |i: usize| -> f64 { [4, 5, 8, 9, 12, 13, 16, 17].iter().map(|&k| trial.frame(i)[k]).sum() };
+            let most = (0..n).min_by(|&a, &b| flex(a).total_cmp(&flex(b))).unwrap();
+            assert!((s[1].start_frame..s[1].end_frame).contains(&most), "{name} {method:?}: {s:?}, most flexed {most}");
+        }
+    }
+}
+
+#[test]
+fn steps_band_and_lists_give_one_segmentation() {
+    let Some(dir) = real_dir() else {
+        println!("skipped: ../shared/data/graspdb14 not found");
+        return;
+    };
+    let model = HandModel::graspdb14_default();
+    for name in ["10_ex01-rad-003-grasp-su04.txt", ANNOTATED] {
+        let trial = load(&dir, name);
+        let at_once = segment_trial(&trial, &model, &Params::default()).unwrap();
+        let band = segment_trial(&trial, &model, &Params { search: Search::Band, ..Params::default() }).unwrap();
+        assert_eq!(at_once.segments(), band.segments(), "{name}");
+        assert_eq!(at_once.contours, band.contours, "{name}");
+        // Stepped in chunks of 100 rows, reporting every stage in order.
+        let mut job = SegmentationJob::from_trial(&trial, &model, &Params::default()).unwrap();
+        let mut stages = vec![job.progress().stage];
+        while !job.is_done() {
+            let p = job.step(100);
+            assert!(p.done <= p.total);
+            if stages.last() != Some(&p.stage) {
+                stages.push(p.stage);
+            }
+        }
+        assert_eq!(stages, vec![Stage::Neighbours, Stage::Contours, Stage::Segments, Stage::Done]);
+        assert_eq!(job.result().unwrap().segments(), at_once.segments());
+    }
+}
