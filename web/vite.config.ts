@@ -9,7 +9,8 @@ export default defineConfig({
   root: web,
   publicDir: resolve(repo, 'public'),
   base: './',
-  build: { outDir: resolve(repo, 'dist'), emptyOutDir: true, target: 'es2022' },
+  // three.js alone is ~600 kB minified; one chunk for it is fine for a local workbench.
+  build: { outDir: resolve(repo, 'dist'), emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 1000 },
   worker: { format: 'es' },
   server: { fs: { allow: [repo] } },
   test: {

@@ -1,6 +1,27 @@
-const worker = new Worker(new URL('./worker/compute.worker.ts', import.meta.url), { type: 'module' });
-worker.onmessage = (ev: MessageEvent<{ kind: string; version: string }>) => {
-  const boot = document.getElementById('boot');
-  if (boot) boot.textContent = `handseg ${ev.data.version}`;
-};
-worker.postMessage({ kind: 'version' });
+// Entry point: opens the library, starts the compute worker and the app.
+import './styles.css';
+import { App, type TestHooks } from './app/app';
+import { LibraryStore } from './store/db';
+import { ComputeClient } from './worker/client';
+
+declare global {
+  interface Window {
+    /** For end-to-end tests: read state, seek, sample the 3D canvas. */
+    __handseg?: TestHooks;
+  }
+}
+
+async function main(): Promise<void> {
+  const root = document.getElementById('app');
+  if (!root) return;
+  const app = new App(root, await LibraryStore.open(), new ComputeClient());
+  window.__handseg = app.testHooks();
+  await app.start();
+  document.body.dataset.ready = 'true';
+}
+
+main().catch((e: unknown) => {
+  const root = document.getElementById('app');
+  if (root) root.textContent = `handseg could not start: ${e instanceof Error ? e.message : String(e)}`;
+  console.error(e);
+});

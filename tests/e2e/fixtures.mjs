@@ -1,0 +1,52 @@
+// Test inputs made on the fly: small GraspDB14-shaped trial texts (the real recordings are
+// read from ../shared and never copied), and helpers shared by the end-to-end tests.
+import { existsSync } from 'node:fs';
+import { join, resolve } from 'node:path';
+
+/** The real recordings beside the repository (absent in a user's clone). */
+export const REAL = resolve('..', 'shared', 'data', 'graspdb14');
+export const REAL_TRIAL = join(REAL, '01_11_ex03-rad-004-grasp-su04.txt');
+export const REAL_ANNOT = join(REAL, '01_11_ex03-rad-004-grasp-su04_annot.txt');
+/** Why tests that need the real recordings are skipped, or null when they are present. */
+export const NO_REAL = existsSync(REAL_TRIAL) && existsSync(REAL_ANNOT) ? null : `${REAL} is absent`;
+
+/**
+ * A GraspDB14 trial text of `nFrames` frames at 60 Hz: 6 date/time columns, the switch
+ * column and 23 sensor values (radians) that bend the fingers slowly; `broken` puts a
+ * non-number on that 1-based line.
+ */
+export function trialText(nFrames, { broken = null, phase = 0 } = {}) {
+  const lines = [];
+  for (let i = 0; i < nFrames; i++) {
+    const sec = 9.024 + i / 60;
+    const bend = -0.6 * (1 - Math.cos((2 * Math.PI * i) / nFrames + phase)) / 2;
+    const angles = Array.from({ length: 23 }, (_, k) => (k === 7 || k === 20 ? 0 : bend * (k % 4 === 3 ? 0.2 : 1)));
+    const vals = angles.map((a) => a.toFixed(5));
+    if (broken === i + 1) vals[5] = 'oops';
+    lines.push(`2014 09 15 08 02 ${sec.toFixed(5).padStart(8, '0')} 1 ${vals.join(' ')}`);
+  }
+  return `${lines.join('\n')}\n`;
+}
+
+/** A GraspDB14 annotation for a trial of `nFrames` frames: five phases, 1-based inclusive. */
+export function annotText(nFrames) {
+  const c = [0, 0.15, 0.35, 0.65, 0.85, 1].map((x) => Math.round(x * nFrames));
+  const labels = ['.rest', 'reach-closing', '.grasp', 'retract-opening', '.rest'];
+  return `# interval annotation\n${labels.map((l, i) => `${c[i] + 1} ${c[i + 1]} ${l}`).join('\n')}\n`;
+}
+
+/** Opens the app and waits until it has started (library read, demo loaded if first start). */
+export async function openApp(page, url) {
+  await page.goto(url);
+  await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+}
+
+/** The app's state through its test hooks. */
+export function state(page) {
+  return page.evaluate(() => window.__handseg.state());
+}
+
+/** The library row of trial `id`. */
+export function row(page, id) {
+  return page.locator(`tr[data-id="${id}"]`);
+}

@@ -1,0 +1,41 @@
+// The five phases of a grasp (rest, reaching, grasp, retraction, rest) and their colours.
+import type { Interval } from './trial';
+
+/** Phase classes an annotation label maps to. */
+export type Phase = 'rest' | 'reaching' | 'grasp' | 'retraction' | 'other';
+
+/**
+ * Colours per phase (Okabe–Ito, colour-blind safe), each with the text colour that reads
+ * on it.
+ */
+export const PHASE_COLOUR: Readonly<Record<Phase, { fill: string; text: string }>> = {
+  rest: { fill: '#56B4E9', text: '#0b1f2a' },
+  reaching: { fill: '#E69F00', text: '#2a1d00' },
+  grasp: { fill: '#009E73', text: '#ffffff' },
+  retraction: { fill: '#CC79A7', text: '#2a0f1f' },
+  other: { fill: '#999999', text: '#111111' },
+};
+
+/**
+ * The phase of a GraspDB14 label: `.rest`, `reach-…`, `.grasp`, `retract-…`; labels
+ * starting with `.` are segments, the others transitions (method.md §1).
+ */
+export function phaseOf(label: string): Phase {
+  const l = label.toLowerCase().replace(/^\./, '');
+  if (l.startsWith('rest')) return 'rest';
+  if (l.startsWith('reach')) return 'reaching';
+  if (l.startsWith('grasp') || l.startsWith('hold')) return 'grasp';
+  if (l.startsWith('retract') || l.startsWith('release')) return 'retraction';
+  return 'other';
+}
+
+/** The interval containing `frame`, or null (intervals half-open, any order). */
+export function intervalAt(intervals: readonly Interval[], frame: number): Interval | null {
+  for (const iv of intervals) if (frame >= iv.startFrame && frame < iv.endFrame) return iv;
+  return null;
+}
+
+/** A label without the segment dot, for display: `.grasp` → `grasp`. */
+export function displayLabel(label: string): string {
+  return label.replace(/^\./, '');
+}

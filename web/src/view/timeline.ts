@@ -1,0 +1,204 @@
+// The timeline under the hand: transport buttons, speed, frame/time readout, and a track
+// with a time ruler, the reference annotation as coloured phases, and the playhead, which
+// is an accessible slider. Pointer scrubbing is applied on requestAnimationFrame.
+import { displayLabel, intervalAt, PHASE_COLOUR, phaseOf } from '../model/phases';
+import {
+  formatSeconds, frameAtX, xOfTime, playheadValueText, SPEEDS, timeTicks, xOfFrame, xOfFrameEdge, formatSpeed,
+} from '../model/timeline-math';
+import type { Interval } from '../model/trial';
+import { h } from './dom';
+import { icon, type IconName } from './icons';
+
+/** What the timeline asks the app to do. */
+export interface TimelineActions {
+  seek(frame: number): void;
+  togglePlay(): void;
+  step(frames: number): void;
+  first(): void;
+  last(): void;
+  setSpeed(speed: number): void;
+  /** Scrubbing started (true) or ended (false); playback pauses while scrubbing. */
+  scrubbing(active: boolean): void;
+}
+
+/** The trial the timeline shows. */
+export interface TimelineTrial {
+  nFrames: number;
+  /** Seconds since the first frame, one per frame. */
+  timeS: Float64Array;
+  /** Reference annotation, half-open 0-based. */
+  intervals: Interval[];
+}
+
+const RULER_PX = 18;
+const LANE_PX = 30;
+
+export class TimelineView {
+  readonly root: HTMLElement;
+  private readonly track: HTMLElement;
+  private readonly canvas: HTMLCanvasElement;
+  private readonly playhead: HTMLElement;
+  private readonly playButton: HTMLButtonElement;
+  private readonly speedSelect: HTMLSelectElement;
+  private readonly readout: HTMLOutputElement;
+  private trial: TimelineTrial | null = null;
+  private pendingFrame = -1;
+  private raf = 0;
+  private shown = { frame: -1, playing: false, speed: 0 };
+
+  constructor(private readonly actions: TimelineActions) {
+    const button = (label: string, name: IconName, fn: () => void, cls = '') => {
+      const b = h('button', { type: 'button', 'aria-label': label, title: label, class: `icon ${cls}` }, icon(name));
+      b.addEventListener('click', fn);
+      return b;
+    };
+    this.playButton = button('Play (Space)', 'play', () => actions.togglePlay(), 'play');
+    this.speedSelect = h('select', { 'aria-label': 'Playback speed (− / + / 0)' },
+      ...SPEEDS.map((s) => h('option', { value: String(s) }, formatSpeed(s))));
+    this.speedSelect.addEventListener('change', () => actions.setSpeed(Number(this.speedSelect.value)));
+    this.readout = h('output', { class: 'readout', 'aria-live': 'off' }, 'no trial');
+    const transport = h('div', { class: 'transport' },
+      button('First frame (Home)', 'first', () => actions.first()),
+      button('Previous frame (←)', 'previous', () => actions.step(-1)),
+      this.playButton,
+      button('Next frame (→)', 'next', () => actions.step(1)),
+      button('Last frame (End)', 'last', () => actions.last()),
+      h('label', { class: 'speed' }, 'Speed ', this.speedSelect),
+      this.readout);
+
+    this.canvas = h('canvas', { class: 'track-canvas', 'aria-hidden': 'true' });
+    this.playhead = h('div', { class: 'playhead' });
+    this.track = h('div', {
+      class: 'track', role: 'slider', tabindex: 0, 'aria-label': 'Playhead', 'aria-valuemin': 1,
+      'aria-valuemax': 1, 'aria-valuenow': 1, 'aria-valuetext': 'no trial', 'aria-disabled': 'true',
+    }, this.canvas, this.playhead);
+    this.root = h('section', { class: 'timeline', 'aria-label': 'Timeline' }, transport, this.track);
+
+    this.track.addEventListener('pointerdown', (e) => {
+      if (!this.trial || e.button !== 0) return;
+      this.track.setPointerCapture(e.pointerId);
+      this.track.focus();
+      actions.scrubbing(true);
+      this.scrubTo(e.clientX);
+    });
+    this.track.addEventListener('pointermove', (e) => {
+      if (this.track.hasPointerCapture(e.pointerId)) this.scrubTo(e.clientX);
+    });
+    const end = (e: PointerEvent) => {
+      if (!this.track.hasPointerCapture(e.pointerId)) return;
+      this.track.releasePointerCapture(e.pointerId);
+      actions.scrubbing(false);
+    };
+    this.track.addEventListener('pointerup', end);
+    this.track.addEventListener('pointercancel', end);
+    new ResizeObserver(() => this.draw()).observe(this.track);
+  }
+
+  private scrubTo(clientX: number): void {
+    if (!this.trial) return;
+    const r = this.track.getBoundingClientRect();
+    this.pendingFrame = frameAtX(clientX - r.left, r.width, this.trial.nFrames);
+    if (!this.raf) {
+      this.raf = requestAnimationFrame(() => {
+        this.raf = 0;
+        this.actions.seek(this.pendingFrame);
+      });
+    }
+  }
+
+  /** Shows `trial` (or nothing). */
+  setTrial(trial: TimelineTrial | null): void {
+    this.trial = trial;
+    this.track.setAttribute('aria-valuemax', String(trial?.nFrames ?? 1));
+    this.track.setAttribute('aria-disabled', trial ? 'false' : 'true');
+    this.shown.frame = -1;
+    this.draw();
+  }
+
+  /** Moves the playhead and refreshes the readout (cheap when nothing changed). */
+  update(frame: number, playing: boolean, speed: number): void {
+    if (this.shown.playing !== playing) {
+      this.playButton.replaceChildren(icon(playing ? 'pause' : 'play'));
+      const label = playing ? 'Pause (Space)' : 'Play (Space)';
+      this.playButton.setAttribute('aria-label', label);
+      this.playButton.title = label;
+    }
+    if (this.shown.speed !== speed) this.speedSelect.value = String(speed);
+    if (this.shown.frame !== frame || this.shown.playing !== playing) {
+      const t = this.trial;
+      if (t && t.nFrames > 0) {
+        const timeS = t.timeS[frame] ?? 0;
+        const iv = intervalAt(t.intervals, frame);
+        const label = iv ? displayLabel(iv.label) : null;
+        this.readout.textContent = `Frame ${frame + 1} / ${t.nFrames} · ${formatSeconds(timeS)} / ${formatSeconds(t.timeS[t.nFrames - 1] ?? 0)}${label ? ` · ${label}` : ''}`;
+        this.track.setAttribute('aria-valuenow', String(frame + 1));
+        this.track.setAttribute('aria-valuetext', playheadValueText(frame, timeS, label));
+        this.playhead.style.transform = `translateX(${xOfFrame(frame, this.track.clientWidth, t.nFrames)}px)`;
+        this.playhead.hidden = false;
+      } else {
+        this.readout.textContent = 'no trial';
+        this.track.setAttribute('aria-valuetext', 'no trial');
+        this.playhead.hidden = true;
+      }
+    }
+    this.shown = { frame, playing, speed };
+  }
+
+  /** Redraws the ruler and the annotation lane (on resize and trial change). */
+  private draw(): void {
+    const w = this.track.clientWidth, hgt = RULER_PX + LANE_PX;
+    const dpr = Math.min(2, window.devicePixelRatio || 1);
+    this.canvas.width = Math.max(1, Math.round(w * dpr));
+    this.canvas.height = Math.round(hgt * dpr);
+    this.canvas.style.height = `${hgt}px`;
+    const ctx = this.canvas.getContext('2d');
+    if (!ctx) return;
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.clearRect(0, 0, w, hgt);
+    ctx.font = '11px system-ui, sans-serif';
+    ctx.textBaseline = 'middle';
+    const t = this.trial;
+    if (!t || t.nFrames === 0) {
+      ctx.fillStyle = '#8a94a0';
+      ctx.fillText('Open a trial to see its timeline', 8, RULER_PX + LANE_PX / 2);
+      return;
+    }
+    const duration = t.timeS[t.nFrames - 1] ?? 0;
+    ctx.fillStyle = '#5b6672';
+    ctx.strokeStyle = '#b8c1cc';
+    for (const s of timeTicks(duration, w)) {
+      const x = xOfTime(t.timeS, s, w);
+      ctx.beginPath();
+      ctx.moveTo(x + 0.5, RULER_PX - 6);
+      ctx.lineTo(x + 0.5, RULER_PX);
+      ctx.stroke();
+      ctx.textAlign = x < 20 ? 'left' : x > w - 20 ? 'right' : 'center';
+      ctx.fillText(`${Number(s.toFixed(3))} s`, x, 7);
+    }
+    ctx.textAlign = 'left';
+    if (t.intervals.length === 0) {
+      ctx.fillStyle = '#dde2e8';
+      ctx.fillRect(0, RULER_PX + 4, w, LANE_PX - 8);
+      ctx.fillStyle = '#6b7580';
+      ctx.fillText('no reference annotation', 8, RULER_PX + LANE_PX / 2);
+      return;
+    }
+    for (const iv of t.intervals) {
+      const x0 = xOfFrameEdge(iv.startFrame, w, t.nFrames), x1 = xOfFrameEdge(iv.endFrame, w, t.nFrames);
+      const c = PHASE_COLOUR[phaseOf(iv.label)];
+      ctx.fillStyle = c.fill;
+      ctx.fillRect(x0, RULER_PX + 2, Math.max(1, x1 - x0 - 1), LANE_PX - 4);
+      const label = displayLabel(iv.label);
+      if (x1 - x0 > 24) {
+        ctx.save();
+        ctx.beginPath();
+        ctx.rect(x0, RULER_PX, x1 - x0 - 2, LANE_PX);
+        ctx.clip();
+        ctx.fillStyle = c.text;
+        ctx.fillText(label, x0 + 5, RULER_PX + LANE_PX / 2);
+        ctx.restore();
+      }
+    }
+    this.shown.frame = -1;
+  }
+}

@@ -1,0 +1,94 @@
+// The main thread's side of the compute worker: typed requests, one module worker at a
+// time, and replacement of a worker that crashed (pending requests are rejected and the
+// app is told, so it can say so and re-open what it showed).
+import type { ReaderError } from '../model/trial';
+import type { Api, Kind, Request, Response } from './protocol';
+
+/** A request that failed: the reader's error, or a crash of the worker. */
+export class ComputeError extends Error {
+  constructor(readonly error: ReaderError, readonly crashed = false) {
+    super(error.line === null ? `${error.file}: ${error.message}` : `${error.file}:${error.line}: ${error.message}`);
+    this.name = 'ComputeError';
+  }
+}
+
+interface Pending {
+  resolve: (v: unknown) => void;
+  reject: (e: ComputeError) => void;
+  onProgress?: (done: number, total: number) => void;
+}
+
+/** Makes a module worker; injectable so tests can pass a fake. */
+export type WorkerFactory = () => Worker;
+
+/** Default factory: the bundled compute worker. */
+export const defaultWorkerFactory: WorkerFactory = () =>
+  new Worker(new URL('./compute.worker.ts', import.meta.url), { type: 'module', name: 'handseg-compute' });
+
+export class ComputeClient {
+  private worker: Worker;
+  private nextId = 1;
+  private readonly pending = new Map<number, Pending>();
+  /** Called after a crashed worker was replaced, with the crash message. */
+  onRestart: (message: string) => void = () => {};
+  /** How many times the worker was replaced. */
+  restarts = 0;
+
+  constructor(private readonly factory: WorkerFactory = defaultWorkerFactory) {
+    this.worker = this.spawn();
+  }
+
+  private spawn(): Worker {
+    const w = this.factory();
+    w.onmessage = (ev: MessageEvent<Response>) => this.receive(ev.data);
+    w.onerror = (ev: ErrorEvent) => {
+      ev.preventDefault();
+      this.crash(ev.message || 'the compute worker stopped');
+    };
+    w.onmessageerror = () => this.crash('a message from the compute worker could not be read');
+    return w;
+  }
+
+  private receive(msg: Response): void {
+    if (msg.kind === 'fatal') {
+      this.crash(msg.message);
+      return;
+    }
+    const p = this.pending.get(msg.id);
+    if (!p) return;
+    if (msg.kind === 'progress') {
+      p.onProgress?.(msg.done, msg.total);
+      return;
+    }
+    this.pending.delete(msg.id);
+    if (msg.kind === 'result') p.resolve(msg.result);
+    else p.reject(new ComputeError(msg.error));
+  }
+
+  /** Terminates the current worker, rejects what was pending and starts a fresh one. */
+  private crash(message: string): void {
+    this.worker.terminate();
+    const pending = [...this.pending.values()];
+    this.pending.clear();
+    this.restarts++;
+    this.worker = this.spawn();
+    for (const p of pending) p.reject(new ComputeError({ file: 'compute worker', line: null, message }, true));
+    this.onRestart(message);
+  }
+
+  /** Sends one request; resolves with its result or rejects with a {@link ComputeError}. */
+  request<K extends Kind>(kind: K, payload: Api[K]['req'], onProgress?: (done: number, total: number) => void,
+    transfer: Transferable[] = []): Promise<Api[K]['res']> {
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject, onProgress });
+      this.worker.postMessage({ ...payload, id, kind } as Request, transfer);
+    });
+  }
+
+  /** Stops the worker for good. */
+  dispose(): void {
+    this.worker.terminate();
+    this.pending.clear();
+  }
+}

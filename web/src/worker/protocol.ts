@@ -1,0 +1,61 @@
+// Messages between the main thread and the one compute worker that owns the WASM core.
+// Every request carries an id; the worker answers it with exactly one `result` or `error`
+// (and any number of `progress` messages before). `fatal` means the WASM instance is
+// unusable (a Rust panic or trap): the client replaces the worker.
+import type { Interval, ReaderError, TrialSummary } from '../model/trial';
+
+/** The skeleton as the core defines it (GraspDB14 `default.xmlskel`, method.md §2). */
+export interface Skeleton {
+  /** Joint names in skeleton order (`root`, `th-tmc`, …, `lf-tip`). */
+  jointNames: string[];
+  /** Parent joint index per joint, −1 for the root; length = number of joints. */
+  parents: Int32Array;
+  /** The five feature joints (th-tip, if-dip, mf-dip, rf-dip, lf-dip), joint indices. */
+  featureJoints: Uint32Array;
+}
+
+/** `full` applies the wrist rotations, `fixed-root` skips them (method.md §2). */
+export type WristMode = 'full' | 'fixed-root';
+
+/** A trial opened for viewing: what the 3D hand and the timeline draw. */
+export interface OpenedTrial {
+  name: string;
+  nFrames: number;
+  nJoints: number;
+  /** Seconds since the first frame, one per frame. */
+  timeS: Float64Array;
+  /** Joint positions, frame-major `[frame][joint][xyz]`, `nFrames * nJoints * 3`, mm, wrist frame. */
+  positionsMm: Float32Array;
+  /** The paired reference annotation (half-open, 0-based), empty when none. */
+  intervals: Interval[];
+}
+
+/** Every request kind with its payload (`req`) and the payload of its result (`res`). */
+export interface Api {
+  /** Loads the core; answers its version and skeleton. */
+  hello: { req: Record<string, never>; res: { version: string; skeleton: Skeleton } };
+  /** Parses a trial file and reports its summary. */
+  summarizeTrial: { req: { name: string; text: string }; res: TrialSummary };
+  /** Parses an annotation file against a trial of `nFrames` frames. */
+  parseAnnotation: { req: { name: string; text: string; nFrames: number }; res: Interval[] };
+  /** Parses a trial (and its annotation) and computes the joint positions of every frame. */
+  openTrial: {
+    req: { name: string; text: string; annotation: { name: string; text: string } | null; wrist: WristMode };
+    res: OpenedTrial;
+  };
+  /** Recomputes the joint positions of the open trial in another wrist mode. */
+  setWristMode: { req: { wrist: WristMode }; res: { positionsMm: Float32Array } };
+}
+
+/** A request kind. */
+export type Kind = keyof Api;
+
+/** A request as posted to the worker. */
+export type Request = { [K in Kind]: { id: number; kind: K } & Api[K]['req'] }[Kind];
+
+/** The worker's messages. */
+export type Response =
+  | { id: number; kind: 'result'; result: Api[Kind]['res'] }
+  | { id: number; kind: 'error'; error: ReaderError }
+  | { id: number; kind: 'progress'; done: number; total: number }
+  | { kind: 'fatal'; message: string };
