@@ -347,12 +347,18 @@ pub struct SegmentationJob {
 
 impl SegmentationJob {
     /// A job on per-frame 15-D points (frame-major `n_frames × 15`, mm, relative to the
-    /// wrist). Stacks them, and builds the kd-tree when the search needs one.
+    /// wrist). For full lists it stacks them and builds the kd-tree; banded, the points
+    /// are kept unstacked.
     pub fn from_points(points_mm: &[f64], params: &Params) -> Result<SegmentationJob, PipelineError> {
         params.check()?;
-        let stacked = features::stack(points_mm, POINT_DIM, &params.offsets)?;
+        if points_mm.len() % POINT_DIM != 0 {
+            return Err(PipelineError::Features(FeatureError(format!("{} values are not a whole number of 15-D points", points_mm.len()))));
+        }
+        if let Some(bad) = points_mm.iter().find(|v| !v.is_finite()) {
+            return Err(PipelineError::Features(FeatureError(format!("feature value {bad} is not finite"))));
+        }
         let dim = POINT_DIM * params.offsets.len();
-        let n_frames = stacked.len() / dim;
+        let n_frames = points_mm.len() / POINT_DIM;
         let radius_mm = search_radius_mm(params.radius_const_mm, dim);
         let lists = match params.search {
             Search::Auto if n_frames <= AUTO_FULL_LISTS_MAX_FRAMES => Some(SearchMethod::KdTree),
@@ -361,13 +367,15 @@ impl SegmentationJob {
             Search::BruteForce => Some(SearchMethod::BruteForce),
         };
         let state = match lists {
-            Some(method) => JobState::Neighbours(Box::new(NeighbourSearch::new(&stacked, dim, radius_mm, method)?)),
-            None => {
-                if let Some(bad) = stacked.iter().find(|v| !v.is_finite()) {
-                    return Err(PipelineError::Features(FeatureError(format!("feature value {bad} is not finite"))));
-                }
-                JobState::Contours { sssm: Sssm::banded(stacked, dim, radius_mm), start: Vec::new(), end: Vec::new() }
+            Some(method) => {
+                let stacked = features::stack(points_mm, POINT_DIM, &params.offsets)?;
+                JobState::Neighbours(Box::new(NeighbourSearch::new(&stacked, dim, radius_mm, method)?))
             }
+            None => JobState::Contours {
+                sssm: Sssm::banded(points_mm.to_vec(), POINT_DIM, &params.offsets, radius_mm),
+                start: Vec::with_capacity(n_frames),
+                end: Vec::with_capacity(n_frames),
+            },
         };
         Ok(SegmentationJob { resolved: params.resolved(), dim, radius_mm, n_frames, state })
     }
@@ -411,8 +419,7 @@ impl SegmentationJob {
             JobState::Contours { sssm, mut start, mut end } => {
                 let from = start.len();
                 let to = from.saturating_add(max_rows.max(1)).min(self.n_frames);
-                for i in from..to {
-                    let (s, e) = sssm.row_run(i, self.resolved.max_gap);
+                for (s, e) in sssm.row_runs(from, to, self.resolved.max_gap) {
                     start.push(s);
                     end.push(e);
                 }
@@ -424,7 +431,10 @@ impl SegmentationJob {
                 }
             }
             JobState::Segments { sssm, contours } => {
-                let trace = segment::segment(&contours.start, &contours.end, &mut |iv| sssm.square_density(iv), &self.resolved.segment);
+                // Merges ask for the same squares again; count each once.
+                let mut memo: std::collections::HashMap<Interval, f64> = std::collections::HashMap::new();
+                let mut density = |iv: Interval| *memo.entry(iv).or_insert_with(|| sssm.square_density(iv));
+                let trace = segment::segment(&contours.start, &contours.end, &mut density, &self.resolved.segment);
                 JobState::Done(Box::new(Segmentation { resolved: self.resolved, dim: self.dim, radius_mm: self.radius_mm, sssm, contours, trace }))
             }
             done => done,

@@ -62,7 +62,7 @@ mod tests {
     #[test]
     fn colours_and_resampling() {
         // 1-D features 0, 1, 5 with r = 2: cells (0,1) at 1 mm, (x,2) empty except (2,2).
-        let s = Sssm::banded(vec![0.0, 1.0, 5.0], 1, 2.0);
+        let s = Sssm::banded(vec![0.0, 1.0, 5.0], 1, &[0], 2.0);
         let img = render_rgba(&s, 0, 3, 0, 3, 3, 3);
         assert_eq!(img.len(), 36);
         let px = |x: usize, y: usize| &img[(y * 3 + x) * 4..(y * 3 + x) * 4 + 4];

@@ -90,7 +90,139 @@ impl Contours {
 
 enum Backing {
     Lists(NeighbourLists),
-    Band { features: Vec<f64>, dim: usize },
+    Band(Band),
+}
+
+/// The banded backing: per-frame points and the stacking offsets. A stacked squared
+/// distance is the sum of the shifted point distances,
+/// `D²(i, j) = Σ_k ‖p(c(i + o_k)) − p(c(j + o_k))‖²` with `c` the border clamp of
+/// [`crate::features::stack`], so the stacked vectors are never stored and one point
+/// distance serves every row whose slots meet it (the "sum of shifted distances" trick).
+struct Band {
+    points: Vec<f64>,
+    dim: usize,
+    n: usize,
+    offsets: Vec<i64>,
+    r2: f64,
+}
+
+impl Band {
+    fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Squared point distance of frames `a` and `b` (both valid indices).
+    fn d2(&self, a: usize, b: usize) -> f64 {
+        squared_distance(&self.points[a * self.dim..(a + 1) * self.dim], &self.points[b * self.dim..(b + 1) * self.dim])
+    }
+
+    fn clamp(&self, t: i64) -> usize {
+        crate::features::clamp_frame(t, self.n())
+    }
+
+    /// Stacked squared distance of frames `i` and `j`.
+    fn stacked_d2(&self, i: usize, j: usize) -> f64 {
+        self.offsets.iter().map(|&o| self.d2(self.clamp(i as i64 + o), self.clamp(j as i64 + o))).sum()
+    }
+
+    /// Raw runs of rows `[r0, r1)`, lag by lag: at lag Δ every row still scanning upwards
+    /// (cell `(i, i+Δ)`) or downwards (cell `(i−Δ, i)`) needs the point distances
+    /// `e_Δ(t) = ‖p(t) − p(t+Δ)‖²` at `t = row + o_k`; each is computed once per lag and
+    /// shared (slots clamped at the borders are computed directly).
+    fn runs(&self, r0: usize, r1: usize, max_gap: usize) -> Vec<(usize, usize)> {
+        let n = self.n();
+        let mut out: Vec<(usize, usize)> = (r0..r1).map(|i| (i, i)).collect();
+        // (row, last neighbour found) of rows still scanning, upwards and downwards.
+        let mut up: Vec<(usize, usize)> = (r0..r1).filter(|&i| i + 1 < n).map(|i| (i, i)).collect();
+        let mut down: Vec<(usize, usize)> = (r0..r1).filter(|&i| i > 0).map(|i| (i, i)).collect();
+        let mut cache = vec![0.0f64; n];
+        let mut stamp = vec![0usize; n];
+        let mut lag = 0usize;
+        while !up.is_empty() || !down.is_empty() {
+            lag += 1;
+            // e_Δ(t) for the pair (t, t + Δ), memoised for this lag; `None` when clamped.
+            let mut cell_d2 = |lo: usize| -> f64 {
+                let mut sum = 0.0;
+                for &o in &self.offsets {
+                    let a = lo as i64 + o;
+                    let b = a + lag as i64;
+                    if a >= 0 && (b as usize) < n {
+                        let a = a as usize;
+                        if stamp[a] != lag {
+                            stamp[a] = lag;
+                            cache[a] = self.d2(a, a + lag);
+                        }
+                        sum += cache[a];
+                    } else {
+                        sum += self.d2(self.clamp(a), self.clamp(b));
+                    }
+                }
+                sum
+            };
+            up.retain_mut(|(i, last)| {
+                let j = *i + lag;
+                if cell_d2(*i) <= self.r2 {
+                    *last = j;
+                }
+                let keep = j + 1 < n && j + 1 - *last <= max_gap + 1;
+                if !keep {
+                    out[*i - r0].1 = *last;
+                }
+                keep
+            });
+            down.retain_mut(|(i, last)| {
+                let j = *i - lag;
+                if cell_d2(j) <= self.r2 {
+                    *last = j;
+                }
+                let keep = j > 0 && *last - (j - 1) <= max_gap + 1;
+                if !keep {
+                    out[*i - r0].0 = *last;
+                }
+                keep
+            });
+        }
+        out
+    }
+
+    /// Populated cells of the strict upper triangle of `[a, b)²`, in blocks of rows: the
+    /// point distances a block needs are computed once into a small matrix.
+    fn upper_count(&self, a: usize, b: usize) -> usize {
+        const BLOCK: usize = 64;
+        let (omin, omax) = (self.offsets.iter().min().copied().unwrap_or(0), self.offsets.iter().max().copied().unwrap_or(0));
+        let mut count = 0;
+        let mut acc: Vec<f64> = Vec::new();
+        let mut i0 = a;
+        while i0 < b {
+            let i1 = (i0 + BLOCK).min(b);
+            // Point distances of the rows the block's slots touch × the columns theirs touch.
+            let lo = self.clamp(i0 as i64 + omin);
+            let rhi = self.clamp(i1 as i64 - 1 + omax);
+            let chi = self.clamp(b as i64 - 1 + omax);
+            let width = chi - lo + 1;
+            let mut m = Vec::with_capacity((rhi - lo + 1) * width);
+            for p in lo..=rhi {
+                m.extend((lo..=chi).map(|q| self.d2(p, q)));
+            }
+            // Column slot of each offset for the columns [i0, b).
+            let cols: Vec<Vec<usize>> =
+                self.offsets.iter().map(|&o| (i0..b).map(|j| self.clamp(j as i64 + o) - lo).collect()).collect();
+            for i in i0..i1 {
+                let from = i + 1 - i0;
+                acc.clear();
+                acc.resize(b - i0 - from, 0.0);
+                for (&o, col) in self.offsets.iter().zip(&cols) {
+                    let row = &m[(self.clamp(i as i64 + o) - lo) * width..];
+                    for (s, &c) in acc.iter_mut().zip(&col[from..]) {
+                        *s += row[c];
+                    }
+                }
+                count += acc.iter().filter(|&&s| s <= self.r2).count();
+            }
+            i0 = i1;
+        }
+        count
+    }
 }
 
 /// The sparse SSSM of one trial (paper §4.2), backed by neighbour lists or banded.
@@ -106,11 +238,13 @@ impl Sssm {
         Sssm { n_frames: lists.n_frames(), radius_mm, backing: Backing::Lists(lists) }
     }
 
-    /// The banded SSSM: cells tested on demand from the stacked features (frame-major
-    /// `n_frames × dim`, mm) with radius `radius_mm`. `dim` must divide the length.
-    pub fn banded(features: Vec<f64>, dim: usize, radius_mm: f64) -> Sssm {
-        let n_frames = if dim == 0 { 0 } else { features.len() / dim };
-        Sssm { n_frames, radius_mm, backing: Backing::Band { features, dim } }
+    /// The banded SSSM of the per-frame points (frame-major `n_frames × dim`, mm) stacked
+    /// with `offsets` (as [`crate::features::stack`] does, never materialised), radius
+    /// `radius_mm`. Cells are tested on demand, `D² ≤ r²`.
+    pub fn banded(points: Vec<f64>, dim: usize, offsets: &[i32], radius_mm: f64) -> Sssm {
+        let n = if dim == 0 { 0 } else { points.len() / dim };
+        let band = Band { points, dim, n, offsets: offsets.iter().map(|&o| o as i64).collect(), r2: radius_mm * radius_mm };
+        Sssm { n_frames: band.n(), radius_mm, backing: Backing::Band(band) }
     }
 
     /// Number of frames (rows = columns).
@@ -127,7 +261,7 @@ impl Sssm {
     pub fn lists(&self) -> Option<&NeighbourLists> {
         match &self.backing {
             Backing::Lists(l) => Some(l),
-            Backing::Band { .. } => None,
+            Backing::Band(_) => None,
         }
     }
 
@@ -138,9 +272,9 @@ impl Sssm {
         }
         match &self.backing {
             Backing::Lists(l) => l.distance_mm(i, j).map(f64::from),
-            Backing::Band { features, dim } => {
-                let d2 = squared_distance(&features[i * dim..(i + 1) * dim], &features[j * dim..(j + 1) * dim]);
-                (d2 <= self.radius_mm * self.radius_mm).then(|| d2.sqrt())
+            Backing::Band(band) => {
+                let d2 = band.stacked_d2(i, j);
+                (d2 <= band.r2).then(|| d2.sqrt())
             }
         }
     }
@@ -153,47 +287,42 @@ impl Sssm {
     /// The raw run of row `i` around the diagonal, `(s_i, e_i)` inclusive, bridging up to
     /// `max_gap` consecutive empty cells (module docs). `i` must be a frame index.
     pub fn row_run(&self, i: usize, max_gap: usize) -> (usize, usize) {
+        self.row_runs(i, i + 1, max_gap).first().copied().unwrap_or((i, i))
+    }
+
+    /// The raw runs of rows `[r0, r1)` (see [`Sssm::row_run`]); `r1` is clamped to the
+    /// matrix. Banded, a chunk of rows shares its point distances, so larger chunks are
+    /// faster.
+    pub fn row_runs(&self, r0: usize, r1: usize, max_gap: usize) -> Vec<(usize, usize)> {
+        let r1 = r1.min(self.n_frames);
+        if r0 >= r1 {
+            return Vec::new();
+        }
         match &self.backing {
-            Backing::Lists(l) => {
-                let (cols, _) = l.row(i);
-                let Ok(k) = cols.binary_search(&(i as u32)) else {
-                    return (i, i);
-                };
-                let mut hi = k;
-                while hi + 1 < cols.len() && (cols[hi + 1] - cols[hi]) as usize <= max_gap + 1 {
-                    hi += 1;
-                }
-                let mut lo = k;
-                while lo > 0 && (cols[lo] - cols[lo - 1]) as usize <= max_gap + 1 {
-                    lo -= 1;
-                }
-                (cols[lo] as usize, cols[hi] as usize)
-            }
-            Backing::Band { .. } => {
-                let mut e = i;
-                let mut j = i + 1;
-                while j < self.n_frames && j - e <= max_gap + 1 {
-                    if self.is_neighbour(i, j) {
-                        e = j;
+            Backing::Lists(l) => (r0..r1)
+                .map(|i| {
+                    let (cols, _) = l.row(i);
+                    let Ok(k) = cols.binary_search(&(i as u32)) else {
+                        return (i, i);
+                    };
+                    let mut hi = k;
+                    while hi + 1 < cols.len() && (cols[hi + 1] - cols[hi]) as usize <= max_gap + 1 {
+                        hi += 1;
                     }
-                    j += 1;
-                }
-                let mut s = i;
-                let mut j = i;
-                while j > 0 && s - (j - 1) <= max_gap + 1 {
-                    j -= 1;
-                    if self.is_neighbour(i, j) {
-                        s = j;
+                    let mut lo = k;
+                    while lo > 0 && (cols[lo] - cols[lo - 1]) as usize <= max_gap + 1 {
+                        lo -= 1;
                     }
-                }
-                (s, e)
-            }
+                    (cols[lo] as usize, cols[hi] as usize)
+                })
+                .collect(),
+            Backing::Band(band) => band.runs(r0, r1, max_gap),
         }
     }
 
-    /// The monotone contours of every row (see [`Sssm::row_run`], [`Contours::from_runs`]).
+    /// The monotone contours of every row (see [`Sssm::row_runs`], [`Contours::from_runs`]).
     pub fn contours(&self, max_gap: usize, mode: Monotone) -> Contours {
-        let (start, end) = (0..self.n_frames).map(|i| self.row_run(i, max_gap)).unzip();
+        let (start, end) = self.row_runs(0, self.n_frames, max_gap).into_iter().unzip();
         Contours::from_runs(start, end, mode)
     }
 
@@ -203,11 +332,8 @@ impl Sssm {
         let b = iv.end_frame.min(self.n_frames);
         match &self.backing {
             Backing::Lists(l) => (a..b).map(|i| l.count_in(i, a, b)).sum(),
-            Backing::Band { .. } => {
-                // Symmetric: count the strict upper triangle twice, plus the diagonal.
-                let upper: usize = (a..b).map(|i| (i + 1..b).filter(|&j| self.is_neighbour(i, j)).count()).sum();
-                2 * upper + (b - a)
-            }
+            // Symmetric: the strict upper triangle twice, plus the diagonal.
+            Backing::Band(band) => 2 * band.upper_count(a, b) + (b - a),
         }
     }
 
@@ -298,7 +424,7 @@ pub(crate) mod tests {
         let r = 3.0;
         let lists = neighbour_lists(&x, 1, r, SearchMethod::BruteForce).unwrap();
         let full = Sssm::from_lists(lists, r);
-        let band = Sssm::banded(x.clone(), 1, r);
+        let band = Sssm::banded(x.clone(), 1, &[0], r);
         for gap in [0, 1, 2] {
             for mode in [Monotone::RunningMax, Monotone::Outer, Monotone::Inner] {
                 assert_eq!(full.contours(gap, mode), band.contours(gap, mode));
@@ -310,6 +436,22 @@ pub(crate) mod tests {
         assert_eq!(full.distance_mm(40, 41), band.distance_mm(40, 41));
         assert_eq!(full.distance_mm(0, 40), None);
         assert_eq!(band.distance_mm(0, 400), None);
+        // Stacked with offsets: the banded SSSM sums shifted point distances.
+        let offsets = [-2, 0, 3];
+        let stacked = crate::features::stack(&x, 1, &offsets).unwrap();
+        let lists = neighbour_lists(&stacked, 3, 4.0, SearchMethod::BruteForce).unwrap();
+        let full3 = Sssm::from_lists(lists, 4.0);
+        let band3 = Sssm::banded(x.clone(), 1, &offsets, 4.0);
+        for gap in [0, 1, 3] {
+            assert_eq!(full3.contours(gap, Monotone::Outer), band3.contours(gap, Monotone::Outer));
+        }
+        assert_eq!(full3.row_runs(10, 50, 1), band3.row_runs(10, 50, 1));
+        for iv in [Interval::new(0, 75), Interval::new(3, 40), Interval::new(70, 75)] {
+            assert_eq!(full3.square_count(iv), band3.square_count(iv), "{iv:?}");
+        }
+        for (i, j) in [(0, 1), (0, 4), (44, 45), (74, 71), (60, 2)] {
+            assert_eq!(full3.distance_mm(i, j).map(|d| d as f32), band3.distance_mm(i, j).map(|d| d as f32), "({i}, {j})");
+        }
         // The glitch at frame 45 splits the strict run of row 44 but not the tolerant one.
         assert_eq!(full.row_run(44, 0), (34, 44));
         assert_eq!(full.row_run(44, 1), (34, 61));

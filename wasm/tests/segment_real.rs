@@ -26,9 +26,8 @@ fn load(dir: &std::path::Path, name: &str) -> Trial {
     parse_trial(name, &text).unwrap()
 }
 
-fn stacked(trial: &Trial, wrist: Wrist) -> Vec<f64> {
-    let points = trial_points_mm(trial, &HandModel::graspdb14_default(), wrist).unwrap();
-    stack(&points, POINT_DIM, &DEFAULT_OFFSETS).unwrap()
+fn points(trial: &Trial, wrist: Wrist) -> Vec<f64> {
+    trial_points_mm(trial, &HandModel::graspdb14_default(), wrist).unwrap()
 }
 
 #[test]
@@ -40,7 +39,8 @@ fn kd_tree_and_band_equal_brute_force_on_real_trials() {
     for name in [ANNOTATED, UNCONTROLLED[0], UNCONTROLLED[1]] {
         let trial = load(&dir, name);
         for wrist in [Wrist::Full, Wrist::FixedRoot] {
-            let f = stacked(&trial, wrist);
+            let p = points(&trial, wrist);
+            let f = stack(&p, POINT_DIM, &DEFAULT_OFFSETS).unwrap();
             let dim = POINT_DIM * DEFAULT_OFFSETS.len();
             for radius_const in [3.5, 4.25, 5.5] {
                 let r = search_radius_mm(radius_const, dim);
@@ -50,7 +50,7 @@ fn kd_tree_and_band_equal_brute_force_on_real_trials() {
                 assert_eq!(kd.cols, bf.cols, "{name} {wrist:?} R={radius_const}");
                 // The banded SSSM gives the same contours and square counts.
                 let full = Sssm::from_lists(kd, r);
-                let band = Sssm::banded(f.clone(), dim, r);
+                let band = Sssm::banded(p.clone(), POINT_DIM, &DEFAULT_OFFSETS, r);
                 for gap in [0, 1] {
                     for mode in [Monotone::RunningMax, Monotone::Outer, Monotone::Inner] {
                         assert_eq!(full.contours(gap, mode), band.contours(gap, mode), "{name} gap {gap} {mode:?}");
