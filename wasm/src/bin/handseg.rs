@@ -46,7 +46,7 @@ fn usage() -> String {
          segment TRIAL.txt          segments (rests, grasps) and cuts (paper §4)\n  \
          evaluate TRIAL.txt…        measures against the annotations beside the trials (paper §6.2)\n  \
          bench TRIAL.txt…           per-stage timings and peak heap on long trials made from these\n                             \
-         [--frames 300,1000,10000,100000] [--search kd-tree,brute-force,band] [--max-full-frames N]\n\n\
+         [--frames 300,1000,10000,100000] [--search kd-tree,brute-force,band] [--max-full-frames N] [--repeat K]\n\n\
          segmentation options (segment, evaluate, bench):\n{}",
         segment_cli::OPTIONS_HELP
     )

@@ -232,13 +232,14 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-/// `handseg bench [--frames 300,1000,…] [--search auto,kd-tree,…] [--json] TRIAL.txt…`:
+/// `handseg bench [--frames 300,1000,…] [--search auto,kd-tree,…] [--repeat K] [--json] TRIAL.txt…`:
 /// per-stage timings and peak heap of the pipeline on long trials made from the given
 /// real trials (`handseg::bench::long_trial_angles`).
 pub fn bench(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &dyn Fn()) -> Result<(), String> {
     let mut frames: Vec<usize> = vec![300, 1_000, 10_000, 100_000];
     let mut searches: Vec<Search> = vec![Search::KdTree, Search::BruteForce, Search::Band];
     let mut max_full = 10_000usize;
+    let mut repeat = 1usize;
     let mut rest = Vec::new();
     let mut k = 0;
     while k < args.len() {
@@ -258,6 +259,7 @@ pub fn bench(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &dy
                     })
                     .collect::<Result<_, _>>()?;
             }
+            "--repeat" => repeat = number(value(args, &mut k, "--repeat")?, "--repeat")?,
             "--max-full-frames" => max_full = number(value(args, &mut k, "--max-full-frames")?, "--max-full-frames")?,
             _ => rest.push(args[k].clone()),
         }
@@ -286,10 +288,19 @@ pub fn bench(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &dy
             if full && n > max_full {
                 continue;
             }
-            reset_peak();
-            let base = peak().0;
-            let row = bench_run(&angles, &model, &o.params, search, &mut now).map_err(|e| e.to_string())?;
-            let peak_bytes = peak().1.saturating_sub(base);
+            // The fastest of `repeat` runs (the machine may be shared); the largest peak.
+            let mut best: Option<BenchRow> = None;
+            let mut peak_bytes = 0;
+            for _ in 0..repeat.max(1) {
+                reset_peak();
+                let base = peak().0;
+                let row = bench_run(&angles, &model, &o.params, search, &mut now).map_err(|e| e.to_string())?;
+                peak_bytes = peak_bytes.max(peak().1.saturating_sub(base));
+                if best.as_ref().is_none_or(|b| row.total_ms < b.total_ms) {
+                    best = Some(row);
+                }
+            }
+            let Some(row) = best else { continue };
             if !o.json {
                 println!(
                     "{:>7} {:<11} {:>8.1}ms {:>9.1}ms {:>7.1}ms {:>8.1}ms {:>8.1}ms {:>11} {:>8.1} {:>5}",
