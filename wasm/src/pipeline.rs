@@ -322,6 +322,24 @@ impl Segmentation {
         metrics::segments_to_cuts(self.segments(), self.n_frames())
     }
 
+    /// The segments as flat half-open pairs `[start_frame, end_frame, …]` (0-based,
+    /// `2 × segments` values), sorted: what the browser's views draw.
+    pub fn segments_flat(&self) -> Vec<u32> {
+        self.segments().iter().flat_map(|s| [s.start_frame as u32, s.end_frame as u32]).collect()
+    }
+
+    /// The contours as flat `[s_0, e_0, s_1, e_1, …]` (0-based inclusive frame indices,
+    /// `2 × n_frames` values; lower contour `s`, upper contour `e`, paper Fig. 2 b).
+    pub fn contours_flat(&self) -> Vec<u32> {
+        self.contours.start.iter().zip(&self.contours.end).flat_map(|(&s, &e)| [s as u32, e as u32]).collect()
+    }
+
+    /// RGBA8 image of the SSSM window `[row0, row1) × [col0, col1)` at `width × height`
+    /// (see [`crate::raster::render_rgba`]).
+    pub fn sssm_rgba(&self, row0: usize, row1: usize, col0: usize, col1: usize, width: usize, height: usize) -> Vec<u8> {
+        crate::raster::render_rgba(&self.sssm, row0, row1, col0, col1, width, height)
+    }
+
     /// Populated fraction of the full SSSM, when it is backed by full lists.
     pub fn populated_fraction(&self) -> Option<f64> {
         self.sssm.lists().map(|l| l.populated_fraction())
@@ -432,9 +450,9 @@ impl SegmentationJob {
             }
             JobState::Segments { sssm, contours } => {
                 // Merges ask for the same squares again; count each once.
-                let mut memo: std::collections::HashMap<Interval, f64> = std::collections::HashMap::new();
-                let mut density = |iv: Interval| *memo.entry(iv).or_insert_with(|| sssm.square_density(iv));
-                let trace = segment::segment(&contours.start, &contours.end, &mut density, &self.resolved.segment);
+                let mut memo: std::collections::HashMap<(Interval, u64), bool> = std::collections::HashMap::new();
+                let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| sssm.square_at_least(iv, t));
+                let trace = segment::segment(&contours.start, &contours.end, &mut populated, &self.resolved.segment);
                 JobState::Done(Box::new(Segmentation { resolved: self.resolved, dim: self.dim, radius_mm: self.radius_mm, sssm, contours, trace }))
             }
             done => done,
@@ -572,6 +590,9 @@ mod tests {
                 let seg = segment_points(&pts, &Params { search, ..Params::for_method(method) }).unwrap();
                 let s = seg.segments();
                 assert_eq!(s.len(), 3, "{search:?} {method:?}: {s:?}");
+                assert_eq!(seg.segments_flat().len(), 6);
+                assert_eq!(seg.contours_flat().len(), 2 * n);
+                assert_eq!(seg.sssm_rgba(0, n, 0, n, 10, 10).len(), 400);
                 // The hold [100, 180) and the rests, within the 6-frame stacking reach.
                 assert!(s[0].start_frame == 0 && s[0].end_frame.abs_diff(60) <= 6, "{s:?}");
                 assert!(s[1].start_frame.abs_diff(100) <= 6 && s[1].end_frame.abs_diff(180) <= 6, "{s:?}");

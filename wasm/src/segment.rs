@@ -196,12 +196,12 @@ fn make_disjoint(list: Vec<Interval>) -> Vec<Interval> {
     out
 }
 
-/// The whole step from contours to segments (paper §4.2–4.3). `density` returns the
-/// populated fraction of a square `I × I` of the SSSM (for reprojection and the
-/// neighbour merge; see [`crate::sssm::Sssm::square_density`]).
-pub fn segment(start: &[usize], end: &[usize], density: &mut dyn FnMut(Interval) -> f64, p: &SegmentParams) -> SegmentTrace {
+/// The whole step from contours to segments (paper §4.2–4.3). `populated(I, t)` tells
+/// whether the square `I × I` of the SSSM is populated by at least the fraction `t` (for
+/// reprojection and the neighbour merge; see [`crate::sssm::Sssm::square_at_least`]).
+pub fn segment(start: &[usize], end: &[usize], populated: &mut dyn FnMut(Interval, f64) -> bool, p: &SegmentParams) -> SegmentTrace {
     let (end_candidates, start_candidates) = candidates(start, end, p.ignoreband_frames);
-    let mut accept = |iv: Interval| !p.reprojection || density(iv) >= p.reprojection_threshold;
+    let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
     let end_merged = merge_within(&end_candidates, p.overlap_rule, &mut accept);
     let start_merged = merge_within(&start_candidates, p.overlap_rule, &mut accept);
     let both = merge_lists(&end_merged, &start_merged, p.overlap_rule, &mut accept);
@@ -210,7 +210,7 @@ pub fn segment(start: &[usize], end: &[usize], density: &mut dyn FnMut(Interval)
         let mut k = 0;
         while k + 1 < segments.len() {
             let h = segments[k].hull(&segments[k + 1]);
-            if density(h) >= threshold {
+            if populated(h, threshold) {
                 segments[k] = h;
                 segments.remove(k + 1);
             } else {
@@ -306,7 +306,7 @@ mod tests {
         let rows: Vec<&str> = pic.iter().map(String::as_str).collect();
         let s = Sssm::from_lists(lists_from_picture(&rows), 1.0);
         let c = s.contours(gap, mode);
-        segment(&c.start, &c.end, &mut |iv| s.square_density(iv), p)
+        segment(&c.start, &c.end, &mut |iv, t| s.square_at_least(iv, t), p)
     }
 
     const ALL: [Monotone; 3] = [Monotone::RunningMax, Monotone::Outer, Monotone::Inner];

@@ -186,11 +186,14 @@ impl Band {
     }
 
     /// Populated cells of the strict upper triangle of `[a, b)²`, in blocks of rows: the
-    /// point distances a block needs are computed once into a small matrix.
-    fn upper_count(&self, a: usize, b: usize) -> usize {
+    /// point distances a block needs are computed once into a small matrix. With
+    /// `Some(need)` it stops as soon as the count is known to reach `need` or not to
+    /// (returning a count on the right side of `need`).
+    fn upper_count(&self, a: usize, b: usize, need: Option<usize>) -> usize {
         const BLOCK: usize = 64;
         let (omin, omax) = (self.offsets.iter().min().copied().unwrap_or(0), self.offsets.iter().max().copied().unwrap_or(0));
         let mut count = 0;
+        let mut remaining = (b - a) * (b - a).saturating_sub(1) / 2;
         let mut acc: Vec<f64> = Vec::new();
         let mut i0 = a;
         while i0 < b {
@@ -218,6 +221,12 @@ impl Band {
                     }
                 }
                 count += acc.iter().filter(|&&s| s <= self.r2).count();
+                remaining -= acc.len();
+                if let Some(need) = need {
+                    if count >= need || count + remaining < need {
+                        return count;
+                    }
+                }
             }
             i0 = i1;
         }
@@ -333,7 +342,41 @@ impl Sssm {
         match &self.backing {
             Backing::Lists(l) => (a..b).map(|i| l.count_in(i, a, b)).sum(),
             // Symmetric: the strict upper triangle twice, plus the diagonal.
-            Backing::Band(band) => 2 * band.upper_count(a, b) + (b - a),
+            Backing::Band(band) => 2 * band.upper_count(a, b, None) + (b - a),
+        }
+    }
+
+    /// True when the square `I × I` is populated by at least the fraction `threshold`
+    /// (paper §4.3 reprojection): `square_density(I) ≥ threshold`, deciding early when
+    /// banded (it stops counting once the answer is certain). True for an empty interval.
+    pub fn square_at_least(&self, iv: Interval, threshold: f64) -> bool {
+        let a = iv.start_frame.min(self.n_frames);
+        let b = iv.end_frame.min(self.n_frames);
+        let len = b.saturating_sub(a);
+        if len == 0 {
+            return true;
+        }
+        match &self.backing {
+            Backing::Lists(_) => self.square_density(iv) >= threshold,
+            Backing::Band(band) => {
+                // populated = 2·upper + len ≥ threshold·len² ⇔ upper ≥ need.
+                // The least populated count k with k / len² ≥ threshold, exactly as
+                // `square_density` compares (so both backings agree at the boundary).
+                let cells = len * len;
+                let ratio = |k: usize| k as f64 / cells as f64;
+                let mut need = ((threshold * cells as f64).ceil().max(0.0) as usize).min(cells + 1);
+                while need > 0 && ratio(need - 1) >= threshold {
+                    need -= 1;
+                }
+                while need <= cells && ratio(need) < threshold {
+                    need += 1;
+                }
+                if need > cells {
+                    return false;
+                }
+                let upper = band.upper_count(a, b, Some(need.saturating_sub(len).div_ceil(2)));
+                2 * upper + len >= need
+            }
         }
     }
 
@@ -446,8 +489,13 @@ pub(crate) mod tests {
             assert_eq!(full3.contours(gap, Monotone::Outer), band3.contours(gap, Monotone::Outer));
         }
         assert_eq!(full3.row_runs(10, 50, 1), band3.row_runs(10, 50, 1));
-        for iv in [Interval::new(0, 75), Interval::new(3, 40), Interval::new(70, 75)] {
+        for iv in [Interval::new(0, 75), Interval::new(3, 40), Interval::new(70, 75), Interval::new(35, 60)] {
             assert_eq!(full3.square_count(iv), band3.square_count(iv), "{iv:?}");
+            let d = full3.square_density(iv);
+            for t in [0.0, 0.3, d - 1e-9, d, d + 1e-9, 0.95, 1.0] {
+                assert_eq!(full3.square_at_least(iv, t), band3.square_at_least(iv, t), "{iv:?} at {t} (density {d})");
+                assert_eq!(band3.square_at_least(iv, t), d >= t, "{iv:?} at {t} (density {d})");
+            }
         }
         for (i, j) in [(0, 1), (0, 4), (44, 45), (74, 71), (60, 2)] {
             assert_eq!(full3.distance_mm(i, j).map(|d| d as f32), band3.distance_mm(i, j).map(|d| d as f32), "({i}, {j})");
