@@ -16,6 +16,7 @@
 pub mod api;
 
 pub mod bench;
+pub mod cluster;
 pub mod features;
 pub mod graspdb14;
 pub mod hand_model;

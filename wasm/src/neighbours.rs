@@ -13,6 +13,8 @@
 //!   reports; every row holds its own diagonal (distance 0).
 //! - The search runs in row chunks ([`NeighbourSearch::step`]) so a worker can report
 //!   progress between chunks.
+//! - [`PointIndex`] searches arbitrary query points against a fixed point set (clustering,
+//!   paper §5.1: the frames of one set of trials against the segment frames of the set).
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use std::fmt;
 
@@ -116,6 +118,9 @@ impl NeighbourLists {
 trait RowSearch {
     /// Appends `(j, ‖F_i − F_j‖²)` for every neighbour `j` of row `i`, any order.
     fn search(&self, i: usize, r2: f64, out: &mut Vec<(u32, f64)>);
+    /// Appends `(j, ‖q − F_j‖²)` for every indexed point `j` within `√r2` of the query
+    /// point `q` (which has the index's dimension), any order.
+    fn search_point(&self, q: &[f64], r2: f64, out: &mut Vec<(u32, f64)>);
 }
 
 struct BruteRows {
@@ -125,7 +130,10 @@ struct BruteRows {
 
 impl RowSearch for BruteRows {
     fn search(&self, i: usize, r2: f64, out: &mut Vec<(u32, f64)>) {
-        let q = &self.features[i * self.dim..(i + 1) * self.dim];
+        self.search_point(&self.features[i * self.dim..(i + 1) * self.dim], r2, out);
+    }
+
+    fn search_point(&self, q: &[f64], r2: f64, out: &mut Vec<(u32, f64)>) {
         for (j, f) in self.features.chunks_exact(self.dim).enumerate() {
             let d2 = squared_distance(q, f);
             if d2 <= r2 {
@@ -160,6 +168,16 @@ impl<const K: usize> RowSearch for KdRows<K> {
     fn search(&self, i: usize, r2: f64, out: &mut Vec<(u32, f64)>) {
         self.tree
             .query(&self.points[i])
+            .within::<SquaredEuclidean<f64>>(r2)
+            .unsorted()
+            .visit(|r| out.push((r.item, r.distance)));
+    }
+
+    fn search_point(&self, q: &[f64], r2: f64, out: &mut Vec<(u32, f64)>) {
+        let mut p = [0.0; K];
+        p.copy_from_slice(q);
+        self.tree
+            .query(&p)
             .within::<SquaredEuclidean<f64>>(r2)
             .unsorted()
             .visit(|r| out.push((r.item, r.distance)));
@@ -277,6 +295,82 @@ pub fn neighbour_lists(features: &[f64], dim: usize, radius_mm: f64, method: Sea
     Ok(NeighbourSearch::new(features, dim, radius_mm, method)?.finish())
 }
 
+/// A fixed set of points searched by arbitrary query points (paper §5.1: for clustering,
+/// the neighbourhoods are built across trials, "for each pair of primitives"; one index
+/// over all segment frames of a set answers every pair). Built once, queried many times.
+pub struct PointIndex {
+    searcher: Option<Box<dyn RowSearch>>,
+    dim: usize,
+    n_points: usize,
+    scratch: Vec<(u32, f64)>,
+}
+
+impl PointIndex {
+    /// Indexes `points`: frame-major `n_points × dim`, mm (the kd-tree takes the
+    /// dimensions [`KD_TREE_DIMS`], the brute force any).
+    pub fn new(points: &[f64], dim: usize, method: SearchMethod) -> Result<PointIndex, NeighbourError> {
+        if dim == 0 || points.len() % dim != 0 {
+            return Err(NeighbourError(format!("{} values are not a whole number of {dim}-D points", points.len())));
+        }
+        if let Some(bad) = points.iter().find(|v| !v.is_finite()) {
+            return Err(NeighbourError(format!("point value {bad} is not finite")));
+        }
+        let n_points = points.len() / dim;
+        if n_points > u32::MAX as usize {
+            return Err(NeighbourError(format!("{n_points} points exceed the u32 index range")));
+        }
+        let searcher: Option<Box<dyn RowSearch>> = if n_points == 0 {
+            None
+        } else {
+            Some(match method {
+                SearchMethod::BruteForce => Box::new(BruteRows { features: points.to_vec(), dim }),
+                SearchMethod::KdTree => kd_rows_for_dim!(dim, points, [15, 30, 45, 60, 75, 90, 105, 120, 135])?,
+            })
+        };
+        Ok(PointIndex { searcher, dim, n_points, scratch: Vec::new() })
+    }
+
+    /// Number of indexed points.
+    pub fn n_points(&self) -> usize {
+        self.n_points
+    }
+
+    /// Dimension of the points.
+    pub fn dim(&self) -> usize {
+        self.dim
+    }
+
+    /// Neighbour lists of the query points `queries` (frame-major `n_queries × dim`, mm)
+    /// among the indexed points: row `q` holds the indices `j` (ascending) of the indexed
+    /// points with `‖queries_q − points_j‖ ≤ radius_mm`, and their distances (mm).
+    pub fn search_rows(&mut self, queries: &[f64], radius_mm: f64) -> Result<NeighbourLists, NeighbourError> {
+        if queries.len() % self.dim != 0 {
+            return Err(NeighbourError(format!("{} query values are not a whole number of {}-D points", queries.len(), self.dim)));
+        }
+        if !(radius_mm.is_finite() && radius_mm >= 0.0) {
+            return Err(NeighbourError(format!("search radius {radius_mm} mm is not a finite non-negative number")));
+        }
+        if let Some(bad) = queries.iter().find(|v| !v.is_finite()) {
+            return Err(NeighbourError(format!("query value {bad} is not finite")));
+        }
+        let r2 = radius_mm * radius_mm;
+        let mut lists = NeighbourLists { row_start: vec![0], cols: Vec::new(), dist_mm: Vec::new() };
+        for q in queries.chunks_exact(self.dim) {
+            self.scratch.clear();
+            if let Some(searcher) = self.searcher.as_ref() {
+                searcher.search_point(q, r2, &mut self.scratch);
+            }
+            self.scratch.sort_unstable_by_key(|&(j, _)| j);
+            for &(j, d2) in &self.scratch {
+                lists.cols.push(j);
+                lists.dist_mm.push(d2.sqrt() as f32);
+            }
+            lists.row_start.push(lists.cols.len());
+        }
+        Ok(lists)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -322,6 +416,42 @@ mod tests {
             let frac = kd.populated_fraction();
             assert!(frac > 0.01 && frac < 0.9, "dim {dim}: fraction {frac} makes a weak test");
         }
+    }
+
+    #[test]
+    fn point_index_equals_brute_force_and_row_search() {
+        let dim = 45;
+        let n = 200;
+        let noise = random(99, n * dim);
+        let mut f = vec![0.0; n * dim];
+        for i in 0..n {
+            for d in 0..dim {
+                let prev = if i == 0 { 0.0 } else { f[(i - 1) * dim + d] };
+                f[i * dim + d] = prev + (noise[i * dim + d] - 0.5) * 3.0;
+            }
+        }
+        let r = search_radius_mm(4.25, dim);
+        // Index the first 120 points, query with the last 100 (overlapping range 100..120).
+        let mut kd = PointIndex::new(&f[..120 * dim], dim, SearchMethod::KdTree).unwrap();
+        let mut bf = PointIndex::new(&f[..120 * dim], dim, SearchMethod::BruteForce).unwrap();
+        assert_eq!((kd.n_points(), kd.dim()), (120, dim));
+        let a = kd.search_rows(&f[100 * dim..], r).unwrap();
+        let b = bf.search_rows(&f[100 * dim..], r).unwrap();
+        assert_same(&a, &b);
+        assert_eq!(a.n_frames(), 100);
+        assert!(a.n_entries() > 100, "weak test: {} entries", a.n_entries());
+        // Queries that are indexed points find themselves, as the self-search does.
+        let all = neighbour_lists(&f, dim, r, SearchMethod::KdTree).unwrap();
+        for q in 0..20 {
+            let (cols, _) = a.row(q);
+            let want: Vec<u32> = all.row(100 + q).0.iter().copied().filter(|&j| j < 120).collect();
+            assert_eq!(cols, &want[..]);
+        }
+        assert!(kd.search_rows(&f[..dim + 1], r).is_err());
+        assert!(kd.search_rows(&f[..dim], -1.0).is_err());
+        assert!(PointIndex::new(&f[..7], dim, SearchMethod::KdTree).is_err());
+        let mut empty = PointIndex::new(&[], dim, SearchMethod::KdTree).unwrap();
+        assert_eq!(empty.search_rows(&f[..2 * dim], r).unwrap().n_entries(), 0);
     }
 
     #[test]

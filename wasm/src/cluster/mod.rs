@@ -1,0 +1,415 @@
+//! Clustering of segments and of trials (paper §5, §6.3; method.md §6).
+//!
+//! A *set* of segmented trials (in the paper: one person's controlled-transport trials)
+//! goes in; out come a cluster id per segment (the components of the segment similarity
+//! graph, §5.1), each trial as a collapsed sequence of those ids, and a cluster id per
+//! trial (§5.2). The quality measures of Table 3 are in [`measures`].
+//!
+//! The work is a [`ClusterJob`], steppable so that a browser worker can post progress
+//! between chunks of segment pairs; [`cluster_set`] runs it in one go. It is pure: no
+//! threads, files or clocks.
+//!
+//! Decisions on the open points (each a field of [`ClusterParams`] where a user could
+//! want another choice):
+//! - **Neighbour sets across trials.** One index ([`PointIndex`]) holds the stacked
+//!   features of every frame inside a segment of the set; the frames of each segment are
+//!   searched against it once, with the segmentation's radius `r = R·√N` (`R = 4.25` mm).
+//!   One index over the set beats one per pair: every frame is searched once instead of
+//!   once per partner segment.
+//! - **Which pairs.** Every pair of segments from *different* trials (paper §5.1:
+//!   "clustering is aimed at inter-trial comparison"); segments of one trial are not
+//!   compared with each other (their rests join through other trials' rests).
+//! - **Segment area coverage** ([`Criterion::Area`]): `Σ_{i∈I_a} |S_i ∩ I_b| / (|I_a|·|I_b|)`
+//!   — the populated fraction of the off-diagonal block — at least `coverage_threshold`
+//!   (0.66: the paper prints "0.66 %", the authors' code uses the fraction).
+//! - **Path coverage** ([`Criterion::Path`]): the best warping path through the block
+//!   ([`path`] for the step set, the skipped-frame cost and the source/sink), valid when
+//!   its extent covers at least `coverage_threshold` of both segments and it has at least
+//!   `min_path_nodes` nodes (5).
+//! - **Graph and components.** Both relations are symmetric (the neighbour relation is,
+//!   and the path cost charges both segments alike, so the path of `(b, a)` is the
+//!   transpose of that of `(a, b)`), so each unordered pair is evaluated once and gives an
+//!   undirected edge; the paper's "strongly connected components" of a graph with edges
+//!   both ways are then its connected components ([`components`]).
+//! - **Trial sequences.** A trial's segments are taken in order of start frame, mapped to
+//!   their cluster ids, runs collapsed (§5.2). A segment similar to nothing is a cluster of
+//!   its own and keeps its id in the sequence.
+//! - **Trial grouping** (not given by the paper): two trials are joined when their
+//!   weighted LCS `LCS / min(len)` is at least `lcs_threshold` and the LCS has at least
+//!   `min_common_ids` ids; trial clusters are the connected components. The second rule
+//!   keeps a trial whose sequence is a single id (say, only its rests were found) from
+//!   joining every trial that holds that id, which would chain all classes into one.
+//! - **Classes, majority, singletons** are applied by [`measures`]: a trial cluster takes
+//!   its most frequent class (ties: the smallest class id); clusters of one trial are
+//!   disregarded and their trials count as unidentified (§5.2).
+use crate::interval::Interval;
+use crate::neighbours::{search_radius_mm, NeighbourError, PointIndex, SearchMethod};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+pub mod components;
+pub mod measures;
+pub mod path;
+pub mod sequence;
+
+use components::UnionFind;
+use path::{best_path, PathMatch};
+
+/// Which similarity of two segments adds an edge to the graph (paper §5.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Criterion {
+    /// Segment area coverage: the populated fraction of the off-diagonal block.
+    Area,
+    /// Path coverage: a valid warping path through the block (the paper's better one).
+    #[default]
+    Path,
+}
+
+impl Criterion {
+    /// Parses `area` or `path`.
+    pub fn parse(name: &str) -> Option<Criterion> {
+        match name {
+            "area" => Some(Criterion::Area),
+            "path" => Some(Criterion::Path),
+            _ => None,
+        }
+    }
+}
+
+/// Parameters of the clustering (module docs; paper §5, §6.3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct ClusterParams {
+    /// Segment similarity criterion.
+    pub criterion: Criterion,
+    /// Radius constant R in mm; the search radius is `r = R·√N` (paper §4.2; 4.25).
+    pub radius_const_mm: f64,
+    /// kd-tree or brute-force search.
+    pub search: SearchMethod,
+    /// Least covered fraction for an edge: of the block's area, or of both segments'
+    /// extents by the path (paper §6.3: 0.66).
+    pub coverage_threshold: f64,
+    /// Least number of nodes of a valid path (5, the authors' later paper).
+    pub min_path_nodes: usize,
+    /// Cost of a frame outside the path's extent, in units of r (1: as dear as the
+    /// farthest neighbour; see [`path`]).
+    pub outside_cost_r: f64,
+    /// Least weighted LCS `LCS / min(len)` that joins two trials (paper §5.2; our choice).
+    pub lcs_threshold: f64,
+    /// Least LCS length (ids in common) that joins two trials.
+    pub min_common_ids: usize,
+}
+
+impl Default for ClusterParams {
+    fn default() -> ClusterParams {
+        ClusterParams {
+            criterion: Criterion::Path,
+            radius_const_mm: 4.25,
+            search: SearchMethod::KdTree,
+            coverage_threshold: 0.66,
+            min_path_nodes: 5,
+            outside_cost_r: 1.0,
+            lcs_threshold: 0.75,
+            min_common_ids: 2,
+        }
+    }
+}
+
+/// A clustering input that does not fit; the message names the trial (by index into the
+/// input) or the parameter.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ClusterError(pub String);
+
+impl fmt::Display for ClusterError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "clustering: {}", self.0)
+    }
+}
+
+impl std::error::Error for ClusterError {}
+
+impl From<NeighbourError> for ClusterError {
+    fn from(e: NeighbourError) -> ClusterError {
+        ClusterError(e.to_string())
+    }
+}
+
+/// One segmented trial of a set: its stacked features and its segments (rests and grasps).
+#[derive(Clone, Copy, Debug)]
+pub struct SegmentedTrial<'a> {
+    /// Frame-major `n_frames × dim` stacked features, mm (paper §4.1).
+    pub features_mm: &'a [f64],
+    /// Segments, half-open frame intervals inside `[0, n_frames)`, non-empty, any order.
+    pub segments: &'a [Interval],
+}
+
+/// An edge of the segment similarity graph (paper §5.1) between segments `a < b`
+/// (indices into [`ClusterResult::segment_cluster`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SegmentEdge {
+    /// The first segment.
+    pub a: u32,
+    /// The second segment (of another trial).
+    pub b: u32,
+    /// Segment area coverage of the pair (a fraction, paper §5.1).
+    pub area: f64,
+    /// The best warping path (rows: frames of `a`, columns: frames of `b`), path
+    /// criterion only.
+    pub path: Option<PathMatch>,
+}
+
+/// Progress of a [`ClusterJob`]: segment pairs evaluated out of all pairs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct ClusterProgress {
+    /// Pairs of segments (of different trials) evaluated so far.
+    pub pairs_done: usize,
+    /// Pairs in total.
+    pub total_pairs: usize,
+}
+
+/// The clustering of one set (flat, for the CLI and the browser).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ClusterResult {
+    /// Segment-cluster id per segment, trials in input order, each trial's segments in
+    /// input order; ids are numbered in order of first appearance.
+    pub segment_cluster: Vec<u32>,
+    /// `n_trials + 1` offsets: trial `t`'s segments are `segment_cluster[s[t]..s[t+1]]`.
+    pub trial_segment_start: Vec<usize>,
+    /// Number of segment clusters (singletons included).
+    pub n_segment_clusters: usize,
+    /// Per trial, its collapsed sequence of segment-cluster ids (segments by start frame).
+    pub sequences: Vec<Vec<u32>>,
+    /// Trial-cluster id per trial, numbered in order of first appearance.
+    pub trial_cluster: Vec<u32>,
+    /// Number of trial clusters (singletons included).
+    pub n_trial_clusters: usize,
+    /// The edges of the segment graph, sorted by `(a, b)`.
+    pub edges: Vec<SegmentEdge>,
+    /// Segment pairs evaluated.
+    pub pairs_compared: usize,
+}
+
+/// The clustering of one set in progress. [`new`](Self::new) builds the index,
+/// [`step`](Self::step) evaluates segment pairs in chunks, [`finish`](Self::finish) runs
+/// what remains and forms the clusters.
+pub struct ClusterJob {
+    params: ClusterParams,
+    dim: usize,
+    radius_mm: f64,
+    /// Frame-major features of every segment's frames, segment after segment.
+    frames: Vec<f64>,
+    /// `n_segments + 1` offsets (in frames) into `frames`.
+    seg_start: Vec<usize>,
+    /// Trial index of each segment.
+    seg_trial: Vec<usize>,
+    /// `n_trials + 1` offsets into the segments.
+    trial_seg_start: Vec<usize>,
+    /// Start frame of each segment, for the sequences.
+    seg_start_frame: Vec<usize>,
+    index: PointIndex,
+    next_segment: usize,
+    pairs_done: usize,
+    total_pairs: usize,
+    edges: Vec<SegmentEdge>,
+}
+
+impl ClusterJob {
+    /// Copies the segment frames of `trials` (each `dim`-D) and indexes them.
+    pub fn new(trials: &[SegmentedTrial<'_>], dim: usize, params: &ClusterParams) -> Result<ClusterJob, ClusterError> {
+        check_params(params)?;
+        if dim == 0 {
+            return Err(ClusterError("the feature dimension is 0".into()));
+        }
+        let mut frames = Vec::new();
+        let mut seg_start = vec![0];
+        let mut seg_trial = Vec::new();
+        let mut trial_seg_start = vec![0];
+        let mut seg_start_frame = Vec::new();
+        for (t, trial) in trials.iter().enumerate() {
+            if trial.features_mm.len() % dim != 0 {
+                return Err(ClusterError(format!(
+                    "trial {t}: {} feature values are not a whole number of {dim}-D frames",
+                    trial.features_mm.len()
+                )));
+            }
+            let n_frames = trial.features_mm.len() / dim;
+            for s in trial.segments {
+                if s.is_empty() || s.end_frame > n_frames {
+                    return Err(ClusterError(format!(
+                        "trial {t}: segment [{}, {}) is empty or outside its {n_frames} frames",
+                        s.start_frame, s.end_frame
+                    )));
+                }
+                frames.extend_from_slice(&trial.features_mm[s.start_frame * dim..s.end_frame * dim]);
+                seg_start.push(frames.len() / dim);
+                seg_trial.push(t);
+                seg_start_frame.push(s.start_frame);
+            }
+            trial_seg_start.push(seg_trial.len());
+        }
+        let index = PointIndex::new(&frames, dim, params.search)?;
+        let n_segments = seg_trial.len();
+        let total_pairs = n_segments * n_segments.saturating_sub(1) / 2
+            - trials.iter().map(|t| t.segments.len() * t.segments.len().saturating_sub(1) / 2).sum::<usize>();
+        Ok(ClusterJob {
+            params: *params,
+            dim,
+            radius_mm: search_radius_mm(params.radius_const_mm, dim),
+            frames,
+            seg_start,
+            seg_trial,
+            trial_seg_start,
+            seg_start_frame,
+            index,
+            next_segment: 0,
+            pairs_done: 0,
+            total_pairs,
+            edges: Vec::new(),
+        })
+    }
+
+    /// Number of segments in the set.
+    pub fn n_segments(&self) -> usize {
+        self.seg_trial.len()
+    }
+
+    /// Pairs evaluated so far and in total.
+    pub fn progress(&self) -> ClusterProgress {
+        ClusterProgress { pairs_done: self.pairs_done, total_pairs: self.total_pairs }
+    }
+
+    /// True when every pair has been evaluated.
+    pub fn is_done(&self) -> bool {
+        self.next_segment >= self.n_segments()
+    }
+
+    /// Evaluates the pairs of the next segments, whole segments at a time, until at least
+    /// `max_pairs` pairs (and at least one segment) are done; returns the progress.
+    pub fn step(&mut self, max_pairs: usize) -> Result<ClusterProgress, ClusterError> {
+        let target = self.pairs_done.saturating_add(max_pairs.max(1));
+        while !self.is_done() && self.pairs_done < target {
+            self.compare_segment(self.next_segment)?;
+            self.next_segment += 1;
+        }
+        Ok(self.progress())
+    }
+
+    /// Searches segment `a`'s frames and evaluates `a` against every later segment of
+    /// another trial.
+    fn compare_segment(&mut self, a: usize) -> Result<(), ClusterError> {
+        let n_segments = self.n_segments();
+        let partners: Vec<usize> = (a + 1..n_segments).filter(|&b| self.seg_trial[b] != self.seg_trial[a]).collect();
+        if partners.is_empty() {
+            return Ok(());
+        }
+        let (a0, a1) = (self.seg_start[a], self.seg_start[a + 1]);
+        let lists = self.index.search_rows(&self.frames[a0 * self.dim..a1 * self.dim], self.radius_mm)?;
+        let n_rows = a1 - a0;
+        let mut block: Vec<(&[u32], &[f32])> = Vec::with_capacity(n_rows);
+        for &b in &partners {
+            let (b0, b1) = (self.seg_start[b] as u32, self.seg_start[b + 1] as u32);
+            block.clear();
+            let mut count = 0usize;
+            for i in 0..n_rows {
+                let (cols, dist) = lists.row(i);
+                let lo = cols.partition_point(|&c| c < b0);
+                let hi = cols.partition_point(|&c| c < b1);
+                count += hi - lo;
+                block.push((&cols[lo..hi], &dist[lo..hi]));
+            }
+            self.pairs_done += 1;
+            if count == 0 {
+                continue;
+            }
+            let n_cols = (b1 - b0) as usize;
+            let area = count as f64 / (n_rows * n_cols) as f64;
+            let p = &self.params;
+            let edge = match p.criterion {
+                Criterion::Area => (area >= p.coverage_threshold).then_some(SegmentEdge { a: a as u32, b: b as u32, area, path: None }),
+                Criterion::Path => best_path(&block, b0, n_cols, p.outside_cost_r * self.radius_mm)
+                    .filter(|m| m.is_valid(n_rows, n_cols, p.coverage_threshold, p.min_path_nodes))
+                    .map(|m| SegmentEdge { a: a as u32, b: b as u32, area, path: Some(m) }),
+            };
+            self.edges.extend(edge);
+        }
+        Ok(())
+    }
+
+    /// Evaluates the remaining pairs and forms the segment and trial clusters.
+    pub fn finish(mut self) -> Result<ClusterResult, ClusterError> {
+        while !self.is_done() {
+            self.step(usize::MAX)?;
+        }
+        let n_segments = self.n_segments();
+        let mut uf = UnionFind::new(n_segments);
+        for e in &self.edges {
+            uf.union(e.a as usize, e.b as usize);
+        }
+        let (segment_cluster, n_segment_clusters) = uf.labels();
+        let n_trials = self.trial_seg_start.len() - 1;
+        let sequences: Vec<Vec<u32>> = (0..n_trials)
+            .map(|t| {
+                let mut segs: Vec<usize> = (self.trial_seg_start[t]..self.trial_seg_start[t + 1]).collect();
+                segs.sort_by_key(|&s| (self.seg_start_frame[s], s));
+                let ids: Vec<u32> = segs.iter().map(|&s| segment_cluster[s]).collect();
+                sequence::collapse_runs(&ids)
+            })
+            .collect();
+        let (trial_cluster, n_trial_clusters) = group_trials(&sequences, self.params.lcs_threshold, self.params.min_common_ids);
+        Ok(ClusterResult {
+            segment_cluster,
+            trial_segment_start: self.trial_seg_start,
+            n_segment_clusters,
+            sequences,
+            trial_cluster,
+            n_trial_clusters,
+            edges: self.edges,
+            pairs_compared: self.pairs_done,
+        })
+    }
+}
+
+fn check_params(p: &ClusterParams) -> Result<(), ClusterError> {
+    let fraction = |name: &str, v: f64| {
+        if (0.0..=1.0).contains(&v) {
+            Ok(())
+        } else {
+            Err(ClusterError(format!("{name} = {v} is not a fraction in [0, 1]")))
+        }
+    };
+    fraction("coverage_threshold", p.coverage_threshold)?;
+    fraction("lcs_threshold", p.lcs_threshold)?;
+    if !(p.radius_const_mm.is_finite() && p.radius_const_mm > 0.0) {
+        return Err(ClusterError(format!("radius_const_mm = {} is not a positive number", p.radius_const_mm)));
+    }
+    if !(p.outside_cost_r.is_finite() && p.outside_cost_r >= 0.0) {
+        return Err(ClusterError(format!("outside_cost_r = {} is not a non-negative number", p.outside_cost_r)));
+    }
+    Ok(())
+}
+
+/// Trial clusters (paper §5.2; module docs): components of the graph joining trials whose
+/// weighted LCS is at least `lcs_threshold` with at least `min_common_ids` ids in common.
+/// Returns the cluster id per trial (numbered by first trial) and the number of clusters.
+pub fn group_trials(sequences: &[Vec<u32>], lcs_threshold: f64, min_common_ids: usize) -> (Vec<u32>, usize) {
+    let mut uf = UnionFind::new(sequences.len());
+    for (s, a) in sequences.iter().enumerate() {
+        for (t, b) in sequences.iter().enumerate().skip(s + 1) {
+            let common = sequence::lcs_len(a, b);
+            let shorter = a.len().min(b.len());
+            if shorter > 0 && common >= min_common_ids && common as f64 >= lcs_threshold * shorter as f64 {
+                uf.union(s, t);
+            }
+        }
+    }
+    uf.labels()
+}
+
+/// Clusters one set in one go (see [`ClusterJob`]).
+pub fn cluster_set(trials: &[SegmentedTrial<'_>], dim: usize, params: &ClusterParams) -> Result<ClusterResult, ClusterError> {
+    ClusterJob::new(trials, dim, params)?.finish()
+}
+
+#[cfg(test)]
+mod tests;
