@@ -18,11 +18,6 @@ use crate::sssm::{Contours, Monotone, Sssm};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// Longest trial (frames) for which [`Search::Auto`] builds the full neighbour lists;
-/// longer trials use the banded SSSM. At the real trials' ~20 % density 5 000 frames are
-/// 5·10⁶ list entries (40 MB).
-pub const AUTO_FULL_LISTS_MAX_FRAMES: usize = 5_000;
-
 /// A preset for the open choices of the method (issue 3: `paper`, `paper-nr`, `handseg`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -57,19 +52,20 @@ impl Method {
     }
 }
 
-/// How the SSSM is built.
+/// How the SSSM is built. All three give the same segments (tested); they differ in cost
+/// and in what else they provide (README "Benchmark").
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Search {
-    /// Full kd-tree lists up to [`AUTO_FULL_LISTS_MAX_FRAMES`] frames, banded beyond.
+    /// Banded SSSM (default): only the runs around the diagonal and the squares the merge
+    /// step reprojects, computed on demand; linear in the trial length.
     #[default]
-    Auto,
-    /// Full lists by kd-tree (paper §4.2).
-    KdTree,
-    /// Full lists by brute force.
-    BruteForce,
-    /// Banded SSSM: only the runs around the diagonal and the squares the merge asks for.
     Band,
+    /// Full neighbour lists by kd-tree (paper §4.2); O(n²) at N = 75, gives the populated
+    /// fraction.
+    KdTree,
+    /// Full neighbour lists by brute force.
+    BruteForce,
 }
 
 /// The wrist mode of the hand model (method.md §2), serde-friendly.
@@ -116,7 +112,7 @@ pub struct Params {
     pub offsets: Vec<i32>,
     /// Hand-model wrist mode (method.md §2). Default full.
     pub wrist: Wrist,
-    /// How the SSSM is built. Default auto.
+    /// How the SSSM is built. Default band.
     pub search: Search,
     /// Reprojection on/off (paper §4.3); `None`: on for `paper`/`handseg`, off for `paper-nr`.
     pub reprojection: Option<bool>,
@@ -145,7 +141,7 @@ impl Default for Params {
             ignoreband_frames: 4,
             offsets: DEFAULT_OFFSETS.to_vec(),
             wrist: Wrist::Full,
-            search: Search::Auto,
+            search: Search::Band,
             reprojection: None,
             reprojection_threshold: 0.95,
             max_gap: None,
@@ -379,8 +375,7 @@ impl SegmentationJob {
         let n_frames = points_mm.len() / POINT_DIM;
         let radius_mm = search_radius_mm(params.radius_const_mm, dim);
         let lists = match params.search {
-            Search::Auto if n_frames <= AUTO_FULL_LISTS_MAX_FRAMES => Some(SearchMethod::KdTree),
-            Search::Auto | Search::Band => None,
+            Search::Band => None,
             Search::KdTree => Some(SearchMethod::KdTree),
             Search::BruteForce => Some(SearchMethod::BruteForce),
         };
@@ -585,7 +580,7 @@ mod tests {
     fn synthetic_points_give_rest_hold_rest() {
         let pts = rest_move_hold_points();
         let n = pts.len() / POINT_DIM;
-        for search in [Search::Auto, Search::BruteForce, Search::Band] {
+        for search in [Search::KdTree, Search::BruteForce, Search::Band] {
             for method in [Method::Paper, Method::PaperNr, Method::Handseg] {
                 let seg = segment_points(&pts, &Params { search, ..Params::for_method(method) }).unwrap();
                 let s = seg.segments();

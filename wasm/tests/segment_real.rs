@@ -73,12 +73,13 @@ fn populated_fraction_with_r_in_mm() {
     // method.md §3: with features in mm and R = 4.25, r ≈ 36.8 mm and about 17–20 % of the
     // SSSM is populated. We measure 17.1 % on the annotated trial.
     let trial = load(&dir, ANNOTATED);
-    let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &Params::for_method(Method::Paper)).unwrap();
+    let paper = Params { search: Search::KdTree, ..Params::for_method(Method::Paper) };
+    let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &paper).unwrap();
     assert!((seg.radius_mm - 36.806).abs() < 0.01, "r = {}", seg.radius_mm);
     let frac = seg.populated_fraction().unwrap();
     assert!((0.16..0.20).contains(&frac), "populated fraction {frac}");
     // Read as centimetres (R = 42.5 mm) the matrix is nearly full: no structure.
-    let cm = Params { radius_const_mm: 42.5, ..Params::for_method(Method::Paper) };
+    let cm = Params { radius_const_mm: 42.5, ..paper };
     let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &cm).unwrap();
     assert!(seg.populated_fraction().unwrap() > 0.95);
 }
@@ -155,21 +156,27 @@ fn steps_band_and_lists_give_one_segmentation() {
     let model = HandModel::graspdb14_default();
     for name in ["10_ex01-rad-003-grasp-su04.txt", ANNOTATED] {
         let trial = load(&dir, name);
-        let at_once = segment_trial(&trial, &model, &Params::default()).unwrap();
-        let band = segment_trial(&trial, &model, &Params { search: Search::Band, ..Params::default() }).unwrap();
+        let kd = Params { search: Search::KdTree, ..Params::default() };
+        let at_once = segment_trial(&trial, &model, &kd).unwrap();
+        let band = segment_trial(&trial, &model, &Params::default()).unwrap();
         assert_eq!(at_once.segments(), band.segments(), "{name}");
         assert_eq!(at_once.contours, band.contours, "{name}");
         // Stepped in chunks of 100 rows, reporting every stage in order.
-        let mut job = SegmentationJob::from_trial(&trial, &model, &Params::default()).unwrap();
-        let mut stages = vec![job.progress().stage];
-        while !job.is_done() {
-            let p = job.step(100);
-            assert!(p.done <= p.total);
-            if stages.last() != Some(&p.stage) {
-                stages.push(p.stage);
+        for (params, want) in [
+            (&kd, vec![Stage::Neighbours, Stage::Contours, Stage::Segments, Stage::Done]),
+            (&Params::default(), vec![Stage::Contours, Stage::Segments, Stage::Done]),
+        ] {
+            let mut job = SegmentationJob::from_trial(&trial, &model, params).unwrap();
+            let mut stages = vec![job.progress().stage];
+            while !job.is_done() {
+                let p = job.step(100);
+                assert!(p.done <= p.total);
+                if stages.last() != Some(&p.stage) {
+                    stages.push(p.stage);
+                }
             }
+            assert_eq!(stages, want);
+            assert_eq!(job.result().unwrap().segments(), at_once.segments());
         }
-        assert_eq!(stages, vec![Stage::Neighbours, Stage::Contours, Stage::Segments, Stage::Done]);
-        assert_eq!(job.result().unwrap().segments(), at_once.segments());
     }
 }

@@ -20,7 +20,7 @@ pub const OPTIONS_HELP: &str = "\
   --wrist full|fixed-root  hand-model wrist mode (default full)
   --json                 machine-readable output (1-based inclusive frames)
  further choices (default: the method's preset):
-  --search auto|kd-tree|brute-force|band   --reprojection on|off
+  --search band|kd-tree|brute-force (band: default, same result)   --reprojection on|off
   --reprojection-threshold F   --max-gap G   --monotone running-max|outer|inner
   --overlap-rule each|smaller   --merge-density F (0 = off)   --min-length FRAMES
 ";
@@ -73,11 +73,10 @@ fn parse_options(args: &[String]) -> Result<Options, String> {
             "--search" => {
                 let v = val(&mut k)?;
                 p.search = match v.as_str() {
-                    "auto" => Search::Auto,
                     "kd-tree" => Search::KdTree,
                     "brute-force" => Search::BruteForce,
                     "band" => Search::Band,
-                    _ => return Err(format!("--search: '{v}' is not auto, kd-tree, brute-force or band")),
+                    _ => return Err(format!("--search: '{v}' is not band, kd-tree or brute-force")),
                 };
             }
             "--reprojection" => {
@@ -152,8 +151,9 @@ pub fn segment(args: &[String]) -> Result<(), String> {
         return Ok(());
     }
     println!("{}: {} frames, method {}, N = {}, r = {:.2} mm", trial.name, seg.n_frames(), o.params.method.name(), seg.dim, seg.radius_mm);
-    if let Some(f) = seg.populated_fraction() {
-        println!("SSSM populated: {:.1} %", 100.0 * f);
+    match seg.populated_fraction() {
+        Some(f) => println!("SSSM populated: {:.1} %", 100.0 * f),
+        None => println!("SSSM banded (populated fraction: use --search kd-tree)"),
     }
     println!("segments (1-based inclusive frames):");
     for [a, b] in one_based(seg.segments()) {
@@ -254,7 +254,6 @@ pub fn bench(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &dy
                         "kd-tree" => Ok(Search::KdTree),
                         "brute-force" => Ok(Search::BruteForce),
                         "band" => Ok(Search::Band),
-                        "auto" => Ok(Search::Auto),
                         _ => Err(format!("--search: '{s}' unknown")),
                     })
                     .collect::<Result<_, _>>()?;
