@@ -14,6 +14,9 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 #[path = "handseg/segment_cli.rs"]
 mod segment_cli;
 
+#[path = "handseg/cluster_cli.rs"]
+mod cluster_cli;
+
 /// The system allocator, counting live and peak heap bytes for `handseg bench`.
 struct CountingAlloc;
 
@@ -47,8 +50,10 @@ fn usage() -> String {
          evaluate TRIAL.txt…        measures against the annotations beside the trials (paper §6.2)\n  \
          bench TRIAL.txt…           per-stage timings and peak heap on long trials made from these\n                             \
          [--frames 300,1000,10000,100000] [--search kd-tree,brute-force,band] [--max-full-frames N] [--repeat K]\n\n\
-         segmentation options (segment, evaluate, bench):\n{}",
-        segment_cli::OPTIONS_HELP
+         segmentation options (segment, evaluate, bench):\n{}\n\
+         clustering:\n{}",
+        segment_cli::OPTIONS_HELP,
+        cluster_cli::HELP
     )
 }
 
@@ -107,6 +112,13 @@ fn main() -> ExitCode {
         Some("segment") => segment_cli::segment(rest).map(|()| ExitCode::SUCCESS),
         Some("evaluate") => segment_cli::evaluate(rest).map(|()| ExitCode::SUCCESS),
         Some("bench") => segment_cli::bench(
+            rest,
+            &|| (LIVE.load(Ordering::Relaxed), PEAK.load(Ordering::Relaxed)),
+            &|| PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed),
+        )
+        .map(|()| ExitCode::SUCCESS),
+        Some("cluster") => cluster_cli::cluster(rest).map(|()| ExitCode::SUCCESS),
+        Some("bench-cluster") => cluster_cli::bench_cluster(
             rest,
             &|| (LIVE.load(Ordering::Relaxed), PEAK.load(Ordering::Relaxed)),
             &|| PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed),

@@ -48,6 +48,7 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 
 pub mod components;
+pub mod input;
 pub mod measures;
 pub mod path;
 pub mod sequence;

@@ -1,0 +1,407 @@
+//! `handseg cluster` and `handseg bench-cluster` (issue 6 points 2 and 5): thin shells over
+//! `handseg::cluster`. Trials are read from directories (or named files), segmented by the
+//! pipeline (or taken from their annotations), grouped into sets by subject and clustered.
+use super::{read_text, Args};
+use handseg::cluster::input::{prepare_trial, sets_by_subject, ClassKey, PreparedTrial, SegmentSource};
+use handseg::cluster::measures::{class_cluster_matrix, score_set, summarise, SetScores, Summary};
+use handseg::cluster::{ClusterJob, ClusterParams, ClusterResult, Criterion, SegmentedTrial};
+use handseg::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Setup, TrialMeta};
+use handseg::hand_model::HandModel;
+use handseg::pipeline::{Method, Params};
+use serde_json::{json, Value};
+use std::path::Path;
+use std::time::Instant;
+
+/// Help for `cluster` and `bench-cluster`.
+pub const HELP: &str = "\
+  cluster DIR…               trial clusters per person and Table 3's measures (paper §5, §6.3)
+      --criterion area|path  segment similarity (default path)   --class object|grasp (default object)
+      --segments computed|reference  pipeline segments (default) or the annotations' '.' segments
+      --method paper|paper-nr|handseg  segmentation preset (default handseg)   --radius R (mm, default 4.25)
+      --setup all|controlled|uncontrolled  trials to read (default all)   --excerpt  one grasp per object and person
+      --coverage F (0.66)  --min-path-nodes N (5)  --outside-cost F (1, units of r)
+      --lcs-threshold F (0.75)  --min-common N (2)  --json
+  bench-cluster DIR…         time and peak memory of one set and of all sets, area against path
+      [--repeat K] and the cluster options above (not --criterion, --json)
+";
+
+const VALUE_OPTIONS: [&str; 12] = [
+    "criterion",
+    "class",
+    "segments",
+    "method",
+    "radius",
+    "setup",
+    "coverage",
+    "min-path-nodes",
+    "outside-cost",
+    "lcs-threshold",
+    "min-common",
+    "repeat",
+];
+
+struct Options {
+    params: ClusterParams,
+    segmentation: Params,
+    class: ClassKey,
+    source: SegmentSource,
+    setup: Option<Setup>,
+    excerpt: bool,
+}
+
+fn number<T: std::str::FromStr>(args: &Args, name: &str) -> Result<Option<T>, String> {
+    args.options
+        .get(name)
+        .map(|v| v.parse().map_err(|_| format!("--{name}: '{v}' is not a valid number")))
+        .transpose()
+}
+
+fn options(args: &Args) -> Result<Options, String> {
+    let mut params = ClusterParams::default();
+    let mut segmentation = Params::default();
+    if let Some(v) = args.options.get("criterion") {
+        params.criterion = Criterion::parse(v).ok_or(format!("--criterion: '{v}' is not area or path"))?;
+    }
+    let class = match args.options.get("class").map(String::as_str) {
+        None | Some("object") => ClassKey::Object,
+        Some("grasp") => ClassKey::Grasp,
+        Some(v) => return Err(format!("--class: '{v}' is not object or grasp")),
+    };
+    let source = match args.options.get("segments").map(String::as_str) {
+        None | Some("computed") => SegmentSource::Computed,
+        Some("reference") => SegmentSource::Reference,
+        Some(v) => return Err(format!("--segments: '{v}' is not computed or reference")),
+    };
+    let setup = match args.options.get("setup").map(String::as_str) {
+        None | Some("all") => None,
+        Some("controlled") => Some(Setup::Controlled),
+        Some("uncontrolled") => Some(Setup::Uncontrolled),
+        Some(v) => return Err(format!("--setup: '{v}' is not all, controlled or uncontrolled")),
+    };
+    if let Some(v) = args.options.get("method") {
+        segmentation.method = Method::parse(v).ok_or(format!("--method: unknown method '{v}' (paper, paper-nr, handseg)"))?;
+    }
+    if let Some(r) = number(args, "radius")? {
+        segmentation.radius_const_mm = r;
+        params.radius_const_mm = r;
+    }
+    if let Some(v) = number(args, "coverage")? {
+        params.coverage_threshold = v;
+    }
+    if let Some(v) = number(args, "min-path-nodes")? {
+        params.min_path_nodes = v;
+    }
+    if let Some(v) = number(args, "outside-cost")? {
+        params.outside_cost_r = v;
+    }
+    if let Some(v) = number(args, "lcs-threshold")? {
+        params.lcs_threshold = v;
+    }
+    if let Some(v) = number(args, "min-common")? {
+        params.min_common_ids = v;
+    }
+    Ok(Options { params, segmentation, class, source, setup, excerpt: args.flag("excerpt") })
+}
+
+/// One trial read and prepared.
+struct Loaded {
+    name: String,
+    meta: TrialMeta,
+    class: u32,
+    prepared: PreparedTrial,
+}
+
+/// The trial files named by `paths`: the `.txt` files of each directory (not annotations),
+/// sorted, and files as given.
+fn trial_files(paths: &[String]) -> Result<Vec<String>, String> {
+    let mut files = Vec::new();
+    for p in paths {
+        let path = Path::new(p);
+        if path.is_dir() {
+            let mut in_dir: Vec<String> = std::fs::read_dir(path)
+                .map_err(|e| format!("{p}: {e}"))?
+                .flatten()
+                .map(|e| e.path())
+                .filter(|f| f.is_file())
+                .filter_map(|f| f.to_str().map(str::to_string))
+                .filter(|f| f.ends_with(".txt") && !f.ends_with("_annot.txt"))
+                .collect();
+            in_dir.sort();
+            files.extend(in_dir);
+        } else {
+            files.push(p.clone());
+        }
+    }
+    Ok(files)
+}
+
+/// Reads, filters and prepares the trials; problems with single files are reported on
+/// stderr and the file is left out. Returns the trials and the seconds spent.
+fn load(paths: &[String], o: &Options) -> Result<(Vec<Loaded>, f64), String> {
+    let model = HandModel::graspdb14_default();
+    let started = Instant::now();
+    let mut out = Vec::new();
+    let (mut no_class, mut failed) = (0, 0);
+    let files = trial_files(paths)?;
+    for path in &files {
+        let name = Path::new(path).file_name().map_or(path.clone(), |n| n.to_string_lossy().into_owned());
+        let trial = match read_text(path).and_then(|text| parse_trial(&name, &text)) {
+            Ok(t) => t,
+            Err(e) => {
+                eprintln!("handseg: skipped {e}");
+                failed += 1;
+                continue;
+            }
+        };
+        if o.setup.is_some_and(|s| s != trial.meta.setup) {
+            continue;
+        }
+        let (Some(class), Some(_)) = (o.class.class_of(&trial.meta), trial.meta.subject) else {
+            no_class += 1;
+            continue;
+        };
+        let annot_path = annotation_file_name(path);
+        let annotation = if Path::new(&annot_path).is_file() {
+            match read_text(&annot_path).and_then(|text| parse_annotation(&annot_path, &text, Some(trial.n_frames()))) {
+                Ok(a) => Some(a),
+                Err(e) => {
+                    eprintln!("handseg: {e}");
+                    None
+                }
+            }
+        } else {
+            None
+        };
+        match prepare_trial(&trial, annotation.as_ref(), &model, &o.segmentation, o.source) {
+            Ok(prepared) => out.push(Loaded { name, meta: trial.meta, class, prepared }),
+            Err(e) => {
+                eprintln!("handseg: skipped {path}: {e}");
+                failed += 1;
+            }
+        }
+    }
+    if no_class > 0 {
+        eprintln!("handseg: left out {no_class} trials without a subject or a class");
+    }
+    if out.is_empty() {
+        return Err(format!("no trial to cluster in {} files ({failed} could not be used)", files.len()));
+    }
+    if o.excerpt {
+        out = excerpt(out);
+    }
+    Ok((out, started.elapsed().as_secs_f64()))
+}
+
+/// Paper §6.3's excerpt: per person and object, the trials of one grasp (the smallest
+/// Feix id recorded for that object by that person).
+fn excerpt(trials: Vec<Loaded>) -> Vec<Loaded> {
+    let mut first: std::collections::BTreeMap<(Option<u32>, Option<u32>), Option<u32>> = std::collections::BTreeMap::new();
+    for t in &trials {
+        let key = (t.meta.subject, t.meta.object_id);
+        let g = first.entry(key).or_insert(t.meta.grasp_id);
+        *g = (*g).min(t.meta.grasp_id);
+    }
+    trials.into_iter().filter(|t| first.get(&(t.meta.subject, t.meta.object_id)) == Some(&t.meta.grasp_id)).collect()
+}
+
+/// One clustered set.
+struct SetRun {
+    subject: u32,
+    members: Vec<usize>,
+    result: ClusterResult,
+    scores: SetScores,
+}
+
+fn cluster_sets(trials: &[Loaded], params: &ClusterParams) -> Result<Vec<SetRun>, String> {
+    let metas: Vec<&TrialMeta> = trials.iter().map(|t| &t.meta).collect();
+    let mut runs = Vec::new();
+    for (subject, members) in sets_by_subject(&metas) {
+        let views: Vec<SegmentedTrial> = members.iter().map(|&t| trials[t].prepared.view()).collect();
+        let dim = trials[members[0]].prepared.dim;
+        let result = ClusterJob::new(&views, dim, params)
+            .and_then(|job| job.finish())
+            .map_err(|e| format!("set {subject:02}: {e}"))?;
+        let classes: Vec<u32> = members.iter().map(|&t| trials[t].class).collect();
+        let scores = score_set(&result.trial_cluster, &classes).map_err(|e| e.to_string())?;
+        runs.push(SetRun { subject, members, result, scores });
+    }
+    Ok(runs)
+}
+
+/// `handseg cluster DIR… [options]`.
+pub fn cluster(raw: &[String]) -> Result<(), String> {
+    let args = Args::parse(raw, &VALUE_OPTIONS[..11])?;
+    let mut known: Vec<&str> = VALUE_OPTIONS[..11].to_vec();
+    known.extend(["json", "excerpt"]);
+    args.only(&known)?;
+    if args.positional.is_empty() {
+        return Err(format!("cluster needs at least one directory or trial file\n{HELP}"));
+    }
+    let o = options(&args)?;
+    let (trials, load_s) = load(&args.positional, &o)?;
+    let started = Instant::now();
+    let runs = cluster_sets(&trials, &o.params)?;
+    let cluster_s = started.elapsed().as_secs_f64();
+    let scores: Vec<SetScores> = runs.iter().map(|r| r.scores.clone()).collect();
+    let summary = summarise(&scores);
+    if args.flag("json") {
+        let sets: Vec<Value> = runs.iter().map(|r| set_json(r, &trials)).collect::<Result<_, _>>()?;
+        let out = json!({ "criterion": o.params.criterion, "class": o.class, "segments": o.source, "params": o.params, "sets": sets, "summary": summary });
+        println!("{}", serde_json::to_string_pretty(&out).map_err(|e| e.to_string())?);
+    } else {
+        let criterion = match o.params.criterion {
+            Criterion::Area => "segment area coverage",
+            Criterion::Path => "path coverage",
+        };
+        print_table(criterion, &runs, &summary);
+    }
+    eprintln!("handseg: {} trials read and segmented in {load_s:.2} s, {} sets clustered in {cluster_s:.2} s", trials.len(), runs.len());
+    Ok(())
+}
+
+fn set_json(r: &SetRun, trials: &[Loaded]) -> Result<Value, String> {
+    let classes: Vec<u32> = r.members.iter().map(|&t| trials[t].class).collect();
+    let matrix = class_cluster_matrix(&r.result.trial_cluster, &classes).map_err(|e| e.to_string())?;
+    let assignments: Vec<Value> = r
+        .members
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| {
+            let segs = &trials[t].prepared.segments;
+            let (s0, s1) = (r.result.trial_segment_start[k], r.result.trial_segment_start[k + 1]);
+            json!({
+                "file": trials[t].name,
+                "class": trials[t].class,
+                "cluster": r.result.trial_cluster[k],
+                "segments": segs.iter().map(|s| { let (a, b) = s.to_one_based_inclusive(); [a, b] }).collect::<Vec<_>>(),
+                "segment_clusters": &r.result.segment_cluster[s0..s1],
+                "sequence": &r.result.sequences[k],
+            })
+        })
+        .collect();
+    let mut v = serde_json::to_value(&r.scores).map_err(|e| e.to_string())?;
+    if let Value::Object(m) = &mut v {
+        m.insert("set".into(), json!(r.subject));
+        m.insert("segment_clusters".into(), json!(r.result.n_segment_clusters));
+        m.insert("segment_edges".into(), json!(r.result.edges.len()));
+        m.insert("assignments".into(), Value::Array(assignments));
+        m.insert("matrix".into(), serde_json::to_value(&matrix).map_err(|e| e.to_string())?);
+    }
+    Ok(v)
+}
+
+/// Table 3's layout: one column per set, the last the mean or total.
+fn print_table(criterion: &str, runs: &[SetRun], m: &Summary) {
+    let mut header = format!("{criterion:<14}");
+    for r in runs {
+        header += &format!(" {:>7}", format!("set {:02}", r.subject));
+    }
+    println!("{header} {:>10}", "mean/total");
+    let count = |name: &str, f: &dyn Fn(&SetScores) -> usize, total: String| {
+        let mut line = format!("{name:<14}");
+        for r in runs {
+            line += &format!(" {:>7}", f(&r.scores));
+        }
+        println!("{line} {total:>10}");
+    };
+    let ratio = |name: &str, f: &dyn Fn(&SetScores) -> f64, mean: f64| {
+        let mut line = format!("{name:<14}");
+        for r in runs {
+            line += &format!(" {:>7.3}", f(&r.scores));
+        }
+        println!("{line} {mean:>10.3}");
+    };
+    count("# clusters", &|s| s.clusters, format!("{:.1}", m.clusters));
+    count("# classes", &|s| s.classes, format!("{:.1}", m.classes));
+    ratio("purity", &|s| s.purity, m.purity);
+    count("# trials", &|s| s.trials, m.trials.to_string());
+    count("found", &|s| s.found, m.found.to_string());
+    count("correct", &|s| s.correct, m.correct.to_string());
+    count("incorrect", &|s| s.incorrect, m.incorrect.to_string());
+    count("unidentified", &|s| s.unidentified, m.unidentified.to_string());
+    ratio("precision", &|s| s.precision, m.precision);
+    ratio("recall", &|s| s.recall, m.recall);
+    ratio("F1-score", &|s| s.f1, m.f1);
+    ratio("ARI", &|s| s.ari, m.ari);
+    ratio("NMI", &|s| s.nmi, m.nmi);
+}
+
+/// Peak resident memory of the process (`VmHWM`, kB → MB), Linux only.
+fn vm_hwm_mb() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Resets `VmHWM` to the current resident size (Linux ≥ 4.0; ignored elsewhere).
+fn reset_vm_hwm() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// `handseg bench-cluster DIR… [options]`: time and peak memory of clustering one set (the
+/// first person's) and all sets, for area and for path coverage, on trials segmented once.
+pub fn bench_cluster(raw: &[String], heap: &dyn Fn() -> (usize, usize), reset_heap: &dyn Fn()) -> Result<(), String> {
+    let with_value: Vec<&str> = VALUE_OPTIONS.iter().copied().filter(|&o| o != "criterion").collect();
+    let args = Args::parse(raw, &with_value)?;
+    let mut known = with_value.clone();
+    known.push("excerpt");
+    args.only(&known)?;
+    if args.positional.is_empty() {
+        return Err(format!("bench-cluster needs at least one directory or trial file\n{HELP}"));
+    }
+    let repeat: usize = number(&args, "repeat")?.unwrap_or(1).max(1);
+    let o = options(&args)?;
+    let (trials, load_s) = load(&args.positional, &o)?;
+    let frames: usize = trials.iter().map(|t| t.prepared.segments.iter().map(|s| s.len()).sum::<usize>()).sum();
+    let n_segments: usize = trials.iter().map(|t| t.prepared.segments.len()).sum();
+    println!(
+        "{} trials, {n_segments} segments, {frames} segment frames; read and segmented in {load_s:.2} s ({:.1} ms per trial)",
+        trials.len(),
+        1000.0 * load_s / trials.len() as f64
+    );
+    let metas: Vec<&TrialMeta> = trials.iter().map(|t| &t.meta).collect();
+    let sets = sets_by_subject(&metas);
+    let first_subject = *sets.keys().next().ok_or("no set")?;
+    let one: Vec<usize> = sets[&first_subject].clone();
+    let one_set: Vec<Loaded> = one.iter().map(|&t| clone_loaded(&trials[t])).collect();
+    println!(
+        "{:<10} {:<16} {:>7} {:>9} {:>9} {:>10} {:>10} {:>7} {:>7}",
+        "criterion", "input", "trials", "pairs", "time s", "heap MB", "VmHWM MB", "F1", "ARI"
+    );
+    for criterion in [Criterion::Area, Criterion::Path] {
+        let params = ClusterParams { criterion, ..o.params };
+        for (label, input) in [(format!("set {first_subject:02}"), &one_set[..]), (format!("all {} sets", sets.len()), &trials[..])] {
+            let (mut best_s, mut heap_mb, mut hwm_mb) = (f64::INFINITY, 0.0f64, 0.0f64);
+            let mut runs = Vec::new();
+            for _ in 0..repeat {
+                reset_heap();
+                reset_vm_hwm();
+                let base = heap().0;
+                let started = Instant::now();
+                runs = cluster_sets(input, &params)?;
+                best_s = best_s.min(started.elapsed().as_secs_f64());
+                heap_mb = heap_mb.max(heap().1.saturating_sub(base) as f64 / 1e6);
+                hwm_mb = hwm_mb.max(vm_hwm_mb().unwrap_or(0.0));
+            }
+            let scores: Vec<SetScores> = runs.iter().map(|r| r.scores.clone()).collect();
+            let m = summarise(&scores);
+            let pairs: usize = runs.iter().map(|r| r.result.pairs_compared).sum();
+            let name = match criterion {
+                Criterion::Area => "area",
+                Criterion::Path => "path",
+            };
+            println!(
+                "{name:<10} {label:<16} {:>7} {pairs:>9} {best_s:>9.3} {heap_mb:>10.1} {hwm_mb:>10.1} {:>7.3} {:>7.3}",
+                input.len(),
+                m.f1,
+                m.ari
+            );
+        }
+    }
+    Ok(())
+}
+
+fn clone_loaded(t: &Loaded) -> Loaded {
+    Loaded { name: t.name.clone(), meta: t.meta.clone(), class: t.class, prepared: t.prepared.clone() }
+}
