@@ -174,6 +174,7 @@ test('filter, sort and delete with undo', async ({ page, url }) => {
   await page.click('.notices button:has-text("Undo")');
   await row(page, '04_ex01-rad-002-grasp-su08.txt').waitFor();
   await page.click('button[aria-label="Delete 01_ex01-rad-001-grasp-su09.txt"]');
+  await page.waitForFunction(() => !document.querySelector('tr[data-id="01_ex01-rad-001-grasp-su09.txt"]'));
   await page.reload();
   await page.waitForSelector('body[data-ready="true"]');
   assert(await row(page, '01_ex01-rad-001-grasp-su09.txt').count() === 0, 'deletion survives a reload');
@@ -224,4 +225,25 @@ test('the help overlay lists the shortcuts', async ({ page, url }) => {
   assert(rows >= 10, `help rows ${rows}`);
   await page.keyboard.press('Escape');
   await page.waitForFunction(() => !document.querySelector('dialog.help')?.open);
+});
+
+test('a crashed compute worker is replaced, the user is told, and the trial reopens', async ({ page, url, errors }) => {
+  await openApp(page, url);
+  await page.setInputFiles('input[type=file]', [file('03_ex01-rad-001-grasp-su02.txt', trialText(50))]);
+  await page.waitForFunction(() => window.__handseg.state().nFrames === 50);
+  const [worker] = page.workers();
+  assert(worker, 'a worker runs');
+  await worker.evaluate(() => { setTimeout(() => { throw new Error('simulated crash'); }); });
+  await page.waitForFunction(() => window.__handseg.state().workerRestarts === 1);
+  await page.locator('.notice.warn').waitFor();
+  assert(/restarted/.test(await page.locator('.notice.warn').innerText()), 'the user is told');
+  // The new worker answers: the open trial was re-sent, and new files still parse.
+  await page.setInputFiles('input[type=file]', [file('06_ex01-rad-002-grasp-su02.txt', trialText(20))]);
+  await row(page, '06_ex01-rad-002-grasp-su02.txt').waitFor();
+  const s = await state(page);
+  assert(s.selectedId === '03_ex01-rad-001-grasp-su02.txt' && s.nFrames === 50, `trial still open ${JSON.stringify(s)}`);
+  // The simulated crash itself is the only console error allowed here.
+  const unexpected = errors.filter((e) => !/simulated crash/.test(e));
+  errors.length = 0;
+  errors.push(...unexpected);
 });
