@@ -27,3 +27,4 @@ pub mod pipeline;
 pub mod raster;
 pub mod segment;
 pub mod sssm;
+pub mod synth;

@@ -1,0 +1,469 @@
+//! The motion of one transport: rest → reach (pre-shaping, over-opening, closing) →
+//! grasp held during transport → retract (opening) → slow relaxation to the flat hand.
+//!
+//! A trajectory is the rest posture plus a sum of *submovements* (Flash & Hogan 1985):
+//! each moves some columns by a delta along a minimum-jerk profile
+//! `s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`, giving the bell-shaped velocity of human reaching;
+//! overlapping submovements give the double-peaked speed of opening-then-closing seen in
+//! the real `01_11_ex03` reach. Relaxations use a skewed profile `s(1 − (1 − τ)²)` (fast
+//! start, long tail), like the slow return of thumb and palm arch in the real retracts.
+//! Each column has its own onset and duration (the thumb leads, the little finger lags,
+//! PIPs follow MCPs), so the hand never moves as one block.
+//!
+//! What varies: per person ([`Person`]: speed, over-opening, hesitation, hold time, rest
+//! offsets, amplitudes), per person and grasp (a posture offset shared by the five
+//! consecutive repetitions), per trial (posture jitter, every duration, rest drift, wrist
+//! transport, 0–2 in-hand adjustments per second of holding, an optional corrective
+//! approach, an optional hesitation before closing, in uncontrolled transport sometimes a
+//! regrasp to another plausible grasp while holding).
+//!
+//! The generator's own phase boundaries ([`PhaseTimes`]) are exact; the reference
+//! annotation is placed from them the way a person would (see `annotation.rs`).
+use super::person::Person;
+use super::postures::{self, col, is_free, Posture, REST_TRIAL_SD_RAD};
+use super::protocol::{plausible_grasps, SynthSetup, TrialSpec};
+use super::rng::Rng;
+use crate::graspdb14::N_SENSORS;
+
+/// Minimum-jerk position profile on `[0, 1]` (clamped outside).
+pub fn min_jerk(tau: f64) -> f64 {
+    let t = tau.clamp(0.0, 1.0);
+    t * t * t * (10.0 + t * (-15.0 + 6.0 * t))
+}
+
+/// Skewed minimum-jerk profile (fast start, long tail) for relaxations.
+pub fn relax_profile(tau: f64) -> f64 {
+    let t = tau.clamp(0.0, 1.0);
+    let u = 1.0 - (1.0 - t) * (1.0 - t);
+    min_jerk(u)
+}
+
+/// Shape of a submovement's position profile.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Profile {
+    /// Symmetric minimum jerk (reaching, opening, closing, adjustments).
+    MinJerk,
+    /// Skewed towards the start (relaxation).
+    Relax,
+}
+
+/// One submovement: each column `c` moves by `delta[c]` from `onset_s[c]` during
+/// `duration_s[c]` seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Submovement {
+    /// Start per column (s from the first frame).
+    pub onset_s: [f64; N_SENSORS],
+    /// Duration per column (s, > 0).
+    pub duration_s: [f64; N_SENSORS],
+    /// Displacement per column (rad); 0 for columns that do not take part.
+    pub delta: Posture,
+    /// Position profile.
+    pub profile: Profile,
+}
+
+impl Submovement {
+    /// Latest end over the columns that move.
+    pub fn end_s(&self) -> f64 {
+        (0..N_SENSORS)
+            .filter(|&c| self.delta[c] != 0.0)
+            .map(|c| self.onset_s[c] + self.duration_s[c])
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Earliest start over the columns that move.
+    pub fn start_s(&self) -> f64 {
+        (0..N_SENSORS)
+            .filter(|&c| self.delta[c] != 0.0)
+            .map(|c| self.onset_s[c])
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Fraction of the movement done in column `c` at time `t_s`.
+    fn progress(&self, c: usize, t_s: f64) -> f64 {
+        let tau = (t_s - self.onset_s[c]) / self.duration_s[c];
+        match self.profile {
+            Profile::MinJerk => min_jerk(tau),
+            Profile::Relax => relax_profile(tau),
+        }
+    }
+}
+
+/// The generator's exact phase boundaries, seconds from the first frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PhaseTimes {
+    /// The first submovement of the reach starts.
+    pub reach_s: f64,
+    /// The hand has closed on the object (end of closing and of any correction).
+    pub grasp_s: f64,
+    /// The release starts.
+    pub retract_s: f64,
+    /// Opening and relaxation end (only a slow palm settling may go on).
+    pub rest_s: f64,
+    /// End of the recording.
+    pub end_s: f64,
+}
+
+/// Which phase a submovement belongs to (for the annotator's view of progress).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    /// Rest before the reach or after the retract (slow settling).
+    Rest,
+    /// Reach: pre-shaping and closing.
+    Reach,
+    /// Holding and transporting the object.
+    Grasp,
+    /// Release, opening and relaxation.
+    Retract,
+}
+
+/// A planned transport: start posture plus submovements, and its ground truth.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionPlan {
+    /// Posture at the first frame (rad, derived columns completed).
+    pub start: Posture,
+    /// Submovements with the phase each belongs to.
+    pub submovements: Vec<(Phase, Submovement)>,
+    /// Exact phase boundaries.
+    pub truth: PhaseTimes,
+    /// Whether the reach opens the fingers beyond rest (labels `reach-overopen-closing`).
+    pub overopens: bool,
+    /// The grasp actually held (a regrasp in uncontrolled transport changes it).
+    pub grasp_ids: Vec<u32>,
+}
+
+impl MotionPlan {
+    /// Noise-free posture at time `t_s` (derived columns completed).
+    pub fn posture_at(&self, t_s: f64) -> Posture {
+        let mut p = self.start;
+        for (_, s) in &self.submovements {
+            for c in 0..N_SENSORS {
+                if s.delta[c] != 0.0 {
+                    p[c] += s.delta[c] * s.progress(c, t_s);
+                }
+            }
+        }
+        postures::complete(&mut p);
+        p
+    }
+
+    /// Posture after every submovement has finished.
+    fn final_posture(&self) -> Posture {
+        let mut p = self.start;
+        for (_, s) in &self.submovements {
+            for c in 0..N_SENSORS {
+                p[c] += s.delta[c];
+            }
+        }
+        postures::complete(&mut p);
+        p
+    }
+}
+
+/// Columns of each finger (MCP, PIP) and their lag behind the index (s).
+const FINGER_LAG_S: [f64; 4] = [0.0, 0.015, 0.035, 0.055];
+
+/// Thumb, palm and spread columns that move in one long submovement through the reach.
+const THROUGH_COLUMNS: [usize; 8] =
+    [col::T_TMCJ, col::T_MCPJ, col::T_IPJ, col::TI_AA, col::P_ARCH, col::MI_AA, col::RM_AA, col::LR_AA];
+
+fn sub(profile: Profile) -> Submovement {
+    Submovement { onset_s: [0.0; N_SENSORS], duration_s: [1.0; N_SENSORS], delta: [0.0; N_SENSORS], profile }
+}
+
+/// The grasp posture person `p` adopts for `feix_id` in this trial: their rest plus the
+/// grasp delta, varied per person-and-grasp (shared by the five repetitions) and per trial.
+fn grasp_target(person: &Person, feix_id: u32, seed: u64, rng: &mut Rng) -> Posture {
+    let mut d = postures::grasp_posture_delta(feix_id).unwrap_or([0.0; 18]);
+    let mut style = Rng::for_keys(seed, &[0x4752_4153, u64::from(person.subject), u64::from(feix_id)]);
+    for (i, x) in d.iter_mut().enumerate() {
+        let spread = (12..15).contains(&i);
+        let sd_person = if spread { 3.0 } else { 4.0 };
+        let sd_trial = if spread { 1.5 } else { 2.5 };
+        *x += style.gauss(0.0, sd_person) + rng.gauss(0.0, sd_trial);
+    }
+    let mut delta = postures::delta_rad(&d, 1.0);
+    for c in 0..N_SENSORS {
+        let a = match c {
+            col::T_TMCJ | col::T_MCPJ | col::T_IPJ | col::TI_AA => person.amplitude[0],
+            col::MI_AA | col::RM_AA | col::LR_AA => person.amplitude[2],
+            _ => person.amplitude[1],
+        };
+        delta[c] *= a;
+    }
+    postures::add(&person.rest_rad, &delta)
+}
+
+/// Plans the motion of trial `spec` performed by `person`; `seed` is the database seed
+/// (for the person-and-grasp style), `rng` the trial's own stream.
+pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) -> MotionPlan {
+    let speed = person.speed * rng.range(0.9, 1.1);
+    let uncontrolled = spec.setup == SynthSetup::Uncontrolled;
+
+    // Rest before and after, each drifting from the person's rest.
+    let mut start = person.rest_rad;
+    let mut rest_end = person.rest_rad;
+    for c in 0..N_SENSORS {
+        if is_free(c) {
+            start[c] += rng.gauss(0.0, REST_TRIAL_SD_RAD[c]);
+            rest_end[c] += rng.gauss(0.0, REST_TRIAL_SD_RAD[c]);
+        }
+    }
+    postures::complete(&mut start);
+    postures::complete(&mut rest_end);
+    let grasp = grasp_target(person, spec.grasp_id, seed, rng);
+    let aperture = postures::aperture_need(spec.grasp_id);
+
+    let mut plan = MotionPlan {
+        start,
+        submovements: Vec::new(),
+        truth: PhaseTimes { reach_s: 0.0, grasp_s: 0.0, retract_s: 0.0, rest_s: 0.0, end_s: 0.0 },
+        overopens: false,
+        grasp_ids: vec![spec.grasp_id],
+    };
+
+    // ---- Reach: open (pre-shape, over-open) then close; thumb and palm move through.
+    let t_reach = person.rest_before_s * rng.range(0.6, 1.5);
+    let t_open = 0.42 * rng.range(0.8, 1.2) * (0.6 + 0.4 * aperture) / speed;
+    let t_close = 0.45 * rng.range(0.8, 1.25) / speed;
+    let hesitation = if rng.chance(person.hesitation_p) { rng.range(0.15, 0.45) } else { 0.0 };
+    let close_at = t_reach + t_open * rng.range(0.55, 0.9) + hesitation;
+    let hyper = 0.45 * person.overopen * aperture * rng.range(0.7, 1.3);
+    plan.overopens = hyper > 0.12;
+
+    let mut open = sub(Profile::MinJerk);
+    let mut close = sub(Profile::MinJerk);
+    for f in 0..4 {
+        let lag = FINGER_LAG_S[f] * rng.range(0.5, 1.5);
+        let (m, p) = (col::MCP[f], col::PIP[f]);
+        let open_mcp = start[m] + hyper * rng.range(0.8, 1.2);
+        let open_pip = (start[p] + 0.25 * hyper * rng.range(0.5, 1.2)).min(0.05);
+        for (c, target) in [(m, open_mcp), (p, open_pip)] {
+            open.onset_s[c] = t_reach + lag + rng.range(0.0, 0.04);
+            open.duration_s[c] = t_open * rng.range(0.85, 1.15);
+            open.delta[c] = target - start[c];
+            let pip_lag = if c == p { rng.range(0.01, 0.05) } else { 0.0 };
+            close.onset_s[c] = close_at + lag + pip_lag;
+            close.duration_s[c] = t_close * rng.range(0.85, 1.15);
+            close.delta[c] = grasp[c] - target;
+        }
+    }
+    let mut through = sub(Profile::MinJerk);
+    let reach_len = close_at + t_close - t_reach;
+    for c in THROUGH_COLUMNS {
+        through.onset_s[c] = t_reach - rng.range(0.0, 0.06);
+        through.duration_s[c] = reach_len * rng.range(0.85, 1.05);
+        // Fingers spread a little more than the grasp needs while the hand is open.
+        through.delta[c] = grasp[c] - start[c];
+    }
+    let mut reach_wrist = sub(Profile::MinJerk);
+    for c in [col::W_FE, col::W_AA] {
+        reach_wrist.onset_s[c] = t_reach + rng.range(0.0, 0.1);
+        reach_wrist.duration_s[c] = reach_len * rng.range(0.6, 1.0);
+        reach_wrist.delta[c] = (grasp[c] - start[c]) + rng.gauss(0.0, 0.03);
+    }
+    plan.submovements.push((Phase::Reach, open));
+    plan.submovements.push((Phase::Reach, close));
+    plan.submovements.push((Phase::Reach, through));
+    plan.submovements.push((Phase::Reach, reach_wrist));
+    let mut contact = plan
+        .submovements
+        .iter()
+        .filter(|(ph, s)| *ph == Phase::Reach && s.delta[col::W_FE] == 0.0)
+        .map(|(_, s)| s.end_s())
+        .fold(f64::NEG_INFINITY, f64::max);
+    // Occasional corrective approach at the end of the reach.
+    if rng.chance(0.25) {
+        let mut fix = sub(Profile::MinJerk);
+        let dur = rng.range(0.15, 0.3) / speed;
+        for _ in 0..3 {
+            let c = col::MCP[rng.below(4)];
+            fix.onset_s[c] = contact - 0.05;
+            fix.duration_s[c] = dur;
+            fix.delta[c] += rng.gauss(0.0, 0.05);
+        }
+        contact = contact.max(fix.end_s());
+        plan.submovements.push((Phase::Reach, fix));
+    }
+    let reach_start = plan
+        .submovements
+        .iter()
+        .map(|(_, s)| s.start_s())
+        .fold(f64::INFINITY, f64::min);
+
+    // ---- Grasp: squeeze, wrist transport, in-hand adjustments, maybe a regrasp.
+    let mut hold = person.hold_s * rng.range(0.75, 1.3) / speed.sqrt();
+    if uncontrolled {
+        hold *= rng.range(1.0, 1.5);
+    }
+    let mut squeeze = sub(Profile::MinJerk);
+    let tighten = rng.range(0.01, 0.06);
+    for f in 0..4 {
+        for c in [col::MCP[f], col::PIP[f]] {
+            squeeze.onset_s[c] = contact - 0.03 + FINGER_LAG_S[f];
+            squeeze.duration_s[c] = rng.range(0.2, 0.35);
+            squeeze.delta[c] = -tighten * rng.range(0.5, 1.5);
+        }
+    }
+    plan.submovements.push((Phase::Grasp, squeeze));
+    // Regrasp (uncontrolled): the hand changes to another plausible grasp while holding.
+    if uncontrolled && rng.chance(0.15) {
+        let options: Vec<(u32, f64)> =
+            plausible_grasps(spec.object_id).iter().copied().filter(|&(g, _)| g != spec.grasp_id).collect();
+        if !options.is_empty() {
+            let weights: Vec<f64> = options.iter().map(|&(_, w)| w).collect();
+            let g2 = options[rng.weighted(&weights)].0;
+            let target = grasp_target(person, g2, seed, rng);
+            let now = plan.final_posture();
+            let mut re = sub(Profile::MinJerk);
+            let at = contact + hold * rng.range(0.3, 0.6);
+            for c in 0..N_SENSORS {
+                if is_free(c) && c != col::W_FE && c != col::W_AA {
+                    re.onset_s[c] = at + rng.range(0.0, 0.08);
+                    re.duration_s[c] = rng.range(0.45, 0.8) / speed;
+                    re.delta[c] = target[c] - now[c];
+                }
+            }
+            hold += rng.range(0.6, 1.0);
+            plan.submovements.push((Phase::Grasp, re));
+            plan.grasp_ids.push(g2);
+        }
+    }
+    let release = contact + hold;
+    // Wrist during transport: lift and carry, then put down.
+    let (fe, aa) = (rng.gauss(0.0, 0.07), rng.gauss(0.0, 0.05));
+    let back = rng.range(0.5, 1.0);
+    for (at, k, len) in [(contact + rng.range(0.05, 0.2), 1.0, 0.45), (contact + hold * 0.5, -back, 0.4)] {
+        let mut w = sub(Profile::MinJerk);
+        for (c, a) in [(col::W_FE, fe), (col::W_AA, aa)] {
+            w.onset_s[c] = at;
+            w.duration_s[c] = (hold * len).max(0.2);
+            w.delta[c] = k * a;
+        }
+        plan.submovements.push((Phase::Grasp, w));
+    }
+    // Small in-hand adjustments: the grasp is held, not frozen.
+    let n_adjust = (hold * rng.range(0.0, 2.0)) as usize;
+    for _ in 0..n_adjust {
+        let mut a = sub(Profile::MinJerk);
+        let at = rng.range(contact + 0.2, (release - 0.3).max(contact + 0.25));
+        let dur = rng.range(0.2, 0.5);
+        for _ in 0..1 + rng.below(3) {
+            let c = [col::T_TMCJ, col::T_IPJ, col::TI_AA, col::I_MCPJ, col::I_PIPJ, col::M_PIPJ, col::R_PIPJ, col::L_PIPJ, col::P_ARCH]
+                [rng.below(9)];
+            a.onset_s[c] = at;
+            a.duration_s[c] = dur;
+            a.delta[c] += rng.gauss(0.0, 0.05);
+        }
+        plan.submovements.push((Phase::Grasp, a));
+    }
+
+    // ---- Retract: fingers open (partly beyond rest), then relax; thumb and palm relax slowly.
+    let now = plan.final_posture();
+    let t_ro = 0.5 * rng.range(0.8, 1.3) / speed;
+    let hyper2 = hyper * rng.range(0.3, 0.8);
+    let pause = if rng.chance(0.1) { rng.range(0.1, 0.3) } else { 0.0 };
+    let relax_at = release + t_ro * rng.range(0.5, 0.8) + pause;
+    let relax_len = rng.range(0.7, 1.3) / speed;
+    let mut ropen = sub(Profile::MinJerk);
+    let mut relax = sub(Profile::Relax);
+    for f in 0..4 {
+        let lag = FINGER_LAG_S[f] * rng.range(0.5, 1.5);
+        let (m, p) = (col::MCP[f], col::PIP[f]);
+        let open_mcp = rest_end[m] + hyper2 * rng.range(0.8, 1.2);
+        let open_pip = (rest_end[p] + 0.2 * hyper2).min(0.05);
+        for (c, target) in [(m, open_mcp), (p, open_pip)] {
+            ropen.onset_s[c] = release + lag + rng.range(0.0, 0.04);
+            ropen.duration_s[c] = t_ro * rng.range(0.85, 1.15);
+            ropen.delta[c] = target - now[c];
+            relax.onset_s[c] = relax_at + lag;
+            relax.duration_s[c] = relax_len * rng.range(0.85, 1.15);
+            relax.delta[c] = rest_end[c] - target;
+        }
+    }
+    let tail = rng.range(0.02, 0.1);
+    let mut slow = sub(Profile::Relax);
+    let slow_len = rng.range(1.0, 1.7) / speed;
+    for c in THROUGH_COLUMNS.iter().copied().chain([col::W_FE, col::W_AA]) {
+        slow.onset_s[c] = release + rng.range(0.0, 0.1);
+        slow.duration_s[c] = slow_len * rng.range(0.85, 1.1);
+        let target = if c == col::P_ARCH { rest_end[c] - tail } else { rest_end[c] };
+        slow.delta[c] = target - now[c];
+    }
+    plan.submovements.push((Phase::Retract, ropen));
+    plan.submovements.push((Phase::Retract, relax));
+    plan.submovements.push((Phase::Retract, slow));
+    let rest_s = plan
+        .submovements
+        .iter()
+        .filter(|(ph, _)| *ph == Phase::Retract)
+        .map(|(_, s)| s.end_s())
+        .fold(f64::NEG_INFINITY, f64::max);
+    // ---- Rest: the palm arch settles slowly while the hand lies flat.
+    let mut settle = sub(Profile::Relax);
+    settle.onset_s[col::P_ARCH] = rest_s - rng.range(0.1, 0.4);
+    settle.duration_s[col::P_ARCH] = rng.range(1.0, 2.0);
+    settle.delta[col::P_ARCH] = tail;
+    plan.submovements.push((Phase::Rest, settle));
+
+    let end_s = rest_s + person.rest_after_s * rng.range(0.6, 1.5);
+    plan.truth = PhaseTimes { reach_s: reach_start.max(0.05), grasp_s: contact, retract_s: release, rest_s, end_s };
+    plan
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::protocol::{SynthSetup, TrialSpec};
+
+    fn spec(grasp: u32, object: u32) -> TrialSpec {
+        TrialSpec { setup: SynthSetup::Controlled, subject: 1, trial: 1, object_id: object, grasp_id: grasp, repetition: 1 }
+    }
+
+    #[test]
+    fn profiles_are_smooth_monotone_and_end_at_one() {
+        let mut prev = 0.0;
+        for i in 0..=100 {
+            let t = i as f64 / 100.0;
+            let (a, b) = (min_jerk(t), relax_profile(t));
+            assert!(a >= prev - 1e-12 && (0.0..=1.0).contains(&b));
+            prev = a;
+        }
+        assert_eq!((min_jerk(0.0), min_jerk(1.0), relax_profile(1.0)), (0.0, 1.0, 1.0));
+        assert!((min_jerk(0.5) - 0.5).abs() < 1e-12);
+        assert!(relax_profile(0.5) > 0.8, "relaxation is front-loaded");
+    }
+
+    #[test]
+    fn phases_are_ordered_and_reach_ends_in_the_grasp_posture() {
+        let person = Person::new(4, 1);
+        for k in 0..50 {
+            let mut rng = Rng::new(k);
+            let plan = plan_motion(&spec(11, 1), &person, 4, &mut rng);
+            let t = plan.truth;
+            assert!(0.0 < t.reach_s && t.reach_s < t.grasp_s && t.grasp_s < t.retract_s && t.retract_s < t.rest_s && t.rest_s < t.end_s, "{t:?}");
+            let reach = t.grasp_s - t.reach_s;
+            assert!((0.5..2.5).contains(&reach), "reach {reach}");
+            // At grasp onset the fingers are closed on the ball (PIPs well flexed) …
+            let g = plan.posture_at(t.grasp_s);
+            assert!(g[col::M_PIPJ] < person.rest_rad[col::M_PIPJ] - 0.6, "{g:?}");
+            // … and at the end the hand is back near rest.
+            let r = plan.posture_at(t.end_s + 5.0);
+            for c in 0..N_SENSORS {
+                assert!((r[c] - person.rest_rad[c]).abs() < 0.25, "column {c}");
+            }
+        }
+    }
+
+    #[test]
+    fn reach_over_opens_beyond_rest_for_a_ball() {
+        let person = Person { overopen: 1.2, ..Person::new(4, 1) };
+        let mut rng = Rng::new(3);
+        let plan = plan_motion(&spec(11, 1), &person, 4, &mut rng);
+        assert!(plan.overopens);
+        let t = plan.truth;
+        let most_open = (0..100)
+            .map(|i| plan.posture_at(t.reach_s + (t.grasp_s - t.reach_s) * i as f64 / 100.0)[col::M_MCPJ])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert!(most_open > plan.start[col::M_MCPJ] + 0.2, "{most_open}");
+    }
+}
