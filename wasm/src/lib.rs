@@ -26,5 +26,6 @@ pub mod neighbours;
 pub mod pipeline;
 pub mod raster;
 pub mod segment;
+pub mod speed_baseline;
 pub mod sssm;
 pub mod synth;

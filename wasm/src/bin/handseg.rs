@@ -13,6 +13,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 #[path = "handseg/segment_cli.rs"]
 mod segment_cli;
+#[path = "handseg/synth_cli.rs"]
+mod synth_cli;
 
 #[path = "handseg/cluster_cli.rs"]
 mod cluster_cli;
@@ -49,7 +51,13 @@ fn usage() -> String {
          segment TRIAL.txt          segments (rests, grasps) and cuts (paper §4)\n  \
          evaluate TRIAL.txt…        measures against the annotations beside the trials (paper §6.2)\n  \
          bench TRIAL.txt…           per-stage timings and peak heap on long trials made from these\n                             \
-         [--frames 300,1000,10000,100000] [--search kd-tree,brute-force,band] [--max-full-frames N] [--repeat K]\n\n\
+         [--frames 300,1000,10000,100000] [--search kd-tree,brute-force,band] [--max-full-frames N] [--repeat K]\n  \
+         generate --out DIR [--subjects N] [--setup controlled|uncontrolled|both] [--seed S] [--demo]\n                             \
+         synthetic GraspDB14 trials with _annot.txt (default: 10 people, both, seed 1;\n                             \
+         --demo: the small subset the app loads on first start)\n  \
+         synth-stats REAL_DIR GEN_DIR [--max N]\n                             \
+         generated vs real trials side by side: ranges, steps, speeds, phases, sampling,\n                             \
+         and the paper §6.2 measures of the speed baseline and the paper's method\n\n\
          segmentation options (segment, evaluate, bench):\n{}\n\
          clustering:\n{}",
         segment_cli::OPTIONS_HELP,
@@ -124,6 +132,8 @@ fn main() -> ExitCode {
             &|| PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed),
         )
         .map(|()| ExitCode::SUCCESS),
+        Some("generate") => synth_cli::generate(rest),
+        Some("synth-stats") => synth_cli::synth_stats(rest),
         Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
     };
     match result {

@@ -2,23 +2,24 @@
 //! generator's exact switch points.
 //!
 //! A person watching the hand marks a phase change where the change *looks* begun or
-//! done. We model that with the share of the phase's planned movement that is visible:
-//! the weighted joint displacement of the phase's submovements completed so far (finger
-//! flexion and thumb weigh 1, spread 0.5, palm arch and wrist 0.3). The annotator marks
-//! - the reach start when 3–12 % of the reach is done (motion is visible a little after
-//!   it starts: in the real `01_11_ex03` the thumb moves from frame 8, the annotation
-//!   says 25),
-//! - the grasp start when 90–99 % of the reach is done (the hand looks closed before the
-//!   last degrees and the squeeze),
-//! - the grasp end when 2–10 % of the retract is done,
-//! - the final rest when 85–97 % of the retract is done (the slow tail and the settling of
-//!   the palm go unnoticed),
+//! done. We model what is visible per submovement: the share of its weighted joint
+//! displacement done so far (finger flexion and thumb weigh 1, spread 0.5, palm arch and
+//! wrist 0.3). The annotator marks
+//! - the reach start when some reach movement is 5–20 % done (motion is visible a little
+//!   after it starts: in the real `01_11_ex03` the thumb moves from frame 8, the
+//!   annotation says 25),
+//! - the grasp start when every watched reach movement is 85–97 % done (the hand looks
+//!   closed before the last degrees and the squeeze),
+//! - the grasp end when some retract movement is 3–12 % done,
+//! - the final rest when every watched retract movement is 85–97 % done (the slow return
+//!   of the thumb and the settling of the palm are not watched: in the real trial TI-AA
+//!   and P-Arch still move after the annotated rest start),
 //!
 //! each then moved by a normally distributed error of sd 1.5 frames (hand placement of a
 //! cursor). Labels are the real file's: `.rest`, `reach-overopen-closing` (or
 //! `reach-closing` when the hand does not open beyond rest), `.grasp`,
 //! `retract-opening`, `.rest`.
-use super::motion::{MotionPlan, Phase, Profile};
+use super::motion::{MotionPlan, Phase, Submovement};
 use super::postures::col;
 use super::rng::Rng;
 use crate::graspdb14::{AnnotatedInterval, Annotation, N_SENSORS};
@@ -32,39 +33,49 @@ fn visibility(c: usize) -> f64 {
     }
 }
 
-/// Share (0…1) of `phase`'s planned visible movement done at time `t_s`.
-pub fn visible_progress(plan: &MotionPlan, phase: Phase, t_s: f64) -> f64 {
+/// Share (0…1) of submovement `s`'s visible displacement done at time `t_s` (1 for a
+/// submovement that moves nothing).
+pub fn visible_progress(s: &Submovement, t_s: f64) -> f64 {
     let (mut done, mut total) = (0.0, 0.0);
-    for (ph, s) in &plan.submovements {
-        if *ph != phase {
-            continue;
-        }
-        for c in 0..N_SENSORS {
-            let w = visibility(c) * s.delta[c].abs();
-            if w == 0.0 {
-                continue;
-            }
-            let tau = (t_s - s.onset_s[c]) / s.duration_s[c];
-            let prog = match s.profile {
-                Profile::MinJerk => super::motion::min_jerk(tau),
-                Profile::Relax => super::motion::relax_profile(tau),
-            };
-            done += w * prog;
+    for c in 0..N_SENSORS {
+        let w = visibility(c) * s.delta[c].abs();
+        if w > 0.0 {
+            done += w * s.progress(c, t_s);
             total += w;
         }
     }
     if total > 0.0 {
         done / total
     } else {
-        0.0
+        1.0
     }
 }
 
-/// First frame whose sample time reaches `share` of `phase` (the last frame if never).
-fn frame_at_share(plan: &MotionPlan, phase: Phase, share: f64, sample_s: &[f64]) -> usize {
+/// When the annotator sees a phase begin (`Begun`: some movement of the phase this far
+/// done) or finish (`Done`: every watched movement this far done).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Seen {
+    Begun,
+    Done,
+}
+
+/// First frame at which `phase` looks `seen` at `share` (the last frame if never).
+fn frame_seen(plan: &MotionPlan, phase: Phase, seen: Seen, share: f64, sample_s: &[f64]) -> usize {
+    let subs: Vec<&Submovement> = plan
+        .submovements
+        .iter()
+        .filter(|(ph, s)| *ph == phase && (seen == Seen::Begun || s.watched))
+        .map(|(_, s)| s)
+        .collect();
     sample_s
         .iter()
-        .position(|&t| visible_progress(plan, phase, t) >= share)
+        .position(|&t| {
+            let mut p = subs.iter().map(|s| visible_progress(s, t));
+            match seen {
+                Seen::Begun => p.any(|x| x >= share),
+                Seen::Done => p.all(|x| x >= share),
+            }
+        })
         .unwrap_or(sample_s.len().saturating_sub(1))
 }
 
@@ -97,15 +108,15 @@ fn order_boundaries(mut b: [usize; 4], n: usize) -> [usize; 4] {
 /// The reference annotation of a generated trial with `sample_s` sample times.
 pub fn annotate(plan: &MotionPlan, sample_s: &[f64], rng: &mut Rng) -> Annotation {
     let n = sample_s.len();
-    let shares = [
-        (Phase::Reach, rng.range(0.03, 0.12)),
-        (Phase::Reach, rng.range(0.90, 0.99)),
-        (Phase::Retract, rng.range(0.02, 0.10)),
-        (Phase::Retract, rng.range(0.85, 0.97)),
+    let marks = [
+        (Phase::Reach, Seen::Begun, rng.range(0.05, 0.2)),
+        (Phase::Reach, Seen::Done, rng.range(0.85, 0.97)),
+        (Phase::Retract, Seen::Begun, rng.range(0.03, 0.12)),
+        (Phase::Retract, Seen::Done, rng.range(0.85, 0.97)),
     ];
     let mut b = [0usize; 4];
-    for (slot, &(phase, share)) in b.iter_mut().zip(shares.iter()) {
-        let f = frame_at_share(plan, phase, share, sample_s) as i64 + rng.gauss(0.0, 1.5).round() as i64;
+    for (slot, &(phase, seen, share)) in b.iter_mut().zip(marks.iter()) {
+        let f = frame_seen(plan, phase, seen, share, sample_s) as i64 + rng.gauss(0.0, 1.5).round() as i64;
         *slot = f.clamp(0, n as i64) as usize;
     }
     let b = order_boundaries(b, n);

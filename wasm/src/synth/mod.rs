@@ -21,6 +21,7 @@ pub mod postures;
 pub mod protocol;
 pub mod rng;
 pub mod sensor;
+pub mod stats;
 
 use crate::graspdb14::{self, Annotation, AngleUnits, RecordingStart, Trial};
 use person::Person;
@@ -150,6 +151,19 @@ impl SynthTrial {
     }
 }
 
+/// The generator's boundaries from an annotation text written by
+/// [`SynthTrial::annotation_text`]: first frames (0-based) of reach, grasp, retract and the
+/// final rest; `None` for other annotations (real ones).
+pub fn truth_from_annotation_text(text: &str) -> Option<[usize; 4]> {
+    let line = text.lines().find(|l| l.starts_with("# synthetic"))?;
+    let (_, tail) = line.split_once("generator switches at frames")?;
+    let v: Vec<usize> = tail.split_whitespace().filter_map(|w| w.parse().ok()).collect();
+    match v[..] {
+        [a, b, c, d] if a >= 1 => Some([a - 1, b - 1, c - 1, d - 1]),
+        _ => None,
+    }
+}
+
 /// Seconds from one person's session start to trial `spec`'s start (deterministic from
 /// the plan alone, so trials can be generated in any order).
 fn trial_offset_s(spec: &TrialSpec, rng: &mut Rng) -> f64 {
@@ -273,6 +287,7 @@ mod tests {
             assert_eq!(&labels[2..], &[".grasp", "retract-opening", ".rest"]);
             let back = graspdb14::parse_annotation(&t.annotation_name(), &t.annotation_text(), Some(t.trial.n_frames())).unwrap();
             assert_eq!(back, t.annotation);
+            assert_eq!(truth_from_annotation_text(&t.annotation_text()), Some(t.truth_frames));
         }
     }
 }

@@ -5,8 +5,8 @@
 //! each moves some columns by a delta along a minimum-jerk profile
 //! `s(τ) = 10τ³ − 15τ⁴ + 6τ⁵`, giving the bell-shaped velocity of human reaching;
 //! overlapping submovements give the double-peaked speed of opening-then-closing seen in
-//! the real `01_11_ex03` reach. Relaxations use a skewed profile `s(1 − (1 − τ)²)` (fast
-//! start, long tail), like the slow return of thumb and palm arch in the real retracts.
+//! the real `01_11_ex03` reach. The palm's final settling in the rest uses a skewed
+//! profile `s(1 − (1 − τ)²)` (fast start, long tail), like the real P-Arch after a retract.
 //! Each column has its own onset and duration (the thumb leads, the little finger lags,
 //! PIPs follow MCPs), so the hand never moves as one block.
 //!
@@ -59,6 +59,9 @@ pub struct Submovement {
     pub delta: Posture,
     /// Position profile.
     pub profile: Profile,
+    /// Whether an annotator waits for this movement to end before marking the next phase
+    /// (false for the slow thumb return and the palm's settling, which go unnoticed).
+    pub watched: bool,
 }
 
 impl Submovement {
@@ -79,7 +82,7 @@ impl Submovement {
     }
 
     /// Fraction of the movement done in column `c` at time `t_s`.
-    fn progress(&self, c: usize, t_s: f64) -> f64 {
+    pub fn progress(&self, c: usize, t_s: f64) -> f64 {
         let tau = (t_s - self.onset_s[c]) / self.duration_s[c];
         match self.profile {
             Profile::MinJerk => min_jerk(tau),
@@ -167,7 +170,7 @@ const THROUGH_COLUMNS: [usize; 8] =
     [col::T_TMCJ, col::T_MCPJ, col::T_IPJ, col::TI_AA, col::P_ARCH, col::MI_AA, col::RM_AA, col::LR_AA];
 
 fn sub(profile: Profile) -> Submovement {
-    Submovement { onset_s: [0.0; N_SENSORS], duration_s: [1.0; N_SENSORS], delta: [0.0; N_SENSORS], profile }
+    Submovement { onset_s: [0.0; N_SENSORS], duration_s: [1.0; N_SENSORS], delta: [0.0; N_SENSORS], profile, watched: true }
 }
 
 /// The grasp posture person `p` adopts for `feix_id` in this trial: their rest plus the
@@ -176,9 +179,12 @@ fn grasp_target(person: &Person, feix_id: u32, seed: u64, rng: &mut Rng) -> Post
     let mut d = postures::grasp_posture_delta(feix_id).unwrap_or([0.0; 18]);
     let mut style = Rng::for_keys(seed, &[0x4752_4153, u64::from(person.subject), u64::from(feix_id)]);
     for (i, x) in d.iter_mut().enumerate() {
-        let spread = (12..15).contains(&i);
-        let sd_person = if spread { 3.0 } else { 4.0 };
-        let sd_trial = if spread { 1.5 } else { 2.5 };
+        // Spread and wrist vary less between repetitions than flexion.
+        let (sd_person, sd_trial) = match i {
+            12..=14 => (3.0, 1.5),
+            16 | 17 => (1.5, 1.0),
+            _ => (4.0, 2.5),
+        };
         *x += style.gauss(0.0, sd_person) + rng.gauss(0.0, sd_trial);
     }
     let mut delta = postures::delta_rad(&d, 1.0);
@@ -222,11 +228,14 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
     };
 
     // ---- Reach: open (pre-shape, over-open) then close; thumb and palm move through.
-    let t_reach = person.rest_before_s * rng.range(0.6, 1.5);
-    let t_open = 0.42 * rng.range(0.8, 1.2) * (0.6 + 0.4 * aperture) / speed;
-    let t_close = 0.45 * rng.range(0.8, 1.25) / speed;
+    // The arm carries the hand to the object: the fingers open early, stay open on the
+    // way and close at the end (real 01_11_ex03: open frames 18–36, closing 54–80).
+    let t_reach = person.rest_before_s * rng.range(0.7, 1.4);
+    let reach_len = rng.range(0.85, 1.25) * (0.8 + 0.2 * aperture) / speed;
+    let t_open = reach_len * rng.range(0.35, 0.5);
+    let t_close = reach_len * rng.range(0.2, 0.32);
     let hesitation = if rng.chance(person.hesitation_p) { rng.range(0.15, 0.45) } else { 0.0 };
-    let close_at = t_reach + t_open * rng.range(0.55, 0.9) + hesitation;
+    let close_at = t_reach + reach_len - t_close + hesitation;
     let hyper = 0.45 * person.overopen * aperture * rng.range(0.7, 1.3);
     plan.overopens = hyper > 0.12;
 
@@ -248,18 +257,17 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         }
     }
     let mut through = sub(Profile::MinJerk);
-    let reach_len = close_at + t_close - t_reach;
+    let through_len = close_at + t_close - t_reach;
     for c in THROUGH_COLUMNS {
         through.onset_s[c] = t_reach - rng.range(0.0, 0.06);
-        through.duration_s[c] = reach_len * rng.range(0.85, 1.05);
-        // Fingers spread a little more than the grasp needs while the hand is open.
+        through.duration_s[c] = through_len * rng.range(0.85, 1.05);
         through.delta[c] = grasp[c] - start[c];
     }
     let mut reach_wrist = sub(Profile::MinJerk);
     for c in [col::W_FE, col::W_AA] {
         reach_wrist.onset_s[c] = t_reach + rng.range(0.0, 0.1);
-        reach_wrist.duration_s[c] = reach_len * rng.range(0.6, 1.0);
-        reach_wrist.delta[c] = (grasp[c] - start[c]) + rng.gauss(0.0, 0.03);
+        reach_wrist.duration_s[c] = through_len * rng.range(0.6, 1.0);
+        reach_wrist.delta[c] = (grasp[c] - start[c]) + rng.gauss(0.0, 0.02);
     }
     plan.submovements.push((Phase::Reach, open));
     plan.submovements.push((Phase::Reach, close));
@@ -293,7 +301,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
     // ---- Grasp: squeeze, wrist transport, in-hand adjustments, maybe a regrasp.
     let mut hold = person.hold_s * rng.range(0.75, 1.3) / speed.sqrt();
     if uncontrolled {
-        hold *= rng.range(1.0, 1.5);
+        hold *= rng.range(0.9, 1.3);
     }
     let mut squeeze = sub(Profile::MinJerk);
     let tighten = rng.range(0.01, 0.06);
@@ -330,7 +338,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
     }
     let release = contact + hold;
     // Wrist during transport: lift and carry, then put down.
-    let (fe, aa) = (rng.gauss(0.0, 0.07), rng.gauss(0.0, 0.05));
+    let (fe, aa) = (rng.gauss(0.0, 0.05), rng.gauss(0.0, 0.04));
     let back = rng.range(0.5, 1.0);
     for (at, k, len) in [(contact + rng.range(0.05, 0.2), 1.0, 0.45), (contact + hold * 0.5, -back, 0.4)] {
         let mut w = sub(Profile::MinJerk);
@@ -359,13 +367,13 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
 
     // ---- Retract: fingers open (partly beyond rest), then relax; thumb and palm relax slowly.
     let now = plan.final_posture();
-    let t_ro = 0.5 * rng.range(0.8, 1.3) / speed;
+    let t_ro = 0.9 * rng.range(0.8, 1.3) / speed;
     let hyper2 = hyper * rng.range(0.3, 0.8);
     let pause = if rng.chance(0.1) { rng.range(0.1, 0.3) } else { 0.0 };
-    let relax_at = release + t_ro * rng.range(0.5, 0.8) + pause;
-    let relax_len = rng.range(0.7, 1.3) / speed;
+    let relax_at = release + t_ro * rng.range(0.7, 1.0) + pause;
+    let relax_len = rng.range(0.6, 1.1) / speed;
     let mut ropen = sub(Profile::MinJerk);
-    let mut relax = sub(Profile::Relax);
+    let mut relax = sub(Profile::MinJerk);
     for f in 0..4 {
         let lag = FINGER_LAG_S[f] * rng.range(0.5, 1.5);
         let (m, p) = (col::MCP[f], col::PIP[f]);
@@ -380,26 +388,27 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
             relax.delta[c] = rest_end[c] - target;
         }
     }
+    // Thumb, palm and spread return slowly and late (real 01_11_ex03: T-TMCJ and TI-AA
+    // take ~80 frames, still moving when the fingers are back).
     let tail = rng.range(0.02, 0.1);
-    let mut slow = sub(Profile::Relax);
-    let slow_len = rng.range(1.0, 1.7) / speed;
+    let mut slow = sub(Profile::MinJerk);
+    slow.watched = false;
+    let slow_len = rng.range(1.2, 2.0) / speed;
     for c in THROUGH_COLUMNS.iter().copied().chain([col::W_FE, col::W_AA]) {
-        slow.onset_s[c] = release + rng.range(0.0, 0.1);
+        slow.onset_s[c] = release + rng.range(0.05, 0.3);
         slow.duration_s[c] = slow_len * rng.range(0.85, 1.1);
         let target = if c == col::P_ARCH { rest_end[c] - tail } else { rest_end[c] };
         slow.delta[c] = target - now[c];
     }
+    // The retract ends when the fingers are back; thumb and palm may still be settling
+    // (the slow relaxation to the flat hand belongs to the rest).
+    let rest_s = ropen.end_s().max(relax.end_s());
     plan.submovements.push((Phase::Retract, ropen));
     plan.submovements.push((Phase::Retract, relax));
     plan.submovements.push((Phase::Retract, slow));
-    let rest_s = plan
-        .submovements
-        .iter()
-        .filter(|(ph, _)| *ph == Phase::Retract)
-        .map(|(_, s)| s.end_s())
-        .fold(f64::NEG_INFINITY, f64::max);
     // ---- Rest: the palm arch settles slowly while the hand lies flat.
     let mut settle = sub(Profile::Relax);
+    settle.watched = false;
     settle.onset_s[col::P_ARCH] = rest_s - rng.range(0.1, 0.4);
     settle.duration_s[col::P_ARCH] = rng.range(1.0, 2.0);
     settle.delta[col::P_ARCH] = tail;

@@ -63,8 +63,8 @@ impl Person {
             overopen: rng.range(0.4, 1.5),
             hesitation_p: rng.range(0.05, 0.3),
             hold_s: rng.range(1.0, 1.6),
-            rest_before_s: rng.range(0.3, 0.8),
-            rest_after_s: rng.range(0.5, 1.1),
+            rest_before_s: rng.range(0.15, 0.45),
+            rest_after_s: rng.range(0.5, 1.0),
             date: (2014, month, day),
             session_start_s: rng.range(7.5 * 3600.0, 13.0 * 3600.0),
         }

@@ -322,6 +322,70 @@ mod tests {
         assert!((s[col::T_TMCJ] + 1.85).abs() < 0.2);
     }
 
+    /// Joint positions (mm) of a posture on the database skeleton, wrist fixed.
+    fn joints(p: &Posture) -> Vec<[f64; 3]> {
+        use crate::hand_model::{HandModel, WristMode, N_JOINTS};
+        let mut out = vec![0.0; N_JOINTS * 3];
+        HandModel::graspdb14_default().joint_positions_mm(p, WristMode::FixedRoot, &mut out);
+        out.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()
+    }
+
+    fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+        ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+    }
+
+    /// Distance of point `p` from the segment `a`–`b`.
+    fn seg_dist(p: [f64; 3], a: [f64; 3], b: [f64; 3]) -> f64 {
+        let ab = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let ap = [p[0] - a[0], p[1] - a[1], p[2] - a[2]];
+        let t = ((ab[0] * ap[0] + ab[1] * ap[1] + ab[2] * ap[2]) / (ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2])).clamp(0.0, 1.0);
+        dist(p, [a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]])
+    }
+
+    // Skeleton joints (hand_model::JOINT_NAMES order).
+    const TH_TIP: usize = 4;
+    const IF_MCP: usize = 6;
+    const IF_PIP: usize = 7;
+    const IF_DIP: usize = 8;
+    const IF_TIP: usize = 9;
+    const TIPS: [usize; 4] = [9, 14, 19, 24];
+
+    #[test]
+    fn grasps_look_like_their_type_on_the_skeleton() {
+        // Pinches and tripods: the thumb tip meets the index tip.
+        for g in [6, 7, 8, 9, 14, 20] {
+            let j = joints(&canonical_grasp(g).unwrap());
+            let d = dist(j[TH_TIP], j[IF_TIP]);
+            assert!(d < 35.0, "grasp {g}: thumb–index tips {d:.1} mm");
+        }
+        // Lateral pinch: the thumb tip on the side of the index's middle phalanx.
+        let j = joints(&canonical_grasp(16).unwrap());
+        let d = seg_dist(j[TH_TIP], j[IF_PIP], j[IF_DIP]);
+        assert!(d < 15.0, "lateral: thumb tip {d:.1} mm from the index middle phalanx");
+        // Power grasps curl the fingers under the palm (tips well below z = 0) …
+        for g in [1, 2, 3, 4, 10, 11, 15, 31] {
+            let j = joints(&canonical_grasp(g).unwrap());
+            let z = TIPS.iter().map(|&t| j[t][2]).sum::<f64>() / 4.0;
+            assert!(z < -35.0, "grasp {g}: mean fingertip z {z:.1} mm");
+        }
+        // … while the extension grasps keep the index straight beyond its MCP.
+        let rest = joints(&{
+            let mut r = REST_MEAN_RAD;
+            complete(&mut r);
+            r
+        });
+        let straight = dist(rest[IF_MCP], rest[IF_TIP]);
+        for g in [17, 18, 22, 30] {
+            let j = joints(&canonical_grasp(g).unwrap());
+            let d = dist(j[IF_MCP], j[IF_TIP]);
+            assert!(d > 0.97 * straight, "grasp {g}: index MCP–tip {d:.1} of {straight:.1} mm");
+        }
+        // The flat hand lies flat: fingertips within 30 mm of the palm plane.
+        for &t in &TIPS {
+            assert!(rest[t][2].abs() < 30.0, "rest tip {t}: z {:.1}", rest[t][2]);
+        }
+    }
+
     #[test]
     fn derived_columns_follow_the_database_rules() {
         // A real row of 01_11_ex03-rad-004-grasp-su04 (frame 1).

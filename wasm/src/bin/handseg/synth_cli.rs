@@ -1,0 +1,242 @@
+//! `handseg generate` and `handseg synth-stats` (issue 4): the synthetic database on disk,
+//! and its statistics side by side with the real trials.
+use super::{read_text, usage, Args};
+use handseg::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Annotation, Setup, Trial};
+use std::process::ExitCode;
+
+/// `handseg generate --out DIR [--subjects N] [--setup …] [--seed S] [--demo]`: writes a
+/// synthetic database (issue 4) — trial files with the database's names and an
+/// `_annot.txt` beside each — and prints trials, frames, bytes and seconds.
+pub fn generate(raw: &[String]) -> Result<ExitCode, String> {
+    use handseg::synth::{self, SetupChoice, SynthConfig};
+    let args = Args::parse(raw, &["out", "subjects", "setup", "seed"])?;
+    args.only(&["out", "subjects", "setup", "seed", "demo"])?;
+    let out = args.options.get("out").ok_or_else(|| format!("generate needs --out DIR\n{}", usage()))?;
+    let number = |key: &str, default: u64| -> Result<u64, String> {
+        args.options.get(key).map_or(Ok(default), |v| v.parse().map_err(|_| format!("--{key} '{v}' is not a whole number")))
+    };
+    let seed = number("seed", 1)?;
+    let subjects = number("subjects", 10)?;
+    if !(1..=99).contains(&subjects) {
+        return Err(format!("--subjects {subjects}: the file names hold 1…99 subjects"));
+    }
+    let setup = match args.options.get("setup").map(String::as_str) {
+        None | Some("both") => SetupChoice::Both,
+        Some("controlled") => SetupChoice::Controlled,
+        Some("uncontrolled") => SetupChoice::Uncontrolled,
+        Some(other) => return Err(format!("--setup '{other}': use controlled, uncontrolled or both")),
+    };
+    let demo = args.flag("demo");
+    if demo && (args.options.contains_key("subjects") || args.options.contains_key("setup")) {
+        return Err("--demo fixes the subjects and set-ups; give only --out and --seed".to_string());
+    }
+    let plan = if demo {
+        synth::demo_plan(seed)
+    } else {
+        synth::plan_database(&SynthConfig { subjects: subjects as u32, setup, seed })
+    };
+    std::fs::create_dir_all(out).map_err(|e| format!("{out}: cannot create: {e}"))?;
+    let started = std::time::Instant::now();
+    let (mut frames, mut bytes) = (0usize, 0usize);
+    for k in 0..plan.len() {
+        let Some(t) = synth::generate_trial(&plan, k) else {
+            return Err(format!("trial {k} could not be generated"));
+        };
+        let annot = t.annotation_text();
+        for (name, text) in [(t.trial.name.as_str(), t.trial_text.as_str()), (t.annotation_name().as_str(), annot.as_str())] {
+            let path = std::path::Path::new(out).join(name);
+            std::fs::write(&path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+            bytes += text.len();
+        }
+        frames += t.trial.n_frames();
+    }
+    println!(
+        "generated {} trials ({} frames, {:.1} min at 60 Hz) with annotations in {out}: {} bytes, {:.1} s (seed {seed})",
+        plan.len(),
+        frames,
+        frames as f64 / 3600.0,
+        bytes,
+        started.elapsed().as_secs_f64()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A transport trial read from a directory, with its annotation text if any.
+struct LoadedTrial {
+    trial: Trial,
+    annotation: Option<(Annotation, String)>,
+}
+
+/// Reads the transport trials (ex01, ex03) of `dir` in name order, at most `max` of them
+/// spread evenly over the sorted names.
+fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{dir}: cannot list: {e}"))?
+        .filter_map(|e| e.ok().and_then(|e| e.file_name().into_string().ok()))
+        .filter(|n| n.ends_with(".txt") && !n.ends_with("_annot.txt"))
+        .filter(|n| matches!(handseg::graspdb14::parse_file_name(n).setup, Setup::Uncontrolled | Setup::Controlled))
+        .collect();
+    names.sort();
+    let stride = names.len().div_ceil(max.max(1)).max(1);
+    let mut out = Vec::new();
+    for name in names.iter().step_by(stride) {
+        let path = std::path::Path::new(dir).join(name);
+        let path = path.to_string_lossy().to_string();
+        let trial = read_text(&path).and_then(|t| parse_trial(name, &t)).map_err(|e| e.to_string())?;
+        let annot_path = annotation_file_name(&path);
+        let annotation = if std::path::Path::new(&annot_path).is_file() {
+            let text = read_text(&annot_path).map_err(|e| e.to_string())?;
+            let a = parse_annotation(&annot_path, &text, Some(trial.n_frames())).map_err(|e| e.to_string())?;
+            Some((a, text))
+        } else {
+            None
+        };
+        out.push(LoadedTrial { trial, annotation });
+    }
+    Ok(out)
+}
+
+/// `handseg synth-stats REAL_DIR GEN_DIR [--max N]`: statistics of real and generated
+/// transport trials side by side, then the speed-threshold baseline's paper §6.2 measures
+/// on the annotated trials of each (issue 4, point 4).
+pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
+    use handseg::hand_model::HandModel;
+    use handseg::interval::Interval;
+    use handseg::metrics::{score_trial, summarise, MeanStd, OverlapReading, TrialScores};
+    use handseg::pipeline::{segment_trial, Method, Params};
+    use handseg::speed_baseline::{segment_by_speed, SpeedParams};
+    use handseg::synth::stats::{median, set_stats, CHANGE_CLASSES, SPEED_PERCENTILES};
+    let args = Args::parse(raw, &["max"])?;
+    args.only(&["max"])?;
+    let [real_dir, gen_dir] = &args.positional[..] else {
+        return Err(format!("synth-stats needs REAL_DIR and GEN_DIR\n{}", usage()));
+    };
+    let max: usize = match args.options.get("max") {
+        Some(v) => v.parse().map_err(|_| format!("--max '{v}' is not a whole number"))?,
+        None => 400,
+    };
+    let real = load_transports(real_dir, usize::MAX)?;
+    let generated = load_transports(gen_dir, max)?;
+    if real.is_empty() || generated.is_empty() {
+        return Err("synth-stats needs transport trials (ex01/ex03) in both directories".to_string());
+    }
+    let model = HandModel::graspdb14_default();
+    let rp: Vec<(&Trial, Option<&Annotation>)> = real.iter().map(|l| (&l.trial, l.annotation.as_ref().map(|a| &a.0))).collect();
+    let gp: Vec<(&Trial, Option<&Annotation>)> = generated.iter().map(|l| (&l.trial, l.annotation.as_ref().map(|a| &a.0))).collect();
+    let r = set_stats(&rp, &model);
+    let g = set_stats(&gp, &model);
+
+    println!("{:<34} {:>24} {:>24}", "", format!("real ({real_dir})"), format!("generated ({gen_dir})"));
+    println!("{:<34} {:>24} {:>24}", "trials / frames", format!("{} / {}", r.trials, r.frames), format!("{} / {}", g.trials, g.frames));
+    println!("{:<34} {:>24.1} {:>24.1}", "frames per trial (mean)", r.frames as f64 / r.trials as f64, g.frames as f64 / g.trials as f64);
+    println!("\nper-sensor range (rad) and steps: grid step / modal change between frames (rad)");
+    println!("  {:<7} {:>17} {:>17}   {:>17} {:>17}", "sensor", "real range", "gen range", "real grid/modal", "gen grid/modal");
+    for c in 0..handseg::graspdb14::N_SENSORS {
+        println!(
+            "  {:<7} {:>8.3}..{:<7.3} {:>8.3}..{:<7.3}   {:>8.5}/{:<8.5} {:>8.5}/{:<8.5}",
+            handseg::graspdb14::SENSOR_NAMES[c],
+            r.range_rad[c].0, r.range_rad[c].1, g.range_rad[c].0, g.range_rad[c].1,
+            r.grid_rad[c], r.modal_change_rad[c], g.grid_rad[c], g.modal_change_rad[c]
+        );
+    }
+    let pct = |v: &[f64]| v.iter().map(|x| format!("{:.2}", x)).collect::<Vec<_>>().join(" ");
+    println!("\nvalue changes of the gridded sensors");
+    println!("{:<34} {:>24.4} {:>24.4}", "on their grid (share)", r.on_grid_share, g.on_grid_share);
+    println!("{:<34} {:>24} {:>24}", format!("change in steps {}", CHANGE_CLASSES.join("/")), pct(&r.change_classes), pct(&g.change_classes));
+    println!("{:<34} {:>24.1} {:>24.1}", "changes per 1000 sensor-frames", r.changes_per_1000, g.changes_per_1000);
+    println!("{:<34} {:>24.2} {:>24.2}", "flicker per 1000 sensor-frames", r.flicker_per_1000, g.flicker_per_1000);
+    println!("{:<34} {:>24.1e} {:>24.1e}", "max DIP-rule error (rad)", r.dip_rule_max_rad, g.dip_rule_max_rad);
+    println!("{:<34} {:>24.1e} {:>24.1e}", "max abduction-rule error (rad)", r.abduction_rule_max_rad, g.abduction_rule_max_rad);
+    let p = SPEED_PERCENTILES.iter().map(|p| format!("{p}")).collect::<Vec<_>>().join("/");
+    let sp = |v: &[f64]| v.iter().map(|x| format!("{:.0}", x)).collect::<Vec<_>>().join(" ");
+    println!("\nfingertip speed (mean of the 5 feature points, 5-frame smoothing), mm/s");
+    println!("{:<34} {:>24} {:>24}", format!("percentiles {p}"), sp(&r.speed_mm_s), sp(&g.speed_mm_s));
+    println!("\nsampling");
+    println!("{:<34} {:>24} {:>24}", "steps 15/16/31/32/other ms", pct(&r.step_ms_shares), pct(&g.step_ms_shares));
+    println!("{:<34} {:>24.2} {:>24.2}", "estimated rate (Hz)", r.rate_hz, g.rate_hz);
+    println!("{:<34} {:>24.2} {:>24.2}", "dropped samples per 1000 frames", r.dropped_per_1000, g.dropped_per_1000);
+    println!("\nannotated phases (frames: median [min, max])");
+    println!("{:<34} {:>24} {:>24}", "annotated trials", r.annotated, g.annotated);
+    for (k, name) in ["rest", "reach", "grasp", "retract", "rest"].iter().enumerate() {
+        let cell = |v: &[usize]| match (v.iter().min(), v.iter().max()) {
+            (Some(a), Some(b)) => format!("{:.0} [{a}, {b}]", median(v)),
+            _ => "-".to_string(),
+        };
+        println!("{:<34} {:>24} {:>24}", format!("  {name}"), cell(&r.phase_frames[k]), cell(&g.phase_frames[k]));
+    }
+
+    // Speed-threshold baseline against the references (paper §6.2 measures).
+    let params = SpeedParams::default();
+    let segments_of = |a: &Annotation| -> Vec<Interval> {
+        a.intervals.iter().filter(|iv| iv.is_segment()).map(|iv| Interval::new(iv.start_frame, iv.end_frame)).collect()
+    };
+    let truth_segments = |b: [usize; 4], n: usize| vec![Interval::new(0, b[0]), Interval::new(b[1], b[2]), Interval::new(b[3], n)];
+    // Segments of one trial by a method: the speed baseline or the paper's pipeline.
+    let speed = |t: &Trial| segment_by_speed(&model, &t.angles_rad, t.rate_hz.max(1.0), &params);
+    let pipeline = |method: Method| {
+        let p = Params::for_method(method);
+        let model = &model;
+        move |t: &Trial| segment_trial(t, model, &p).map(|s| s.segments().to_vec()).unwrap_or_default()
+    };
+    let score = |set: &[LoadedTrial], against_truth: bool, method: &dyn Fn(&Trial) -> Vec<Interval>| -> Vec<TrialScores> {
+        set.iter()
+            .filter_map(|l| {
+                let (a, text) = l.annotation.as_ref()?;
+                let n = l.trial.n_frames();
+                let reference = if against_truth { truth_segments(handseg::synth::truth_from_annotation_text(text)?, n) } else { segments_of(a) };
+                Some(score_trial(&reference, &method(&l.trial), n, OverlapReading::BestIou))
+            })
+            .collect()
+    };
+    let (paper, handseg_method) = (pipeline(Method::Paper), pipeline(Method::Handseg));
+    let annotator_vs_truth: Vec<TrialScores> = generated
+        .iter()
+        .filter_map(|l| {
+            let (a, text) = l.annotation.as_ref()?;
+            let truth = truth_segments(handseg::synth::truth_from_annotation_text(text)?, l.trial.n_frames());
+            Some(score_trial(&truth, &segments_of(a), l.trial.n_frames(), OverlapReading::BestIou))
+        })
+        .collect();
+    let ms = |m: MeanStd| format!("{:.3} ± {:.3}", m.mean, m.std);
+    // Where the simulated annotator puts each boundary relative to the generator's switch.
+    let mut offsets: [Vec<f64>; 4] = Default::default();
+    for l in &generated {
+        let Some((a, text)) = l.annotation.as_ref() else { continue };
+        let (Some(truth), 5) = (handseg::synth::truth_from_annotation_text(text), a.intervals.len()) else { continue };
+        for k in 0..4 {
+            offsets[k].push(a.intervals[k + 1].start_frame as f64 - truth[k] as f64);
+        }
+    }
+    if !offsets[0].is_empty() {
+        println!("\ngenerated annotation minus generator switch (frames, mean ± std)");
+        for (k, name) in ["reach start", "grasp start", "retract start", "rest start"].iter().enumerate() {
+            println!("  {:<32} {:>24}", name, ms(MeanStd::of(&offsets[k])));
+        }
+    }
+    println!(
+        "\npaper §6.2 measures (mean ± std; overlap union over reference intervals, cut localisation in frames)\n\
+         speed-threshold baseline: {:.0}-frame smoothing, {:.0} mm/s, still ≥ {} frames, moving ≥ {} frames;\n\
+         paper method: R = 4.25, B = 4, reprojection (handseg pipeline preset `paper`); handseg: preset `handseg`",
+        params.smooth_frames as f64, params.threshold_mm_s, params.min_still_frames, params.min_moving_frames
+    );
+    println!("  {:<42} {:>7} {:>16} {:>16} {:>16}", "", "trials", "overlap union", "cut localis.", "number of cuts");
+    for (label, scores) in [
+        ("speed baseline vs real annotation", score(&real, false, &speed)),
+        ("speed baseline vs generated annotation", score(&generated, false, &speed)),
+        ("speed baseline vs generator truth", score(&generated, true, &speed)),
+        ("paper method vs real annotation", score(&real, false, &paper)),
+        ("paper method vs generated annotation", score(&generated, false, &paper)),
+        ("paper method vs generator truth", score(&generated, true, &paper)),
+        ("handseg method vs real annotation", score(&real, false, &handseg_method)),
+        ("handseg method vs generated annotation", score(&generated, false, &handseg_method)),
+        ("generated annotation vs generator truth", annotator_vs_truth),
+    ] {
+        if scores.is_empty() {
+            println!("  {label:<42} {:>7}", 0);
+            continue;
+        }
+        let s = summarise(&scores);
+        println!("  {label:<42} {:>7} {:>16} {:>16} {:>16}", scores.len(), ms(s.overlap_union), ms(s.cut_localisation), ms(s.number_of_cuts));
+    }
+    Ok(ExitCode::SUCCESS)
+}
