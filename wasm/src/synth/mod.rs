@@ -96,16 +96,21 @@ pub fn plan_database(config: &SynthConfig) -> DatabasePlan {
 }
 
 /// Uncontrolled transports per person in the demo subset.
-pub const DEMO_UNCONTROLLED: usize = 3;
+pub const DEMO_UNCONTROLLED: usize = 2;
 
-/// The demo subset: subjects 1 and 2, each controlled grasp type once (its first
-/// repetition, 25 trials) and the first [`DEMO_UNCONTROLLED`] uncontrolled transports —
-/// the same trials, bytes and names as in the full database of the same seed.
+/// The demo subset (a few MB): subjects 1 and 2 share the 25 grasp types of Table 1 —
+/// subject 1 the odd positions of the table, subject 2 the even ones — with the first of
+/// the five repetitions each (25 trials), plus each one's first [`DEMO_UNCONTROLLED`]
+/// uncontrolled transports. The trials are byte for byte those of the full database of
+/// the same seed.
 pub fn demo_plan(seed: u64) -> DatabasePlan {
     let mut trials = Vec::new();
-    for subject in 1..=2 {
+    for subject in 1..=2u32 {
         trials.extend(session(seed, subject, SynthSetup::Uncontrolled).into_iter().take(DEMO_UNCONTROLLED));
-        trials.extend(session(seed, subject, SynthSetup::Controlled).into_iter().filter(|t| t.repetition == 1));
+        let mine = |t: &TrialSpec| {
+            protocol::CONTROLLED_GRASPS.iter().position(|g| g.feix_id == t.grasp_id).is_some_and(|i| i % 2 == (subject as usize - 1))
+        };
+        trials.extend(session(seed, subject, SynthSetup::Controlled).into_iter().filter(|t| t.repetition == 1 && mine(t)));
     }
     DatabasePlan { seed, trials }
 }
@@ -244,15 +249,17 @@ mod tests {
     #[test]
     fn demo_is_a_subset_of_the_database() {
         let demo = demo_plan(1);
-        assert_eq!(demo.len(), 2 * (25 + DEMO_UNCONTROLLED));
+        assert_eq!(demo.len(), 25 + 2 * DEMO_UNCONTROLLED);
         let full = plan_database(&SynthConfig { subjects: 2, setup: SetupChoice::Both, seed: 1 });
         for t in &demo.trials {
             assert!(full.trials.contains(t));
         }
-        let mut grasps: Vec<u32> = demo.trials.iter().filter(|t| t.subject == 1 && t.setup == SynthSetup::Controlled).map(|t| t.grasp_id).collect();
+        let mut grasps: Vec<u32> = demo.trials.iter().filter(|t| t.setup == SynthSetup::Controlled).map(|t| t.grasp_id).collect();
+        assert_eq!(grasps.len(), 25);
         grasps.sort_unstable();
         grasps.dedup();
-        assert_eq!(grasps.len(), 25);
+        assert_eq!(grasps.len(), 25, "every grasp type once");
+        assert!(demo.trials.iter().any(|t| t.subject == 2 && t.setup == SynthSetup::Controlled));
     }
 
     #[test]

@@ -273,6 +273,19 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
     plan.submovements.push((Phase::Reach, close));
     plan.submovements.push((Phase::Reach, through));
     plan.submovements.push((Phase::Reach, reach_wrist));
+    // The thumb MCP extends while the hand opens and gives most of it back on closing
+    // (real 01_11_ex03: T-MCPJ 0.39 → 0.66 → 0.60; 01_ex01: −0.12 → 0.47 → 0.28).
+    let thumb_ext = rng.range(0.1, 0.35) * aperture * person.overopen.min(1.0);
+    let mut thumb_open = sub(Profile::MinJerk);
+    thumb_open.onset_s[col::T_MCPJ] = t_reach + rng.range(0.0, 0.05);
+    thumb_open.duration_s[col::T_MCPJ] = t_open * rng.range(0.9, 1.2);
+    thumb_open.delta[col::T_MCPJ] = thumb_ext;
+    let mut thumb_close = sub(Profile::MinJerk);
+    thumb_close.onset_s[col::T_MCPJ] = close_at;
+    thumb_close.duration_s[col::T_MCPJ] = t_close * rng.range(0.9, 1.2);
+    thumb_close.delta[col::T_MCPJ] = -thumb_ext * rng.range(0.3, 1.0);
+    plan.submovements.push((Phase::Reach, thumb_open));
+    plan.submovements.push((Phase::Reach, thumb_close));
     let mut contact = plan
         .submovements
         .iter()

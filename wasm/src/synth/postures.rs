@@ -14,7 +14,9 @@
 //! kinematics of `default.xmlskel`): the power sphere is anchored on the real
 //! `01_11_ex03` grasp phase (thumb rolled ≈ 65° further, fingers spread, MCP ≈ 30°,
 //! PIP ≈ 55°), pinches bring the thumb tip to the index tip, wraps close the fingers,
-//! extension grasps keep PIPs straight. The canonical postures (mean rest + delta) lie
+//! extension grasps keep PIPs straight; thumb adduction stops at 42° beyond rest, where
+//! every real recording's TI-AA saturates (≤ 0.17 rad, even in the calibration stream).
+//! The canonical postures (mean rest + delta) lie
 //! inside the skeleton's joint limits ([`JOINT_LIMITS_RAD`], glove.md §3.3); real
 //! recordings exceed them (su04's T-MCPJ reads +0.39 rad at rest, MCPs hyperextend to
 //! +0.5 rad while the hand opens), and so may the person- and trial-varied synthetic
@@ -132,8 +134,8 @@ pub fn grasp_posture_delta(feix_id: u32) -> Option<GraspDelta> {
     // opp tmcp tip tadd | Imcp Ipip Mmcp Mpip Rmcp Rpip Lmcp Lpip | spI spR spL | arch wfe waa
     let d: GraspDelta = match feix_id {
         1 => [55., 1., 15., 35., 25., 35., 25., 40., 22., 40., 25., 45., -2., -2., -4., 25., 0., 0.], // large diameter
-        2 => [45., -5., 30., 50., 55., 85., 60., 85., 60., 78., 60., 88., -4., -4., -4., 25., 0., 0.], // small diameter
-        3 => [25., -10., 20., 50., 45., 70., 50., 75., 50., 75., 50., 80., -4., -4., -4., 15., 0., 0.], // medium wrap
+        2 => [45., -5., 30., 42., 55., 85., 60., 85., 60., 78., 60., 88., -4., -4., -4., 25., 0., 0.], // small diameter
+        3 => [25., -10., 20., 42., 45., 70., 50., 75., 50., 75., 50., 80., -4., -4., -4., 15., 0., 0.], // medium wrap
         4 => [35., 1., 5., 5., 55., 85., 60., 85., 60., 78., 60., 88., -4., -4., -4., 20., 0., 0.], // abducted thumb
         6 => [66., -7., 3., 21., 44., 46., 40., 25., 40., 30., 40., 35., 0., -2., -4., 25., 0., 0.], // prismatic 4 finger
         7 => [64., -5., 2., 23., 44., 44., 40., 25., 40., 30., 50., 85., 0., -2., -4., 22., 0., 0.], // prismatic 3 finger
@@ -144,8 +146,8 @@ pub fn grasp_posture_delta(feix_id: u32) -> Option<GraspDelta> {
         13 => [60., 1., 20., 40., 30., 40., 30., 40., 30., 45., 30., 50., 8., 18., 26., 30., 0., 0.], // precision sphere
         14 => [64., 1., 24., 38., 35., 44., 35., 50., 45., 78., 45., 85., 2., 0., 0., 25., 0., 0.], // tripod
         15 => [5., -5., 10., 20., 15., 85., 15., 85., 15., 78., 20., 88., -4., -4., -4., 5., 0., 0.], // fixed hook
-        16 => [15., -15., 10., 60., 50., 70., 60., 85., 60., 78., 60., 88., -4., -4., -4., 10., 0., 0.], // lateral
-        17 => [35., -5., 25., 45., 20., 10., 60., 85., 60., 78., 60., 88., -2., -4., -4., 20., 0., 0.], // index finger extension
+        16 => [25., -10., 35., 42., 40., 70., 60., 85., 60., 78., 60., 88., -4., -4., -4., 10., 0., 0.], // lateral
+        17 => [35., -5., 25., 42., 20., 10., 60., 85., 60., 78., 60., 88., -2., -4., -4., 20., 0., 0.], // index finger extension
         18 => [50., 1., 5., 20., 45., 10., 45., 10., 40., 10., 40., 10., 6., 12., 18., 20., 0., 0.], // extension type
         20 => [57., -4., 21., 38., 32., 58., 35., 60., 50., 78., 50., 88., 0., -4., -4., 20., 10., 0.], // writing tripod
         22 => [45., 1., 5., 35., 45., 10., 45., 10., 45., 10., 45., 10., -2., -4., -4., 15., 0., 0.], // parallel extension
@@ -153,9 +155,9 @@ pub fn grasp_posture_delta(feix_id: u32) -> Option<GraspDelta> {
         27 => [60., 1., 20., 40., 30., 45., 30., 45., 30., 50., 45., 80., 4., 12., 4., 28., 0., 0.], // quadpod
         28 => [65., 1., 25., 40., 35., 50., 30., 55., 55., 78., 55., 88., 4., 0., 0., 30., 0., 0.], // sphere 3 finger
         30 => [10., -5., 5., 35., 40., 10., 40., 10., 40., 10., 40., 10., -4., -4., -4., 5., 0., 0.], // palmar
-        31 => [60., 0., 25., 45., 35., 60., 45., 70., 50., 75., 50., 80., 0., -2., -4., 25., 0., 0.], // ring
-        32 => [20., -10., 15., 55., 35., 40., 40., 50., 40., 55., 40., 60., -2., -4., -4., 15., 0., 0.], // ventral
-        33 => [70., -10., 26., 46., 42., 42., 50., 70., 55., 78., 55., 85., 4., 0., 0., 25., 0., 0.], // inferior pincer
+        31 => [60., 0., 25., 42., 35., 60., 45., 70., 50., 75., 50., 80., 0., -2., -4., 25., 0., 0.], // ring
+        32 => [20., -10., 15., 42., 35., 40., 40., 50., 40., 55., 40., 60., -2., -4., -4., 15., 0., 0.], // ventral
+        33 => [70., -10., 26., 42., 42., 42., 50., 70., 55., 78., 55., 85., 4., 0., 0., 25., 0., 0.], // inferior pincer
         _ => return None,
     };
     Some(d)
