@@ -181,7 +181,8 @@ fn grasp_target(person: &Person, feix_id: u32, seed: u64, rng: &mut Rng) -> Post
     for (i, x) in d.iter_mut().enumerate() {
         // Spread and wrist vary less between repetitions than flexion.
         let (sd_person, sd_trial) = match i {
-            12..=14 => (3.0, 1.5),
+            12 => (1.5, 0.8), // the index spreads little in every real recording
+            13 | 14 => (3.0, 1.5),
             16 | 17 => (1.5, 1.0),
             _ => (4.0, 2.5),
         };
