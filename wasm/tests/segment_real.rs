@@ -148,6 +148,22 @@ fn uncontrolled_trials_are_rest_grasp_rest_in_the_hand_frame() {
 }
 
 #[test]
+fn handseg_heals_the_split_grasp_of_04_ex01() {
+    let Some(dir) = real_dir() else {
+        println!("skipped: ../shared/data/graspdb14 not found");
+        return;
+    };
+    // Wrist full: the paper's method splits the mug's grasp at frame 127 (1-based); the
+    // `handseg` preset (inner contours + neighbour merge) finds rest, grasp, rest.
+    let trial = load(&dir, UNCONTROLLED[1]);
+    let model = HandModel::graspdb14_default();
+    let paper = segment_trial(&trial, &model, &Params::for_method(Method::Paper)).unwrap();
+    assert_eq!(paper.segments(), [Interval::new(0, 32), Interval::new(74, 126), Interval::new(126, 143), Interval::new(223, 276)]);
+    let ours = segment_trial(&trial, &model, &Params::for_method(Method::Handseg)).unwrap();
+    assert_eq!(ours.segments(), [Interval::new(0, 32), Interval::new(74, 143), Interval::new(223, 276)]);
+}
+
+#[test]
 fn steps_band_and_lists_give_one_segmentation() {
     let Some(dir) = real_dir() else {
         println!("skipped: ../shared/data/graspdb14 not found");
