@@ -247,3 +247,23 @@ test('a crashed compute worker is replaced, the user is told, and the trial reop
   errors.length = 0;
   errors.push(...unexpected);
 });
+
+test('axe-core finds no serious or critical accessibility problem', async ({ page, url }) => {
+  await openApp(page, url);
+  await page.setInputFiles('input[type=file]', [file('03_ex01-rad-001-grasp-su02.txt', trialText(60)),
+    file('03_ex01-rad-001-grasp-su02_annot.txt', annotText(60)), file('09_ex01-rad-001-grasp-su02.txt', trialText(5, { broken: 2 }))]);
+  await page.locator('section.errors li').first().waitFor();
+  await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
+  const check = async (where) => {
+    const res = await page.evaluate(async () => {
+      const r = await window.axe.run(document, { resultTypes: ['violations'] });
+      return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
+        .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+    });
+    assert(res.length === 0, `${where}:\n      ${res.join('\n      ')}`);
+  };
+  await check('main screen');
+  await page.keyboard.press('?');
+  await page.locator('dialog.help').waitFor();
+  await check('help overlay');
+});

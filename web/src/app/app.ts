@@ -3,6 +3,7 @@
 // computes; this file decides.
 import { demoFiles } from '../demo/demo';
 import { DEFAULT_QUERY, type LibraryQuery, type TrialEntry } from '../model/library';
+import { displayLabel, intervalAt } from '../model/phases';
 import { clampFrame, frameAtTime, nextSpeed } from '../model/timeline-math';
 import type { LibraryStore } from '../store/db';
 import type { ComputeClient } from '../worker/client';
@@ -10,7 +11,7 @@ import type { OpenedTrial, Skeleton, WristMode } from '../worker/protocol';
 import { h } from '../view/dom';
 import { HandView, webgl2Available, type HandSample } from '../view/hand3d';
 import { HelpOverlay } from '../view/help';
-import { LibraryView } from '../view/library-view';
+import { LibraryView, shortName } from '../view/library-view';
 import { ErrorList, Notices } from '../view/messages';
 import { TimelineView } from '../view/timeline';
 import { ingest, type Readers, type TextFile } from './ingest';
@@ -50,6 +51,7 @@ export class App {
   private readonly help = new HelpOverlay();
   private hand: HandView | null = null;
   private readonly viewport: HTMLElement;
+  private readonly hud: HTMLElement;
   private readonly status: HTMLElement;
   private readonly fileInput: HTMLInputElement;
   private readonly wristButtons = new Map<WristMode, HTMLButtonElement>();
@@ -87,7 +89,7 @@ export class App {
     helpButton.addEventListener('click', () => this.help.toggle());
     this.status = h('span', { class: 'status', 'aria-live': 'polite' }, 'starting…');
 
-    const reset = h('button', { type: 'button', 'aria-label': 'Reset camera (R)', title: 'Reset camera (R)' }, 'Reset view');
+    const reset = h('button', { type: 'button', title: 'Reset the camera (R)', 'aria-keyshortcuts': 'R' }, 'Reset view');
     reset.addEventListener('click', () => this.hand?.resetCamera());
     const wristGroup = h('div', { class: 'segmented', role: 'group', 'aria-label': 'Wrist rotations' });
     for (const [mode, label, title] of [['full', 'Full wrist', 'apply wrist flexion and abduction'], ['fixed-root', 'Fixed root', 'skip the wrist rotations']] as const) {
@@ -96,7 +98,9 @@ export class App {
       this.wristButtons.set(mode, b);
       wristGroup.append(b);
     }
+    this.hud = h('div', { class: 'hud', 'aria-hidden': 'true' });
     this.viewport = h('section', { class: 'viewport', 'aria-label': '3D hand view' },
+      this.hud,
       h('div', { class: 'view-tools' }, reset, wristGroup),
       h('div', { class: 'legend', 'aria-hidden': 'true' }, h('span', { class: 'dot feature' }), 'feature points (th-tip, DIPs)'));
 
@@ -317,6 +321,8 @@ export class App {
     this.frameDirty = false;
     const o = this.opened;
     this.hand?.setFrame(o ? o.positionsMm : null, o?.nJoints ?? 0, this.frame);
+    const iv = o ? intervalAt(o.intervals, this.frame) : null;
+    this.hud.textContent = o ? `${shortName(o.name)} · frame ${this.frame + 1}${iv ? ` · ${displayLabel(iv.label)}` : ''}` : '';
   }
 
   /** The frame loop: advances playback, then redraws what changed. */
