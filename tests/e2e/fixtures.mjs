@@ -35,9 +35,13 @@ export function annotText(nFrames) {
   return `# interval annotation\n${labels.map((l, i) => `${c[i] + 1} ${c[i + 1]} ${l}`).join('\n')}\n`;
 }
 
-/** Opens the app and waits until it has started (library read, demo loaded if first start). */
-export async function openApp(page, url) {
-  await page.goto(url);
+/**
+ * Opens the app and waits until it has started (library read, demo loaded on a first
+ * start). Without `demo` it starts with an empty library (`?demo=off`), which keeps the
+ * tests that do not need the demo fast.
+ */
+export async function openApp(page, url, { demo = false } = {}) {
+  await page.goto(demo ? url : `${url}?demo=off`);
   await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
 }
 

@@ -156,33 +156,33 @@ test('drag and drop of several files adds them, pairing the annotation', async (
 test('filter, sort and delete with undo', async ({ page, url }) => {
   await openApp(page, url);
   await page.setInputFiles('input[type=file]', [
-    file('01_ex01-rad-001-grasp-su09.txt', trialText(30)),
-    file('04_ex01-rad-002-grasp-su08.txt', trialText(90)),
+    file('01_ex01-rad-001-grasp-su81.txt', trialText(30)),
+    file('04_ex01-rad-002-grasp-su82.txt', trialText(90)),
   ]);
-  await row(page, '04_ex01-rad-002-grasp-su08.txt').waitFor();
-  await page.fill('input[type=search]', 'mug su08');
+  await row(page, '04_ex01-rad-002-grasp-su82.txt').waitFor();
+  await page.fill('input[type=search]', 'mug su82');
   await page.waitForFunction(() => document.querySelectorAll('table.trials tbody tr').length === 1);
-  assert(await row(page, '04_ex01-rad-002-grasp-su08.txt').count() === 1, 'filter by text');
-  await page.fill('input[type=search]', 'ex01-rad');
+  assert(await row(page, '04_ex01-rad-002-grasp-su82.txt').count() === 1, 'filter by text');
+  await page.fill('input[type=search]', 'grasp-su8');
   await page.click('th button:has-text("Frames")');
   await page.click('th button:has-text("Frames")');
   const ids = await page.locator('table.trials tbody tr').evaluateAll((rs) => rs.map((r) => r.getAttribute('data-id')));
-  assert(ids[0] === '04_ex01-rad-002-grasp-su08.txt' && ids.at(-1) === '01_ex01-rad-001-grasp-su09.txt', `sorted desc ${ids}`);
+  assert(ids[0] === '04_ex01-rad-002-grasp-su82.txt' && ids.at(-1) === '01_ex01-rad-001-grasp-su81.txt', `sorted desc ${ids}`);
   assert(await page.getAttribute('th:has(button:has-text("Frames"))', 'aria-sort') === 'descending', 'aria-sort');
-  await page.click('button[aria-label="Delete 04_ex01-rad-002-grasp-su08.txt"]');
-  await page.waitForFunction(() => !document.querySelector('tr[data-id="04_ex01-rad-002-grasp-su08.txt"]'));
+  await page.click('button[aria-label="Delete 04_ex01-rad-002-grasp-su82.txt"]');
+  await page.waitForFunction(() => !document.querySelector('tr[data-id="04_ex01-rad-002-grasp-su82.txt"]'));
   await page.click('.notices button:has-text("Undo")');
-  await row(page, '04_ex01-rad-002-grasp-su08.txt').waitFor();
-  await page.click('button[aria-label="Delete 01_ex01-rad-001-grasp-su09.txt"]');
-  await page.waitForFunction(() => !document.querySelector('tr[data-id="01_ex01-rad-001-grasp-su09.txt"]'));
+  await row(page, '04_ex01-rad-002-grasp-su82.txt').waitFor();
+  await page.click('button[aria-label="Delete 01_ex01-rad-001-grasp-su81.txt"]');
+  await page.waitForFunction(() => !document.querySelector('tr[data-id="01_ex01-rad-001-grasp-su81.txt"]'));
   await page.reload();
   await page.waitForSelector('body[data-ready="true"]');
-  assert(await row(page, '01_ex01-rad-001-grasp-su09.txt').count() === 0, 'deletion survives a reload');
-  assert(await row(page, '04_ex01-rad-002-grasp-su08.txt').count() === 1, 'undone deletion survives a reload');
+  assert(await row(page, '01_ex01-rad-001-grasp-su81.txt').count() === 0, 'deletion survives a reload');
+  assert(await row(page, '04_ex01-rad-002-grasp-su82.txt').count() === 1, 'undone deletion survives a reload');
 });
 
 test('the demo library is loaded on first start', async ({ page, url }) => {
-  await openApp(page, url);
+  await openApp(page, url, { demo: true });
   const s = await state(page);
   assert(s.trials === demoTrials.length, `demo trials ${s.trials}, expected ${demoTrials.length}`);
   for (const id of demoTrials) assert(await row(page, id).count() === 1, `demo trial ${id} listed`);
@@ -237,11 +237,15 @@ test('a crashed compute worker is replaced, the user is told, and the trial reop
   await page.waitForFunction(() => window.__handseg.state().workerRestarts === 1);
   await page.locator('.notice.warn').waitFor();
   assert(/restarted/.test(await page.locator('.notice.warn').innerText()), 'the user is told');
-  // The new worker answers: the open trial was re-sent, and new files still parse.
+  // The new worker holds the re-sent trial (a wrist-mode change needs it) and parses new files.
+  await page.evaluate(() => window.__handseg.seek(25)); // mid-trial the wrist is bent
+  const before = await page.evaluate(() => window.__handseg.sample().featurePixels);
+  await page.click('button:has-text("Fixed root")');
+  await page.waitForFunction((b) => window.__handseg.sample().featurePixels !== b, before);
+  assert(await page.locator('section.errors').isHidden(), 'no error after the restart');
   await page.setInputFiles('input[type=file]', [file('06_ex01-rad-002-grasp-su02.txt', trialText(20))]);
   await row(page, '06_ex01-rad-002-grasp-su02.txt').waitFor();
-  const s = await state(page);
-  assert(s.selectedId === '03_ex01-rad-001-grasp-su02.txt' && s.nFrames === 50, `trial still open ${JSON.stringify(s)}`);
+  await page.waitForFunction(() => window.__handseg.state().nFrames === 20);
   // The simulated crash itself is the only console error allowed here.
   const unexpected = errors.filter((e) => !/simulated crash/.test(e));
   errors.length = 0;

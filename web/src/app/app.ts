@@ -14,7 +14,7 @@ import { HelpOverlay } from '../view/help';
 import { LibraryView, shortName } from '../view/library-view';
 import { ErrorList, Notices } from '../view/messages';
 import { TimelineView } from '../view/timeline';
-import { ingest, type Readers, type TextFile } from './ingest';
+import { ingest, toReaderError, type Readers, type TextFile } from './ingest';
 import { actionFor, isTypingTarget, type Action } from './keymap';
 
 /** Files larger than this are refused before reading (the core's reader limit is 64 MiB). */
@@ -126,7 +126,9 @@ export class App {
     this.createHand(hello.skeleton);
     requestAnimationFrame((t) => this.tick(t));
     await this.refresh();
-    if (this.entries.length === 0 && !(await this.store.setting<boolean>('demoSeeded'))) await this.loadDemo(false);
+    // `?demo=off` starts with an empty library (the end-to-end tests use it to stay fast).
+    const demoOff = new URLSearchParams(location.search).get('demo') === 'off';
+    if (!demoOff && this.entries.length === 0 && !(await this.store.setting<boolean>('demoSeeded'))) await this.loadDemo(false);
     const last = await this.store.setting<string>('selectedId');
     const first = last && this.entries.some((e) => e.id === last) ? last : this.entries[0]?.id;
     if (first) await this.select(first);
@@ -162,8 +164,11 @@ export class App {
     this.library.render(this.entries, this.selectedId);
   }
 
-  /** Reads and adds files (picked, dropped or demo). */
-  async addFiles(files: readonly (File | TextFile)[]): Promise<void> {
+  /**
+   * Reads and adds files (picked, dropped or demo). With `open`, the first trial the batch
+   * stored is opened; a replaced open trial is always reopened.
+   */
+  async addFiles(files: readonly (File | TextFile)[], open = true): Promise<void> {
     if (files.length === 0) return;
     const texts: TextFile[] = [];
     const tooBig: string[] = [];
@@ -183,7 +188,7 @@ export class App {
     const n = result.stored.length, a = result.annotated.length, bad = result.errors.length;
     this.status.textContent = `added ${n} trial${n === 1 ? '' : 's'}${a ? `, ${a} annotation${a === 1 ? '' : 's'}` : ''}${bad ? `, ${bad} not read` : ''}`;
     const reopen = this.selectedId && result.stored.includes(this.selectedId) ? this.selectedId : null;
-    const target = reopen ?? (this.selectedId ? null : result.stored[0] ?? null);
+    const target = reopen ?? (open || !this.selectedId ? result.stored[0] ?? null : null);
     if (target) await this.select(target);
   }
 
@@ -193,7 +198,7 @@ export class App {
       if (explicit) this.notices.notify('No demo trials in this build (data/demo/ is empty).', { tone: 'warn' });
       return;
     }
-    await this.addFiles(files);
+    await this.addFiles(files, explicit);
     await this.store.setSetting('demoSeeded', true);
   }
 
@@ -213,8 +218,7 @@ export class App {
       this.timeline.setTrial(opened);
       this.seek(0);
     } catch (e) {
-      const err = (e as { error?: { file: string; line: number | null; message: string } }).error;
-      this.errors.add([err ?? { file: id, line: null, message: String(e) }]);
+      this.errors.add([toReaderError(id, e)]);
     }
   }
 
@@ -244,10 +248,14 @@ export class App {
     for (const [m, b] of this.wristButtons) b.setAttribute('aria-pressed', m === mode ? 'true' : 'false');
     if (!this.opened) return;
     const opened = this.opened;
-    const { positionsMm } = await this.client.request('setWristMode', { wrist: mode });
-    if (this.opened === opened) {
-      opened.positionsMm = positionsMm;
-      this.frameDirty = true;
+    try {
+      const { positionsMm } = await this.client.request('setWristMode', { wrist: mode });
+      if (this.opened === opened) {
+        opened.positionsMm = positionsMm;
+        this.frameDirty = true;
+      }
+    } catch (e) {
+      this.errors.add([toReaderError(opened.name, e)]);
     }
   }
 

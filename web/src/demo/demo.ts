@@ -1,11 +1,19 @@
 // The demo library: the trials the project made itself in `data/demo/` (trials and their
-// `_annot.txt`), bundled at build time. An empty or missing folder yields no demo.
+// `_annot.txt`), emitted as static files at build time and fetched on demand. An empty or
+// missing folder yields no demo.
 import type { TextFile } from '../app/ingest';
 
-const files = import.meta.glob<string>('../../../data/demo/*.txt', { query: '?raw', import: 'default' });
+const urls = import.meta.glob<string>('../../../data/demo/*.txt', { query: '?url', import: 'default', eager: true });
 
-/** The demo files, sorted by name. */
+/** How many demo files this build holds (trials and annotations). */
+export const DEMO_FILE_COUNT = Object.keys(urls).length;
+
+/** The demo files, sorted by name, fetched in parallel. */
 export async function demoFiles(): Promise<TextFile[]> {
-  const entries = Object.entries(files).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0));
-  return Promise.all(entries.map(async ([path, load]) => ({ name: path.slice(path.lastIndexOf('/') + 1), text: await load() })));
+  const entries = Object.entries(urls).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0));
+  return Promise.all(entries.map(async ([path, url]) => {
+    const res = await fetch(url);
+    if (!res.ok) throw new Error(`demo file ${path}: HTTP ${res.status}`);
+    return { name: path.slice(path.lastIndexOf('/') + 1), text: await res.text() };
+  }));
 }
