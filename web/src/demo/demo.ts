@@ -5,9 +5,6 @@ import type { TextFile } from '../app/ingest';
 
 const urls = import.meta.glob<string>('../../../data/demo/*.txt', { query: '?url', import: 'default', eager: true });
 
-/** How many demo files this build holds (trials and annotations). */
-export const DEMO_FILE_COUNT = Object.keys(urls).length;
-
 /** The demo files, sorted by name, fetched in parallel. */
 export async function demoFiles(): Promise<TextFile[]> {
   const entries = Object.entries(urls).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0));
