@@ -44,13 +44,16 @@ async function suite(name, fn) {
 }
 
 await suite('rust', async (done) => {
-  const { code, out } = await run('cargo', ['test', '--manifest-path', 'wasm/Cargo.toml'],
+  const { code, out } = await run('cargo', ['test', '--manifest-path', 'wasm/Cargo.toml', '--', '--show-output'],
     { CARGO_TERM_COLOR: 'never' });
   let p = 0, f = 0, s = 0;
   for (const m of out.matchAll(/test result: \w+\. (\d+) passed; (\d+) failed; (\d+) ignored/g)) {
     p += +m[1]; f += +m[2]; s += +m[3];
   }
-  s += (out.match(/^skipped: /gm) ?? []).length;
+  // A test without ../shared prints `skipped: …` (shown through --show-output) and returns:
+  // count it as skipped, not passed.
+  const skips = (out.match(/^skipped: /gm) ?? []).length;
+  p -= skips; s += skips;
   if (code !== 0 && f === 0) f = 1; // did not compile, or a harness crashed
   done(p, f, s);
 });
