@@ -1,0 +1,24 @@
+//! The `handseg` preset against the paper's method on generated trials with known
+//! annotations (issue 3 point 7: an improvement must win on generated data too).
+use handseg::hand_model::HandModel;
+use handseg::pipeline::{evaluate_trial, summarise, Method, Params, TrialEvaluation};
+use handseg::synth::{generate_trial, plan_database, SynthConfig};
+
+#[test]
+fn handseg_beats_paper_on_generated_trials() {
+    // One generated person: 125 controlled and 75 uncontrolled transports.
+    let plan = plan_database(&SynthConfig { subjects: 1, ..SynthConfig::default() });
+    let model = HandModel::graspdb14_default();
+    let trials: Vec<_> = (0..plan.len()).filter_map(|k| generate_trial(&plan, k)).collect();
+    assert!(trials.len() >= 150, "{} trials", trials.len());
+    let run = |method: Method| -> Vec<TrialEvaluation> {
+        trials.iter().map(|t| evaluate_trial(&t.trial, &t.annotation, &model, &Params::for_method(method)).unwrap()).collect()
+    };
+    let paper = summarise(&run(Method::Paper));
+    let ours = summarise(&run(Method::Handseg));
+    println!("paper {paper:?}\nhandseg {ours:?}");
+    assert!(ours.overlap_union.mean > paper.overlap_union.mean + 0.01, "{ours:?} vs {paper:?}");
+    assert!(ours.cut_localisation.mean < paper.cut_localisation.mean, "{ours:?} vs {paper:?}");
+    // The paper's level (Table 2: 0.838 overlap union, 5.09 frames) within reach.
+    assert!(ours.overlap_union.mean > 0.75 && ours.cut_localisation.mean < 12.0, "{ours:?}");
+}
