@@ -11,15 +11,16 @@ export interface LibraryActions {
   query(q: LibraryQuery): void;
 }
 
-const COLUMNS: { key: SortKey; label: string; title: string; numeric?: boolean }[] = [
-  { key: 'name', label: 'Trial', title: 'file name' },
-  { key: 'setup', label: 'Set-up', title: 'recording set-up' },
-  { key: 'subject', label: 'Subj.', title: 'subject', numeric: true },
-  { key: 'object', label: 'Object', title: 'object' },
-  { key: 'grasp', label: 'Grasp', title: 'Feix grasp' },
-  { key: 'frames', label: 'Frames', title: 'frames', numeric: true },
-  { key: 'duration', label: 'Dur.', title: 'duration, seconds', numeric: true },
-  { key: 'annotated', label: 'Ann.', title: 'has a reference annotation' },
+/** The columns, with their share of the table's width (the delete column takes the rest). */
+const COLUMNS: { key: SortKey; label: string; title: string; width: number; numeric?: boolean }[] = [
+  { key: 'name', label: 'Trial', title: 'file name', width: 20 },
+  { key: 'setup', label: 'Set-up', title: 'recording set-up', width: 14 },
+  { key: 'subject', label: 'Subj.', title: 'subject', width: 8, numeric: true },
+  { key: 'object', label: 'Object', title: 'object', width: 12 },
+  { key: 'grasp', label: 'Grasp', title: 'Feix grasp', width: 15 },
+  { key: 'frames', label: 'Frames', title: 'frames', width: 11, numeric: true },
+  { key: 'duration', label: 'Dur.', title: 'duration, seconds', width: 7, numeric: true },
+  { key: 'annotated', label: 'Ann.', title: 'has a reference annotation', width: 7 },
 ];
 
 /** A short display form of a trial file name (drops `.txt`). */
@@ -57,7 +58,8 @@ export class LibraryView {
     }
     headRow.append(h('th', { scope: 'col' }, h('span', { class: 'visually-hidden' }, 'Actions')));
     this.tbody = h('tbody');
-    const table = h('table', { class: 'trials', 'aria-label': 'Trial library' }, h('thead', {}, headRow), this.tbody);
+    const cols = h('colgroup', {}, ...COLUMNS.map((c) => h('col', { style: `width: ${c.width}%` })), h('col', {}));
+    const table = h('table', { class: 'trials', 'aria-label': 'Trial library' }, cols, h('thead', {}, headRow), this.tbody);
     this.root = h('section', { class: 'library', 'aria-label': 'Trial library' },
       h('div', { class: 'filters' }, this.textInput, this.setupSelect),
       h('div', { class: 'table-wrap' }, table),
