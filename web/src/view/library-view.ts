@@ -94,12 +94,12 @@ export class LibraryView {
     del.addEventListener('click', () => this.actions.remove(e.id));
     const tr = h('tr', { class: selected ? 'selected' : '', 'data-id': e.id },
       h('td', { class: 'name' }, open),
-      h('td', {}, SETUP_LABEL[m.setup]),
+      h('td', { title: SETUP_LABEL[m.setup] }, SETUP_LABEL[m.setup]),
       h('td', { class: 'num' }, m.subject ?? '–'),
       h('td', { title: m.objectId !== null ? `object ${m.objectId} ${m.objectName ?? ''}` : '' }, m.objectName ?? (m.objectId !== null ? String(m.objectId) : '–')),
       h('td', { class: 'grasp', title: m.graspId !== null ? `Feix grasp ${m.graspId} ${m.graspName ?? ''}` : '' }, m.graspId !== null ? `${m.graspId} ${m.graspName ?? ''}`.trim() : '–'),
       h('td', { class: 'num' }, e.summary.nFrames),
-      h('td', { class: 'num' }, e.summary.durationS.toFixed(2)),
+      h('td', { class: 'num', title: `${e.summary.durationS.toFixed(3)} s` }, e.summary.durationS.toFixed(e.summary.durationS < 100 ? 2 : 1)),
       h('td', { class: 'ann', title: e.annotation?.name ?? 'no annotation' }, e.annotation ? 'yes' : 'no'),
       h('td', {}, del));
     tr.addEventListener('dblclick', () => this.actions.select(e.id));
