@@ -118,9 +118,6 @@ impl NeighbourLists {
 trait RowSearch {
     /// Appends `(j, ‖F_i − F_j‖²)` for every neighbour `j` of row `i`, any order.
     fn search(&self, i: usize, r2: f64, out: &mut Vec<(u32, f64)>);
-    /// Appends `(j, ‖q − F_j‖²)` for every indexed point `j` within `√r2` of the query
-    /// point `q` (which has the index's dimension), any order.
-    fn search_point(&self, q: &[f64], r2: f64, out: &mut Vec<(u32, f64)>);
 }
 
 struct BruteRows {
@@ -130,10 +127,7 @@ struct BruteRows {
 
 impl RowSearch for BruteRows {
     fn search(&self, i: usize, r2: f64, out: &mut Vec<(u32, f64)>) {
-        self.search_point(&self.features[i * self.dim..(i + 1) * self.dim], r2, out);
-    }
-
-    fn search_point(&self, q: &[f64], r2: f64, out: &mut Vec<(u32, f64)>) {
+        let q = &self.features[i * self.dim..(i + 1) * self.dim];
         for (j, f) in self.features.chunks_exact(self.dim).enumerate() {
             let d2 = squared_distance(q, f);
             if d2 <= r2 {
@@ -168,16 +162,6 @@ impl<const K: usize> RowSearch for KdRows<K> {
     fn search(&self, i: usize, r2: f64, out: &mut Vec<(u32, f64)>) {
         self.tree
             .query(&self.points[i])
-            .within::<SquaredEuclidean<f64>>(r2)
-            .unsorted()
-            .visit(|r| out.push((r.item, r.distance)));
-    }
-
-    fn search_point(&self, q: &[f64], r2: f64, out: &mut Vec<(u32, f64)>) {
-        let mut p = [0.0; K];
-        p.copy_from_slice(q);
-        self.tree
-            .query(&p)
             .within::<SquaredEuclidean<f64>>(r2)
             .unsorted()
             .visit(|r| out.push((r.item, r.distance)));
@@ -298,16 +282,28 @@ pub fn neighbour_lists(features: &[f64], dim: usize, radius_mm: f64, method: Sea
 /// A fixed set of points searched by arbitrary query points (paper §5.1: for clustering,
 /// the neighbourhoods are built across trials, "for each pair of primitives"; one index
 /// over all segment frames of a set answers every pair). Built once, queried many times.
+///
+/// The kd-tree variant does not index the `dim`-D points themselves (a kd-tree cannot
+/// prune in 75 dimensions): it indexes their *block means* `m = (1/√k)·Σ_b x_b` over the
+/// `k = dim / 15` consecutive 15-D blocks (the time-stacking slots). That map has
+/// orthonormal rows, so `‖m_i − m_j‖ ≤ ‖x_i − x_j‖`: every neighbour within `r` has its
+/// mean within `r`, and the 15-D tree's candidates are checked with the exact distance.
+/// The result is exact (tested equal to the brute force); for the near-static frames of
+/// rests and grasps the bound is nearly tight (equal slots: `‖m_i − m_j‖ = ‖x_i − x_j‖`).
 pub struct PointIndex {
-    searcher: Option<Box<dyn RowSearch>>,
+    points: Vec<f64>,
     dim: usize,
-    n_points: usize,
-    scratch: Vec<(u32, f64)>,
+    /// The 15-D block means and their tree (kd-tree method); `None`: brute force.
+    means: Option<(Vec<[f64; MEAN_DIM]>, ImmutableKdTree<f64, MEAN_DIM>)>,
+    candidates: Vec<(u32, f64)>,
 }
 
+/// Dimension of the block means [`PointIndex`] indexes (one stacking slot).
+pub const MEAN_DIM: usize = 15;
+
 impl PointIndex {
-    /// Indexes `points`: frame-major `n_points × dim`, mm (the kd-tree takes the
-    /// dimensions [`KD_TREE_DIMS`], the brute force any).
+    /// Indexes `points`: frame-major `n_points × dim`, mm. The kd-tree takes dimensions
+    /// that are multiples of 15 (any number of stacking slots), the brute force any.
     pub fn new(points: &[f64], dim: usize, method: SearchMethod) -> Result<PointIndex, NeighbourError> {
         if dim == 0 || points.len() % dim != 0 {
             return Err(NeighbourError(format!("{} values are not a whole number of {dim}-D points", points.len())));
@@ -319,20 +315,28 @@ impl PointIndex {
         if n_points > u32::MAX as usize {
             return Err(NeighbourError(format!("{n_points} points exceed the u32 index range")));
         }
-        let searcher: Option<Box<dyn RowSearch>> = if n_points == 0 {
-            None
-        } else {
-            Some(match method {
-                SearchMethod::BruteForce => Box::new(BruteRows { features: points.to_vec(), dim }),
-                SearchMethod::KdTree => kd_rows_for_dim!(dim, points, [15, 30, 45, 60, 75, 90, 105, 120, 135])?,
-            })
+        if method == SearchMethod::KdTree && dim % MEAN_DIM != 0 {
+            return Err(NeighbourError(format!(
+                "the kd-tree index takes dimensions that are multiples of {MEAN_DIM}, not {dim}; use the brute force"
+            )));
+        }
+        let means = match method {
+            // An empty index has nothing to search: the brute force over no points.
+            _ if n_points == 0 => None,
+            SearchMethod::BruteForce => None,
+            SearchMethod::KdTree => {
+                let means: Vec<[f64; MEAN_DIM]> = points.chunks_exact(dim).map(block_mean).collect();
+                let tree = ImmutableKdTree::<f64, MEAN_DIM>::new_from_slice(&means)
+                    .map_err(|e| NeighbourError(format!("kd-tree construction failed: {e:?}")))?;
+                Some((means, tree))
+            }
         };
-        Ok(PointIndex { searcher, dim, n_points, scratch: Vec::new() })
+        Ok(PointIndex { points: points.to_vec(), dim, means, candidates: Vec::new() })
     }
 
     /// Number of indexed points.
     pub fn n_points(&self) -> usize {
-        self.n_points
+        self.points.len() / self.dim
     }
 
     /// Dimension of the points.
@@ -341,9 +345,16 @@ impl PointIndex {
     }
 
     /// Neighbour lists of the query points `queries` (frame-major `n_queries × dim`, mm)
-    /// among the indexed points: row `q` holds the indices `j` (ascending) of the indexed
-    /// points with `‖queries_q − points_j‖ ≤ radius_mm`, and their distances (mm).
+    /// among all indexed points: row `q` holds the indices `j` (ascending) of the points
+    /// with `‖queries_q − points_j‖ ≤ radius_mm`, and their distances (mm).
     pub fn search_rows(&mut self, queries: &[f64], radius_mm: f64) -> Result<NeighbourLists, NeighbourError> {
+        let n = self.n_points() as u32;
+        self.search_rows_in(queries, radius_mm, 0..n)
+    }
+
+    /// As [`search_rows`](Self::search_rows), among the indexed points `range` only
+    /// (indices stay those of the whole index).
+    pub fn search_rows_in(&mut self, queries: &[f64], radius_mm: f64, range: std::ops::Range<u32>) -> Result<NeighbourLists, NeighbourError> {
         if queries.len() % self.dim != 0 {
             return Err(NeighbourError(format!("{} query values are not a whole number of {}-D points", queries.len(), self.dim)));
         }
@@ -354,14 +365,33 @@ impl PointIndex {
             return Err(NeighbourError(format!("query value {bad} is not finite")));
         }
         let r2 = radius_mm * radius_mm;
+        let lo = range.start as usize;
+        let hi = (range.end as usize).min(self.n_points());
         let mut lists = NeighbourLists { row_start: vec![0], cols: Vec::new(), dist_mm: Vec::new() };
         for q in queries.chunks_exact(self.dim) {
-            self.scratch.clear();
-            if let Some(searcher) = self.searcher.as_ref() {
-                searcher.search_point(q, r2, &mut self.scratch);
+            self.candidates.clear();
+            match &self.means {
+                None => {
+                    for j in lo..hi {
+                        if let Some(d2) = squared_distance_within(q, &self.points[j * self.dim..(j + 1) * self.dim], r2) {
+                            self.candidates.push((j as u32, d2));
+                        }
+                    }
+                }
+                Some((_, tree)) => {
+                    let (points, dim, out) = (&self.points, self.dim, &mut self.candidates);
+                    tree.query(&block_mean(q)).within::<SquaredEuclidean<f64>>(r2).unsorted().visit(|c| {
+                        let j = c.item as usize;
+                        if (lo..hi).contains(&j) {
+                            if let Some(d2) = squared_distance_within(q, &points[j * dim..(j + 1) * dim], r2) {
+                                out.push((c.item, d2));
+                            }
+                        }
+                    });
+                    self.candidates.sort_unstable_by_key(|&(j, _)| j);
+                }
             }
-            self.scratch.sort_unstable_by_key(|&(j, _)| j);
-            for &(j, d2) in &self.scratch {
+            for &(j, d2) in &self.candidates {
                 lists.cols.push(j);
                 lists.dist_mm.push(d2.sqrt() as f32);
             }
@@ -369,6 +399,36 @@ impl PointIndex {
         }
         Ok(lists)
     }
+}
+
+/// The block mean `(1/√k)·Σ_b x_b` of a point of `k` 15-D blocks ([`PointIndex`]).
+fn block_mean(x: &[f64]) -> [f64; MEAN_DIM] {
+    let mut m = [0.0; MEAN_DIM];
+    let mut k = 0usize;
+    for block in x.chunks_exact(MEAN_DIM) {
+        for (mi, v) in m.iter_mut().zip(block) {
+            *mi += v;
+        }
+        k += 1;
+    }
+    let scale = 1.0 / (k.max(1) as f64).sqrt();
+    m.map(|v| v * scale)
+}
+
+/// `‖a − b‖²` when it is at most `r2` (else `None`), summed block by block: the squared
+/// distances of consecutive 15-D blocks (each summed in coordinate order) added in block
+/// order, stopping once the partial sum exceeds `r2`. [`PointIndex`] (both methods) and
+/// the clustering's block search (`cluster::blocks`) use this arithmetic, so they agree
+/// bit for bit.
+pub fn squared_distance_within(a: &[f64], b: &[f64], r2: f64) -> Option<f64> {
+    let mut sum = 0.0;
+    for (xa, xb) in a.chunks(MEAN_DIM).zip(b.chunks(MEAN_DIM)) {
+        sum += squared_distance(xa, xb);
+        if sum > r2 {
+            return None;
+        }
+    }
+    Some(sum)
 }
 
 #[cfg(test)]
@@ -447,9 +507,20 @@ mod tests {
             let want: Vec<u32> = all.row(100 + q).0.iter().copied().filter(|&j| j < 120).collect();
             assert_eq!(cols, &want[..]);
         }
+        // A range: only indexed points 30..90 are reported, with their global indices.
+        let ranged = kd.search_rows_in(&f[100 * dim..], r, 30..90).unwrap();
+        let ranged_bf = bf.search_rows_in(&f[100 * dim..], r, 30..90).unwrap();
+        assert_same(&ranged, &ranged_bf);
+        for q in 0..100 {
+            let want: Vec<u32> = a.row(q).0.iter().copied().filter(|j| (30..90).contains(j)).collect();
+            assert_eq!(ranged.row(q).0, &want[..]);
+        }
+        assert!(ranged.n_entries() > 0 && ranged.n_entries() < a.n_entries());
         assert!(kd.search_rows(&f[..dim + 1], r).is_err());
         assert!(kd.search_rows(&f[..dim], -1.0).is_err());
         assert!(PointIndex::new(&f[..7], dim, SearchMethod::KdTree).is_err());
+        assert!(PointIndex::new(&f[..20 * 20], 20, SearchMethod::KdTree).is_err());
+        assert!(PointIndex::new(&f[..20 * 20], 20, SearchMethod::BruteForce).is_ok());
         let mut empty = PointIndex::new(&[], dim, SearchMethod::KdTree).unwrap();
         assert_eq!(empty.search_rows(&f[..2 * dim], r).unwrap().n_entries(), 0);
     }

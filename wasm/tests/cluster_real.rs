@@ -8,7 +8,7 @@
 use handseg::cluster::input::{prepare_trial, ClassKey, SegmentSource};
 use handseg::cluster::measures::score_set;
 use handseg::cluster::{cluster_set, ClusterParams, Criterion, SegmentedTrial};
-use handseg::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
+use handseg::features::{DEFAULT_OFFSETS, POINT_DIM};
 use handseg::graspdb14::{parse_annotation, parse_trial, Trial};
 use handseg::hand_model::HandModel;
 use handseg::interval::Interval;
@@ -45,6 +45,7 @@ fn a_trial_its_copy_and_a_slowed_copy_form_one_cluster() {
 
     // Slowed copy: frame k shows the original at k / 1.4 (nearest frame), segments scaled.
     let points = trial_points_mm(&trial, &model, Wrist::Full).unwrap();
+    assert_eq!(points, original.points_mm);
     let n = trial.n_frames();
     let slow_n = (n as f64 * 1.4) as usize;
     let mut slow_points = Vec::with_capacity(slow_n * POINT_DIM);
@@ -52,7 +53,6 @@ fn a_trial_its_copy_and_a_slowed_copy_form_one_cluster() {
         let i = ((k as f64 / 1.4).round() as usize).min(n - 1);
         slow_points.extend_from_slice(&points[i * POINT_DIM..(i + 1) * POINT_DIM]);
     }
-    let slow_features = stack(&slow_points, POINT_DIM, &DEFAULT_OFFSETS).unwrap();
     let scale = |s: &Interval| Interval::new((s.start_frame as f64 * 1.4) as usize, ((s.end_frame as f64 * 1.4) as usize).min(slow_n));
     let slow_segments: Vec<Interval> = original.segments.iter().map(scale).collect();
 
@@ -60,11 +60,11 @@ fn a_trial_its_copy_and_a_slowed_copy_form_one_cluster() {
         .iter()
         .map(|name| prepare_trial(&load(&dir, name), None, &model, &params, SegmentSource::Computed).unwrap())
         .collect();
-    let mut views = vec![original.view(), original.view(), SegmentedTrial { features_mm: &slow_features, segments: &slow_segments }];
+    let mut views = vec![original.view(), original.view(), SegmentedTrial { points_mm: &slow_points, segments: &slow_segments }];
     views.extend(others.iter().map(|p| p.view()));
 
     for criterion in [Criterion::Area, Criterion::Path] {
-        let r = cluster_set(&views, original.dim, &ClusterParams { criterion, ..ClusterParams::default() }).unwrap();
+        let r = cluster_set(&views, &DEFAULT_OFFSETS, &ClusterParams { criterion, ..ClusterParams::default() }).unwrap();
         // The grasp of all three copies is one cluster, distinct from the rests.
         let seq = &r.sequences[0];
         assert_eq!(seq.len(), 3, "{criterion:?}: {seq:?}");

@@ -1,7 +1,6 @@
 //! From GraspDB14 trials to a clustering input (paper §6.3): each trial's stacked features
 //! and segments through [`crate::pipeline`], its class from the file name, and the sets
 //! (one per person).
-use crate::features::{self, POINT_DIM};
 use crate::graspdb14::{Annotation, TrialMeta};
 use crate::graspdb14::Trial;
 use crate::hand_model::HandModel;
@@ -42,13 +41,11 @@ impl ClassKey {
     }
 }
 
-/// One trial ready for [`super::ClusterJob`]: stacked features and segments.
+/// One trial ready for [`super::ClusterJob`]: 15-D points and segments.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PreparedTrial {
-    /// Frame-major `n_frames × dim` stacked features, mm (the pipeline's offsets).
-    pub features_mm: Vec<f64>,
-    /// Feature dimension (15 × number of offsets).
-    pub dim: usize,
+    /// Frame-major `n_frames × 15` feature points, mm (paper §4.1; the job stacks them).
+    pub points_mm: Vec<f64>,
     /// Segments (rests and grasps), half-open, sorted.
     pub segments: Vec<Interval>,
 }
@@ -56,12 +53,12 @@ pub struct PreparedTrial {
 impl PreparedTrial {
     /// The borrowed view the clustering takes.
     pub fn view(&self) -> super::SegmentedTrial<'_> {
-        super::SegmentedTrial { features_mm: &self.features_mm, segments: &self.segments }
+        super::SegmentedTrial { points_mm: &self.points_mm, segments: &self.segments }
     }
 }
 
-/// Features (hand model, paper §4.1) and segments of one trial, the segments computed by
-/// the pipeline or read from `annotation`.
+/// Feature points (hand model, paper §4.1) and segments of one trial, the segments
+/// computed by the pipeline or read from `annotation`. Cluster with `params.offsets`.
 pub fn prepare_trial(
     trial: &Trial,
     annotation: Option<&Annotation>,
@@ -77,8 +74,7 @@ pub fn prepare_trial(
             None => return Err(PipelineError::Trial(format!("{}: no reference annotation", trial.name))),
         },
     };
-    let features_mm = features::stack(&points, POINT_DIM, &params.offsets)?;
-    Ok(PreparedTrial { features_mm, dim: POINT_DIM * params.offsets.len(), segments })
+    Ok(PreparedTrial { points_mm: points, segments })
 }
 
 /// The trials (indices into `metas`) of each set, keyed by subject (paper §6.3: "divided

@@ -11,11 +11,16 @@
 //!
 //! Decisions on the open points (each a field of [`ClusterParams`] where a user could
 //! want another choice):
-//! - **Neighbour sets across trials.** One index ([`PointIndex`]) holds the stacked
-//!   features of every frame inside a segment of the set; the frames of each segment are
-//!   searched against it once, with the segmentation's radius `r = R·√N` (`R = 4.25` mm).
-//!   One index over the set beats one per pair: every frame is searched once instead of
-//!   once per partner segment.
+//! - **Neighbour sets across trials.** For each pair of segments of different trials, the
+//!   cells `(i, j)` (frame `i` of one, `j` of the other) whose stacked features are within
+//!   the segmentation's radius `r = R·√N` (`R = 4.25` mm, mm units). Three exact searches
+//!   ([`CrossSearch`], equal bit for bit): `blocks` (default) works on the 15-D points, one
+//!   point distance serving every stacking slot along a diagonal, and skips pairs whose
+//!   bounding balls are more than `r` apart; `kd-tree` is the paper's (one kd-tree over
+//!   every segment frame of the set, the frames of each segment searched once among the
+//!   later trials' frames; [`PointIndex`] prunes on 15-D block means, as a kd-tree cannot
+//!   prune in 75 dimensions); `brute-force` is the oracle. On a 55-trial set `blocks` is
+//!   the fastest (README, benchmark).
 //! - **Which pairs.** Every pair of segments from *different* trials (paper §5.1:
 //!   "clustering is aimed at inter-trial comparison"); segments of one trial are not
 //!   compared with each other (their rests join through other trials' rests).
@@ -42,17 +47,20 @@
 //! - **Classes, majority, singletons** are applied by [`measures`]: a trial cluster takes
 //!   its most frequent class (ties: the smallest class id); clusters of one trial are
 //!   disregarded and their trials count as unidentified (§5.2).
+use crate::features::POINT_DIM;
 use crate::interval::Interval;
 use crate::neighbours::{search_radius_mm, NeighbourError, PointIndex, SearchMethod};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
+pub mod blocks;
 pub mod components;
 pub mod input;
 pub mod measures;
 pub mod path;
 pub mod sequence;
 
+use blocks::{Block, SegmentPoints};
 use components::UnionFind;
 use path::{best_path, PathMatch};
 
@@ -78,6 +86,21 @@ impl Criterion {
     }
 }
 
+/// How the cross-trial neighbour sets are found (module docs); the three are exact and give
+/// the same cells bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CrossSearch {
+    /// Per pair of segments, 15-D point distances shared by the stacking slots, far pairs
+    /// skipped by bounding balls ([`blocks`]; the fastest).
+    #[default]
+    Blocks,
+    /// One kd-tree over every segment frame of the set, a query per frame (the paper's).
+    KdTree,
+    /// Every pair of frames (the oracle).
+    BruteForce,
+}
+
 /// Parameters of the clustering (module docs; paper §5, §6.3).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
@@ -86,8 +109,8 @@ pub struct ClusterParams {
     pub criterion: Criterion,
     /// Radius constant R in mm; the search radius is `r = R·√N` (paper §4.2; 4.25).
     pub radius_const_mm: f64,
-    /// kd-tree or brute-force search.
-    pub search: SearchMethod,
+    /// How the cross-trial neighbours are found (all three give the same cells).
+    pub search: CrossSearch,
     /// Least covered fraction for an edge: of the block's area, or of both segments'
     /// extents by the path (paper §6.3: 0.66).
     pub coverage_threshold: f64,
@@ -107,7 +130,7 @@ impl Default for ClusterParams {
         ClusterParams {
             criterion: Criterion::Path,
             radius_const_mm: 4.25,
-            search: SearchMethod::KdTree,
+            search: CrossSearch::Blocks,
             coverage_threshold: 0.66,
             min_path_nodes: 5,
             outside_cost_r: 1.0,
@@ -136,11 +159,12 @@ impl From<NeighbourError> for ClusterError {
     }
 }
 
-/// One segmented trial of a set: its stacked features and its segments (rests and grasps).
+/// One segmented trial of a set: its 15-D feature points and its segments (rests and
+/// grasps).
 #[derive(Clone, Copy, Debug)]
 pub struct SegmentedTrial<'a> {
-    /// Frame-major `n_frames × dim` stacked features, mm (paper §4.1).
-    pub features_mm: &'a [f64],
+    /// Frame-major `n_frames × 15` feature points, mm (paper §4.1, before stacking).
+    pub points_mm: &'a [f64],
     /// Segments, half-open frame intervals inside `[0, n_frames)`, non-empty, any order.
     pub segments: &'a [Interval],
 }
@@ -189,52 +213,60 @@ pub struct ClusterResult {
     pub edges: Vec<SegmentEdge>,
     /// Segment pairs evaluated.
     pub pairs_compared: usize,
+    /// Cross-trial neighbour pairs of frames found (each unordered pair once).
+    pub neighbour_entries: usize,
 }
 
-/// The clustering of one set in progress. [`new`](Self::new) builds the index,
+/// The clustering of one set in progress. [`new`](Self::new) prepares the segments,
 /// [`step`](Self::step) evaluates segment pairs in chunks, [`finish`](Self::finish) runs
 /// what remains and forms the clusters.
 pub struct ClusterJob {
     params: ClusterParams,
-    dim: usize,
+    offsets: Vec<i32>,
+    margin: usize,
     radius_mm: f64,
-    /// Frame-major features of every segment's frames, segment after segment.
-    frames: Vec<f64>,
-    /// `n_segments + 1` offsets (in frames) into `frames`.
-    seg_start: Vec<usize>,
+    /// Each segment's points with the stacking margin.
+    segments: Vec<SegmentPoints>,
     /// Trial index of each segment.
     seg_trial: Vec<usize>,
     /// `n_trials + 1` offsets into the segments.
     trial_seg_start: Vec<usize>,
     /// Start frame of each segment, for the sequences.
     seg_start_frame: Vec<usize>,
-    index: PointIndex,
+    /// The kd-tree or brute-force index over every segment frame's stacked vector, and
+    /// `n_segments + 1` offsets (in frames) into it; `None` for [`CrossSearch::Blocks`].
+    index: Option<(PointIndex, Vec<usize>)>,
+    scratch: blocks::Scratch,
+    block: Block,
     next_segment: usize,
     pairs_done: usize,
     total_pairs: usize,
+    neighbour_entries: usize,
     edges: Vec<SegmentEdge>,
 }
 
 impl ClusterJob {
-    /// Copies the segment frames of `trials` (each `dim`-D) and indexes them.
-    pub fn new(trials: &[SegmentedTrial<'_>], dim: usize, params: &ClusterParams) -> Result<ClusterJob, ClusterError> {
+    /// Prepares the segments of `trials` for the stacking `offsets` (the feature vector of
+    /// frame `i` is `[p(i + o) for o in offsets]`, indices clamped to the trial; paper §4.1).
+    pub fn new(trials: &[SegmentedTrial<'_>], offsets: &[i32], params: &ClusterParams) -> Result<ClusterJob, ClusterError> {
         check_params(params)?;
-        if dim == 0 {
-            return Err(ClusterError("the feature dimension is 0".into()));
+        if offsets.is_empty() {
+            return Err(ClusterError("the offset list is empty".into()));
         }
-        let mut frames = Vec::new();
-        let mut seg_start = vec![0];
+        let margin = offsets.iter().map(|o| o.unsigned_abs() as usize).max().unwrap_or(0);
+        let dim = POINT_DIM * offsets.len();
+        let mut segments = Vec::new();
         let mut seg_trial = Vec::new();
         let mut trial_seg_start = vec![0];
         let mut seg_start_frame = Vec::new();
         for (t, trial) in trials.iter().enumerate() {
-            if trial.features_mm.len() % dim != 0 {
-                return Err(ClusterError(format!(
-                    "trial {t}: {} feature values are not a whole number of {dim}-D frames",
-                    trial.features_mm.len()
-                )));
+            if trial.points_mm.len() % POINT_DIM != 0 {
+                return Err(ClusterError(format!("trial {t}: {} values are not a whole number of 15-D points", trial.points_mm.len())));
             }
-            let n_frames = trial.features_mm.len() / dim;
+            if let Some(bad) = trial.points_mm.iter().find(|v| !v.is_finite()) {
+                return Err(ClusterError(format!("trial {t}: point value {bad} is not finite")));
+            }
+            let n_frames = trial.points_mm.len() / POINT_DIM;
             for s in trial.segments {
                 if s.is_empty() || s.end_frame > n_frames {
                     return Err(ClusterError(format!(
@@ -242,30 +274,46 @@ impl ClusterJob {
                         s.start_frame, s.end_frame
                     )));
                 }
-                frames.extend_from_slice(&trial.features_mm[s.start_frame * dim..s.end_frame * dim]);
-                seg_start.push(frames.len() / dim);
+                segments.push(SegmentPoints::new(trial.points_mm, *s, offsets, margin));
                 seg_trial.push(t);
                 seg_start_frame.push(s.start_frame);
             }
             trial_seg_start.push(seg_trial.len());
         }
-        let index = PointIndex::new(&frames, dim, params.search)?;
+        let index = match params.search {
+            CrossSearch::Blocks => None,
+            CrossSearch::KdTree | CrossSearch::BruteForce => {
+                let method = if params.search == CrossSearch::KdTree { SearchMethod::KdTree } else { SearchMethod::BruteForce };
+                let mut frames = Vec::new();
+                let mut starts = vec![0];
+                for seg in &segments {
+                    for i in 0..seg.n_frames() {
+                        frames.extend(seg.stacked(i, offsets, margin));
+                    }
+                    starts.push(frames.len() / dim);
+                }
+                Some((PointIndex::new(&frames, dim, method)?, starts))
+            }
+        };
         let n_segments = seg_trial.len();
         let total_pairs = n_segments * n_segments.saturating_sub(1) / 2
             - trials.iter().map(|t| t.segments.len() * t.segments.len().saturating_sub(1) / 2).sum::<usize>();
         Ok(ClusterJob {
             params: *params,
-            dim,
+            offsets: offsets.to_vec(),
+            margin,
             radius_mm: search_radius_mm(params.radius_const_mm, dim),
-            frames,
-            seg_start,
+            segments,
             seg_trial,
             trial_seg_start,
             seg_start_frame,
             index,
+            scratch: blocks::Scratch::default(),
+            block: Block::default(),
             next_segment: 0,
             pairs_done: 0,
             total_pairs,
+            neighbour_entries: 0,
             edges: Vec::new(),
         })
     }
@@ -296,41 +344,66 @@ impl ClusterJob {
         Ok(self.progress())
     }
 
-    /// Searches segment `a`'s frames and evaluates `a` against every later segment of
-    /// another trial.
+    /// Evaluates segment `a` against every segment of the later trials.
     fn compare_segment(&mut self, a: usize) -> Result<(), ClusterError> {
+        let first_partner = self.trial_seg_start[self.seg_trial[a] + 1];
         let n_segments = self.n_segments();
-        let partners: Vec<usize> = (a + 1..n_segments).filter(|&b| self.seg_trial[b] != self.seg_trial[a]).collect();
-        if partners.is_empty() {
+        if first_partner >= n_segments {
             return Ok(());
         }
-        let (a0, a1) = (self.seg_start[a], self.seg_start[a + 1]);
-        let lists = self.index.search_rows(&self.frames[a0 * self.dim..a1 * self.dim], self.radius_mm)?;
-        let n_rows = a1 - a0;
-        let mut block: Vec<(&[u32], &[f32])> = Vec::with_capacity(n_rows);
-        for &b in &partners {
-            let (b0, b1) = (self.seg_start[b] as u32, self.seg_start[b + 1] as u32);
-            block.clear();
-            let mut count = 0usize;
-            for i in 0..n_rows {
-                let (cols, dist) = lists.row(i);
-                let lo = cols.partition_point(|&c| c < b0);
-                let hi = cols.partition_point(|&c| c < b1);
-                count += hi - lo;
-                block.push((&cols[lo..hi], &dist[lo..hi]));
+        let r2 = self.radius_mm * self.radius_mm;
+        // With an index: one search of a's frames among the later trials' segment frames,
+        // cut into the blocks below.
+        let lists = match &mut self.index {
+            None => None,
+            Some((index, starts)) => {
+                let seg = &self.segments[a];
+                let queries: Vec<f64> = (0..seg.n_frames()).flat_map(|i| seg.stacked(i, &self.offsets, self.margin)).collect();
+                let range = starts[first_partner] as u32..starts[n_segments] as u32;
+                Some(index.search_rows_in(&queries, self.radius_mm, range)?)
+            }
+        };
+        for b in first_partner..n_segments {
+            let n_rows = self.segments[a].n_frames();
+            match (&lists, &self.index) {
+                (Some(lists), Some((_, starts))) => {
+                    let (b0, b1) = (starts[b] as u32, starts[b + 1] as u32);
+                    self.block.clear(n_rows);
+                    for i in 0..n_rows {
+                        let (cols, dist) = lists.row(i);
+                        let (lo, hi) = (cols.partition_point(|&c| c < b0), cols.partition_point(|&c| c < b1));
+                        self.block.cols.extend(cols[lo..hi].iter().map(|c| c - b0));
+                        self.block.dist_mm.extend_from_slice(&dist[lo..hi]);
+                        self.block.row_start[i + 1] = self.block.cols.len();
+                    }
+                }
+                _ => {
+                    blocks::block(&self.segments[a], &self.segments[b], &self.offsets, self.margin, r2, &mut self.scratch, &mut self.block);
+                }
             }
             self.pairs_done += 1;
+            let count = self.block.n_entries();
+            self.neighbour_entries += count;
             if count == 0 {
                 continue;
             }
-            let n_cols = (b1 - b0) as usize;
+            let n_cols = self.segments[b].n_frames();
             let area = count as f64 / (n_rows * n_cols) as f64;
             let p = &self.params;
             let edge = match p.criterion {
                 Criterion::Area => (area >= p.coverage_threshold).then_some(SegmentEdge { a: a as u32, b: b as u32, area, path: None }),
-                Criterion::Path => best_path(&block, b0, n_cols, p.outside_cost_r * self.radius_mm)
-                    .filter(|m| m.is_valid(n_rows, n_cols, p.coverage_threshold, p.min_path_nodes))
-                    .map(|m| SegmentEdge { a: a as u32, b: b as u32, area, path: Some(m) }),
+                Criterion::Path => {
+                    let rows: Vec<(&[u32], &[f32])> = (0..n_rows).map(|i| self.block.row(i)).collect();
+                    // No path can cover more than the block's populated extent.
+                    let (row_span, col_span) = path::extent_bound(&rows);
+                    let reachable = row_span as f64 >= p.coverage_threshold * n_rows as f64
+                        && col_span as f64 >= p.coverage_threshold * n_cols as f64;
+                    reachable
+                        .then(|| best_path(&rows, 0, n_cols, p.outside_cost_r * self.radius_mm))
+                        .flatten()
+                        .filter(|m| m.is_valid(n_rows, n_cols, p.coverage_threshold, p.min_path_nodes))
+                        .map(|m| SegmentEdge { a: a as u32, b: b as u32, area, path: Some(m) })
+                }
             };
             self.edges.extend(edge);
         }
@@ -367,6 +440,7 @@ impl ClusterJob {
             n_trial_clusters,
             edges: self.edges,
             pairs_compared: self.pairs_done,
+            neighbour_entries: self.neighbour_entries,
         })
     }
 }
@@ -408,8 +482,8 @@ pub fn group_trials(sequences: &[Vec<u32>], lcs_threshold: f64, min_common_ids: 
 }
 
 /// Clusters one set in one go (see [`ClusterJob`]).
-pub fn cluster_set(trials: &[SegmentedTrial<'_>], dim: usize, params: &ClusterParams) -> Result<ClusterResult, ClusterError> {
-    ClusterJob::new(trials, dim, params)?.finish()
+pub fn cluster_set(trials: &[SegmentedTrial<'_>], offsets: &[i32], params: &ClusterParams) -> Result<ClusterResult, ClusterError> {
+    ClusterJob::new(trials, offsets, params)?.finish()
 }
 
 #[cfg(test)]

@@ -70,15 +70,15 @@ impl PathMatch {
 
 #[derive(Clone, Copy)]
 struct Cell {
-    /// The row this cell was written for (`usize::MAX`: never written).
-    row: usize,
+    /// The row this cell was written for (`u32::MAX`: never written).
+    row: u32,
+    first_row: u32,
+    first_col: u32,
+    nodes: u32,
     cost: f64,
-    first_row: usize,
-    first_col: usize,
-    nodes: usize,
 }
 
-const EMPTY: Cell = Cell { row: usize::MAX, cost: 0.0, first_row: 0, first_col: 0, nodes: 0 };
+const EMPTY: Cell = Cell { row: u32::MAX, first_row: 0, first_col: 0, nodes: 0, cost: 0.0 };
 
 /// The best path (module docs) through the block whose row `i` lists the neighbours of
 /// row frame `i` among the column frames: `rows[i] = (cols, dist_mm)`, columns ascending
@@ -88,36 +88,63 @@ const EMPTY: Cell = Cell { row: usize::MAX, cost: 0.0, first_row: 0, first_col: 
 /// Runs in O(nodes · |STEPS|) time and O(n_cols) memory: only the last five rows are kept.
 pub fn best_path(rows: &[(&[u32], &[f32])], col_start: u32, n_cols: usize, outside_cost_mm: f64) -> Option<PathMatch> {
     let n_rows = rows.len();
+    if n_rows >= u32::MAX as usize || n_cols >= u32::MAX as usize {
+        return None;
+    }
     let mut ring = vec![EMPTY; RING * n_cols];
     let mut best: Option<PathMatch> = None;
     for (i, (cols, dist)) in rows.iter().enumerate() {
+        // Where each step's source row lives in the ring, and its tag.
+        let sources = STEPS.map(|(p, q)| (i >= p).then(|| (((i - p) % RING) * n_cols, (i - p) as u32, p, q)));
+        let here = (i % RING) * n_cols;
         for (&c, &d) in cols.iter().zip(dist.iter()) {
             let Some(j) = c.checked_sub(col_start).map(|j| j as usize).filter(|&j| j < n_cols) else {
                 continue;
             };
             let d = f64::from(d);
-            let mut cell = Cell { row: i, cost: outside_cost_mm * (i + j) as f64 + 2.0 * d, first_row: i, first_col: j, nodes: 1 };
-            for &(p, q) in &STEPS {
-                if i < p || j < q {
+            let mut cell = Cell { row: i as u32, first_row: i as u32, first_col: j as u32, nodes: 1, cost: outside_cost_mm * (i + j) as f64 + 2.0 * d };
+            for &(base, tag, p, q) in sources.iter().flatten() {
+                if j < q {
                     continue;
                 }
-                let prev = ring[((i - p) % RING) * n_cols + (j - q)];
-                if prev.row != i - p {
+                let prev = ring[base + j - q];
+                if prev.row != tag {
                     continue;
                 }
                 let cost = prev.cost + (p + q) as f64 * d;
                 if cost < cell.cost {
-                    cell = Cell { row: i, cost, first_row: prev.first_row, first_col: prev.first_col, nodes: prev.nodes + 1 };
+                    cell = Cell { row: i as u32, first_row: prev.first_row, first_col: prev.first_col, nodes: prev.nodes + 1, cost };
                 }
             }
-            ring[(i % RING) * n_cols + j] = cell;
+            ring[here + j] = cell;
             let total = cell.cost + outside_cost_mm * ((n_rows - 1 - i) + (n_cols - 1 - j)) as f64;
             if best.is_none_or(|b| total < b.cost) {
-                best = Some(PathMatch { cost: total, first: (cell.first_row, cell.first_col), last: (i, j), nodes: cell.nodes });
+                best = Some(PathMatch {
+                    cost: total,
+                    first: (cell.first_row as usize, cell.first_col as usize),
+                    last: (i, j),
+                    nodes: cell.nodes as usize,
+                });
             }
         }
     }
     best
+}
+
+/// An upper bound on the extents any path through the block can reach: the rows from the
+/// first to the last non-empty row, the columns from the smallest to the largest column
+/// (local). A path can be valid only if both reach the coverage threshold.
+pub fn extent_bound(rows: &[(&[u32], &[f32])]) -> (usize, usize) {
+    let nonempty = || rows.iter().enumerate().filter(|(_, (c, _))| !c.is_empty());
+    let (Some((first, _)), Some((last, _))) = (nonempty().next(), nonempty().last()) else {
+        return (0, 0);
+    };
+    let lo = nonempty().filter_map(|(_, (c, _))| c.first()).min();
+    let hi = nonempty().filter_map(|(_, (c, _))| c.last()).max();
+    match (lo, hi) {
+        (Some(&lo), Some(&hi)) => (last + 1 - first, (hi - lo) as usize + 1),
+        _ => (0, 0),
+    }
 }
 
 #[cfg(test)]
@@ -339,6 +366,10 @@ mod tests {
         let p = sparse(&short, 4, 30.0).unwrap();
         assert!(!p.is_valid(4, 4, 0.66, 5));
         assert!(p.is_valid(4, 4, 0.66, 4));
+        // The extent bound: rows 2..=4 non-empty, columns 1..=7.
+        let rows: Vec<(&[u32], &[f32])> = vec![(&[], &[]), (&[], &[]), (&[3], &[1.0]), (&[1, 7], &[1.0, 1.0]), (&[2], &[1.0]), (&[], &[])];
+        assert_eq!(extent_bound(&rows), (3, 7));
+        assert_eq!(extent_bound(&rows[..2]), (0, 0));
         // No node, no path; columns outside the block are ignored.
         assert!(sparse(&vec![vec![None; 3]; 3], 3, 30.0).is_none());
         let stray: Vec<(&[u32], &[f32])> = vec![(&[5, 999], &[1.0, 1.0])];

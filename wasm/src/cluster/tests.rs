@@ -1,8 +1,11 @@
 //! Clustering on hand-made feature sequences with known structure.
 use super::measures::score_set;
 use super::*;
+use crate::features::DEFAULT_OFFSETS;
 
 const DIM: usize = 15;
+/// The paper's stacking: the hand-made 15-D points are stacked to 75-D by the job.
+const OFFSETS: [i32; 5] = DEFAULT_OFFSETS;
 
 /// Deterministic pseudo-random numbers in [0, 1) (xorshift).
 struct Rng(u64);
@@ -28,12 +31,13 @@ enum Grasp {
 }
 
 struct Made {
-    features: Vec<f64>,
+    points: Vec<f64>,
     segments: Vec<Interval>,
 }
 
 /// Rest (20–40 frames), transition (15), grasp (30–90), transition (15), rest (20–50),
-/// each frame with ±1.5 mm uniform noise per dimension (r = 4.25·√15 ≈ 16.5 mm).
+/// each frame with ±1.5 mm uniform noise per dimension (stacked to 75-D by the default
+/// offsets: r = 4.25·√75 ≈ 36.8 mm; noise alone gives ~10 mm).
 fn make_trial(grasp: Grasp, rng: &mut Rng) -> Made {
     let lens = [rng.range(20, 40), 15, rng.range(30, 90), 15, rng.range(20, 50)];
     let grasp_at = |t: f64| -> [f64; DIM] {
@@ -50,7 +54,7 @@ fn make_trial(grasp: Grasp, rng: &mut Rng) -> Made {
         }
         p
     };
-    let mut features = Vec::new();
+    let mut points = Vec::new();
     let mut segments = Vec::new();
     let mut frame = 0;
     for (phase, &len) in lens.iter().enumerate() {
@@ -62,14 +66,14 @@ fn make_trial(grasp: Grasp, rng: &mut Rng) -> Made {
                 1 => grasp_at(0.0).map(|v| v * t),
                 _ => grasp_at(1.0).map(|v| v * (1.0 - t)),
             };
-            features.extend(p.iter().map(|v| v + (rng.next() - 0.5) * 3.0));
+            points.extend(p.iter().map(|v| v + (rng.next() - 0.5) * 3.0));
         }
         if phase % 2 == 0 {
             segments.push(Interval::new(frame, frame + len));
         }
         frame += len;
     }
-    Made { features, segments }
+    Made { points, segments }
 }
 
 /// Five trials of each kind, interleaved (trial `t` is of kind `t % kinds.len()`).
@@ -79,8 +83,8 @@ fn make_set(kinds: &[Grasp], seed: u64) -> Vec<Made> {
 }
 
 fn run(set: &[Made], params: &ClusterParams) -> ClusterResult {
-    let trials: Vec<SegmentedTrial> = set.iter().map(|m| SegmentedTrial { features_mm: &m.features, segments: &m.segments }).collect();
-    cluster_set(&trials, DIM, params).unwrap()
+    let trials: Vec<SegmentedTrial> = set.iter().map(|m| SegmentedTrial { points_mm: &m.points, segments: &m.segments }).collect();
+    cluster_set(&trials, &OFFSETS, params).unwrap()
 }
 
 fn params(criterion: Criterion) -> ClusterParams {
@@ -161,10 +165,10 @@ fn path_coverage_follows_the_motion_and_area_coverage_does_not() {
 fn steps_give_the_same_result_as_one_go() {
     let kinds: Vec<Grasp> = (0..3).map(|k| Grasp::Static { k, extra: 0.0 }).collect();
     let set = make_set(&kinds, 4);
-    let trials: Vec<SegmentedTrial> = set.iter().map(|m| SegmentedTrial { features_mm: &m.features, segments: &m.segments }).collect();
+    let trials: Vec<SegmentedTrial> = set.iter().map(|m| SegmentedTrial { points_mm: &m.points, segments: &m.segments }).collect();
     let p = params(Criterion::Path);
-    let once = cluster_set(&trials, DIM, &p).unwrap();
-    let mut job = ClusterJob::new(&trials, DIM, &p).unwrap();
+    let once = cluster_set(&trials, &OFFSETS, &p).unwrap();
+    let mut job = ClusterJob::new(&trials, &OFFSETS, &p).unwrap();
     assert_eq!(job.n_segments(), 45);
     let total = job.progress().total_pairs;
     assert_eq!(total, 45 * 44 / 2 - 15 * 3);
@@ -179,10 +183,30 @@ fn steps_give_the_same_result_as_one_go() {
     assert_eq!(last, total);
     assert!(steps >= total / 90, "{steps} steps");
     assert_eq!(job.finish().unwrap(), once);
-    // The brute-force search gives the same clusters.
-    let bf = cluster_set(&trials, DIM, &ClusterParams { search: SearchMethod::BruteForce, ..p }).unwrap();
-    assert_eq!(bf.segment_cluster, once.segment_cluster);
-    assert_eq!(bf.trial_cluster, once.trial_cluster);
+    // The kd-tree and the brute force find the same cells: the same result, bit for bit.
+    for search in [CrossSearch::KdTree, CrossSearch::BruteForce] {
+        let other = cluster_set(&trials, &OFFSETS, &ClusterParams { search, ..p }).unwrap();
+        assert_eq!(other, once, "{search:?}");
+    }
+    assert!(once.neighbour_entries > 10_000, "{}", once.neighbour_entries);
+}
+
+#[test]
+fn unstacked_points_and_all_searches_agree_on_the_drift_set() {
+    // Offsets [0]: the points themselves (r = 4.25·√15); and the drifting grasps, where the
+    // bounding balls prune less.
+    let set = make_set(&[Grasp::Drift { forwards: true }, Grasp::Drift { forwards: false }, Grasp::Static { k: 3, extra: 0.0 }], 8);
+    let trials: Vec<SegmentedTrial> = set.iter().map(|m| SegmentedTrial { points_mm: &m.points, segments: &m.segments }).collect();
+    for offsets in [&[0][..], &[-6, -1, 0, 1, 6], &[-3, 3]] {
+        for criterion in [Criterion::Area, Criterion::Path] {
+            let p = ClusterParams { criterion, ..ClusterParams::default() };
+            let blocks = cluster_set(&trials, offsets, &p).unwrap();
+            assert!(!blocks.edges.is_empty());
+            for search in [CrossSearch::KdTree, CrossSearch::BruteForce] {
+                assert_eq!(cluster_set(&trials, offsets, &ClusterParams { search, ..p }).unwrap(), blocks, "{offsets:?} {criterion:?} {search:?}");
+            }
+        }
+    }
 }
 
 #[test]
@@ -213,21 +237,24 @@ fn trial_grouping_rules() {
 #[test]
 fn bad_input_is_an_error() {
     let m = make_trial(Grasp::Static { k: 0, extra: 0.0 }, &mut Rng(6));
-    let ok = [SegmentedTrial { features_mm: &m.features, segments: &m.segments }];
+    let ok = [SegmentedTrial { points_mm: &m.points, segments: &m.segments }];
     let p = ClusterParams::default();
-    assert!(ClusterJob::new(&ok, DIM, &p).is_ok());
-    let n = m.features.len() / DIM;
+    assert!(ClusterJob::new(&ok, &OFFSETS, &p).is_ok());
+    let n = m.points.len() / DIM;
     let outside = [Interval::new(n - 2, n + 1)];
-    let err = ClusterJob::new(&[SegmentedTrial { features_mm: &m.features, segments: &outside }], DIM, &p).err().unwrap();
+    let err = ClusterJob::new(&[SegmentedTrial { points_mm: &m.points, segments: &outside }], &OFFSETS, &p).err().unwrap();
     assert!(err.to_string().contains("trial 0"), "{err}");
     let empty = [Interval::new(3, 3)];
-    assert!(ClusterJob::new(&[SegmentedTrial { features_mm: &m.features, segments: &empty }], DIM, &p).is_err());
-    assert!(ClusterJob::new(&[SegmentedTrial { features_mm: &m.features[1..], segments: &[] }], DIM, &p).is_err());
-    assert!(ClusterJob::new(&ok, 16, &p).is_err());
-    assert!(ClusterJob::new(&ok, DIM, &ClusterParams { coverage_threshold: 66.0, ..p }).is_err());
-    assert!(ClusterJob::new(&ok, DIM, &ClusterParams { radius_const_mm: 0.0, ..p }).is_err());
+    assert!(ClusterJob::new(&[SegmentedTrial { points_mm: &m.points, segments: &empty }], &OFFSETS, &p).is_err());
+    assert!(ClusterJob::new(&[SegmentedTrial { points_mm: &m.points[1..], segments: &[] }], &OFFSETS, &p).is_err());
+    let mut nan = m.points.clone();
+    nan[5] = f64::NAN;
+    assert!(ClusterJob::new(&[SegmentedTrial { points_mm: &nan, segments: &m.segments }], &OFFSETS, &p).is_err());
+    assert!(ClusterJob::new(&ok, &[], &p).is_err());
+    assert!(ClusterJob::new(&ok, &OFFSETS, &ClusterParams { coverage_threshold: 66.0, ..p }).is_err());
+    assert!(ClusterJob::new(&ok, &OFFSETS, &ClusterParams { radius_const_mm: 0.0, ..p }).is_err());
     // A set without segments clusters to nothing, without failing.
-    let r = cluster_set(&[SegmentedTrial { features_mm: &m.features, segments: &[] }], DIM, &p).unwrap();
+    let r = cluster_set(&[SegmentedTrial { points_mm: &m.points, segments: &[] }], &OFFSETS, &p).unwrap();
     assert_eq!((r.n_segment_clusters, r.sequences.clone(), r.trial_cluster.clone()), (0, vec![vec![]], vec![0]));
     // Params round-trip through JSON with defaults for missing fields.
     let q: ClusterParams = serde_json::from_str(r#"{"criterion":"area","lcs_threshold":0.8}"#).unwrap();

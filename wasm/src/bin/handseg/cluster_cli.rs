@@ -212,13 +212,12 @@ struct SetRun {
     scores: SetScores,
 }
 
-fn cluster_sets(trials: &[Loaded], params: &ClusterParams) -> Result<Vec<SetRun>, String> {
+fn cluster_sets(trials: &[Loaded], offsets: &[i32], params: &ClusterParams) -> Result<Vec<SetRun>, String> {
     let metas: Vec<&TrialMeta> = trials.iter().map(|t| &t.meta).collect();
     let mut runs = Vec::new();
     for (subject, members) in sets_by_subject(&metas) {
         let views: Vec<SegmentedTrial> = members.iter().map(|&t| trials[t].prepared.view()).collect();
-        let dim = trials[members[0]].prepared.dim;
-        let result = ClusterJob::new(&views, dim, params)
+        let result = ClusterJob::new(&views, offsets, params)
             .and_then(|job| job.finish())
             .map_err(|e| format!("set {subject:02}: {e}"))?;
         let classes: Vec<u32> = members.iter().map(|&t| trials[t].class).collect();
@@ -240,7 +239,7 @@ pub fn cluster(raw: &[String]) -> Result<(), String> {
     let o = options(&args)?;
     let (trials, load_s) = load(&args.positional, &o)?;
     let started = Instant::now();
-    let runs = cluster_sets(&trials, &o.params)?;
+    let runs = cluster_sets(&trials, &o.segmentation.offsets, &o.params)?;
     let cluster_s = started.elapsed().as_secs_f64();
     let scores: Vec<SetScores> = runs.iter().map(|r| r.scores.clone()).collect();
     let summary = summarise(&scores);
@@ -334,6 +333,17 @@ fn vm_hwm_mb() -> Option<f64> {
     Some(kb / 1024.0)
 }
 
+/// User + system CPU seconds of the process so far (`/proc/self/stat`, 100 ticks per
+/// second), 0 where unavailable. Steadier than wall time on a shared machine.
+fn cpu_s() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    // Fields after the parenthesised command name: state is field 3, utime 14, stime 15.
+    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { return 0.0 };
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |k: usize| fields.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (ticks(11) + ticks(12)) / 100.0
+}
+
 /// Resets `VmHWM` to the current resident size (Linux ≥ 4.0; ignored elsewhere).
 fn reset_vm_hwm() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
@@ -366,33 +376,36 @@ pub fn bench_cluster(raw: &[String], heap: &dyn Fn() -> (usize, usize), reset_he
     let one: Vec<usize> = sets[&first_subject].clone();
     let one_set: Vec<Loaded> = one.iter().map(|&t| clone_loaded(&trials[t])).collect();
     println!(
-        "{:<10} {:<16} {:>7} {:>9} {:>9} {:>10} {:>10} {:>7} {:>7}",
-        "criterion", "input", "trials", "pairs", "time s", "heap MB", "VmHWM MB", "F1", "ARI"
+        "{:<10} {:<16} {:>7} {:>9} {:>12} {:>9} {:>9} {:>10} {:>10} {:>7} {:>7}",
+        "criterion", "input", "trials", "pairs", "frame pairs", "time s", "cpu s", "heap MB", "VmHWM MB", "F1", "ARI"
     );
     for criterion in [Criterion::Area, Criterion::Path] {
         let params = ClusterParams { criterion, ..o.params };
         for (label, input) in [(format!("set {first_subject:02}"), &one_set[..]), (format!("all {} sets", sets.len()), &trials[..])] {
-            let (mut best_s, mut heap_mb, mut hwm_mb) = (f64::INFINITY, 0.0f64, 0.0f64);
+            let (mut best_s, mut best_cpu_s, mut heap_mb, mut hwm_mb) = (f64::INFINITY, f64::INFINITY, 0.0f64, 0.0f64);
             let mut runs = Vec::new();
             for _ in 0..repeat {
                 reset_heap();
                 reset_vm_hwm();
                 let base = heap().0;
                 let started = Instant::now();
-                runs = cluster_sets(input, &params)?;
+                let cpu_started = cpu_s();
+                runs = cluster_sets(input, &o.segmentation.offsets, &params)?;
                 best_s = best_s.min(started.elapsed().as_secs_f64());
+                best_cpu_s = best_cpu_s.min(cpu_s() - cpu_started);
                 heap_mb = heap_mb.max(heap().1.saturating_sub(base) as f64 / 1e6);
                 hwm_mb = hwm_mb.max(vm_hwm_mb().unwrap_or(0.0));
             }
             let scores: Vec<SetScores> = runs.iter().map(|r| r.scores.clone()).collect();
             let m = summarise(&scores);
             let pairs: usize = runs.iter().map(|r| r.result.pairs_compared).sum();
+            let entries: usize = runs.iter().map(|r| r.result.neighbour_entries).sum();
             let name = match criterion {
                 Criterion::Area => "area",
                 Criterion::Path => "path",
             };
             println!(
-                "{name:<10} {label:<16} {:>7} {pairs:>9} {best_s:>9.3} {heap_mb:>10.1} {hwm_mb:>10.1} {:>7.3} {:>7.3}",
+                "{name:<10} {label:<16} {:>7} {pairs:>9} {entries:>12} {best_s:>9.3} {best_cpu_s:>9.2} {heap_mb:>10.1} {hwm_mb:>10.1} {:>7.3} {:>7.3}",
                 input.len(),
                 m.f1,
                 m.ari
