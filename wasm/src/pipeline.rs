@@ -168,7 +168,8 @@ pub struct Resolved {
 /// The `handseg` preset (issue 3 point 7; README "Beyond the paper"): the paper's method
 /// with inner contours (tighter segment borders, paper §7's splits) and the neighbour
 /// merge at 0.8 (heals those splits). On the real annotated trial it gives the paper's
-/// segments; on 2 000 generated trials it is better in all three measures.
+/// segments; on 2 000 generated trials it has a better overlap union and cut localisation
+/// with about the same number of cuts.
 const HANDSEG_MAX_GAP: usize = 0;
 const HANDSEG_MONOTONE: Monotone = Monotone::Inner;
 const HANDSEG_OVERLAP_RULE: OverlapRule = OverlapRule::Each;
