@@ -225,11 +225,12 @@ fn a_speed_threshold_does_not_segment_generated_data_better_than_real_data() {
     let gen_annotated: Vec<(&Trial, &Annotation)> = gen.iter().map(|t| (&t.trial, &t.annotation)).collect();
     let r = summarise(&baseline_scores(&real_annotated));
     let g = summarise(&baseline_scores(&gen_annotated));
-    // On the real trial the baseline reaches overlap 0.78 and cut localisation 7 frames
-    // with the right 4 cuts. Generated data must not be much easier: overlap at most 0.05
-    // higher, cuts not closer than 2 frames better, and not fewer spurious cuts.
+    // On the real trial the baseline reaches overlap 0.78 and cut localisation 7.0 ± 3.7
+    // frames with the right 4 cuts. Generated data must not be much easier: overlap at
+    // most 0.05 higher, cut localisation at most 3 frames better (the real value is a mean
+    // of 4 cuts: standard error 1.8 frames), and not fewer cuts than the reference's 4.
     assert!(g.overlap_union.mean < r.overlap_union.mean + 0.05, "overlap {:?} vs {:?}", g.overlap_union, r.overlap_union);
-    assert!(g.cut_localisation.mean > r.cut_localisation.mean - 2.0, "cuts {:?} vs {:?}", g.cut_localisation, r.cut_localisation);
+    assert!(g.cut_localisation.mean > r.cut_localisation.mean - 3.0, "cuts {:?} vs {:?}", g.cut_localisation, r.cut_localisation);
     assert!(g.number_of_cuts.mean >= 4.0);
     // … yet the baseline finds the phases at all (the data is not noise).
     assert!(g.overlap_union.mean > 0.5, "{:?}", g.overlap_union);

@@ -385,7 +385,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
     let hyper2 = hyper * rng.range(0.3, 0.8);
     let pause = if rng.chance(0.1) { rng.range(0.1, 0.3) } else { 0.0 };
     let relax_at = release + t_ro * rng.range(0.7, 1.0) + pause;
-    let relax_len = rng.range(0.6, 1.1) / speed;
+    let relax_len = rng.range(0.45, 0.8) / speed;
     let mut ropen = sub(Profile::MinJerk);
     let mut relax = sub(Profile::MinJerk);
     for f in 0..4 {
