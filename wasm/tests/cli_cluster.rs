@@ -78,6 +78,16 @@ fn cluster_json_and_table() {
     assert!(stdout.starts_with("path coverage") && stdout.contains("set 01") && stdout.contains("mean/total"), "{stdout}");
     let trials_line = stdout.lines().find(|l| l.starts_with("# trials")).unwrap();
     assert_eq!(trials_line.split_whitespace().collect::<Vec<_>>(), ["#", "trials", "2", "2", "4"]);
+    // Every option of the help text is accepted.
+    let (ok, stdout, stderr) = handseg(&[
+        "cluster", &d, "--criterion", "area", "--class", "object", "--segments", "computed", "--method", "paper", "--radius", "4.25",
+        "--cluster-radius", "4.25", "--setup", "controlled", "--excerpt", "--coverage", "0.66", "--min-path-nodes", "5",
+        "--outside-cost", "1", "--search", "kd-tree", "--lcs-threshold", "0.75", "--min-common", "2", "--json",
+    ]);
+    assert!(ok, "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["summary"]["f1"], 1.0);
+    assert_eq!(v["params"]["search"], "kd-tree");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -88,7 +98,7 @@ fn bench_cluster_and_errors() {
         return;
     };
     let d = path_str(&dir);
-    let (ok, stdout, stderr) = handseg(&["bench-cluster", &d, "--segments", "computed"]);
+    let (ok, stdout, stderr) = handseg(&["bench-cluster", &d, "--segments", "computed", "--repeat", "2", "--lcs-threshold", "0.75"]);
     assert!(ok, "{stderr}");
     assert_eq!(stdout.lines().filter(|l| l.starts_with("area ") || l.starts_with("path ")).count(), 4, "{stdout}");
     assert!(stdout.contains("VmHWM"), "{stdout}");

@@ -4,7 +4,7 @@
 use super::{read_text, Args};
 use handseg::cluster::input::{prepare_trial, sets_by_subject, ClassKey, PreparedTrial, SegmentSource};
 use handseg::cluster::measures::{class_cluster_matrix, score_set, summarise, SetScores, Summary};
-use handseg::cluster::{ClusterJob, ClusterParams, ClusterResult, Criterion, SegmentedTrial};
+use handseg::cluster::{ClusterJob, ClusterParams, ClusterResult, Criterion, CrossSearch, SegmentedTrial};
 use handseg::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Setup, TrialMeta};
 use handseg::hand_model::HandModel;
 use handseg::pipeline::{Method, Params};
@@ -13,24 +13,27 @@ use std::path::Path;
 use std::time::Instant;
 
 /// Help for `cluster` and `bench-cluster`.
-pub const HELP: &str = "\
-  cluster DIR…               trial clusters per person and Table 3's measures (paper §5, §6.3)
+pub const HELP: &str = "  cluster DIR…               trial clusters per person and Table 3's measures (paper §5, §6.3)
       --criterion area|path  segment similarity (default path)   --class object|grasp (default object)
       --segments computed|reference  pipeline segments (default) or the annotations' '.' segments
-      --method paper|paper-nr|handseg  segmentation preset (default handseg)   --radius R (mm, default 4.25)
+      --method paper|paper-nr|handseg  segmentation preset (default handseg)   --radius R (mm, segmentation)
+      --cluster-radius R     radius constant of the cross-trial neighbours (mm)
       --setup all|controlled|uncontrolled  trials to read (default all)   --excerpt  one grasp per object and person
       --coverage F (0.66)  --min-path-nodes N (5)  --outside-cost F (1, units of r)
+      --search blocks|kd-tree|brute-force  cross-trial neighbour search (same cells; default blocks)
       --lcs-threshold F (0.75)  --min-common N (2)  --json
   bench-cluster DIR…         time and peak memory of one set and of all sets, area against path
       [--repeat K] and the cluster options above (not --criterion, --json)
 ";
 
-const VALUE_OPTIONS: [&str; 12] = [
+const VALUE_OPTIONS: [&str; 14] = [
     "criterion",
+    "search",
     "class",
     "segments",
     "method",
     "radius",
+    "cluster-radius",
     "setup",
     "coverage",
     "min-path-nodes",
@@ -62,6 +65,12 @@ fn options(args: &Args) -> Result<Options, String> {
     if let Some(v) = args.options.get("criterion") {
         params.criterion = Criterion::parse(v).ok_or(format!("--criterion: '{v}' is not area or path"))?;
     }
+    params.search = match args.options.get("search").map(String::as_str) {
+        None | Some("blocks") => CrossSearch::Blocks,
+        Some("kd-tree") => CrossSearch::KdTree,
+        Some("brute-force") => CrossSearch::BruteForce,
+        Some(v) => return Err(format!("--search: '{v}' is not blocks, kd-tree or brute-force")),
+    };
     let class = match args.options.get("class").map(String::as_str) {
         None | Some("object") => ClassKey::Object,
         Some("grasp") => ClassKey::Grasp,
@@ -83,6 +92,8 @@ fn options(args: &Args) -> Result<Options, String> {
     }
     if let Some(r) = number(args, "radius")? {
         segmentation.radius_const_mm = r;
+    }
+    if let Some(r) = number(args, "cluster-radius")? {
         params.radius_const_mm = r;
     }
     if let Some(v) = number(args, "coverage")? {
@@ -229,8 +240,9 @@ fn cluster_sets(trials: &[Loaded], offsets: &[i32], params: &ClusterParams) -> R
 
 /// `handseg cluster DIR… [options]`.
 pub fn cluster(raw: &[String]) -> Result<(), String> {
-    let args = Args::parse(raw, &VALUE_OPTIONS[..11])?;
-    let mut known: Vec<&str> = VALUE_OPTIONS[..11].to_vec();
+    let with_value: Vec<&str> = VALUE_OPTIONS.iter().copied().filter(|&o| o != "repeat").collect();
+    let args = Args::parse(raw, &with_value)?;
+    let mut known = with_value.clone();
     known.extend(["json", "excerpt"]);
     args.only(&known)?;
     if args.positional.is_empty() {
