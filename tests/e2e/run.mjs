@@ -1,6 +1,7 @@
 // End-to-end tests of the built app (`dist/`) in headless Debian chromium.
 import { assert, runAll, test } from './harness.mjs';
 import './workbench.mjs';
+import './generate.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

@@ -7,9 +7,10 @@ import { displayLabel, intervalAt } from '../model/phases';
 import { clampFrame, frameAtTime, nextSpeed } from '../model/timeline-math';
 import type { LibraryStore } from '../store/db';
 import type { ComputeClient } from '../worker/client';
-import type { OpenedTrial, Skeleton, WristMode } from '../worker/protocol';
+import type { OpenedTrial, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
 import { h } from '../view/dom';
 import { HandView, webgl2Available, type HandSample } from '../view/hand3d';
+import { GenerateDialog } from '../view/generate-dialog';
 import { HelpOverlay } from '../view/help';
 import { LibraryView, shortName } from '../view/library-view';
 import { ErrorList, Notices } from '../view/messages';
@@ -49,6 +50,7 @@ export class App {
   private readonly errors = new ErrorList();
   private readonly notices = new Notices();
   private readonly help = new HelpOverlay();
+  private readonly generator = new GenerateDialog({ generate: (c, progress, stopped) => this.generate(c, progress, stopped) });
   private hand: HandView | null = null;
   private readonly viewport: HTMLElement;
   private readonly hud: HTMLElement;
@@ -85,6 +87,8 @@ export class App {
     addButton.addEventListener('click', () => this.fileInput.click());
     const demoButton = h('button', { type: 'button' }, 'Reload demo');
     demoButton.addEventListener('click', () => void this.loadDemo(true));
+    const generateButton = h('button', { type: 'button' }, 'Generate…');
+    generateButton.addEventListener('click', () => this.generator.open());
     const helpButton = h('button', { type: 'button', class: 'icon', 'aria-label': 'Keyboard shortcuts (?)', title: 'Keyboard shortcuts (?)' }, '?');
     helpButton.addEventListener('click', () => this.help.toggle());
     this.status = h('span', { class: 'status', 'aria-live': 'polite' }, 'starting…');
@@ -107,11 +111,11 @@ export class App {
     const dropOverlay = h('div', { class: 'drop-overlay', hidden: true }, h('p', {}, 'Drop GraspDB14 trials and _annot.txt files to add them'));
     this.root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
-        h('div', { class: 'actions' }, addButton, this.fileInput, demoButton, helpButton), this.status),
+        h('div', { class: 'actions' }, addButton, this.fileInput, demoButton, generateButton, helpButton), this.status),
       h('main', { class: 'layout' },
         h('aside', { class: 'side' }, this.library.root, this.errors.root),
         h('div', { class: 'centre' }, this.viewport, this.timeline.root)),
-      this.notices.root, this.help.root, dropOverlay);
+      this.notices.root, this.help.root, this.generator.root, dropOverlay);
     this.installDrop(dropOverlay);
     document.addEventListener('keydown', (e) => this.onKey(e));
     document.addEventListener('keyup', (e) => { if (e.key === ' ' && !isTypingTarget(e.target as HTMLElement | null)) e.preventDefault(); });
@@ -190,6 +194,24 @@ export class App {
     const reopen = this.selectedId && result.stored.includes(this.selectedId) ? this.selectedId : null;
     const target = reopen ?? (open || !this.selectedId ? result.stored[0] ?? null : null);
     if (target) await this.select(target);
+  }
+
+  /**
+   * Generates a synthetic database into the library in chunks (so the page stays live and
+   * Stop takes effect between chunks); answers how many trials were added.
+   */
+  private async generate(config: SynthPlanConfig, progress: (done: number, total: number) => void, stopped: () => boolean): Promise<number> {
+    const CHUNK = 10;
+    let total = Infinity;
+    let added = 0;
+    for (let start = 0; start < total && !stopped(); start += CHUNK) {
+      const r = await this.client.request('generateTrials', { plan: config, start, count: CHUNK });
+      total = r.total;
+      await this.addFiles(r.files, false);
+      added += r.files.length / 2;
+      progress(Math.min(start + CHUNK, total), total);
+    }
+    return added;
   }
 
   private async loadDemo(explicit: boolean): Promise<void> {

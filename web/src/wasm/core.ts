@@ -2,11 +2,11 @@
 // worker and in Node tests. It turns the binding's flat arrays and `file:line: message`
 // errors into the app's types; it computes nothing itself.
 import init, {
-  AnnotationIntervals, TrialHandle, WristMode as PkgWristMode, feature_joints, initSync, joint_names,
+  AnnotationIntervals, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints, initSync, joint_names,
   parse_annotation, skeleton_parents, version,
 } from './pkg/handseg.js';
 import type { Interval, ReaderError, Setup, TrialSummary } from '../model/trial';
-import type { Skeleton, WristMode } from '../worker/protocol';
+import type { Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
 
 /** Loads the WASM module in a browser (fetches the bundled `.wasm`). */
 export async function loadCore(): Promise<void> {
@@ -132,4 +132,32 @@ function annotationCall(name: string, call: () => AnnotationIntervals): Interval
  */
 export function parseAnnotation(name: string, text: string, nFrames: number): Interval[] {
   return annotationCall(name, () => parse_annotation(name, text, nFrames));
+}
+
+/** A planned synthetic database (issue 4); generates its trials one at a time. */
+export class CoreSynthPlan {
+  private readonly plan: SynthPlan;
+
+  constructor(readonly config: SynthPlanConfig) {
+    try {
+      this.plan = new SynthPlan(config.subjects, config.setup, BigInt(config.seed));
+    } catch (e) {
+      throw new CoreError({ file: 'generator', line: null, message: e instanceof Error ? e.message : String(e) });
+    }
+  }
+
+  /** Number of trials in the plan. */
+  get total(): number {
+    return this.plan.len();
+  }
+
+  /** Trial `index` and its annotation, as GraspDB14 files. */
+  files(index: number): { name: string; text: string }[] {
+    const [name = '', text = '', annotName = '', annotText = ''] = this.plan.generate(index);
+    return [{ name, text }, { name: annotName, text: annotText }];
+  }
+
+  free(): void {
+    this.plan.free();
+  }
 }

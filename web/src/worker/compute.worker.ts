@@ -2,7 +2,7 @@
 // The compute worker: owns the one WASM instance; the main thread never imports pkg.
 // It answers each request with one `result` or `error`; a WASM trap (Rust panic) makes
 // the instance unusable, so it then posts `fatal` and the client replaces the worker.
-import { CoreError, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation } from '../wasm/core';
+import { CoreError, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation } from '../wasm/core';
 import type { Api, Kind, Request, Response } from './protocol';
 
 declare const self: DedicatedWorkerGlobalScope;
@@ -10,6 +10,8 @@ declare const self: DedicatedWorkerGlobalScope;
 const ready = loadCore();
 /** The trial the main thread is viewing (kept for later requests on it). */
 let open: CoreTrial | null = null;
+/** The synthetic database being generated (kept between its chunks). */
+let synth: CoreSynthPlan | null = null;
 
 type Handlers = { [K in Kind]: (req: Extract<Request, { kind: K }>) => { result: Api[K]['res']; transfer: Transferable[] } };
 
@@ -41,6 +43,17 @@ const handlers: Handlers = {
       t.free();
       throw e;
     }
+  },
+  generateTrials: ({ plan, start, count }) => {
+    const same = synth && JSON.stringify(synth.config) === JSON.stringify(plan);
+    if (!same) {
+      synth?.free();
+      synth = new CoreSynthPlan(plan);
+    }
+    const s = synth as CoreSynthPlan;
+    const files = [];
+    for (let k = start; k < Math.min(start + count, s.total); k++) files.push(...s.files(k));
+    return { result: { total: s.total, files }, transfer: [] };
   },
   setWristMode: ({ wrist }) => {
     if (!open) throw new CoreError({ file: 'compute worker', line: null, message: 'no trial is open' });

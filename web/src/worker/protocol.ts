@@ -14,6 +14,13 @@ export interface Skeleton {
   featureJoints: Uint32Array;
 }
 
+/** A synthetic database to generate: people 1…`subjects`, which set-ups, the seed. */
+export interface SynthPlanConfig {
+  subjects: number;
+  setup: 'controlled' | 'uncontrolled' | 'both';
+  seed: number;
+}
+
 /** `full` applies the wrist rotations, `fixed-root` skips them (method.md §2). */
 export type WristMode = 'full' | 'fixed-root';
 
@@ -43,6 +50,12 @@ export interface Api {
     req: { name: string; text: string; annotation: { name: string; text: string } | null; wrist: WristMode };
     res: OpenedTrial;
   };
+  /**
+   * Generates trials `[start, start + count)` of the synthetic database planned by
+   * `plan` (issue 4, the same bytes as `handseg generate`); answers the plan's size and the
+   * files (trial and `_annot.txt`, GraspDB14 text).
+   */
+  generateTrials: { req: { plan: SynthPlanConfig; start: number; count: number }; res: { total: number; files: { name: string; text: string }[] } };
   /** Recomputes the joint positions of the open trial in another wrist mode. */
   setWristMode: { req: { wrist: WristMode }; res: { positionsMm: Float32Array } };
 }
