@@ -6,6 +6,11 @@ use wasm_bindgen::prelude::*;
 
 use crate::graspdb14::{self, Annotation, AngleUnits, Setup, Trial};
 use crate::hand_model::{self, HandModel, WristMode as CoreWristMode, FEATURE_JOINTS, JOINT_NAMES};
+use crate::bench::{bench_run, long_trial_angles};
+use crate::pipeline::{Params, Search};
+use crate::view::{Palette, ViewJob, ViewResult};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Installs the panic hook so a Rust panic shows its message in the console.
 #[wasm_bindgen(start)]
@@ -255,5 +260,189 @@ impl SynthPlan {
         let t = crate::synth::generate_trial(&self.plan, index as usize)
             .ok_or_else(|| JsError::new(&format!("trial {index} is outside the plan of {}", self.plan.len())))?;
         Ok(vec![t.trial.name.clone(), t.trial_text.clone(), t.annotation_name(), t.annotation_text()])
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Segmentation for the SSSM view (issue 3 point 5): a steppable job and its result.
+
+/// Parses the segmentation parameters (JSON of `pipeline::Params`, every field optional,
+/// e.g. `{"method":"paper","radius_const_mm":4.25,"offsets":[-6,-1,0,1,6]}`).
+fn params_from_json(json: &str) -> Result<Params, JsError> {
+    serde_json::from_str(json).map_err(|e| JsError::new(&format!("parameters: {e}")))
+}
+
+#[wasm_bindgen]
+impl TrialHandle {
+    /// A segmentation job on this trial (paper §4) with `params_json` (see
+    /// `pipeline::Params`), scored against the attached annotation when there is one. The
+    /// populated fraction of a banded SSSM is counted when the trial has at most
+    /// `count_max_frames` frames. Step it with [`SegmentJob::step`].
+    pub fn segment_job(&self, params_json: &str, count_max_frames: u32) -> Result<SegmentJob, JsError> {
+        let params = params_from_json(params_json)?;
+        ViewJob::new(&self.trial, self.annotation.as_ref(), &params, count_max_frames as usize)
+            .map(|job| SegmentJob { job })
+            .map_err(|e| JsError::new(&format!("{}: {e}", self.trial.name)))
+    }
+}
+
+/// A segmentation in progress; each [`SegmentJob::step`] does a bounded amount of work so
+/// the worker can post progress between steps.
+#[wasm_bindgen]
+pub struct SegmentJob {
+    job: ViewJob,
+}
+
+#[wasm_bindgen]
+impl SegmentJob {
+    /// Works on at most `max_rows` rows of the current stage; true when the job is done.
+    pub fn step(&mut self, max_rows: u32) -> bool {
+        self.job.step(max_rows as usize);
+        self.job.is_done()
+    }
+
+    /// The current stage: `neighbours`, `contours`, `segments`, `populated` or `done`.
+    pub fn stage(&self) -> String {
+        self.job.progress().stage.name().to_string()
+    }
+
+    /// Units (rows, or cells while counting) done in the current stage.
+    pub fn done(&self) -> f64 {
+        self.job.progress().done
+    }
+
+    /// Units in the current stage.
+    pub fn total(&self) -> f64 {
+        self.job.progress().total
+    }
+
+    /// Finishes the job (running what is left) and returns its result; the job is consumed.
+    pub fn finish(self) -> SegmentationResult {
+        SegmentationResult { result: self.job.finish() }
+    }
+}
+
+/// A finished segmentation: summary, contours, images and cell readouts for the view.
+#[wasm_bindgen]
+pub struct SegmentationResult {
+    result: ViewResult,
+}
+
+#[wasm_bindgen]
+impl SegmentationResult {
+    /// Number of frames.
+    pub fn n_frames(&self) -> u32 {
+        self.result.n_frames() as u32
+    }
+
+    /// JSON of `view::ViewSummary`: `n_frames`, `method`, `search`, `dim`,
+    /// `radius_const_mm`, `radius_mm`, `segments` (`[[start, end), …]`, 0-based),
+    /// `cuts`, `populated_fraction` (or null), `scores` (paper §6.2, or null).
+    pub fn summary_json(&self) -> String {
+        serde_json::to_string(&self.result.summary()).unwrap_or_else(|_| "null".into())
+    }
+
+    /// Contours, flat `[s_0, e_0, s_1, e_1, …]`: `2 × n_frames` 0-based inclusive column
+    /// indices per row (lower contour `s`, upper contour `e`, paper Fig. 2 b).
+    pub fn contours(&self) -> Vec<u32> {
+        self.result.seg.contours_flat()
+    }
+
+    /// RGBA8 image of the SSSM window rows `[row0, row1)` × columns `[col0, col1)` at
+    /// `width × height` pixels, row-major `height × width × 4` bytes (top row `row0`);
+    /// `palette` is `paper` (Fig. 2: grey by distance, empty blue) or `safe`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn image(&self, row0: u32, row1: u32, col0: u32, col1: u32, width: u32, height: u32, palette: &str) -> Result<Vec<u8>, JsError> {
+        let palette = Palette::parse(palette).ok_or_else(|| JsError::new(&format!("unknown palette '{palette}'")))?;
+        // At most 4096² pixels: a canvas never needs more, and it bounds the allocation.
+        let (w, h) = (width.min(4096) as usize, height.min(4096) as usize);
+        Ok(self.result.image(row0 as usize, row1 as usize, col0 as usize, col1 as usize, w, h, palette))
+    }
+
+    /// Cell `(i, j)` (0-based): `[distance_mm, in_radius (1 or 0)]`, empty outside the matrix.
+    pub fn cell(&self, i: u32, j: u32) -> Vec<f64> {
+        self.result
+            .cell(i as usize, j as usize)
+            .map_or_else(Vec::new, |c| vec![c.distance_mm, if c.in_radius { 1.0 } else { 0.0 }])
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// The benchmark under WASM (issue 3 point 6): the same `bench::bench_run` the native
+// `handseg bench` times, with `performance.now()` as the clock and the heap counted by the
+// allocator below, as the native binary counts it.
+
+#[wasm_bindgen]
+extern "C" {
+    #[wasm_bindgen(js_namespace = performance, js_name = now)]
+    fn performance_now() -> f64;
+}
+
+/// The WASM allocator, counting live and peak heap bytes (single-threaded: plain cells).
+struct CountingAlloc;
+
+static HEAP_LIVE: AtomicUsize = AtomicUsize::new(0);
+static HEAP_PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for CountingAlloc {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            let live = HEAP_LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            HEAP_PEAK.fetch_max(live, Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) };
+        HEAP_LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAlloc = CountingAlloc;
+
+/// Heap bytes of the WASM core: `[live, peak since the last reset]`.
+#[wasm_bindgen]
+pub fn heap_bytes() -> Vec<f64> {
+    vec![HEAP_LIVE.load(Ordering::Relaxed) as f64, HEAP_PEAK.load(Ordering::Relaxed) as f64]
+}
+
+/// A long trial for the benchmark: the given GraspDB14 trial texts concatenated in turn to
+/// `n_frames` frames (`bench::long_trial_angles`).
+#[wasm_bindgen]
+pub struct BenchTrial {
+    angles_rad: Vec<f64>,
+}
+
+#[wasm_bindgen]
+impl BenchTrial {
+    /// Parses `texts` (one per name in `names`) and builds the `n_frames`-frame trial.
+    pub fn build(names: Vec<String>, texts: Vec<String>, n_frames: u32) -> Result<BenchTrial, JsError> {
+        let trials = names
+            .iter()
+            .zip(&texts)
+            .map(|(n, t)| graspdb14::parse_trial(n, t).map_err(|e| JsError::new(&e.to_string())))
+            .collect::<Result<Vec<_>, _>>()?;
+        let sources: Vec<&[f64]> = trials.iter().map(|t| t.angles_rad.as_slice()).collect();
+        Ok(BenchTrial { angles_rad: long_trial_angles(&sources, n_frames as usize) })
+    }
+
+    /// Runs the pipeline once with `search` (`band`, `kd-tree`, `brute-force`) and
+    /// `params_json`; returns the JSON of `bench::BenchRow` plus `peak_bytes` (heap
+    /// high-water mark during the run above what was live before, bytes).
+    pub fn run(&self, search: &str, params_json: &str) -> Result<String, JsError> {
+        let params = params_from_json(params_json)?;
+        let search: Search = serde_json::from_value(serde_json::Value::String(search.into()))
+            .map_err(|_| JsError::new(&format!("unknown search '{search}'")))?;
+        let base = HEAP_LIVE.load(Ordering::Relaxed);
+        HEAP_PEAK.store(base, Ordering::Relaxed);
+        let mut now = performance_now;
+        let row = bench_run(&self.angles_rad, &HandModel::graspdb14_default(), &params, search, &mut now)
+            .map_err(|e| JsError::new(&e.to_string()))?;
+        let peak = HEAP_PEAK.load(Ordering::Relaxed).saturating_sub(base);
+        let mut v = serde_json::to_value(&row).map_err(|e| JsError::new(&e.to_string()))?;
+        v["peak_bytes"] = serde_json::json!(peak);
+        Ok(v.to_string())
     }
 }

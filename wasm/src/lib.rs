@@ -29,3 +29,4 @@ pub mod segment;
 pub mod speed_baseline;
 pub mod sssm;
 pub mod synth;
+pub mod view;

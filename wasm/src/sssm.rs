@@ -190,14 +190,19 @@ impl Band {
     /// `Some(need)` it stops as soon as the count is known to reach `need` or not to
     /// (returning a count on the right side of `need`).
     fn upper_count(&self, a: usize, b: usize, need: Option<usize>) -> usize {
+        self.upper_count_rows(a, b, b, need)
+    }
+
+    /// [`Band::upper_count`] restricted to the rows `[a, rows_end)` (columns up to `b`).
+    fn upper_count_rows(&self, a: usize, rows_end: usize, b: usize, need: Option<usize>) -> usize {
         const BLOCK: usize = 64;
         let (omin, omax) = (self.offsets.iter().min().copied().unwrap_or(0), self.offsets.iter().max().copied().unwrap_or(0));
         let mut count = 0;
         let mut remaining = (b - a) * (b - a).saturating_sub(1) / 2;
         let mut acc: Vec<f64> = Vec::new();
         let mut i0 = a;
-        while i0 < b {
-            let i1 = (i0 + BLOCK).min(b);
+        while i0 < rows_end {
+            let i1 = (i0 + BLOCK).min(rows_end);
             // Point distances of the rows the block's slots touch × the columns theirs touch.
             let lo = self.clamp(i0 as i64 + omin);
             let rhi = self.clamp(i1 as i64 - 1 + omax);
@@ -380,6 +385,21 @@ impl Sssm {
         }
     }
 
+    /// Populated cells `(i, j)` with `r0 ≤ i < r1` and `i < j < n` (strict upper triangle,
+    /// rows `[r0, r1)`): summed over row chunks `U`, the whole matrix holds `2U + n`
+    /// populated cells. Lets the browser count the populated fraction in steps.
+    pub fn upper_populated_rows(&self, r0: usize, r1: usize) -> usize {
+        let n = self.n_frames;
+        let r1 = r1.min(n);
+        if r0 >= r1 {
+            return 0;
+        }
+        match &self.backing {
+            Backing::Lists(l) => (r0..r1).map(|i| l.count_in(i, i + 1, n)).sum(),
+            Backing::Band(band) => band.upper_count_rows(r0, r1, n, None),
+        }
+    }
+
     /// Populated fraction of the square `I × I` (paper §4.3 reprojection), in `[0, 1]`;
     /// 1 for an empty interval.
     pub fn square_density(&self, iv: Interval) -> f64 {
@@ -500,6 +520,18 @@ pub(crate) mod tests {
         for (i, j) in [(0, 1), (0, 4), (44, 45), (74, 71), (60, 2)] {
             assert_eq!(full3.distance_mm(i, j).map(|d| d as f32), band3.distance_mm(i, j).map(|d| d as f32), "({i}, {j})");
         }
+        // Populated cells counted in row chunks: 2·U + n is the whole matrix, both backings,
+        // whatever the chunking (chunks straddle the 64-row blocks of the band count).
+        let n3 = full3.n_frames();
+        let total = full3.lists().unwrap().n_entries();
+        for chunk in [1, 7, 64, 100] {
+            for s in [&full3, &band3] {
+                let u: usize = (0..n3).step_by(chunk).map(|r0| s.upper_populated_rows(r0, r0 + chunk)).sum();
+                assert_eq!(2 * u + n3, total, "chunk {chunk}");
+            }
+        }
+        assert_eq!(band3.upper_populated_rows(10, 20), full3.upper_populated_rows(10, 20));
+        assert_eq!(band3.upper_populated_rows(70, 70), 0);
         // The glitch at frame 45 splits the strict run of row 44 but not the tolerant one.
         assert_eq!(full.row_run(44, 0), (34, 44));
         assert_eq!(full.row_run(44, 1), (34, 61));
