@@ -54,3 +54,20 @@ export function state(page) {
 export function row(page, id) {
   return page.locator(`tr[data-id="${id}"]`);
 }
+
+/**
+ * A long GraspDB14 trial text of `nFrames` frames at 60 Hz whose fingers never repeat a
+ * pose for long (sums of sines of unrelated periods per sensor), so its SSSM is sparse and
+ * full neighbour lists stay small while their search takes a while.
+ */
+export function variedTrialText(nFrames) {
+  const lines = [];
+  const freq = Array.from({ length: 23 }, (_, k) => [0.031 + 0.017 * k, 0.11 + 0.013 * ((k * 7) % 23)]);
+  for (let i = 0; i < nFrames; i++) {
+    const t = i / 60, s = 9.024 + t;
+    const stamp = `${String(2 + Math.floor(s / 60)).padStart(2, '0')} ${(s % 60).toFixed(5).padStart(8, '0')}`;
+    const vals = freq.map(([f, g], k) => (k === 7 || k === 20 ? 0 : -0.35 - 0.3 * Math.sin(2 * Math.PI * f * t + k) - 0.2 * Math.sin(2 * Math.PI * g * t)).toFixed(5));
+    lines.push(`2014 09 15 08 ${stamp} 1 ${vals.join(' ')}`);
+  }
+  return `${lines.join('\n')}\n`;
+}

@@ -5,9 +5,15 @@ import { demoFiles } from '../demo/demo';
 import { DEFAULT_QUERY, type LibraryQuery, type TrialEntry } from '../model/library';
 import { displayLabel, intervalAt } from '../model/phases';
 import { clampFrame, frameAtTime, nextSpeed } from '../model/timeline-math';
+import {
+  coreParamsJson, DEFAULT_PARAMS, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
+} from '../model/seg-params';
+import type { ImageRequest } from '../model/sssm-view-math';
 import type { LibraryStore } from '../store/db';
-import type { ComputeClient } from '../worker/client';
-import type { OpenedTrial, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
+import { ComputeError, type ComputeClient } from '../worker/client';
+import type { OpenedTrial, Palette, SegResult, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
+import { HeatmapView } from '../view/heatmap';
+import { SegPanel } from '../view/seg-panel';
 import { h } from '../view/dom';
 import { HandView, webgl2Available, type HandSample } from '../view/hand3d';
 import { GenerateDialog } from '../view/generate-dialog';
@@ -21,12 +27,42 @@ import { actionFor, isTypingTarget, type Action } from './keymap';
 /** Files larger than this are refused before reading (the core's reader limit is 64 MiB). */
 export const MAX_FILE_BYTES = 64 * 1024 * 1024;
 
+/** The populated fraction of a banded SSSM is counted (O(n²), in steps) up to this length. */
+export const COUNT_MAX_FRAMES = 12000;
+/** Finished segmentations kept on the main thread (summary, contours), most recent last. */
+const RESULT_CACHE = 32;
+
+/** The segmentation state the end-to-end tests read. */
+export interface SegState {
+  status: 'idle' | 'running' | 'done' | 'error' | 'cancelled';
+  /** Key of the result shown (null: none). */
+  key: string | null;
+  method: string | null;
+  segments: { startFrame: number; endFrame: number }[];
+  cuts: number[];
+  populatedFraction: number | null;
+  /** Progress messages received for the current request. */
+  progressEvents: number;
+  /** Segmentations finished since start (not counting cache hits). */
+  computed: number;
+  params: SegParams;
+  /** Times the worker was replaced to cancel. */
+  cancels: number;
+  /** SSSM images drawn so far. */
+  imagesDrawn: number;
+}
+
 /** What the end-to-end tests may ask the running app (window.__handseg). */
 export interface TestHooks {
-  state(): { selectedId: string | null; frame: number; nFrames: number; playing: boolean; speed: number; trials: number; workerRestarts: number };
+  state(): { selectedId: string | null; frame: number; nFrames: number; playing: boolean; speed: number; trials: number; workerRestarts: number; ghost: number | null };
   seek(frame: number): void;
   /** Renders the 3D view and counts its pixels; null without WebGL. */
   sample(): HandSample | null;
+  seg(): SegState;
+  /** Counts the SSSM canvas' pixels by colour class (css px of the matrix area). */
+  sssmPixels(): { blue: number; grey: number; other: number; total: number };
+  /** The SSSM view: css px per cell and the cell at its top left. */
+  sssmView(): { scale: number; left: number; top: number; width: number; height: number; n: number };
 }
 
 export class App {
@@ -57,6 +93,21 @@ export class App {
   private readonly status: HTMLElement;
   private readonly fileInput: HTMLInputElement;
   private readonly wristButtons = new Map<WristMode, HTMLButtonElement>();
+  private readonly heatmap: HeatmapView;
+  private readonly panel: SegPanel;
+  private readonly views: HTMLElement;
+  private segParams: SegParams = { ...DEFAULT_PARAMS, offsets: [...DEFAULT_PARAMS.offsets] };
+  /** The segmentation shown (its SSSM lives in the worker under its key). */
+  private segResult: SegResult | null = null;
+  private readonly results = new Map<string, SegResult>();
+  /** The parameters of the last finished segmentation per trial key (Cancel goes back to them). */
+  private readonly lastDone = new Map<string, SegParams>();
+  private segSeq = 0;
+  private segStatus: SegState['status'] = 'idle';
+  private progressEvents = 0;
+  private computed = 0;
+  private ghost: number | null = null;
+  private palette: Palette = 'paper';
 
   constructor(private readonly root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
     this.library = new LibraryView({
@@ -102,6 +153,17 @@ export class App {
       this.wristButtons.set(mode, b);
       wristGroup.append(b);
     }
+    this.heatmap = new HeatmapView({
+      image: (req, palette) => this.sssmImage(req, palette),
+      cell: (i, j) => this.sssmCell(i, j),
+      seek: (row, col) => { this.playing = false; this.seek(row); this.setGhost(col); },
+      palette: (p) => { this.palette = p; void this.store.setSetting('palette', p); },
+    });
+    this.panel = new SegPanel({
+      change: (p) => void this.setSegParams(p),
+      cancel: () => this.cancelSegmentation(),
+      retry: () => void this.segmentOpen(),
+    }, this.segParams);
     this.hud = h('div', { class: 'hud', 'aria-hidden': 'true' });
     this.viewport = h('section', { class: 'viewport', 'aria-label': '3D hand view' },
       this.hud,
@@ -109,14 +171,16 @@ export class App {
       h('div', { class: 'legend', 'aria-hidden': 'true' }, h('span', { class: 'dot feature' }), 'feature points (th-tip, DIPs)'));
 
     const dropOverlay = h('div', { class: 'drop-overlay', hidden: true }, h('p', {}, 'Drop GraspDB14 trials and _annot.txt files to add them'));
+    this.views = h('div', { class: 'views' }, this.viewport, this.heatmap.root);
     this.root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
         h('div', { class: 'actions' }, addButton, this.fileInput, demoButton, generateButton, helpButton), this.status),
       h('main', { class: 'layout' },
-        h('aside', { class: 'side' }, this.library.root, this.errors.root),
-        h('div', { class: 'centre' }, this.viewport, this.timeline.root)),
+        h('aside', { class: 'side' }, this.library.root, this.panel.root, this.errors.root),
+        h('div', { class: 'centre' }, this.views, this.timeline.root)),
       this.notices.root, this.help.root, this.generator.root, dropOverlay);
     this.installDrop(dropOverlay);
+    new ResizeObserver(() => this.sizeViews()).observe(this.views);
     document.addEventListener('keydown', (e) => this.onKey(e));
     document.addEventListener('keyup', (e) => { if (e.key === ' ' && !isTypingTarget(e.target as HTMLElement | null)) e.preventDefault(); });
   }
@@ -124,6 +188,14 @@ export class App {
   /** Loads the core, the library and (on first start) the demo; then runs the frame loop. */
   async start(): Promise<void> {
     this.client.onRestart = (message) => void this.onWorkerRestart(message);
+    const saved = await this.store.setting<SegParams>('segParams');
+    if (saved && typeof saved === 'object' && Array.isArray(saved.offsets)) {
+      this.segParams = { ...DEFAULT_PARAMS, ...saved };
+      this.panel.setParams(this.segParams);
+      this.applyWrist(this.segParams.wrist);
+    }
+    const palette = await this.store.setting<Palette>('palette');
+    if (palette === 'paper' || palette === 'safe') { this.palette = palette; this.heatmap.setPalette(palette); }
     const hello = await this.client.request('hello', {});
     this.skeleton = hello.skeleton;
     this.status.textContent = `core ${hello.version}`;
@@ -238,7 +310,10 @@ export class App {
       this.playing = false;
       this.hand?.frameTrial(opened.positionsMm, opened.nJoints);
       this.timeline.setTrial(opened);
+      this.setGhost(null);
       this.seek(0);
+      this.panel.setFrames(opened.nFrames);
+      void this.segmentOpen();
     } catch (e) {
       this.errors.add([toReaderError(id, e)]);
     }
@@ -260,14 +335,31 @@ export class App {
     this.selectedId = null;
     this.opened = null;
     this.playing = false;
+    this.segSeq++;
+    this.showResult(null, 'no trial');
+    this.panel.setStatus({ kind: 'idle', message: 'open a trial to segment it' });
+    this.segStatus = 'idle';
     this.timeline.setTrial(null);
     this.hand?.setFrame(null, 0, 0);
     this.frameDirty = true;
   }
 
-  private async setWrist(mode: WristMode): Promise<void> {
+  /** The wrist mode on the buttons, the panel and in the parameters (no recompute). */
+  private applyWrist(mode: WristMode): void {
     this.wrist = mode;
     for (const [m, b] of this.wristButtons) b.setAttribute('aria-pressed', m === mode ? 'true' : 'false');
+    this.panel.setWrist(mode);
+    if (this.segParams.wrist !== mode) {
+      this.segParams = { ...this.segParams, wrist: mode };
+      void this.store.setSetting('segParams', this.segParams);
+    }
+  }
+
+  /** One wrist mode for the 3D hand and the segmentation's features (method.md §2). */
+  private async setWrist(mode: WristMode): Promise<void> {
+    const changed = mode !== this.segParams.wrist;
+    this.applyWrist(mode);
+    if (changed) void this.segmentOpen();
     if (!this.opened) return;
     const opened = this.opened;
     try {
@@ -284,6 +376,154 @@ export class App {
   private async onWorkerRestart(message: string): Promise<void> {
     this.notices.notify(`The compute worker stopped (${message}) and was restarted.`, { tone: 'warn', ms: 0 });
     if (this.selectedId) await this.select(this.selectedId);
+  }
+
+  private setGhost(col: number | null): void {
+    this.ghost = col;
+    this.heatmap.setGhost(col);
+    const o = this.opened;
+    this.hand?.setGhost(o && col !== null ? o.positionsMm : null, o?.nJoints ?? 0, col);
+  }
+
+  /** Sizes the SSSM panel so its matrix area is square and leaves the hand room. */
+  private sizeViews(): void {
+    const w = this.views.clientWidth, hgt = this.views.clientHeight;
+    const chrome = 96; // tools, readout and legend rows
+    const side = Math.max(200, Math.min(hgt - chrome, Math.round(w * 0.58)));
+    this.views.style.setProperty('--sssm-w', `${side}px`);
+  }
+
+  // --- segmentation (issue 3 point 5) ---------------------------------------------------
+
+  /** New parameters from the panel: remember them and segment the open trial. */
+  private async setSegParams(p: SegParams): Promise<void> {
+    const wristChanged = p.wrist !== this.wrist;
+    this.segParams = p;
+    void this.store.setSetting('segParams', p);
+    if (wristChanged) void this.setWrist(p.wrist);
+    void this.segmentOpen();
+  }
+
+  /**
+   * Segments the open trial with the current parameters in the worker (progress in the
+   * panel), unless the result is cached; a result cached here is shown at once while the
+   * worker makes sure it holds the SSSM for the images.
+   */
+  private async segmentOpen(): Promise<void> {
+    const o = this.opened;
+    if (!o) return;
+    const params = this.segParams;
+    const key = segmentationKey(o.trialKey, params);
+    const seq = ++this.segSeq;
+    const known = this.results.get(key);
+    if (known) this.showResult(known);
+    else if (this.segResult && this.segResult.nFrames === o.nFrames && this.segResult.key.startsWith(`${o.trialKey}|`)) {
+      this.timeline.setSegments({ segments: this.segResult.segments, method: this.segResult.method, stale: true });
+    } else this.showResult(null, 'computing…');
+    this.progressEvents = 0;
+    const count = params.search === 'band' && o.nFrames <= COUNT_MAX_FRAMES;
+    const plan = stagePlan(params.search, count);
+    this.segStatus = 'running';
+    if (!known) this.panel.setStatus({ kind: 'running', fraction: 0, label: 'starting' });
+    try {
+      const res = await this.client.request('segment', { key, paramsJson: coreParamsJson(params), countMaxFrames: COUNT_MAX_FRAMES },
+        (done, total, stage) => {
+          if (seq !== this.segSeq) return;
+          this.progressEvents++;
+          const st = (stage ?? 'contours') as SegStage;
+          this.panel.setStatus({ kind: 'running', fraction: overallProgress(plan, st, done, total), label: STAGE_LABEL[st] ?? st });
+        });
+      if (seq !== this.segSeq) return;
+      if (res.elapsedMs > 0 && !known) this.computed++;
+      this.results.delete(key);
+      this.results.set(key, res);
+      while (this.results.size > RESULT_CACHE) this.results.delete(this.results.keys().next().value as string);
+      this.lastDone.set(o.trialKey, params);
+      this.showResult(res);
+      this.segStatus = 'done';
+      this.panel.setStatus({ kind: 'done' });
+    } catch (e) {
+      if (seq !== this.segSeq) return;
+      if (e instanceof ComputeError && (e.cancelled || e.crashed)) return; // handled where the worker was replaced
+      const message = e instanceof ComputeError ? e.error.message : e instanceof Error ? e.message : String(e);
+      this.segStatus = 'error';
+      this.panel.setStatus({ kind: 'error', message });
+      this.showResult(null, `not segmented: ${message}`);
+    }
+  }
+
+  /** Shows a segmentation in the heatmap, the timeline and the panel (null: `message` instead). */
+  private showResult(res: SegResult | null, message = ''): void {
+    this.segResult = res;
+    this.panel.setResult(res);
+    if (!res) {
+      this.heatmap.setData(null, message || null);
+      this.timeline.setSegments(null, message);
+      return;
+    }
+    this.heatmap.setData({ key: res.key, nFrames: res.nFrames, contours: res.contours, segments: res.segments, radiusMm: res.radiusMm, method: res.method });
+    this.timeline.setSegments({ segments: res.segments, method: res.method, stale: false });
+  }
+
+  /**
+   * Cancel: the worker cannot be interrupted inside a WASM call, so it is replaced; the
+   * parameters go back to the last finished ones of this trial, the trial is re-sent to the
+   * new worker and that result recomputed there (its summary is still shown meanwhile).
+   */
+  private cancelSegmentation(): void {
+    this.segSeq++;
+    this.client.cancel();
+    this.segStatus = 'cancelled';
+    this.panel.setStatus({ kind: 'cancelled' });
+    const o = this.opened;
+    const prev = o ? this.lastDone.get(o.trialKey) : undefined;
+    if (prev) {
+      const wristChanged = prev.wrist !== this.wrist;
+      this.segParams = prev;
+      this.panel.setParams(prev);
+      void this.store.setSetting('segParams', prev);
+      if (wristChanged) this.applyWrist(prev.wrist);
+    }
+    void this.resend(prev !== undefined);
+  }
+
+  /** Re-sends the open trial to a fresh worker (keeping playhead and camera), then segments. */
+  private async resend(segment: boolean): Promise<void> {
+    const id = this.selectedId, o = this.opened;
+    if (!id || !o) return;
+    const source = await this.store.source(id);
+    if (!source || this.opened !== o) return;
+    try {
+      const again = await this.client.request('openTrial', { name: id, text: source.trialText, annotation: source.annotation, wrist: this.wrist });
+      if (this.opened !== o) return;
+      o.positionsMm = again.positionsMm;
+      this.frameDirty = true;
+      if (segment) await this.segmentOpen();
+      else {
+        const res = this.segResult;
+        this.heatmap.setMessage(res ? 'cancelled — the matrix image needs a recompute (Compute)' : 'cancelled');
+      }
+    } catch (e) {
+      if (!(e instanceof ComputeError && (e.cancelled || e.crashed))) this.errors.add([toReaderError(id, e)]);
+    }
+  }
+
+  private async sssmImage(req: ImageRequest, palette: Palette) {
+    const res = this.segResult;
+    if (!res) return null;
+    try {
+      return await this.client.request('sssmImage', { key: res.key, row0: req.row0, row1: req.row1, col0: req.col0, col1: req.col1, width: req.width, height: req.height, palette });
+    } catch (e) {
+      // The worker no longer holds it (replaced, or its cache moved on): compute it again.
+      if (e instanceof ComputeError && /^not cached/.test(e.error.message) && this.segStatus !== 'running' && this.segResult === res) void this.segmentOpen();
+      return null;
+    }
+  }
+
+  private async sssmCell(i: number, j: number) {
+    const res = this.segResult;
+    if (!res) return null;
+    return this.client.request('sssmCell', { key: res.key, i, j }).catch(() => null);
   }
 
   seek(frame: number): void {
@@ -314,7 +554,7 @@ export class App {
       case 'speed': this.speed = nextSpeed(this.speed, a.dir); break;
       case 'reset-camera': this.hand?.resetCamera(); break;
       case 'help': this.help.toggle(); break;
-      case 'escape': if (this.help.isOpen) this.help.toggle(); break;
+      case 'escape': if (this.help.isOpen) this.help.toggle(); else this.setGhost(null); break;
     }
   }
 
@@ -368,6 +608,7 @@ export class App {
     }
     this.flushFrame();
     this.timeline.update(this.frame, this.playing, this.speed);
+    this.heatmap.setPlayhead(this.frame);
     this.hand?.renderIfNeeded();
     requestAnimationFrame((t) => this.tick(t));
   }
@@ -377,8 +618,34 @@ export class App {
     return {
       state: () => ({
         selectedId: this.selectedId, frame: this.frame, nFrames: this.opened?.nFrames ?? 0, playing: this.playing,
-        speed: this.speed, trials: this.entries.length, workerRestarts: this.client.restarts,
+        speed: this.speed, trials: this.entries.length, workerRestarts: this.client.restarts, ghost: this.ghost,
       }),
+      seg: () => ({
+        status: this.segStatus, key: this.segResult?.key ?? null, method: this.segResult?.method ?? null,
+        segments: this.segResult?.segments ?? [], cuts: this.segResult?.cuts ?? [], populatedFraction: this.segResult?.populatedFraction ?? null,
+        progressEvents: this.progressEvents, computed: this.computed, params: this.segParams, cancels: this.client.cancels,
+        imagesDrawn: this.heatmap.imagesDrawn,
+      }),
+      sssmPixels: () => {
+        const c = this.heatmap.canvas;
+        const ctx = c.getContext('2d');
+        const out = { blue: 0, grey: 0, other: 0, total: 0 };
+        if (!ctx || c.width === 0) return out;
+        const px = ctx.getImageData(0, 0, c.width, c.height).data;
+        for (let k = 0; k < px.length; k += 4) {
+          const r = px[k] ?? 0, g = px[k + 1] ?? 0, b = px[k + 2] ?? 0, a = px[k + 3] ?? 0;
+          if (a < 250) continue;
+          out.total++;
+          if (b > r + 40 && b > g + 30) out.blue++;
+          else if (Math.abs(r - g) < 6 && Math.abs(g - b) < 6) out.grey++;
+          else out.other++;
+        }
+        return out;
+      },
+      sssmView: () => {
+        const v = this.heatmap.currentView;
+        return { scale: v.scale, left: v.left, top: v.top, width: v.width, height: v.height, n: v.n };
+      },
       seek: (f) => this.seek(f),
       sample: () => {
         this.flushFrame();

@@ -15,6 +15,7 @@ const BACKGROUND = '#e9edf2';
 const JOINT_COLOUR = '#3b4754';
 const FEATURE_COLOUR = '#D55E00';
 const BONE_COLOUR = '#9aa6b4';
+const GHOST_COLOUR = '#0072B2';
 const JOINT_RADIUS_MM = 7;
 const FEATURE_RADIUS_MM = 10;
 const BONE_RADIUS_MM = 5;
@@ -57,6 +58,9 @@ export class HandView {
   private readonly controls: OrbitControls;
   private readonly joints: InstancedMesh;
   private readonly bones: InstancedMesh;
+  /** A second, translucent hand: another frame (chosen on the SSSM) for comparison. */
+  private readonly ghostJoints: InstancedMesh;
+  private readonly ghostBones: InstancedMesh;
   private readonly bonePairs: [number, number][];
   private readonly radiusMm: number[];
   private needsRender = true;
@@ -97,6 +101,12 @@ export class HandView {
     this.bones.frustumCulled = false;
     this.joints.visible = this.bones.visible = false;
     this.scene.add(this.joints, this.bones);
+    const ghost = new MeshStandardMaterial({ color: GHOST_COLOUR, roughness: 0.8, transparent: true, opacity: 0.35, depthWrite: false });
+    this.ghostJoints = new InstancedMesh(this.joints.geometry, ghost, n);
+    this.ghostBones = new InstancedMesh(this.bones.geometry, ghost, this.bonePairs.length);
+    this.ghostJoints.frustumCulled = this.ghostBones.frustumCulled = false;
+    this.ghostJoints.visible = this.ghostBones.visible = false;
+    this.scene.add(this.ghostJoints, this.ghostBones);
 
     this.controls = new OrbitControls(this.camera, this.canvas);
     this.controls.addEventListener('change', () => this.requestRender());
@@ -137,7 +147,9 @@ export class HandView {
     c.divideScalar(n);
     let r = 0;
     for (let f = 0; f < nFrames; f += step) for (let j = 0; j < nJoints; j++) r = Math.max(r, scenePosition(positionsMm, nJoints, f, j, p).distanceTo(c));
-    const halfFov = (this.camera.fov * Math.PI) / 360;
+    // The narrower of the vertical and the horizontal field of view must hold the sphere.
+    const halfV = (this.camera.fov * Math.PI) / 360;
+    const halfFov = Math.min(halfV, Math.atan(Math.tan(halfV) * this.camera.aspect));
     this.home.target.copy(c);
     this.home.distance = Math.max(1, (r + FEATURE_RADIUS_MM * UNITS_PER_MM) / Math.sin(halfFov)) * 1.05;
     this.resetCamera();
@@ -148,14 +160,30 @@ export class HandView {
    * `nJoints` joints per frame); `null` hides the hand.
    */
   setFrame(positionsMm: Float32Array | null, nJoints: number, frame: number): void {
+    const visible = this.place(this.joints, this.bones, positionsMm, nJoints, frame);
+    this.canvas.setAttribute('aria-label', visible ? `3D hand, frame ${frame + 1}${this.ghostFrame !== null ? `, ghost frame ${this.ghostFrame + 1}` : ''}` : '3D hand (no trial open)');
+    this.requestRender();
+  }
+
+  private ghostFrame: number | null = null;
+
+  /** Shows `frame` as a translucent second hand (null hides it). */
+  setGhost(positionsMm: Float32Array | null, nJoints: number, frame: number | null): void {
+    this.ghostFrame = frame;
+    this.place(this.ghostJoints, this.ghostBones, frame === null ? null : positionsMm, nJoints, frame ?? 0);
+    this.requestRender();
+  }
+
+  /** Poses one hand's meshes at `frame`; false (and hidden) when there is nothing to show. */
+  private place(joints: InstancedMesh, bones: InstancedMesh, positionsMm: Float32Array | null, nJoints: number, frame: number): boolean {
     const visible = positionsMm !== null && nJoints === this.radiusMm.length && (frame + 1) * nJoints * 3 <= positionsMm.length;
-    this.joints.visible = this.bones.visible = visible;
+    joints.visible = bones.visible = visible;
     if (visible && positionsMm) {
       const m = new Matrix4(), q = new Quaternion(), a = new Vector3(), b = new Vector3(), s = new Vector3();
       const up = new Vector3(0, 1, 0);
       for (let j = 0; j < nJoints; j++) {
         const r = (this.radiusMm[j] ?? JOINT_RADIUS_MM) * UNITS_PER_MM;
-        this.joints.setMatrixAt(j, m.compose(scenePosition(positionsMm, nJoints, frame, j, a), q.identity(), s.set(r, r, r)));
+        joints.setMatrixAt(j, m.compose(scenePosition(positionsMm, nJoints, frame, j, a), q.identity(), s.set(r, r, r)));
       }
       this.bonePairs.forEach(([p, j], i) => {
         scenePosition(positionsMm, nJoints, frame, p, a);
@@ -164,13 +192,12 @@ export class HandView {
         const len = dir.length();
         q.setFromUnitVectors(up, len > 1e-9 ? dir.divideScalar(len) : up);
         const r = BONE_RADIUS_MM * UNITS_PER_MM;
-        this.bones.setMatrixAt(i, m.compose(a.add(b).multiplyScalar(0.5), q, s.set(r, len, r)));
+        bones.setMatrixAt(i, m.compose(a.add(b).multiplyScalar(0.5), q, s.set(r, len, r)));
       });
-      this.joints.instanceMatrix.needsUpdate = true;
-      this.bones.instanceMatrix.needsUpdate = true;
+      joints.instanceMatrix.needsUpdate = true;
+      bones.instanceMatrix.needsUpdate = true;
     }
-    this.canvas.setAttribute('aria-label', visible ? `3D hand, frame ${frame + 1}` : '3D hand (no trial open)');
-    this.requestRender();
+    return visible;
   }
 
   /** Marks the view for drawing on the next frame loop tick. */
@@ -213,6 +240,7 @@ export class HandView {
     this.controls.dispose();
     this.joints.geometry.dispose();
     this.bones.geometry.dispose();
+    (this.ghostJoints.material as MeshStandardMaterial).dispose();
     this.renderer.dispose();
     this.canvas.remove();
   }

@@ -1,6 +1,7 @@
 // The timeline under the hand: transport buttons, speed, frame/time readout, and a track
-// with a time ruler, the reference annotation as coloured phases, and the playhead, which
-// is an accessible slider. Pointer scrubbing is applied on requestAnimationFrame.
+// with a time ruler, the reference annotation as coloured phases, the computed segments
+// (labelled with their method, numbered as the squares of the SSSM view), and the playhead,
+// which is an accessible slider. Pointer scrubbing is applied on requestAnimationFrame.
 import { displayLabel, intervalAt, PHASE_COLOUR, phaseOf } from '../model/phases';
 import {
   formatSeconds, frameAtX, xOfTime, playheadValueText, SPEEDS, timeTicks, xOfFrame, xOfFrameEdge, formatSpeed,
@@ -32,6 +33,20 @@ export interface TimelineTrial {
 
 const RULER_PX = 18;
 const LANE_PX = 30;
+const SEG_LANE_PX = 24;
+const TRACK_PX = RULER_PX + LANE_PX + SEG_LANE_PX + 2;
+
+/** Computed segments as the timeline draws them. */
+export interface TimelineSegments {
+  segments: { startFrame: number; endFrame: number }[];
+  /** Method name, the lane's label. */
+  method: string;
+  /** True while a newer result is being computed (drawn dimmed). */
+  stale: boolean;
+}
+
+/** Fill colours of computed segments, alternating (slate: apart from every phase colour). */
+export const SEGMENT_FILL = ['#34495e', '#5f7287'] as const;
 
 export class TimelineView {
   readonly root: HTMLElement;
@@ -42,6 +57,9 @@ export class TimelineView {
   private readonly speedSelect: HTMLSelectElement;
   private readonly readout: HTMLOutputElement;
   private trial: TimelineTrial | null = null;
+  private segs: TimelineSegments | null = null;
+  private segMessage = '';
+  private readonly segLabel: HTMLElement;
   private pendingFrame = -1;
   private raf = 0;
   private shown = { frame: -1, playing: false, speed: 0 };
@@ -72,7 +90,10 @@ export class TimelineView {
       class: 'track', role: 'slider', tabindex: 0, 'aria-label': 'Playhead', 'aria-valuemin': 1,
       'aria-valuemax': 1, 'aria-valuenow': 1, 'aria-valuetext': 'no trial', 'aria-disabled': 'true',
     }, this.canvas, this.playhead);
-    this.root = h('section', { class: 'timeline', 'aria-label': 'Timeline' }, transport, this.track);
+    this.segLabel = h('span', { class: 'lane-label seg' }, 'segments');
+    const labels = h('div', { class: 'lane-labels', 'aria-hidden': 'true' },
+      h('span', { class: 'lane-label ruler' }, 'time'), h('span', { class: 'lane-label ref' }, 'reference'), this.segLabel);
+    this.root = h('section', { class: 'timeline', 'aria-label': 'Timeline' }, transport, h('div', { class: 'track-row' }, labels, this.track));
 
     this.track.addEventListener('pointerdown', (e) => {
       if (!this.trial || e.button !== 0) return;
@@ -115,6 +136,14 @@ export class TimelineView {
     this.draw();
   }
 
+  /** Shows computed segments in their lane (or `message` there when there are none). */
+  setSegments(segs: TimelineSegments | null, message = ''): void {
+    this.segs = segs;
+    this.segMessage = message;
+    this.segLabel.textContent = segs ? segs.method : 'segments';
+    this.draw();
+  }
+
   /** Moves the playhead and refreshes the readout (cheap when nothing changed). */
   update(frame: number, playing: boolean, speed: number): void {
     if (this.shown.playing !== playing) {
@@ -146,7 +175,7 @@ export class TimelineView {
 
   /** Redraws the ruler and the annotation lane (on resize and trial change). */
   private draw(): void {
-    const w = this.track.clientWidth, hgt = RULER_PX + LANE_PX;
+    const w = this.track.clientWidth, hgt = TRACK_PX;
     const dpr = Math.min(2, window.devicePixelRatio || 1);
     this.canvas.width = Math.max(1, Math.round(w * dpr));
     this.canvas.height = Math.round(hgt * dpr);
@@ -176,11 +205,13 @@ export class TimelineView {
       ctx.fillText(`${Number(s.toFixed(3))} s`, x, 7);
     }
     ctx.textAlign = 'left';
+    this.drawSegments(ctx, w, t.nFrames);
     if (t.intervals.length === 0) {
       ctx.fillStyle = '#dde2e8';
       ctx.fillRect(0, RULER_PX + 4, w, LANE_PX - 8);
       ctx.fillStyle = '#6b7580';
       ctx.fillText('no reference annotation', 8, RULER_PX + LANE_PX / 2);
+      this.shown.frame = -1;
       return;
     }
     for (const iv of t.intervals) {
@@ -200,5 +231,30 @@ export class TimelineView {
       }
     }
     this.shown.frame = -1;
+  }
+
+  /** The computed-segments lane under the reference lane. */
+  private drawSegments(ctx: CanvasRenderingContext2D, w: number, nFrames: number): void {
+    const y = RULER_PX + LANE_PX + 2, hgt = SEG_LANE_PX - 4;
+    ctx.fillStyle = '#eef1f4';
+    ctx.fillRect(0, y, w, hgt);
+    const s = this.segs;
+    if (!s || s.segments.length === 0) {
+      ctx.fillStyle = '#5b6672';
+      ctx.fillText(s ? 'no segments found' : this.segMessage, 8, y + hgt / 2);
+      return;
+    }
+    ctx.save();
+    if (s.stale) ctx.globalAlpha = 0.45;
+    s.segments.forEach((iv, k) => {
+      const x0 = xOfFrameEdge(iv.startFrame, w, nFrames), x1 = xOfFrameEdge(iv.endFrame, w, nFrames);
+      ctx.fillStyle = SEGMENT_FILL[k % 2] ?? '#34495e';
+      ctx.fillRect(x0, y, Math.max(1, x1 - x0 - 1), hgt);
+      if (x1 - x0 > 16) {
+        ctx.fillStyle = '#ffffff';
+        ctx.fillText(String(k + 1), x0 + 5, y + hgt / 2);
+      }
+    });
+    ctx.restore();
   }
 }

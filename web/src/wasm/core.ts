@@ -2,11 +2,12 @@
 // worker and in Node tests. It turns the binding's flat arrays and `file:line: message`
 // errors into the app's types; it computes nothing itself.
 import init, {
-  AnnotationIntervals, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints, initSync, joint_names,
-  parse_annotation, skeleton_parents, version,
+  AnnotationIntervals, SegmentJob, SegmentationResult, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints,
+  initSync, joint_names, parse_annotation, skeleton_parents, version,
 } from './pkg/handseg.js';
 import type { Interval, ReaderError, Setup, TrialSummary } from '../model/trial';
-import type { Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
+import type { SegStage } from '../model/seg-params';
+import type { Palette, SegResult, SegScores, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
 
 /** Loads the WASM module in a browser (fetches the bundled `.wasm`). */
 export async function loadCore(): Promise<void> {
@@ -104,9 +105,102 @@ export class CoreTrial {
     return annotationCall(name, () => this.handle.set_annotation(name, text));
   }
 
+  /**
+   * A segmentation job on this trial with `paramsJson` (the core's `pipeline::Params`),
+   * scored against the attached annotation; the populated fraction of a banded SSSM is
+   * counted up to `countMaxFrames` frames. Throws a {@link CoreError} for bad parameters.
+   */
+  segmentJob(paramsJson: string, countMaxFrames: number): CoreSegmentJob {
+    try {
+      return new CoreSegmentJob(this.handle.segment_job(paramsJson, countMaxFrames));
+    } catch (e) {
+      throw new CoreError(readerError(this.handle.name(), e));
+    }
+  }
+
   /** Releases the WASM-side trial. */
   free(): void {
     this.handle.free();
+  }
+}
+
+/** A segmentation in progress (paper §4): step it until done, then {@link CoreSegmentJob.finish}. */
+export class CoreSegmentJob {
+  constructor(private readonly job: SegmentJob) {}
+
+  /** Works on at most `maxRows` rows of the current stage; true when done. */
+  step(maxRows: number): boolean {
+    return this.job.step(Math.max(1, Math.min(0xffffffff, Math.floor(maxRows))));
+  }
+
+  /** Stage, and units done of total in it. */
+  progress(): { stage: SegStage; done: number; total: number } {
+    return { stage: this.job.stage() as SegStage, done: this.job.done(), total: this.job.total() };
+  }
+
+  /** Finishes (running what is left) and returns the result; the job is used up. */
+  finish(): CoreSegmentation {
+    return new CoreSegmentation(this.job.finish());
+  }
+
+  /** Drops an unfinished job. */
+  free(): void {
+    this.job.free();
+  }
+}
+
+interface SummaryJson {
+  n_frames: number; method: string; search: string; dim: number; radius_const_mm: number; radius_mm: number;
+  segments: [number, number][]; cuts: number[]; populated_fraction: number | null;
+  scores: null | {
+    trial: { overlap_union: number[]; cut_localisation_frames: number[]; number_of_cuts: number; reference_number_of_cuts: number };
+    overlap_union: { mean: number; std: number }; cut_localisation_frames: { mean: number; std: number };
+  };
+}
+
+/** A finished segmentation held on the WASM side. Call {@link CoreSegmentation.free} when done. */
+export class CoreSegmentation {
+  constructor(private readonly result: SegmentationResult) {}
+
+  get nFrames(): number {
+    return this.result.n_frames();
+  }
+
+  /** Everything the main thread draws and lists, under cache `key`. */
+  summary(key: string, elapsedMs = 0): SegResult {
+    const s = JSON.parse(this.result.summary_json()) as SummaryJson;
+    const scores: SegScores | null = s.scores && {
+      overlapUnion: s.scores.trial.overlap_union,
+      overlapUnionMean: s.scores.overlap_union.mean,
+      overlapUnionStd: s.scores.overlap_union.std,
+      cutLocalisationFrames: s.scores.trial.cut_localisation_frames,
+      cutLocalisationMean: s.scores.cut_localisation_frames.mean,
+      cutLocalisationStd: s.scores.cut_localisation_frames.std,
+      numberOfCuts: s.scores.trial.number_of_cuts,
+      referenceNumberOfCuts: s.scores.trial.reference_number_of_cuts,
+    };
+    return {
+      key, nFrames: s.n_frames, method: s.method, search: s.search, dim: s.dim, radiusConstMm: s.radius_const_mm,
+      radiusMm: s.radius_mm, segments: s.segments.map(([startFrame, endFrame]) => ({ startFrame, endFrame })), cuts: s.cuts,
+      populatedFraction: s.populated_fraction, scores, contours: this.result.contours(), elapsedMs,
+    };
+  }
+
+  /** RGBA8 image (row-major `height × width × 4`) of rows `[row0, row1)` × columns `[col0, col1)`. */
+  image(row0: number, row1: number, col0: number, col1: number, width: number, height: number, palette: Palette): Uint8ClampedArray {
+    const bytes = this.result.image(row0, row1, col0, col1, width, height, palette);
+    return new Uint8ClampedArray(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  }
+
+  /** Cell (i, j): stacked distance in mm and whether it is within the radius; null off the matrix. */
+  cell(i: number, j: number): { distanceMm: number; inRadius: boolean } | null {
+    const c = this.result.cell(i, j);
+    return c.length === 2 ? { distanceMm: c[0] ?? 0, inRadius: c[1] === 1 } : null;
+  }
+
+  /** Releases the WASM-side result. */
+  free(): void {
+    this.result.free();
   }
 }
 

@@ -6,16 +6,19 @@ import type { Api, Kind, Request, Response } from './protocol';
 
 /** A request that failed: the reader's error, or a crash of the worker. */
 export class ComputeError extends Error {
-  constructor(readonly error: ReaderError, readonly crashed = false) {
+  constructor(readonly error: ReaderError, readonly crashed = false, readonly cancelled = false) {
     super(error.line === null ? `${error.file}: ${error.message}` : `${error.file}:${error.line}: ${error.message}`);
     this.name = 'ComputeError';
   }
 }
 
+/** Progress of a long request: `done` of `total` units in `stage` (when the worker names one). */
+export type OnProgress = (done: number, total: number, stage?: string) => void;
+
 interface Pending {
   resolve: (v: unknown) => void;
   reject: (e: ComputeError) => void;
-  onProgress?: (done: number, total: number) => void;
+  onProgress?: OnProgress;
 }
 
 /** Makes a module worker; injectable so tests can pass a fake. */
@@ -31,8 +34,12 @@ export class ComputeClient {
   private readonly pending = new Map<number, Pending>();
   /** Called after a crashed worker was replaced, with the crash message. */
   onRestart: (message: string) => void = () => {};
-  /** How many times the worker was replaced. */
+  /** Called after the worker was replaced on purpose by {@link ComputeClient.cancel}. */
+  onCancelled: () => void = () => {};
+  /** How many times the worker was replaced after a crash. */
   restarts = 0;
+  /** How many times the worker was replaced to cancel its work. */
+  cancels = 0;
 
   constructor(private readonly factory: WorkerFactory = defaultWorkerFactory) {
     this.worker = this.spawn();
@@ -57,7 +64,7 @@ export class ComputeClient {
     const p = this.pending.get(msg.id);
     if (!p) return;
     if (msg.kind === 'progress') {
-      p.onProgress?.(msg.done, msg.total);
+      p.onProgress?.(msg.done, msg.total, msg.stage);
       return;
     }
     this.pending.delete(msg.id);
@@ -76,8 +83,28 @@ export class ComputeClient {
     this.onRestart(message);
   }
 
+  /**
+   * Cancels whatever the worker is doing: a running WASM call cannot be interrupted, so the
+   * worker is terminated and a fresh one started (its WASM instance empty: the caller
+   * re-sends what it needs). Pending requests reject with a `cancelled` {@link ComputeError}.
+   */
+  cancel(): void {
+    this.worker.terminate();
+    const pending = [...this.pending.values()];
+    this.pending.clear();
+    this.cancels++;
+    this.worker = this.spawn();
+    for (const p of pending) p.reject(new ComputeError({ file: 'compute worker', line: null, message: 'cancelled' }, false, true));
+    this.onCancelled();
+  }
+
+  /** Number of requests still waiting for an answer. */
+  get busy(): number {
+    return this.pending.size;
+  }
+
   /** Sends one request; resolves with its result or rejects with a {@link ComputeError}. */
-  request<K extends Kind>(kind: K, payload: Api[K]['req'], onProgress?: (done: number, total: number) => void,
+  request<K extends Kind>(kind: K, payload: Api[K]['req'], onProgress?: OnProgress,
     transfer: Transferable[] = []): Promise<Api[K]['res']> {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {

@@ -2,8 +2,14 @@
 // The compute worker: owns the one WASM instance; the main thread never imports pkg.
 // It answers each request with one `result` or `error`; a WASM trap (Rust panic) makes
 // the instance unusable, so it then posts `fatal` and the client replaces the worker.
-import { CoreError, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation } from '../wasm/core';
-import type { Api, Kind, Request, Response } from './protocol';
+//
+// A segmentation runs in chunks of rows sized to take ~25 ms each; between chunks the worker
+// posts `progress` and yields to its event loop, so image and cell requests for finished
+// segmentations are answered meanwhile and a newer `segment` request supersedes the running
+// one. Cancel is done by the main thread: it terminates this worker (a chunk cannot be
+// interrupted) and starts a fresh one.
+import { CoreError, CoreSegmentation, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation } from '../wasm/core';
+import type { Api, Kind, Request, Response, SegResult } from './protocol';
 
 declare const self: DedicatedWorkerGlobalScope;
 
@@ -13,7 +19,47 @@ let open: CoreTrial | null = null;
 /** The synthetic database being generated (kept between its chunks). */
 let synth: CoreSynthPlan | null = null;
 
-type Handlers = { [K in Kind]: (req: Extract<Request, { kind: K }>) => { result: Api[K]['res']; transfer: Transferable[] } };
+/** Finished segmentations, least recently used first (their SSSM stays here for images). */
+const cache = new Map<string, { seg: CoreSegmentation; summary: SegResult }>();
+const CACHE_SIZE = 6;
+/** The running segmentation; a newer request sets `superseded` on it. */
+let running: { superseded: boolean } | null = null;
+
+/** Target wall time of one chunk of a segmentation, ms. */
+const CHUNK_MS = 25;
+
+/** Resolves on the next turn of the event loop (a message to itself: no 4 ms timer clamp). */
+const tick = (() => {
+  const channel = new MessageChannel();
+  const waiting: (() => void)[] = [];
+  channel.port1.onmessage = () => waiting.shift()?.();
+  return () => new Promise<void>((resolve) => { waiting.push(resolve); channel.port2.postMessage(0); });
+})();
+
+/** FNV-1a 32-bit of a string, hex. */
+function fnv(text: string): string {
+  let h = 0x811c9dc5;
+  for (let i = 0; i < text.length; i++) {
+    h ^= text.charCodeAt(i);
+    h = Math.imul(h, 0x01000193) >>> 0;
+  }
+  return h.toString(16).padStart(8, '0');
+}
+
+function workerError(message: string): CoreError {
+  return new CoreError({ file: 'compute worker', line: null, message });
+}
+
+function cached(key: string): { seg: CoreSegmentation; summary: SegResult } {
+  const c = cache.get(key);
+  if (!c) throw workerError(`not cached: ${key}`);
+  cache.delete(key);
+  cache.set(key, c); // most recently used
+  return c;
+}
+
+type Out<K extends Kind> = { result: Api[K]['res']; transfer: Transferable[] };
+type Handlers = { [K in Kind]: (req: Extract<Request, { kind: K }>) => Out<K> | Promise<Out<K>> };
 
 const handlers: Handlers = {
   hello: () => ({ result: { version: coreVersion(), skeleton: coreSkeleton() }, transfer: [] }),
@@ -35,8 +81,9 @@ const handlers: Handlers = {
       open?.free();
       open = t;
       const nJoints = t.nFrames > 0 ? positionsMm.length / (3 * t.nFrames) : 0;
+      const trialKey = `${name}#${text.length}-${fnv(text)}${annotation ? `+${annotation.text.length}-${fnv(annotation.text)}` : ''}`;
       return {
-        result: { name, nFrames: t.nFrames, nJoints, timeS, positionsMm, intervals },
+        result: { name, nFrames: t.nFrames, nJoints, timeS, positionsMm, intervals, trialKey },
         transfer: [timeS.buffer, positionsMm.buffer],
       };
     } catch (e) {
@@ -56,9 +103,68 @@ const handlers: Handlers = {
     return { result: { total: s.total, files }, transfer: [] };
   },
   setWristMode: ({ wrist }) => {
-    if (!open) throw new CoreError({ file: 'compute worker', line: null, message: 'no trial is open' });
+    if (!open) throw workerError('no trial is open');
     const positionsMm = open.jointPositionsMm(wrist);
     return { result: { positionsMm }, transfer: [positionsMm.buffer] };
+  },
+  segment: async ({ id, key, paramsJson, countMaxFrames }) => {
+    if (running) running.superseded = true;
+    const hit = cache.get(key);
+    if (hit) {
+      cached(key);
+      const result = { ...hit.summary, contours: hit.summary.contours.slice() };
+      return { result, transfer: [result.contours.buffer] };
+    }
+    if (!open) throw workerError('no trial is open');
+    const me = { superseded: false };
+    running = me;
+    const job = open.segmentJob(paramsJson, countMaxFrames);
+    const t0 = performance.now();
+    let rows = 32;
+    let stage = job.progress().stage;
+    try {
+      for (;;) {
+        const s = performance.now();
+        const done = job.step(rows);
+        const dt = performance.now() - s;
+        if (dt < CHUNK_MS / 2) rows = Math.min(rows * 2, 1 << 24);
+        else if (dt > CHUNK_MS * 2) rows = Math.max(1, Math.floor(rows / 2));
+        if (done) break;
+        const p = job.progress();
+        // Rows cost differently in each stage: start small again in a new one.
+        if (p.stage !== stage) {
+          stage = p.stage;
+          rows = 8;
+        }
+        self.postMessage({ id, kind: 'progress', done: p.done, total: p.total, stage: p.stage } satisfies Response);
+        await tick();
+        if (me.superseded) {
+          job.free();
+          throw workerError('superseded by a newer segmentation request');
+        }
+      }
+    } finally {
+      if (running === me) running = null;
+    }
+    const seg = job.finish();
+    const summary = seg.summary(key, performance.now() - t0);
+    cache.set(key, { seg, summary });
+    while (cache.size > CACHE_SIZE) {
+      const [oldest, entry] = cache.entries().next().value as [string, { seg: CoreSegmentation }];
+      entry.seg.free();
+      cache.delete(oldest);
+    }
+    const result = { ...summary, contours: summary.contours.slice() };
+    return { result, transfer: [result.contours.buffer] };
+  },
+  sssmImage: ({ key, row0, row1, col0, col1, width, height, palette }) => {
+    const { seg } = cached(key);
+    const rgba = seg.image(row0, row1, col0, col1, width, height, palette);
+    return { result: { key, row0, row1, col0, col1, width, height, rgba }, transfer: [rgba.buffer] };
+  },
+  sssmCell: ({ key, i, j }) => {
+    const c = cached(key).seg.cell(i, j);
+    return { result: c && { i, j, ...c }, transfer: [] };
   },
 };
 
@@ -66,8 +172,8 @@ self.onmessage = async (ev: MessageEvent<Request>) => {
   const req = ev.data;
   try {
     await ready;
-    const handler = handlers[req.kind] as (r: Request) => { result: Api[Kind]['res']; transfer: Transferable[] };
-    const { result, transfer } = handler(req);
+    const handler = handlers[req.kind] as (r: Request) => Out<Kind> | Promise<Out<Kind>>;
+    const { result, transfer } = await handler(req);
     self.postMessage({ id: req.id, kind: 'result', result } satisfies Response, transfer);
   } catch (e) {
     if (e instanceof WebAssembly.RuntimeError) {

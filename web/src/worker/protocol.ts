@@ -35,7 +35,64 @@ export interface OpenedTrial {
   positionsMm: Float32Array;
   /** The paired reference annotation (half-open, 0-based), empty when none. */
   intervals: Interval[];
+  /** Content key of trial and annotation (name, lengths, hashes): segmentations are cached under it. */
+  trialKey: string;
 }
+
+/** The paper §6.2 measures of a segmentation against the reference annotation. */
+export interface SegScores {
+  /** Overlap union ratio per reference interval (best IoU). */
+  overlapUnion: number[];
+  overlapUnionMean: number;
+  overlapUnionStd: number;
+  /** Distance of each reference cut to the closest computed cut, frames. */
+  cutLocalisationFrames: number[];
+  cutLocalisationMean: number;
+  cutLocalisationStd: number;
+  numberOfCuts: number;
+  referenceNumberOfCuts: number;
+}
+
+/** A finished segmentation as the main thread keeps it (the worker keeps the SSSM). */
+export interface SegResult {
+  /** Cache key (trial key and parameters). */
+  key: string;
+  nFrames: number;
+  method: string;
+  search: string;
+  /** Stacked dimension N. */
+  dim: number;
+  radiusConstMm: number;
+  /** r = R·√N, mm. */
+  radiusMm: number;
+  /** Segments, half-open 0-based. */
+  segments: { startFrame: number; endFrame: number }[];
+  /** Cut positions (a cut at p lies between frames p − 1 and p). */
+  cuts: number[];
+  /** Populated fraction of the whole SSSM; null when not counted (long trial, band). */
+  populatedFraction: number | null;
+  /** Measures against the reference; null without a reference annotation. */
+  scores: SegScores | null;
+  /** Contours, flat `[s_0, e_0, s_1, e_1, …]`, 0-based inclusive columns per row. */
+  contours: Uint32Array;
+  /** Wall time of the job in the worker, ms. */
+  elapsedMs: number;
+}
+
+/** The SSSM image of a window: RGBA8 row-major `height × width × 4`. */
+export interface SssmImage {
+  key: string;
+  row0: number;
+  row1: number;
+  col0: number;
+  col1: number;
+  width: number;
+  height: number;
+  rgba: Uint8ClampedArray;
+}
+
+/** Colours of the SSSM image: paper Fig. 2, or colour-blind and greyscale safe. */
+export type Palette = 'paper' | 'safe';
 
 /** Every request kind with its payload (`req`) and the payload of its result (`res`). */
 export interface Api {
@@ -58,6 +115,18 @@ export interface Api {
   generateTrials: { req: { plan: SynthPlanConfig; start: number; count: number }; res: { total: number; files: { name: string; text: string }[] } };
   /** Recomputes the joint positions of the open trial in another wrist mode. */
   setWristMode: { req: { wrist: WristMode }; res: { positionsMm: Float32Array } };
+  /**
+   * Segments the open trial (in steps, posting `progress`); answers from the worker's
+   * cache when `key` was computed already. A newer `segment` request supersedes it.
+   */
+  segment: { req: { key: string; paramsJson: string; countMaxFrames: number }; res: SegResult };
+  /** Renders the window of a cached segmentation's SSSM; fails when `key` is not cached. */
+  sssmImage: {
+    req: { key: string; row0: number; row1: number; col0: number; col1: number; width: number; height: number; palette: Palette };
+    res: SssmImage;
+  };
+  /** One cell of a cached segmentation: stacked distance (mm) and whether it is populated. */
+  sssmCell: { req: { key: string; i: number; j: number }; res: { i: number; j: number; distanceMm: number; inRadius: boolean } | null };
 }
 
 /** A request kind. */
@@ -70,5 +139,5 @@ export type Request = { [K in Kind]: { id: number; kind: K } & Api[K]['req'] }[K
 export type Response =
   | { id: number; kind: 'result'; result: Api[Kind]['res'] }
   | { id: number; kind: 'error'; error: ReaderError }
-  | { id: number; kind: 'progress'; done: number; total: number }
+  | { id: number; kind: 'progress'; done: number; total: number; stage?: string }
   | { kind: 'fatal'; message: string };

@@ -1,0 +1,84 @@
+import { describe, expect, it } from 'vitest';
+import {
+  coreParamsJson, DEFAULT_PARAMS, formOf, FULL_LISTS_MAX_FRAMES, overallProgress, parseOffsets, searchRadiusMm, segmentationKey, stagePlan,
+  validateForm, type ParamForm,
+} from './seg-params';
+
+const form = (over: Partial<ParamForm> = {}): ParamForm => ({ ...formOf(DEFAULT_PARAMS), ...over });
+
+describe('offsets', () => {
+  it('parse the paper form and say what is wrong otherwise', () => {
+    expect(parseOffsets('-6,-1,0,1,6')).toEqual({ offsets: [-6, -1, 0, 1, 6] });
+    expect(parseOffsets(' -6 , +1 ')).toEqual({ offsets: [-6, 1] });
+    expect(parseOffsets('')).toEqual({ error: 'enter at least one offset, e.g. -6,-1,0,1,6' });
+    expect(parseOffsets('1,,2')).toEqual({ error: 'an offset is missing between two commas' });
+    expect(parseOffsets('1,2.5')).toEqual({ error: '“2.5” is not a whole number of frames' });
+    expect(parseOffsets('-6 -1')).toEqual({ error: '“-6 -1” is not a whole number of frames' });
+    expect(parseOffsets('1,0,1')).toEqual({ error: '1 appears twice' });
+    expect(parseOffsets('700')).toEqual({ error: '700 is too far: offsets lie within ±600 frames' });
+    expect('error' in parseOffsets(Array.from({ length: 26 }, (_, k) => k).join(','))).toBe(true);
+  });
+});
+
+describe('the parameter form', () => {
+  it('accepts the defaults and round-trips them', () => {
+    expect(validateForm(form(), 282)).toEqual({ params: DEFAULT_PARAMS });
+  });
+
+  it('names every bad field', () => {
+    const v = validateForm(form({ radius: '0', ignoreband: '2.5', offsets: 'a', threshold: '1.5' }), 282);
+    expect('errors' in v && v.errors.map((e) => e.field)).toEqual(['radius', 'ignoreband', 'offsets', 'threshold']);
+    if (!('errors' in v)) return;
+    expect(v.errors[0]?.message).toMatch(/millimetres/);
+    expect(v.errors[2]?.message).toBe('Offsets: “a” is not a whole number of frames');
+    expect(validateForm(form({ radius: '4,25' }), 282)).toHaveProperty('errors');
+    expect(validateForm(form({ radius: '-1' }), 282)).toHaveProperty('errors');
+    expect(validateForm(form({ ignoreband: '' }), 282)).toHaveProperty('errors');
+  });
+
+  it('ignores the threshold while reprojection is off', () => {
+    const v = validateForm(form({ reprojection: false, threshold: 'x' }), 282);
+    expect(v).toEqual({ params: { ...DEFAULT_PARAMS, reprojection: false, reprojectionThreshold: 0.95 } });
+  });
+
+  it('refuses full lists on long trials and the kd-tree beyond 9 offsets', () => {
+    const long = validateForm(form({ search: 'brute-force' }), FULL_LISTS_MAX_FRAMES + 1);
+    expect('errors' in long && long.errors[0]?.field).toBe('search');
+    expect(validateForm(form({ search: 'brute-force' }), FULL_LISTS_MAX_FRAMES)).toHaveProperty('params');
+    const kd = validateForm(form({ search: 'kd-tree', offsets: '0,1,2,3,4,5,6,7,8,9' }), 300);
+    expect('errors' in kd && kd.errors[0]?.message).toMatch(/at most 9 offsets/);
+    expect(validateForm(form({ search: 'band', offsets: '0,1,2,3,4,5,6,7,8,9' }), 300)).toHaveProperty('params');
+  });
+});
+
+describe('core parameters', () => {
+  it('are the snake_case JSON of pipeline::Params', () => {
+    expect(JSON.parse(coreParamsJson({ ...DEFAULT_PARAMS, method: 'paper-nr', wrist: 'fixed-root', search: 'kd-tree' }))).toEqual({
+      method: 'paper-nr', radius_const_mm: 4.25, ignoreband_frames: 4, offsets: [-6, -1, 0, 1, 6], wrist: 'fixed-root',
+      search: 'kd-tree', reprojection: true, reprojection_threshold: 0.95,
+    });
+    expect(segmentationKey('t#1', DEFAULT_PARAMS)).not.toBe(segmentationKey('t#1', { ...DEFAULT_PARAMS, radiusConstMm: 5 }));
+    expect(segmentationKey('t#1', DEFAULT_PARAMS)).not.toBe(segmentationKey('t#2', DEFAULT_PARAMS));
+  });
+
+  it('r = R·√N', () => {
+    expect(searchRadiusMm(4.25, [-6, -1, 0, 1, 6])).toBeCloseTo(36.806, 3);
+    expect(searchRadiusMm(1, [0])).toBeCloseTo(Math.sqrt(15), 12);
+  });
+
+  it('progress runs from 0 to 1 through the stages of the plan, weighted by their shares', () => {
+    const plan = stagePlan('band', true);
+    expect(plan.map((p) => p.stage)).toEqual(['contours', 'segments', 'populated']);
+    expect(stagePlan('kd-tree', true).map((p) => p.stage)).toEqual(['neighbours', 'contours', 'segments']);
+    for (const p of [plan, stagePlan('band', false), stagePlan('brute-force', false)]) {
+      expect(p.reduce((a, s) => a + s.share, 0)).toBeCloseTo(1, 12);
+    }
+    const seq = [overallProgress(plan, 'contours', 0, 100), overallProgress(plan, 'contours', 50, 100), overallProgress(plan, 'segments', 0, 1),
+      overallProgress(plan, 'populated', 10, 20), overallProgress(plan, 'done', 1, 1)];
+    expect(seq.map((x) => Number(x.toFixed(12)))).toEqual([0, 0.1, 0.2, 0.675, 1]);
+    for (let k = 1; k < seq.length; k++) expect(seq[k] ?? 0).toBeGreaterThan(seq[k - 1] ?? 0);
+    expect(overallProgress(plan, 'neighbours', 1, 2)).toBe(0);
+    const lists = stagePlan('brute-force', false);
+    expect(overallProgress(lists, 'neighbours', 1, 2)).toBeCloseTo(0.47, 12);
+  });
+});

@@ -1,0 +1,209 @@
+// Segmentation parameters as the panel edits them: defaults, validation of what the user
+// typed (with messages that say what is wrong and what is allowed), the JSON the core's
+// `pipeline::Params` reads, and the cache key. Pure; tested in web/src/model/seg-params.test.ts.
+import type { WristMode } from '../worker/protocol';
+
+/** Method presets of the core (`pipeline::Method`). */
+export type Method = 'paper' | 'paper-nr' | 'handseg';
+/** How the SSSM is built (`pipeline::Search`): band (linear) or full lists (O(n²)). */
+export type Search = 'band' | 'kd-tree' | 'brute-force';
+
+export const METHODS: readonly { value: Method; label: string; title: string }[] = [
+  { value: 'handseg', label: 'handseg', title: 'the paper plus inner contours and the neighbour merge (our default)' },
+  { value: 'paper', label: 'paper', title: 'the paper’s method with the reprojection test (§4.3)' },
+  { value: 'paper-nr', label: 'paper-nr', title: 'the paper’s method without reprojection' },
+];
+
+export const SEARCHES: readonly { value: Search; label: string; title: string }[] = [
+  { value: 'band', label: 'band (fast)', title: 'only the runs around the diagonal, computed on demand; linear in the length' },
+  { value: 'kd-tree', label: 'kd-tree lists', title: 'full neighbour lists by kd-tree (paper §4.2); O(n²)' },
+  { value: 'brute-force', label: 'brute-force lists', title: 'full neighbour lists by brute force; O(n²)' },
+];
+
+/** One segmentation's parameters (what the worker runs). */
+export interface SegParams {
+  method: Method;
+  /** R in mm; the search radius is r = R·√N. */
+  radiusConstMm: number;
+  /** Ignoreband B in frames. */
+  ignorebandFrames: number;
+  /** Time-stacking offsets in frames. */
+  offsets: number[];
+  /** Reprojection test on/off (paper §4.3). */
+  reprojection: boolean;
+  /** A merged square must be this populated (0–1]. */
+  reprojectionThreshold: number;
+  wrist: WristMode;
+  search: Search;
+}
+
+/** The reprojection default of each method (the core's presets). */
+export function methodReprojection(method: Method): boolean {
+  return method !== 'paper-nr';
+}
+
+export const DEFAULT_PARAMS: Readonly<SegParams> = Object.freeze({
+  method: 'handseg',
+  radiusConstMm: 4.25,
+  ignorebandFrames: 4,
+  offsets: [-6, -1, 0, 1, 6],
+  reprojection: true,
+  reprojectionThreshold: 0.95,
+  wrist: 'full',
+  search: 'band',
+});
+
+/** Dimension of one frame's feature point (5 joints × 3, mm). */
+export const POINT_DIM = 15;
+/** The kd-tree takes 1–9 offsets (15…135 dimensions, kiddo's const generics). */
+export const KD_TREE_MAX_OFFSETS = 9;
+/** Full neighbour lists hold O(n²) entries: refused above this many frames. */
+export const FULL_LISTS_MAX_FRAMES = 20000;
+const MAX_OFFSETS = 25;
+const MAX_ABS_OFFSET = 600;
+
+/** The stacked dimension N = 15 × number of offsets. */
+export function stackedDim(offsets: readonly number[]): number {
+  return POINT_DIM * offsets.length;
+}
+
+/** The search radius r = R·√N in mm (paper §4.2, method.md §3). */
+export function searchRadiusMm(radiusConstMm: number, offsets: readonly number[]): number {
+  return radiusConstMm * Math.sqrt(stackedDim(offsets));
+}
+
+/** A problem with one field: what the panel shows beside it. */
+export interface FieldError {
+  field: 'radius' | 'ignoreband' | 'offsets' | 'threshold' | 'search';
+  message: string;
+}
+
+/** The panel's text fields as typed, plus the choices. */
+export interface ParamForm {
+  method: Method;
+  radius: string;
+  ignoreband: string;
+  offsets: string;
+  reprojection: boolean;
+  threshold: string;
+  wrist: WristMode;
+  search: Search;
+}
+
+/** The form showing `p`. */
+export function formOf(p: SegParams): ParamForm {
+  return {
+    method: p.method, radius: String(p.radiusConstMm), ignoreband: String(p.ignorebandFrames), offsets: formatOffsets(p.offsets),
+    reprojection: p.reprojection, threshold: String(p.reprojectionThreshold), wrist: p.wrist, search: p.search,
+  };
+}
+
+/** `-6, -1, 0, 1, 6` → `-6,-1,0,1,6`. */
+export function formatOffsets(offsets: readonly number[]): string {
+  return offsets.join(',');
+}
+
+/** A decimal number as typed (`4.25`, `4,25` is refused: comma separates offsets). */
+function number(text: string): number | null {
+  const t = text.trim();
+  if (!/^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i.test(t)) return null;
+  const v = Number(t);
+  return Number.isFinite(v) ? v : null;
+}
+
+/** Parses the offsets field: whole numbers of frames separated by commas. */
+export function parseOffsets(text: string): { offsets: number[] } | { error: string } {
+  const parts = text.split(',').map((s) => s.trim());
+  if (parts.length === 1 && parts[0] === '') return { error: 'enter at least one offset, e.g. -6,-1,0,1,6' };
+  const offsets: number[] = [];
+  for (const p of parts) {
+    if (p === '') return { error: 'an offset is missing between two commas' };
+    if (!/^[+-]?\d+$/.test(p)) return { error: `“${p}” is not a whole number of frames` };
+    const v = Number(p);
+    if (Math.abs(v) > MAX_ABS_OFFSET) return { error: `${v} is too far: offsets lie within ±${MAX_ABS_OFFSET} frames` };
+    if (offsets.includes(v)) return { error: `${v} appears twice` };
+    offsets.push(v);
+  }
+  if (offsets.length > MAX_OFFSETS) return { error: `at most ${MAX_OFFSETS} offsets (${offsets.length} given)` };
+  return { offsets };
+}
+
+/**
+ * Checks the form for a trial of `nFrames` frames: the parameters, or every problem found
+ * (one per field).
+ */
+export function validateForm(form: ParamForm, nFrames: number): { params: SegParams } | { errors: FieldError[] } {
+  const errors: FieldError[] = [];
+  const r = number(form.radius);
+  if (r === null || r <= 0 || r > 100) errors.push({ field: 'radius', message: 'R must be a number of millimetres above 0 and at most 100 (the paper finds 3.5–5.5 and uses 4.25)' });
+  const b = number(form.ignoreband);
+  if (b === null || !Number.isInteger(b) || b < 0 || b > 1000) errors.push({ field: 'ignoreband', message: 'B must be a whole number of frames from 0 to 1000 (the paper uses 4)' });
+  const o = parseOffsets(form.offsets);
+  if ('error' in o) errors.push({ field: 'offsets', message: `Offsets: ${o.error}` });
+  const t = number(form.threshold);
+  if (form.reprojection && (t === null || t <= 0 || t > 1)) errors.push({ field: 'threshold', message: 'The reprojection threshold must be a number above 0 and at most 1 (the paper uses 0.95)' });
+  if (form.search !== 'band' && nFrames > FULL_LISTS_MAX_FRAMES) {
+    errors.push({ field: 'search', message: `Full lists need O(n²) memory: at most ${FULL_LISTS_MAX_FRAMES.toLocaleString('en-US')} frames (this trial has ${nFrames.toLocaleString('en-US')}); use band` });
+  }
+  if (form.search === 'kd-tree' && 'offsets' in o && o.offsets.length > KD_TREE_MAX_OFFSETS) {
+    errors.push({ field: 'search', message: `The kd-tree takes at most ${KD_TREE_MAX_OFFSETS} offsets (${o.offsets.length} given); use band or brute force` });
+  }
+  if (errors.length) return { errors };
+  return {
+    params: {
+      method: form.method, radiusConstMm: r ?? 0, ignorebandFrames: b ?? 0, offsets: 'offsets' in o ? o.offsets : [],
+      reprojection: form.reprojection, reprojectionThreshold: form.reprojection ? (t ?? 0.95) : (t !== null && t > 0 && t <= 1 ? t : 0.95),
+      wrist: form.wrist, search: form.search,
+    },
+  };
+}
+
+/** The JSON the core's `pipeline::Params` reads (snake_case, kebab-case enums). */
+export function coreParamsJson(p: SegParams): string {
+  return JSON.stringify({
+    method: p.method, radius_const_mm: p.radiusConstMm, ignoreband_frames: p.ignorebandFrames, offsets: p.offsets,
+    wrist: p.wrist, search: p.search, reprojection: p.reprojection, reprojection_threshold: p.reprojectionThreshold,
+  });
+}
+
+/** Cache key of one segmentation: the trial's content key and the parameters. */
+export function segmentationKey(trialKey: string, p: SegParams): string {
+  return `${trialKey}|${coreParamsJson(p)}`;
+}
+
+/** Stages a job passes through, in order (`populated` only when it is counted). */
+export type SegStage = 'neighbours' | 'contours' | 'segments' | 'populated' | 'done';
+
+/** The stages a job runs, each with its rough share of the time (they add up to 1). */
+export type StagePlan = readonly { stage: SegStage; share: number }[];
+
+/**
+ * The stages a job with `search` runs and their shares of the time, as measured by
+ * `npm run bench`: full lists spend nearly everything in the neighbour search; on the band
+ * the O(n²) count of populated cells, when made, outweighs contours and segments.
+ */
+export function stagePlan(search: Search, count: boolean): StagePlan {
+  if (search !== 'band') return [{ stage: 'neighbours', share: 0.94 }, { stage: 'contours', share: 0.03 }, { stage: 'segments', share: 0.03 }];
+  return count
+    ? [{ stage: 'contours', share: 0.2 }, { stage: 'segments', share: 0.15 }, { stage: 'populated', share: 0.65 }]
+    : [{ stage: 'contours', share: 0.55 }, { stage: 'segments', share: 0.45 }];
+}
+
+/** Overall progress 0–1 of a job at `stage` with `done` of `total` units, along `plan`. */
+export function overallProgress(plan: StagePlan, stage: SegStage, done: number, total: number): number {
+  if (stage === 'done') return 1;
+  const k = plan.findIndex((p) => p.stage === stage);
+  if (k < 0) return 0;
+  const within = total > 0 ? Math.min(1, Math.max(0, done / total)) : 0;
+  const before = plan.slice(0, k).reduce((a, p) => a + p.share, 0);
+  return Math.min(1, before + within * (plan[k]?.share ?? 0));
+}
+
+/** What a stage is called in the progress line. */
+export const STAGE_LABEL: Readonly<Record<SegStage, string>> = {
+  neighbours: 'neighbour search',
+  contours: 'contours',
+  segments: 'segments',
+  populated: 'counting populated cells',
+  done: 'done',
+};

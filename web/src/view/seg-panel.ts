@@ -1,0 +1,226 @@
+// The segmentation parameter panel: method, R (with r = R·√N), B, offsets, reprojection and
+// its threshold, wrist mode, search; checked as typed (messages beside the field), applied
+// after a short pause; a progress bar with Cancel while the worker computes; the result
+// (segments, cuts, populated fraction) and, with a reference annotation, the paper §6.2
+// measures the core computed.
+import {
+  formOf, METHODS, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
+  type FieldError, type Method, type ParamForm, type Search, type SegParams,
+} from '../model/seg-params';
+import type { SegResult, WristMode } from '../worker/protocol';
+import { h } from './dom';
+
+export interface SegPanelActions {
+  /** Valid parameters the user asked for. */
+  change(params: SegParams): void;
+  cancel(): void;
+  /** Compute again (after a cancel or an error). */
+  retry(): void;
+}
+
+/** What the panel's status line shows. */
+export type SegStatus =
+  | { kind: 'idle'; message: string }
+  | { kind: 'running'; fraction: number; label: string }
+  | { kind: 'done' }
+  | { kind: 'cancelled' }
+  | { kind: 'error'; message: string };
+
+const APPLY_DELAY_MS = 450;
+
+export class SegPanel {
+  readonly root: HTMLElement;
+  private readonly method: HTMLSelectElement;
+  private readonly search: HTMLSelectElement;
+  private readonly wrist: HTMLSelectElement;
+  private readonly radius: HTMLInputElement;
+  private readonly ignoreband: HTMLInputElement;
+  private readonly offsets: HTMLInputElement;
+  private readonly reprojection: HTMLInputElement;
+  private readonly threshold: HTMLInputElement;
+  private readonly radiusNote: HTMLElement;
+  private readonly errorsBox: HTMLElement;
+  private readonly progress: HTMLProgressElement;
+  private readonly progressLabel: HTMLElement;
+  private readonly cancelButton: HTMLButtonElement;
+  private readonly retryButton: HTMLButtonElement;
+  private readonly statusLine: HTMLElement;
+  private readonly resultLine: HTMLElement;
+  private readonly measures: HTMLElement;
+  private nFrames = 0;
+  private timer = 0;
+  private last: string | null = null;
+
+  constructor(private readonly actions: SegPanelActions, initial: SegParams) {
+    const select = (label: string, options: readonly { value: string; label: string; title?: string }[], name: string) =>
+      h('select', { 'aria-label': label, name }, ...options.map((o) => h('option', { value: o.value, title: o.title ?? null }, o.label)));
+    const field = (label: string, control: HTMLElement, unit: string | null = null, extra: Node | null = null) =>
+      h('label', { class: 'field' }, h('span', { class: 'name' }, label), control, unit ? h('span', { class: 'unit' }, unit) : null, extra);
+    this.method = select('Method', METHODS, 'method');
+    this.search = select('SSSM search', SEARCHES, 'search');
+    this.wrist = select('Wrist mode', [{ value: 'full', label: 'full wrist' }, { value: 'fixed-root', label: 'fixed root' }], 'wrist');
+    const input = (name: string, title: string, size: number) =>
+      h('input', { type: 'text', name, title, size, spellcheck: 'false', autocomplete: 'off', inputmode: name === 'offsets' ? 'text' : 'decimal' });
+    this.radius = input('radius', 'R in millimetres; the search radius is r = R·√N (paper: 3.5–5.5, 4.25)', 5);
+    this.ignoreband = input('ignoreband', 'Ignoreband B: contour jumps of at most B frames are ignored (paper: 4)', 3);
+    this.offsets = input('offsets', 'Time-stacking offsets in frames, comma separated (paper: -6,-1,0,1,6)', 14);
+    this.threshold = input('threshold', 'A merged square must be at least this populated (paper: 0.95)', 4);
+    this.reprojection = h('input', { type: 'checkbox', name: 'reprojection' });
+    this.radiusNote = h('span', { class: 'note' });
+    this.errorsBox = h('ul', { class: 'field-errors', role: 'alert', hidden: true });
+
+    this.progress = h('progress', { max: 1, value: 0, 'aria-label': 'Segmentation progress' });
+    this.progressLabel = h('span', { class: 'progress-label' });
+    this.cancelButton = h('button', { type: 'button', class: 'cancel' }, 'Cancel');
+    this.cancelButton.addEventListener('click', () => actions.cancel());
+    this.retryButton = h('button', { type: 'button' }, 'Compute');
+    this.retryButton.addEventListener('click', () => actions.retry());
+    this.statusLine = h('div', { class: 'seg-status', 'aria-live': 'polite' });
+    this.resultLine = h('p', { class: 'seg-result' });
+    this.measures = h('div', { class: 'seg-measures' });
+
+    this.root = h('section', { class: 'seg-panel', 'aria-label': 'Segmentation parameters' },
+      h('header', {}, h('h2', {}, 'Segmentation'), this.statusLine),
+      h('div', { class: 'fields' },
+        field('Method', this.method),
+        field('Search', this.search),
+        field('Wrist', this.wrist),
+        field('R', this.radius, 'mm', this.radiusNote),
+        field('B', this.ignoreband, 'frames'),
+        field('Offsets', this.offsets, 'frames'),
+        h('label', { class: 'field check' }, this.reprojection, h('span', { class: 'name' }, 'Reprojection')),
+        field('threshold', this.threshold)),
+      this.errorsBox, this.resultLine, this.measures);
+
+    this.setParams(initial);
+    this.method.addEventListener('change', () => {
+      // A method brings its own reprojection default (paper-nr: off).
+      this.reprojection.checked = methodReprojection(this.method.value as Method);
+      this.apply(0);
+    });
+    for (const el of [this.search, this.wrist, this.reprojection]) el.addEventListener('change', () => this.apply(0));
+    for (const el of [this.radius, this.ignoreband, this.offsets, this.threshold]) {
+      el.addEventListener('input', () => this.apply(APPLY_DELAY_MS));
+      el.addEventListener('change', () => this.apply(0));
+      el.addEventListener('keydown', (e) => { if (e.key === 'Enter') this.apply(0); });
+    }
+    this.setStatus({ kind: 'idle', message: 'open a trial to segment it' });
+  }
+
+  /** Shows `p` in the fields (no change event). */
+  setParams(p: SegParams): void {
+    const f = formOf(p);
+    this.method.value = f.method;
+    this.search.value = f.search;
+    this.wrist.value = f.wrist;
+    this.radius.value = f.radius;
+    this.ignoreband.value = f.ignoreband;
+    this.offsets.value = f.offsets;
+    this.reprojection.checked = f.reprojection;
+    this.threshold.value = f.threshold;
+    this.last = JSON.stringify(p);
+    this.check();
+  }
+
+  /** The wrist select only (the 3D view's toggle changes it too). */
+  setWrist(w: WristMode): void {
+    this.wrist.value = w;
+  }
+
+  /** The open trial's length (for the checks that depend on it). */
+  setFrames(n: number): void {
+    this.nFrames = n;
+    this.check();
+  }
+
+  private form(): ParamForm {
+    return {
+      method: this.method.value as Method, radius: this.radius.value, ignoreband: this.ignoreband.value, offsets: this.offsets.value,
+      reprojection: this.reprojection.checked, threshold: this.threshold.value, wrist: this.wrist.value as WristMode,
+      search: this.search.value as Search,
+    };
+  }
+
+  /** Validates, marks fields, shows r = R·√N; returns the parameters when valid. */
+  private check(): SegParams | null {
+    const v = validateForm(this.form(), this.nFrames);
+    const errors: FieldError[] = 'errors' in v ? v.errors : [];
+    const byField: Record<FieldError['field'], HTMLElement> = {
+      radius: this.radius, ignoreband: this.ignoreband, offsets: this.offsets, threshold: this.threshold, search: this.search,
+    };
+    for (const [f, el] of Object.entries(byField)) {
+      const e = errors.find((x) => x.field === f);
+      if (e) el.setAttribute('aria-invalid', 'true');
+      else el.removeAttribute('aria-invalid');
+    }
+    this.errorsBox.replaceChildren(...errors.map((e) => h('li', {}, e.message)));
+    this.errorsBox.hidden = errors.length === 0;
+    this.threshold.disabled = !this.reprojection.checked;
+    if ('params' in v) {
+      const p = v.params;
+      this.radiusNote.textContent = `r = R·√N = ${searchRadiusMm(p.radiusConstMm, p.offsets).toFixed(1)} mm (N = ${stackedDim(p.offsets)})`;
+      return p;
+    }
+    return null;
+  }
+
+  private apply(delayMs: number): void {
+    clearTimeout(this.timer);
+    const p = this.check();
+    if (!p) return;
+    this.timer = window.setTimeout(() => {
+      const key = JSON.stringify(p);
+      if (key === this.last) return;
+      this.last = key;
+      this.actions.change(p);
+    }, delayMs);
+  }
+
+  setStatus(s: SegStatus): void {
+    const running = s.kind === 'running';
+    const parts: Node[] = [];
+    if (running) {
+      this.progress.value = s.fraction;
+      this.progressLabel.textContent = `${s.label} ${Math.round(s.fraction * 100)} %`;
+      parts.push(this.progress, this.progressLabel, this.cancelButton);
+    } else if (s.kind === 'idle') {
+      parts.push(h('span', { class: 'muted' }, s.message));
+    } else if (s.kind === 'cancelled') {
+      parts.push(h('span', { class: 'warn' }, 'cancelled'), this.retryButton);
+    } else if (s.kind === 'error') {
+      parts.push(h('span', { class: 'warn' }, s.message), this.retryButton);
+    }
+    this.statusLine.replaceChildren(...parts);
+    this.root.dataset.status = s.kind;
+  }
+
+  /** Shows a finished result (or clears it). */
+  setResult(r: SegResult | null): void {
+    if (!r) {
+      this.resultLine.textContent = '';
+      this.measures.replaceChildren();
+      return;
+    }
+    const n = r.segments.length;
+    const pf = r.populatedFraction === null ? 'populated fraction not counted (long trial)' : `populated ${(100 * r.populatedFraction).toFixed(1)} %`;
+    const ms = r.elapsedMs > 0 ? ` · ${r.elapsedMs < 10 ? r.elapsedMs.toFixed(1) : r.elapsedMs.toFixed(0)} ms` : '';
+    this.resultLine.replaceChildren(
+      h('strong', {}, `${n} segment${n === 1 ? '' : 's'}`), ` · ${r.cuts.length} cut${r.cuts.length === 1 ? '' : 's'} · `,
+      h('span', { class: 'populated' }, pf), ` · r = ${r.radiusMm.toFixed(1)} mm${ms}`);
+    const s = r.scores;
+    if (!s) {
+      this.measures.replaceChildren(h('p', { class: 'muted' }, 'No reference annotation: add the trial’s _annot.txt to compare (paper §6.2).'));
+      return;
+    }
+    const pm = (m: number, sd: number, d: number) => `${m.toFixed(d)} ± ${sd.toFixed(d)}`;
+    this.measures.replaceChildren(h('table', { class: 'measures' },
+      h('caption', {}, `Against the reference (paper §6.2), ${r.method}`),
+      h('tbody', {},
+        h('tr', {}, h('th', { scope: 'row' }, 'overlap union'), h('td', {}, pm(s.overlapUnionMean, s.overlapUnionStd, 3)),
+          h('td', { class: 'muted' }, s.overlapUnion.map((v) => v.toFixed(2)).join(' '))),
+        h('tr', {}, h('th', { scope: 'row' }, 'cut localisation'), h('td', {}, `${pm(s.cutLocalisationMean, s.cutLocalisationStd, 2)} frames`),
+          h('td', { class: 'muted' }, s.cutLocalisationFrames.map((v) => v.toFixed(0)).join(' '))),
+        h('tr', {}, h('th', { scope: 'row' }, 'number of cuts'), h('td', {}, String(s.numberOfCuts)),
+          h('td', { class: 'muted' }, `reference ${s.referenceNumberOfCuts}`)))));
+  }
+}
