@@ -17,6 +17,7 @@ pub mod api;
 
 pub mod bench;
 pub mod cluster;
+pub mod annotation_io;
 pub mod features;
 pub mod graspdb14;
 pub mod hand_model;
