@@ -29,5 +29,6 @@ pub mod raster;
 pub mod segment;
 pub mod speed_baseline;
 pub mod sssm;
+pub mod sweep;
 pub mod synth;
 pub mod view;

@@ -19,6 +19,9 @@ mod synth_cli;
 #[path = "handseg/cluster_cli.rs"]
 mod cluster_cli;
 
+#[path = "handseg/annotation_cli.rs"]
+mod annotation_cli;
+
 /// The system allocator, counting live and peak heap bytes for `handseg bench`.
 struct CountingAlloc;
 
@@ -59,9 +62,11 @@ fn usage() -> String {
          generated vs real trials side by side: ranges, steps, speeds, phases, sampling,\n                             \
          and the paper §6.2 measures of the speed baseline and the paper's method\n\n\
          segmentation options (segment, evaluate, bench):\n{}\n\
-         clustering:\n{}",
+         clustering:\n{}\n\
+         annotations and the parameter sweep:\n{}",
         segment_cli::OPTIONS_HELP,
-        cluster_cli::HELP
+        cluster_cli::HELP,
+        annotation_cli::HELP
     )
 }
 
@@ -134,6 +139,8 @@ fn main() -> ExitCode {
         .map(|()| ExitCode::SUCCESS),
         Some("generate") => synth_cli::generate(rest),
         Some("synth-stats") => synth_cli::synth_stats(rest),
+        Some("sweep") => annotation_cli::sweep(rest).map(|()| ExitCode::SUCCESS),
+        Some("convert-annotation") => annotation_cli::convert_annotation(rest).map(|()| ExitCode::SUCCESS),
         Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
     };
     match result {

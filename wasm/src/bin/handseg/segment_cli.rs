@@ -25,10 +25,10 @@ pub const OPTIONS_HELP: &str = "\
   --overlap-rule each|smaller   --merge-density F (0 = off)   --min-length FRAMES
 ";
 
-struct Options {
-    params: Params,
-    json: bool,
-    files: Vec<String>,
+pub struct Options {
+    pub params: Params,
+    pub json: bool,
+    pub files: Vec<String>,
 }
 
 fn value<'a>(args: &'a [String], k: &mut usize, name: &str) -> Result<&'a str, String> {
@@ -40,7 +40,8 @@ fn number<T: std::str::FromStr>(text: &str, name: &str) -> Result<T, String> {
     text.parse().map_err(|_| format!("{name}: '{text}' is not a valid number"))
 }
 
-fn parse_options(args: &[String]) -> Result<Options, String> {
+/// Parses the segmentation options and the positional file arguments.
+pub fn parse_options(args: &[String]) -> Result<Options, String> {
     let mut p = Params::default();
     let mut json = false;
     let mut files = Vec::new();
@@ -116,7 +117,7 @@ fn parse_options(args: &[String]) -> Result<Options, String> {
     Ok(Options { params: p, json, files })
 }
 
-fn read_trial(path: &str) -> Result<Trial, String> {
+pub fn read_trial(path: &str) -> Result<Trial, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let name = Path::new(path).file_name().map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
     parse_trial(&name, &text).map_err(|e| e.to_string())
