@@ -4,7 +4,7 @@
 //! `LINGUISTIC_TYPE_REF="phase"`) of `ALIGNABLE_ANNOTATION`s. Frames are the truth:
 //! export `ms = round(frame · 1000 / rate_hz)` of the interval's boundary frames
 //! (0-based start, exclusive end), import `frame = round(ms · rate_hz / 1000)`, exact for
-//! rate_hz ≤ 1000.
+//! rate_hz ≤ 1000. Tiers without annotations are skipped on import.
 use super::xml::{self, escape, Element};
 use super::{error, AnnotationSet, TrialAnnotations};
 use crate::graspdb14::{AnnotatedInterval, Annotation, ParseError};
@@ -131,6 +131,9 @@ pub fn read_eaf(file: &str, text: &str, default_rate_hz: f64) -> Result<TrialAnn
                 let label = inner.children_named("ANNOTATION_VALUE").next().map(|v| v.text.clone()).unwrap_or_default();
                 intervals.push((inner.line, AnnotatedInterval { start_frame, end_frame, label }));
             }
+        }
+        if intervals.is_empty() {
+            continue; // ELAN files often carry empty tiers; we never write one.
         }
         intervals.sort_by_key(|(_, iv)| (iv.start_frame, iv.end_frame));
         let lines: Vec<usize> = intervals.iter().map(|(l, _)| *l).collect();

@@ -44,6 +44,10 @@ fn hostile_labels_survive_json_csv_eaf() {
     let eaf = write_eaf(&hostile()[0]).unwrap();
     assert!(!eaf.contains("<script>") && eaf.contains("&lt;script&gt;"));
     // GraspDB14 cannot hold white space: an error, not a silent change.
+    // An empty tier (common in ELAN files) is skipped.
+    let with_empty = eaf.replace("    <LINGUISTIC_TYPE", "    <TIER TIER_ID=\"notes\" LINGUISTIC_TYPE_REF=\"phase\"/>\n    <LINGUISTIC_TYPE");
+    assert!(with_empty.contains("\"notes\""));
+    assert_eq!(read_eaf("x.eaf", &with_empty, 1.0).unwrap(), hostile()[0]);
     let e = export(&hostile()[..1], Format::GraspDb14).unwrap_err();
     assert!(e.contains("one annotation set"), "{e}");
 }
