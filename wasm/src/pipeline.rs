@@ -3,6 +3,10 @@
 //! trial → joint positions → 15-D points → stacked features → neighbour sets → SSSM →
 //! contours → segments (→ scores against an annotation, paper §6.2).
 //!
+//! Every [`Method`] goes through it on the same 15-D points: the paper's presets on the
+//! SSSM contours, `voegele` ([`crate::voegele`]) on the same neighbour sets as full lists,
+//! `speed` ([`crate::speed_baseline`]) on the points' speed alone.
+//!
 //! [`SegmentationJob`] runs it in steps (`step(max_rows)` returns [`Progress`]) so a worker
 //! can post progress and stay cancellable; [`segment_points`] and [`segment_trial`] run
 //! it at once. [`Params`] (serde, every field defaulted) holds every choice; [`Method`]
@@ -12,13 +16,16 @@ use crate::graspdb14::{AngleUnits, Annotation, Trial};
 use crate::hand_model::{self, HandModel, WristMode};
 use crate::interval::Interval;
 use crate::metrics::{self, OverlapReading, Summary, TrialScores};
-use crate::neighbours::{search_radius_mm, NeighbourError, NeighbourSearch, SearchMethod};
+use crate::neighbours::{search_radius_mm, NeighbourError, NeighbourSearch, SearchMethod, KD_TREE_DIMS};
 use crate::segment::{self, OverlapRule, SegmentParams, SegmentTrace};
+use crate::speed_baseline::{self, SpeedParams};
 use crate::sssm::{Contours, Monotone, Sssm};
+use crate::voegele::{self, VoegeleParams, VoegeleTrace};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// A preset for the open choices of the method (issue 3: `paper`, `paper-nr`, `handseg`).
+/// A preset for the open choices of the method (issue 3: `paper`, `paper-nr`, `handseg`),
+/// or one of the baselines it is compared with (issue 7: `voegele`, `speed`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
@@ -29,17 +36,21 @@ pub enum Method {
     /// Our default: the paper plus the improvements that beat it (README, issue 3 point 7).
     #[default]
     Handseg,
+    /// Vögele, Krüger, Klein 2014 (paper Table 2's baseline) on the same neighbour sets
+    /// ([`crate::voegele`], parameters [`Params::voegele`]).
+    Voegele,
+    /// Speed threshold on the same 15-D points ([`crate::speed_baseline`], parameters
+    /// [`Params::speed`]).
+    Speed,
 }
 
 impl Method {
-    /// The method named `paper`, `paper-nr` or `handseg`.
+    /// Every method, in the order the comparison tables list them.
+    pub const ALL: [Method; 5] = [Method::Paper, Method::PaperNr, Method::Handseg, Method::Voegele, Method::Speed];
+
+    /// The method named `paper`, `paper-nr`, `handseg`, `voegele` or `speed`.
     pub fn parse(name: &str) -> Option<Method> {
-        match name {
-            "paper" => Some(Method::Paper),
-            "paper-nr" => Some(Method::PaperNr),
-            "handseg" => Some(Method::Handseg),
-            _ => None,
-        }
+        Method::ALL.into_iter().find(|m| m.name() == name)
     }
 
     /// The name as the command line spells it.
@@ -48,7 +59,14 @@ impl Method {
             Method::Paper => "paper",
             Method::PaperNr => "paper-nr",
             Method::Handseg => "handseg",
+            Method::Voegele => "voegele",
+            Method::Speed => "speed",
         }
+    }
+
+    /// True for the methods that segment from the SSSM contours (paper §4.2–4.3).
+    pub fn uses_contours(self) -> bool {
+        matches!(self, Method::Paper | Method::PaperNr | Method::Handseg)
     }
 }
 
@@ -112,7 +130,8 @@ pub struct Params {
     pub offsets: Vec<i32>,
     /// Hand-model wrist mode (method.md §2). Default full.
     pub wrist: Wrist,
-    /// How the SSSM is built. Default band.
+    /// How the SSSM is built. Default band. The `voegele` method needs full lists: with
+    /// `band` it uses the kd-tree (brute force for dimensions the kd-tree lacks).
     pub search: Search,
     /// Reprojection on/off (paper §4.3); `None`: on for `paper`/`handseg`, off for `paper-nr`.
     pub reprojection: Option<bool>,
@@ -131,6 +150,10 @@ pub struct Params {
     pub min_segment_frames: Option<usize>,
     /// Overlap union reading for scores (paper §6.2).
     pub overlap_reading: OverlapReading,
+    /// Parameters of the `voegele` method (defaults documented as ours there).
+    pub voegele: VoegeleParams,
+    /// Parameters of the `speed` method (its wrist mode is [`Params::wrist`]).
+    pub speed: SpeedParams,
 }
 
 impl Default for Params {
@@ -150,6 +173,8 @@ impl Default for Params {
             merge_neighbours_density: None,
             min_segment_frames: None,
             overlap_reading: OverlapReading::BestIou,
+            voegele: VoegeleParams::default(),
+            speed: SpeedParams::default(),
         }
     }
 }
@@ -185,7 +210,8 @@ impl Params {
     /// Applies the method preset to the fields left `None`.
     pub fn resolved(&self) -> Resolved {
         let (gap, mono, rule, merge, min_len, reproject) = match self.method {
-            Method::Paper => (0, Monotone::RunningMax, OverlapRule::Each, None, 0, true),
+            // The baselines do not use these; they resolve as `paper`.
+            Method::Paper | Method::Voegele | Method::Speed => (0, Monotone::RunningMax, OverlapRule::Each, None, 0, true),
             Method::PaperNr => (0, Monotone::RunningMax, OverlapRule::Each, None, 0, false),
             Method::Handseg => {
                 (HANDSEG_MAX_GAP, HANDSEG_MONOTONE, HANDSEG_OVERLAP_RULE, HANDSEG_MERGE_NEIGHBOURS, HANDSEG_MIN_SEGMENT_FRAMES, true)
@@ -219,6 +245,16 @@ impl Params {
         }
         if !(0.0..=1.0).contains(&self.reprojection_threshold) {
             return Err(PipelineError::Params(format!("reprojection threshold {} is not in [0, 1]", self.reprojection_threshold)));
+        }
+        let v = &self.voegele;
+        if !(v.primitive_slope_min.is_finite() && v.primitive_slope_max.is_finite() && v.primitive_slope_min <= v.primitive_slope_max) {
+            return Err(PipelineError::Params(format!(
+                "voegele primitive slope range [{}, {}] is not an ordered pair of numbers",
+                v.primitive_slope_min, v.primitive_slope_max
+            )));
+        }
+        if !(self.speed.threshold_mm_s.is_finite() && self.speed.threshold_mm_s >= 0.0) {
+            return Err(PipelineError::Params(format!("speed threshold {} mm/s must be a non-negative number", self.speed.threshold_mm_s)));
         }
         Ok(())
     }
@@ -290,6 +326,8 @@ pub struct Progress {
 /// One finished segmentation: the SSSM, its contours, every intermediate list, and the
 /// segments (paper §4). What the browser views draw.
 pub struct Segmentation {
+    /// The method that made it.
+    pub method: Method,
     /// Parameters after applying the method preset.
     pub resolved: Resolved,
     /// Stacked feature dimension N.
@@ -298,10 +336,26 @@ pub struct Segmentation {
     pub radius_mm: f64,
     /// The SSSM (lists or banded).
     pub sssm: Sssm,
-    /// Monotone contours per row.
+    /// Monotone contours per row; empty for the methods that do not use them
+    /// ([`Method::uses_contours`]).
     pub contours: Contours,
-    /// Candidates, merged lists and final segments.
+    /// Candidates, merged lists and final segments (only `segments` for the baselines).
     pub trace: SegmentTrace,
+    /// What a baseline computed besides its segments.
+    pub baseline: Option<BaselineTrace>,
+}
+
+/// The intermediate results of a baseline method.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BaselineTrace {
+    /// Both region-growing passes, cuts and primitive borders ([`crate::voegele`]).
+    Voegele(VoegeleTrace),
+    /// The smoothed mean feature-point speed per frame, mm/s, `n_frames` values.
+    Speed {
+        /// Smoothed speed per frame, mm/s.
+        smoothed_mm_s: Vec<f64>,
+    },
 }
 
 impl Segmentation {
@@ -327,7 +381,8 @@ impl Segmentation {
     }
 
     /// The contours as flat `[s_0, e_0, s_1, e_1, …]` (0-based inclusive frame indices,
-    /// `2 × n_frames` values; lower contour `s`, upper contour `e`, paper Fig. 2 b).
+    /// `2 × n_frames` values; lower contour `s`, upper contour `e`, paper Fig. 2 b); empty
+    /// for the methods that do not use contours.
     pub fn contours_flat(&self) -> Vec<u32> {
         self.contours.start.iter().zip(&self.contours.end).flat_map(|(&s, &e)| [s as u32, e as u32]).collect()
     }
@@ -354,6 +409,11 @@ enum JobState {
 
 /// The pipeline from features on, in steps (see module docs).
 pub struct SegmentationJob {
+    method: Method,
+    voegele: VoegeleParams,
+    speed: SpeedParams,
+    /// The per-frame points and their rate, for the `speed` method only.
+    speed_input: Option<(Vec<f64>, f64)>,
     resolved: Resolved,
     dim: usize,
     radius_mm: f64,
@@ -363,9 +423,16 @@ pub struct SegmentationJob {
 
 impl SegmentationJob {
     /// A job on per-frame 15-D points (frame-major `n_frames × 15`, mm, relative to the
-    /// wrist). For full lists it stacks them and builds the kd-tree; banded, the points
-    /// are kept unstacked.
+    /// wrist), sampled at GraspDB14's nominal [`NOMINAL_RATE_HZ`] (only the `speed` method
+    /// uses the rate; see [`SegmentationJob::from_points_at`]).
     pub fn from_points(points_mm: &[f64], params: &Params) -> Result<SegmentationJob, PipelineError> {
+        SegmentationJob::from_points_at(points_mm, NOMINAL_RATE_HZ, params)
+    }
+
+    /// A job on per-frame 15-D points sampled at `rate_hz` (a rate that is not a positive
+    /// number counts as [`NOMINAL_RATE_HZ`]). For full lists it stacks them and builds the
+    /// kd-tree; banded, the points are kept unstacked; `speed` needs neither.
+    pub fn from_points_at(points_mm: &[f64], rate_hz: f64, params: &Params) -> Result<SegmentationJob, PipelineError> {
         params.check()?;
         if points_mm.len() % POINT_DIM != 0 {
             return Err(PipelineError::Features(FeatureError(format!("{} values are not a whole number of 15-D points", points_mm.len()))));
@@ -376,12 +443,21 @@ impl SegmentationJob {
         let dim = POINT_DIM * params.offsets.len();
         let n_frames = points_mm.len() / POINT_DIM;
         let radius_mm = search_radius_mm(params.radius_const_mm, dim);
-        let lists = match params.search {
-            Search::Band => None,
-            Search::KdTree => Some(SearchMethod::KdTree),
-            Search::BruteForce => Some(SearchMethod::BruteForce),
+        let lists = match (params.search, params.method) {
+            (Search::Band, Method::Voegele) if KD_TREE_DIMS.contains(&dim) => Some(SearchMethod::KdTree),
+            (Search::Band, Method::Voegele) => Some(SearchMethod::BruteForce),
+            (Search::Band, _) => None,
+            (Search::KdTree, _) => Some(SearchMethod::KdTree),
+            (Search::BruteForce, _) => Some(SearchMethod::BruteForce),
         };
+        let rate_hz = if rate_hz.is_finite() && rate_hz > 0.0 { rate_hz } else { NOMINAL_RATE_HZ };
+        let speed_input = (params.method == Method::Speed).then(|| (points_mm.to_vec(), rate_hz));
         let state = match lists {
+            // The speed method needs no SSSM: the banded one (the points, nothing computed)
+            // stands in for display.
+            _ if params.method == Method::Speed => {
+                JobState::Segments { sssm: Sssm::banded(points_mm.to_vec(), POINT_DIM, &params.offsets, radius_mm), contours: no_contours() }
+            }
             Some(method) => {
                 let stacked = features::stack(points_mm, POINT_DIM, &params.offsets)?;
                 JobState::Neighbours(Box::new(NeighbourSearch::new(&stacked, dim, radius_mm, method)?))
@@ -392,14 +468,24 @@ impl SegmentationJob {
                 end: Vec::with_capacity(n_frames),
             },
         };
-        Ok(SegmentationJob { resolved: params.resolved(), dim, radius_mm, n_frames, state })
+        Ok(SegmentationJob {
+            method: params.method,
+            voegele: params.voegele.clone(),
+            speed: SpeedParams { wrist: params.wrist.mode(), ..params.speed },
+            speed_input,
+            resolved: params.resolved(),
+            dim,
+            radius_mm,
+            n_frames,
+            state,
+        })
     }
 
     /// A job on a trial: forward kinematics with `model` (method.md §2), the 15-D points
     /// (paper §4.1), then [`SegmentationJob::from_points`]. Trials in raw counts are refused.
     pub fn from_trial(trial: &Trial, model: &HandModel, params: &Params) -> Result<SegmentationJob, PipelineError> {
         let points = trial_points_mm(trial, model, params.wrist)?;
-        SegmentationJob::from_points(&points, params)
+        SegmentationJob::from_points_at(&points, trial.rate_hz, params)
     }
 
     /// Number of frames of the trial.
@@ -426,7 +512,11 @@ impl SegmentationJob {
                 search.step(max_rows);
                 if search.is_done() {
                     let sssm = Sssm::from_lists(search.finish(), self.radius_mm);
-                    JobState::Contours { sssm, start: Vec::with_capacity(self.n_frames), end: Vec::with_capacity(self.n_frames) }
+                    if self.method.uses_contours() {
+                        JobState::Contours { sssm, start: Vec::with_capacity(self.n_frames), end: Vec::with_capacity(self.n_frames) }
+                    } else {
+                        JobState::Segments { sssm, contours: no_contours() }
+                    }
                 } else {
                     JobState::Neighbours(search)
                 }
@@ -446,15 +536,42 @@ impl SegmentationJob {
                 }
             }
             JobState::Segments { sssm, contours } => {
-                // Merges ask for the same squares again; count each once.
-                let mut memo: std::collections::HashMap<(Interval, u64), bool> = std::collections::HashMap::new();
-                let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| sssm.square_at_least(iv, t));
-                let trace = segment::segment(&contours.start, &contours.end, &mut populated, &self.resolved.segment);
-                JobState::Done(Box::new(Segmentation { resolved: self.resolved, dim: self.dim, radius_mm: self.radius_mm, sssm, contours, trace }))
+                let (trace, baseline) = self.segments_of(&sssm, &contours);
+                JobState::Done(Box::new(Segmentation {
+                    method: self.method,
+                    resolved: self.resolved,
+                    dim: self.dim,
+                    radius_mm: self.radius_mm,
+                    sssm,
+                    contours,
+                    trace,
+                    baseline,
+                }))
             }
             done => done,
         };
         self.progress()
+    }
+
+    /// The segment stage of the job's method.
+    fn segments_of(&self, sssm: &Sssm, contours: &Contours) -> (SegmentTrace, Option<BaselineTrace>) {
+        match (self.method, sssm.lists(), &self.speed_input) {
+            (Method::Voegele, Some(lists), _) => {
+                let t = voegele::segment(lists, &self.voegele.resolved());
+                (SegmentTrace { segments: t.segments.clone(), ..SegmentTrace::default() }, Some(BaselineTrace::Voegele(t)))
+            }
+            (Method::Speed, _, Some((points, rate_hz))) => {
+                let smoothed = speed_baseline::smooth(&speed_baseline::points_speed_mm_s(points, *rate_hz), self.speed.smooth_frames);
+                let segments = speed_baseline::still_segments(&smoothed, &self.speed);
+                (SegmentTrace { segments, ..SegmentTrace::default() }, Some(BaselineTrace::Speed { smoothed_mm_s: smoothed }))
+            }
+            _ => {
+                // Merges ask for the same squares again; count each once.
+                let mut memo: std::collections::HashMap<(Interval, u64), bool> = std::collections::HashMap::new();
+                let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| sssm.square_at_least(iv, t));
+                (segment::segment(&contours.start, &contours.end, &mut populated, &self.resolved.segment), None)
+            }
+        }
     }
 
     /// True when the segmentation is ready.
@@ -481,6 +598,13 @@ impl SegmentationJob {
             _ => unreachable!("a finished job holds its segmentation"),
         }
     }
+}
+
+/// GraspDB14's nominal sample rate (method.md §1), used where no trial gives one.
+pub const NOMINAL_RATE_HZ: f64 = 60.0;
+
+fn no_contours() -> Contours {
+    Contours { start: Vec::new(), end: Vec::new() }
 }
 
 /// The per-frame 15-D points of a trial (paper §4.1): frame-major `n_frames × 15`, mm.
@@ -596,6 +720,49 @@ mod tests {
                 assert!(s[2].end_frame == n && s[2].start_frame.abs_diff(220) <= 6, "{s:?}");
             }
         }
+    }
+
+    #[test]
+    fn baselines_run_through_the_same_pipeline() {
+        let pts = rest_move_hold_points();
+        let n = pts.len() / POINT_DIM;
+        // Vögele et al.: full lists whatever the search asks, no contours, its own trace.
+        for search in [Search::Band, Search::KdTree, Search::BruteForce] {
+            let seg = segment_points(&pts, &Params { search, ..Params::for_method(Method::Voegele) }).unwrap();
+            assert!(seg.sssm.lists().is_some(), "{search:?}");
+            assert!(seg.contours_flat().is_empty());
+            let Some(BaselineTrace::Voegele(t)) = &seg.baseline else { panic!("no voegele trace") };
+            assert_eq!(t.segments, seg.segments());
+            // Rest 60, move 40, hold 80, move 40, rest 60: the region growing cuts after
+            // the first rest and the hold (forward) and before the hold and the last
+            // rest (backward), within the stall and the stacking reach.
+            let c = seg.cuts();
+            assert_eq!(c.len(), 4, "{search:?}: {c:?}");
+            for (cut, want) in c.iter().zip([60, 100, 180, 220]) {
+                assert!(cut.abs_diff(want) <= 8, "{search:?}: {c:?}");
+            }
+        }
+        // Speed: every coordinate moves 2.5 mm per frame, each point 2.5·√3 mm: 150·√3 mm/s
+        // at 60 Hz while moving; rests and hold are 0.
+        let seg = segment_points(&pts, &Params::for_method(Method::Speed)).unwrap();
+        assert!(seg.contours_flat().is_empty() && seg.sssm.lists().is_none());
+        let Some(BaselineTrace::Speed { smoothed_mm_s }) = &seg.baseline else { panic!("no speed trace") };
+        assert_eq!(smoothed_mm_s.len(), n);
+        assert!((smoothed_mm_s[80] - 150.0 * 3f64.sqrt()).abs() < 1e-9, "{}", smoothed_mm_s[80]);
+        // The moving frames are [61, 101) and [180, 220); a 9-frame average exceeds 30 mm/s
+        // once 2 of its frames move at 260 mm/s, which widens each run by 3 frames.
+        assert_eq!(seg.cuts(), vec![58, 104, 177, 223]);
+        // The rate scales the speed: at 6 Hz the motion is 26 mm/s, below the threshold.
+        let slow = SegmentationJob::from_points_at(&pts, 6.0, &Params::for_method(Method::Speed)).unwrap().finish();
+        assert_eq!(slow.segments(), &[Interval::new(0, n)]);
+        // Names and serde.
+        for m in Method::ALL {
+            assert_eq!(Method::parse(m.name()), Some(m));
+        }
+        let p: Params = serde_json::from_str(r#"{"method": "voegele", "voegele": {"growth": "triangle"}, "speed": {"threshold_mm_s": 12.5}}"#).unwrap();
+        assert_eq!((p.method, p.voegele.growth, p.speed.threshold_mm_s), (Method::Voegele, crate::voegele::Growth::Triangle, 12.5));
+        let bad = Params { speed: SpeedParams { threshold_mm_s: f64::NAN, ..SpeedParams::default() }, ..Params::for_method(Method::Speed) };
+        assert!(segment_points(&pts, &bad).err().unwrap().to_string().contains("speed threshold"));
     }
 
     #[test]

@@ -13,11 +13,15 @@
 //! and retract peaks reach 200–300 mm/s), still runs shorter than 8 frames count as
 //! moving and moving runs shorter than 4 frames as still (so a single noisy frame does not
 //! cut). The first and last run are kept whatever their length.
+use crate::features::{self, POINT_DIM};
 use crate::hand_model::{self, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, ROOT};
 use crate::interval::Interval;
+use serde::{Deserialize, Serialize};
 
-/// Parameters of the speed-threshold baseline.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Parameters of the speed-threshold baseline (serde: every field defaulted; the wrist
+/// mode is not serialised — the pipeline takes it from its own parameters).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct SpeedParams {
     /// Centred moving-average window of the speed, frames (1 = no smoothing).
     pub smooth_frames: usize,
@@ -28,6 +32,7 @@ pub struct SpeedParams {
     /// Moving runs shorter than this count as still, frames.
     pub min_moving_frames: usize,
     /// Wrist rotations applied in the forward kinematics or not.
+    #[serde(skip)]
     pub wrist: WristMode,
 }
 
@@ -43,24 +48,22 @@ impl Default for SpeedParams {
 /// frame 1's speed (0 for a one-frame trial).
 pub fn feature_speed_mm_s(model: &HandModel, angles_rad: &[f64], rate_hz: f64, wrist: WristMode) -> Vec<f64> {
     let pos = hand_model::trial_joint_positions_mm(model, angles_rad, wrist);
-    let stride = N_JOINTS * 3;
-    let points: Vec<[f64; 15]> = pos
-        .chunks_exact(stride)
-        .map(|f| {
-            let mut p = [0.0; 15];
-            for (k, &j) in FEATURE_JOINTS.iter().enumerate() {
-                for a in 0..3 {
-                    p[3 * k + a] = f[3 * j + a] - f[3 * ROOT + a];
-                }
-            }
-            p
-        })
-        .collect();
-    let mut speed = vec![0.0; points.len()];
-    for i in 1..points.len() {
+    // The joint count and the feature joints are the model's own: this cannot fail.
+    let points = features::points_from_joints(&pos, N_JOINTS, &FEATURE_JOINTS, ROOT).unwrap_or_default();
+    points_speed_mm_s(&points, rate_hz)
+}
+
+/// The same speed from the per-frame 15-D points of the pipeline (frame-major
+/// `n_frames × 15`, mm, relative to the wrist): per frame the mean over the five points of
+/// their displacement from the previous frame, times `rate_hz`. Frame 0 gets frame 1's
+/// speed (0 for a one-frame trial).
+pub fn points_speed_mm_s(points_mm: &[f64], rate_hz: f64) -> Vec<f64> {
+    let frames: Vec<&[f64]> = points_mm.chunks_exact(POINT_DIM).collect();
+    let mut speed = vec![0.0; frames.len()];
+    for i in 1..frames.len() {
         let mut s = 0.0;
         for k in 0..5 {
-            let d: f64 = (0..3).map(|a| (points[i][3 * k + a] - points[i - 1][3 * k + a]).powi(2)).sum();
+            let d: f64 = (0..3).map(|a| (frames[i][3 * k + a] - frames[i - 1][3 * k + a]).powi(2)).sum();
             s += d.sqrt();
         }
         speed[i] = s / 5.0 * rate_hz;

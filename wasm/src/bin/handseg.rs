@@ -22,6 +22,9 @@ mod cluster_cli;
 #[path = "handseg/annotation_cli.rs"]
 mod annotation_cli;
 
+#[path = "handseg/peers_cli.rs"]
+mod peers_cli;
+
 /// The system allocator, counting live and peak heap bytes for `handseg bench`.
 struct CountingAlloc;
 
@@ -61,12 +64,14 @@ fn usage() -> String {
          synth-stats REAL_DIR GEN_DIR [--max N]\n                             \
          generated vs real trials side by side: ranges, steps, speeds, phases, sampling,\n                             \
          and the paper §6.2 measures of the speed baseline and the paper's method\n\n\
-         segmentation options (segment, evaluate, bench):\n{}\n\
+         segmentation options (segment, evaluate, bench, predict):\n{}\n\
          clustering:\n{}\n\
-         annotations and the parameter sweep:\n{}",
+         annotations and the parameter sweep:\n{}\n\
+         baselines and peers (bench/):\n{}",
         segment_cli::OPTIONS_HELP,
         cluster_cli::HELP,
-        annotation_cli::HELP
+        annotation_cli::HELP,
+        peers_cli::HELP
     )
 }
 
@@ -137,6 +142,14 @@ fn main() -> ExitCode {
             &|| PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed),
         )
         .map(|()| ExitCode::SUCCESS),
+        Some("features") => peers_cli::features(rest).map(|()| ExitCode::SUCCESS),
+        Some("predict") => peers_cli::predict(
+            rest,
+            &|| (LIVE.load(Ordering::Relaxed), PEAK.load(Ordering::Relaxed)),
+            &|| PEAK.store(LIVE.load(Ordering::Relaxed), Ordering::Relaxed),
+        )
+        .map(|()| ExitCode::SUCCESS),
+        Some("score") => peers_cli::score(rest).map(|()| ExitCode::SUCCESS),
         Some("generate") => synth_cli::generate(rest),
         Some("synth-stats") => synth_cli::synth_stats(rest),
         Some("sweep") => annotation_cli::sweep(rest).map(|()| ExitCode::SUCCESS),

@@ -8,12 +8,15 @@ use handseg::metrics::{segments_to_cuts, MeanStd};
 use handseg::pipeline::{evaluate_trial, segment_trial, summarise, Method, Params, Search, TrialEvaluation, Wrist};
 use handseg::sssm::Monotone;
 use handseg::segment::OverlapRule;
+use handseg::voegele::Growth;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
 /// Help for the segmentation options, shared by `segment` and `evaluate`.
 pub const OPTIONS_HELP: &str = "\
-  --method paper|paper-nr|handseg   preset for the open choices (default handseg)
+  --method paper|paper-nr|handseg|voegele|speed
+                         preset for the open choices (default handseg), or a baseline:
+                         voegele = Vögele et al. 2014, speed = fingertip speed threshold
   --radius R             search radius constant R in mm, r = R*sqrt(N) (default 4.25)
   --ignoreband B         ignoreband in frames (default 4)
   --offsets -6,-1,0,1,6  time-stacking offsets in frames
@@ -23,11 +26,21 @@ pub const OPTIONS_HELP: &str = "\
   --search band|kd-tree|brute-force (band: default, same result)   --reprojection on|off
   --reprojection-threshold F   --max-gap G   --monotone running-max|outer|inner
   --overlap-rule each|smaller   --merge-density F (0 = off)   --min-length FRAMES
+ voegele (defaults are ours: README, Baselines and peers):
+  --voegele-growth square|triangle (2014 | 2017 variant)   --voegele-band FRAMES
+  --voegele-stall FRAMES   --voegele-min-mass CELLS   --voegele-primitives on|off
+ speed:
+  --speed-threshold MM_PER_S (30)   --speed-smooth FRAMES (9)
+  --speed-min-still FRAMES (8)   --speed-min-moving FRAMES (4)
 ";
 
+/// Parsed segmentation options (shared with `predict`).
 pub struct Options {
+    /// The segmentation parameters.
     pub params: Params,
+    /// `--json` given.
     pub json: bool,
+    /// Positional arguments.
     pub files: Vec<String>,
 }
 
@@ -40,7 +53,7 @@ fn number<T: std::str::FromStr>(text: &str, name: &str) -> Result<T, String> {
     text.parse().map_err(|_| format!("{name}: '{text}' is not a valid number"))
 }
 
-/// Parses the segmentation options and the positional file arguments.
+/// Parses the segmentation options of [`OPTIONS_HELP`]; other arguments are files.
 pub fn parse_options(args: &[String]) -> Result<Options, String> {
     let mut p = Params::default();
     let mut json = false;
@@ -62,7 +75,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--json" => json = true,
             "--method" => {
                 let v = val(&mut k)?;
-                p.method = Method::parse(&v).ok_or(format!("--method: unknown method '{v}' (paper, paper-nr, handseg)"))?;
+                p.method = Method::parse(&v).ok_or(format!("--method: unknown method '{v}' (paper, paper-nr, handseg, voegele, speed)"))?;
             }
             "--radius" => p.radius_const_mm = number(&val(&mut k)?, name)?,
             "--ignoreband" => p.ignoreband_frames = number(&val(&mut k)?, name)?,
@@ -109,6 +122,29 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             }
             "--merge-density" => p.merge_neighbours_density = Some(number(&val(&mut k)?, name)?),
             "--min-length" => p.min_segment_frames = Some(number(&val(&mut k)?, name)?),
+            "--voegele-growth" => {
+                let v = val(&mut k)?;
+                p.voegele.growth = match v.as_str() {
+                    "square" => Growth::Square,
+                    "triangle" => Growth::Triangle,
+                    _ => return Err(format!("--voegele-growth: '{v}' is not square or triangle")),
+                };
+            }
+            "--voegele-band" => p.voegele.band_frames = Some(number(&val(&mut k)?, name)?),
+            "--voegele-stall" => p.voegele.stall_frames = Some(number(&val(&mut k)?, name)?),
+            "--voegele-min-mass" => p.voegele.min_mass = Some(number(&val(&mut k)?, name)?),
+            "--voegele-primitives" => {
+                let v = val(&mut k)?;
+                p.voegele.primitives = match v.as_str() {
+                    "on" => true,
+                    "off" => false,
+                    _ => return Err(format!("--voegele-primitives: '{v}' is not on or off")),
+                };
+            }
+            "--speed-threshold" => p.speed.threshold_mm_s = number(&val(&mut k)?, name)?,
+            "--speed-smooth" => p.speed.smooth_frames = number(&val(&mut k)?, name)?,
+            "--speed-min-still" => p.speed.min_still_frames = number(&val(&mut k)?, name)?,
+            "--speed-min-moving" => p.speed.min_moving_frames = number(&val(&mut k)?, name)?,
             s if s.starts_with("--") => return Err(format!("unknown option '{s}'")),
             file => files.push(file.to_string()),
         }
@@ -117,6 +153,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
     Ok(Options { params: p, json, files })
 }
 
+/// Reads and parses a trial file (the name is the file name without its folder).
 pub fn read_trial(path: &str) -> Result<Trial, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let name = Path::new(path).file_name().map_or(path.to_string(), |n| n.to_string_lossy().into_owned());
