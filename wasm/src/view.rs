@@ -86,7 +86,7 @@ impl ViewJob {
     /// most `count_max_frames` frames (the count is O(n²)); full lists give it for free.
     pub fn new(trial: &Trial, annotation: Option<&Annotation>, params: &Params, count_max_frames: usize) -> Result<ViewJob, PipelineError> {
         let points_mm = pipeline::trial_points_mm(trial, &HandModel::graspdb14_default(), params.wrist)?;
-        let job = SegmentationJob::from_points(&points_mm, params)?;
+        let job = SegmentationJob::from_points_at(&points_mm, trial.rate_hz, params)?;
         Ok(ViewJob {
             state: State::Pipeline(job),
             points_mm,
