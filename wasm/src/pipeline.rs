@@ -236,7 +236,8 @@ impl Params {
         }
     }
 
-    fn check(&self) -> Result<(), PipelineError> {
+    /// Checks the parameters (what every segmentation, offline or online, checks first).
+    pub fn check(&self) -> Result<(), PipelineError> {
         if !(self.radius_const_mm.is_finite() && self.radius_const_mm > 0.0) {
             return Err(PipelineError::Params(format!("radius constant R = {} mm must be a positive number", self.radius_const_mm)));
         }

@@ -196,27 +196,50 @@ fn make_disjoint(list: Vec<Interval>) -> Vec<Interval> {
     out
 }
 
+/// The merges of paper §4.3 after the candidates: within each list, across the lists,
+/// once more, then disjoint (module docs). `accept(I)` allows a merge into `I` (the
+/// reprojection test, or always). Returns `(end_merged, start_merged, segments)`. Lists
+/// that fall apart at a frame no candidate crosses are merged independently on each side
+/// (no step joins intervals that do not overlap), which the online segmentation uses.
+pub fn merge_candidates(
+    end_candidates: &[Interval],
+    start_candidates: &[Interval],
+    rule: OverlapRule,
+    accept: &mut dyn FnMut(Interval) -> bool,
+) -> (Vec<Interval>, Vec<Interval>, Vec<Interval>) {
+    let end_merged = merge_within(end_candidates, rule, accept);
+    let start_merged = merge_within(start_candidates, rule, accept);
+    let both = merge_lists(&end_merged, &start_merged, rule, accept);
+    let segments = make_disjoint(merge_within(&both, rule, accept));
+    (end_merged, start_merged, segments)
+}
+
+/// Beyond the paper: merges each segment into the one before it (after earlier merges)
+/// while their hull square is populated at least `threshold` (`populated`, see
+/// [`segment`]), left to right.
+pub fn merge_neighbours(mut segments: Vec<Interval>, populated: &mut dyn FnMut(Interval, f64) -> bool, threshold: f64) -> Vec<Interval> {
+    let mut k = 0;
+    while k + 1 < segments.len() {
+        let h = segments[k].hull(&segments[k + 1]);
+        if populated(h, threshold) {
+            segments[k] = h;
+            segments.remove(k + 1);
+        } else {
+            k += 1;
+        }
+    }
+    segments
+}
+
 /// The whole step from contours to segments (paper §4.2–4.3). `populated(I, t)` tells
 /// whether the square `I × I` of the SSSM is populated by at least the fraction `t` (for
 /// reprojection and the neighbour merge; see [`crate::sssm::Sssm::square_at_least`]).
 pub fn segment(start: &[usize], end: &[usize], populated: &mut dyn FnMut(Interval, f64) -> bool, p: &SegmentParams) -> SegmentTrace {
     let (end_candidates, start_candidates) = candidates(start, end, p.ignoreband_frames);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
-    let end_merged = merge_within(&end_candidates, p.overlap_rule, &mut accept);
-    let start_merged = merge_within(&start_candidates, p.overlap_rule, &mut accept);
-    let both = merge_lists(&end_merged, &start_merged, p.overlap_rule, &mut accept);
-    let mut segments = make_disjoint(merge_within(&both, p.overlap_rule, &mut accept));
+    let (end_merged, start_merged, mut segments) = merge_candidates(&end_candidates, &start_candidates, p.overlap_rule, &mut accept);
     if let Some(threshold) = p.merge_neighbours_density {
-        let mut k = 0;
-        while k + 1 < segments.len() {
-            let h = segments[k].hull(&segments[k + 1]);
-            if populated(h, threshold) {
-                segments[k] = h;
-                segments.remove(k + 1);
-            } else {
-                k += 1;
-            }
-        }
+        segments = merge_neighbours(segments, populated, threshold);
     }
     if p.min_segment_frames > 0 {
         segments.retain(|s| s.len() >= p.min_segment_frames);

@@ -1,0 +1,566 @@
+//! Online segmentation (issue 8 point 3): frames arrive one at a time (a glove at 60 Hz);
+//! segments are reported as they close; after the whole stream the segments **equal** those
+//! of [`crate::pipeline::segment_points`] on the same frames (tested on the real trials for
+//! every preset and for the other contour and merge options).
+//!
+//! How (banded, as the offline band search; same cell test, same sums, so bit-identical):
+//! 1. **Cells.** Cell `(i, j)` of the SSSM depends on the frames `i + o`, `j + o` of the
+//!    stacking offsets; it is *final* once frame `max(i, j) + o_max` has arrived (before
+//!    that, the border clamp of the last frame would still change it). So with `n` frames
+//!    in, column `c = n − 1 − o_max` has just become final (o_max = 6 by default).
+//! 2. **Row runs.** Every row keeps scanning its run upwards, one final column per frame,
+//!    until the run breaks (more than `max_gap` empty cells); its downward run is scanned
+//!    once, when its row becomes final (reusing this frame's upward results).
+//! 3. **Contours** ([`crate::sssm::Contours`]) follow for a prefix of rows: a forward
+//!    running maximum needs the runs up to that row; the `inner` end contour (a backward
+//!    minimum) is final for row `i` once `min(e_i … e_{R−1}) ≤ R` with R the first row whose
+//!    run is still open (a later row's run end is at least R). The `outer` start contour is a
+//!    backward minimum over all later rows: it is final only at the end, so with
+//!    `monotone = outer` segments come at [`OnlineSegmenter::finish`] only.
+//! 4. **Candidates** (paper §4.2) are row-local: row `i` of the end list needs `e_{i−1}, e_i`,
+//!    row `i` of the start list `s_i, s_{i+1}`.
+//! 5. **Cuts.** A frame C that no candidate interval crosses splits the candidate lists into
+//!    two parts that the merges of paper §4.3 (within lists, across, once more, disjoint)
+//!    treat independently — no step joins intervals that do not overlap
+//!    ([`crate::segment::merge_candidates`]). C is certain once the last end candidate
+//!    before C ends before C and no start candidate at or after C can reach below C (the
+//!    start contour is non-decreasing, so this is known once a final row at or after C has
+//!    `s ≥ C`). At each certain cut the closed part [previous cut, C) is merged; its squares
+//!    (reprojection) hold only final cells.
+//! 6. **Neighbour merge** (`handseg` preset): left to right, each segment merges into the
+//!    one before while their hull is populated enough ([`crate::segment::merge_neighbours`]).
+//!    Run as a fold, it stays exact, but the last segment can still merge with the next one
+//!    when that closes: it is reported as the *open* segment
+//!    ([`OnlineSegmenter::open_segment`]); every segment before it is final. Without the
+//!    neighbour merge (`paper`, `paper-nr`) every reported segment is final.
+//!
+//! **Delay.** A segment ending at frame b (exclusive) is reported once the transition after
+//! it has been seen for `o_max + w + 2` frames, where w is the width of the SSSM band (the
+//! row runs) at the start of that transition: o_max frames for the cells to become final,
+//! w rows until the start contour passes the cut, one row for the candidate test. It is
+//! measured, per segment, by [`OnlineSegmenter::delays_frames`] (README: on the real trials
+//! the median is about 10 frames). A rest or grasp is a block of mutually similar frames;
+//! its runs stay open until it ends, so a segment is never reported before it is over.
+//!
+//! **Cost per frame**: one stacked-distance test (|offsets| × 15 values) per row whose run is
+//! still open — the rows of the current block — plus one downward run; contours, candidates
+//! and cuts are amortised O(1) per frame; each closed part is merged once. So the cost
+//! follows the length of the current rest or grasp, not the length of the stream. Memory:
+//! the 15-D points and four indices per frame (≈ 150 bytes per frame).
+use crate::features::{clamp_frame, FeatureError, POINT_DIM};
+use crate::interval::Interval;
+use crate::neighbours::{search_radius_mm, squared_distance};
+use crate::pipeline::{Params, PipelineError, Resolved};
+use crate::segment;
+use crate::sssm::{Contours, Monotone, Sssm};
+use std::collections::HashMap;
+
+/// Marks a run end not known yet.
+const OPEN: usize = usize::MAX;
+
+/// The online segmentation of one stream (module docs).
+pub struct OnlineSegmenter {
+    resolved: Resolved,
+    offsets: Vec<i32>,
+    lead: usize,
+    back: usize,
+    radius_mm: f64,
+    r2: f64,
+    points: Vec<f64>,
+    n: usize,
+    finished: bool,
+    /// Rows whose downward run is done and that scan upwards; the next final column.
+    next_row: usize,
+    raw_s: Vec<usize>,
+    raw_e: Vec<usize>,
+    /// Rows still scanning upwards: (row, last neighbour column), ascending.
+    open: Vec<(usize, usize)>,
+    hits: Vec<bool>,
+    /// Rows below this have final run ends.
+    runs_final: usize,
+    /// Final monotone contours (prefixes).
+    start: Vec<usize>,
+    end: Vec<usize>,
+    scratch: Vec<usize>,
+    /// End candidates not yet merged: (row, e) with the interval [row, e]; rows below
+    /// `end_flags` are decided.
+    end_cands: Vec<(usize, usize)>,
+    end_flags: usize,
+    /// Rows of start candidates not yet merged (interval [s_row, row]); rows below
+    /// `start_flags` are decided.
+    start_cand_rows: Vec<usize>,
+    start_flags: usize,
+    /// The last cut: every segment before it is merged.
+    committed: usize,
+    /// Cuts up to here have been checked.
+    decided: usize,
+    /// Pointers of the cut search (module docs, step 5).
+    end_ptr: usize,
+    m_ptr: usize,
+    start_ptr: usize,
+    final_segments: Vec<Interval>,
+    tail: Option<Interval>,
+    delays: Vec<usize>,
+    revision: u64,
+}
+
+impl OnlineSegmenter {
+    /// An empty stream segmented with `params` (checked as the offline pipeline does; the
+    /// search choice is ignored — every search gives the same segments).
+    pub fn new(params: &Params) -> Result<OnlineSegmenter, PipelineError> {
+        params.check()?;
+        let omax = params.offsets.iter().copied().max().unwrap_or(0);
+        let omin = params.offsets.iter().copied().min().unwrap_or(0);
+        let radius_mm = search_radius_mm(params.radius_const_mm, POINT_DIM * params.offsets.len());
+        Ok(OnlineSegmenter {
+            resolved: params.resolved(),
+            offsets: params.offsets.clone(),
+            lead: omax.max(0) as usize,
+            back: (-omin).max(0) as usize,
+            radius_mm,
+            r2: radius_mm * radius_mm,
+            points: Vec::new(),
+            n: 0,
+            finished: false,
+            next_row: 0,
+            raw_s: Vec::new(),
+            raw_e: Vec::new(),
+            open: Vec::new(),
+            hits: Vec::new(),
+            runs_final: 0,
+            start: Vec::new(),
+            end: Vec::new(),
+            scratch: Vec::new(),
+            end_cands: Vec::new(),
+            end_flags: 0,
+            start_cand_rows: Vec::new(),
+            start_flags: 0,
+            committed: 0,
+            decided: 0,
+            end_ptr: 0,
+            m_ptr: 0,
+            start_ptr: 0,
+            final_segments: Vec::new(),
+            tail: None,
+            delays: Vec::new(),
+            revision: 0,
+        })
+    }
+
+    /// Appends one frame's 15-D point (mm, relative to the wrist; [`crate::pipeline::trial_points_mm`]).
+    pub fn push_point(&mut self, point_mm: &[f64]) -> Result<(), PipelineError> {
+        if self.finished {
+            return Err(PipelineError::Params("the stream is finished; start a new online segmentation".into()));
+        }
+        if point_mm.len() != POINT_DIM {
+            return Err(PipelineError::Features(FeatureError(format!("a frame point has {POINT_DIM} values, not {}", point_mm.len()))));
+        }
+        if let Some(bad) = point_mm.iter().find(|v| !v.is_finite()) {
+            return Err(PipelineError::Features(FeatureError(format!("feature value {bad} is not finite"))));
+        }
+        self.points.extend_from_slice(point_mm);
+        self.n += 1;
+        if self.n > self.lead {
+            self.advance_column(self.n - 1 - self.lead, false);
+            self.update();
+        }
+        Ok(())
+    }
+
+    /// Ends the stream: the last frames' cells with the final border clamp, every contour,
+    /// and the remaining segments. The segments then equal the offline segmentation.
+    pub fn finish(&mut self) {
+        if std::mem::replace(&mut self.finished, true) {
+            return;
+        }
+        for c in self.next_row..self.n {
+            self.advance_column(c, true);
+        }
+        for (i, last) in std::mem::take(&mut self.open) {
+            self.raw_e[i] = last;
+        }
+        self.runs_final = self.n;
+        let contours = Contours::from_runs(self.raw_s.clone(), self.raw_e.clone(), self.resolved.monotone);
+        debug_assert!(contours.start.starts_with(&self.start) && contours.end.starts_with(&self.end));
+        let (ec, sc) = segment::candidates(&contours.start, &contours.end, self.resolved.segment.ignoreband_frames);
+        let keep = |v: Vec<Interval>, from: usize| -> Vec<Interval> { v.into_iter().filter(|iv| iv.start_frame >= from).collect() };
+        let (ec, sc) = (keep(ec, self.committed), keep(sc, self.committed));
+        self.start = contours.start;
+        self.end = contours.end;
+        self.merge_part(&ec, &sc);
+        if let Some(t) = self.tail.take() {
+            self.push_final(t);
+        }
+        self.committed = self.n;
+        self.end_cands.clear();
+        self.start_cand_rows.clear();
+        self.revision += 1;
+    }
+
+    /// Frames received.
+    pub fn n_frames(&self) -> usize {
+        self.n
+    }
+
+    /// True after [`OnlineSegmenter::finish`].
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+
+    /// The per-frame points received (frame-major `n_frames × 15`, mm).
+    pub fn points_mm(&self) -> &[f64] {
+        &self.points
+    }
+
+    /// Segments that will not change (sorted, disjoint, half-open).
+    pub fn final_segments(&self) -> &[Interval] {
+        &self.final_segments
+    }
+
+    /// The last reported segment while it may still grow by the neighbour merge (module
+    /// docs, step 6); `None` without the neighbour merge and after the end.
+    pub fn open_segment(&self) -> Option<Interval> {
+        self.tail
+    }
+
+    /// Every reported segment: the final ones and the open one.
+    pub fn segments(&self) -> Vec<Interval> {
+        self.final_segments.iter().copied().chain(self.tail).collect()
+    }
+
+    /// [`OnlineSegmenter::segments`] as flat half-open pairs `[start_frame, end_frame, …]`
+    /// (0-based), what the live view draws.
+    pub fn segments_flat(&self) -> Vec<u32> {
+        self.segments().iter().flat_map(|s| [s.start_frame as u32, s.end_frame as u32]).collect()
+    }
+
+    /// Frames before this are segmented for good (except the open segment).
+    pub fn committed_frames(&self) -> usize {
+        self.committed
+    }
+
+    /// Rows whose contours are final: `(start, end)`, 0-based inclusive frame indices, as
+    /// [`crate::pipeline::Segmentation::contours_flat`] (lengths may differ by a few rows).
+    pub fn final_contours(&self) -> (&[usize], &[usize]) {
+        (&self.start, &self.end)
+    }
+
+    /// Grows by one whenever the reported segments change (poll it from the UI).
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
+    /// Per segment reported while streaming (before merges of the neighbour rule), the
+    /// frames that had arrived after its end when it was reported.
+    pub fn delays_frames(&self) -> &[usize] {
+        &self.delays
+    }
+
+    /// Squared stacked distance test of a final cell (the offline band's sum, in order).
+    fn is_neighbour(&self, i: usize, j: usize) -> bool {
+        let mut sum = 0.0;
+        for &o in &self.offsets {
+            let a = clamp_frame(i as i64 + i64::from(o), self.n);
+            let b = clamp_frame(j as i64 + i64::from(o), self.n);
+            sum += squared_distance(&self.points[a * POINT_DIM..(a + 1) * POINT_DIM], &self.points[b * POINT_DIM..(b + 1) * POINT_DIM]);
+        }
+        sum <= self.r2
+    }
+
+    /// Column/row `c` has become final (module docs, steps 1–2). `at_end`: the stream is
+    /// over, so a run also stops at the last frame.
+    fn advance_column(&mut self, c: usize, at_end: bool) {
+        let gap = self.resolved.max_gap;
+        let mut hits = std::mem::take(&mut self.hits);
+        hits.clear();
+        hits.extend(self.open.iter().map(|&(i, _)| self.is_neighbour(i, c)));
+        // Downward run of row c, reusing the open rows' results for column c (symmetry).
+        let s = if c == 0 {
+            0
+        } else {
+            let (mut last, mut j, mut k) = (c, c, self.open.len());
+            loop {
+                j -= 1;
+                while k > 0 && self.open[k - 1].0 > j {
+                    k -= 1;
+                }
+                let hit = if k > 0 && self.open[k - 1].0 == j { hits[k - 1] } else { self.is_neighbour(c, j) };
+                if hit {
+                    last = j;
+                }
+                if !(j > 0 && last - (j - 1) <= gap + 1) {
+                    break last;
+                }
+            }
+        };
+        let mut w = 0;
+        for k in 0..self.open.len() {
+            let (i, mut last) = self.open[k];
+            if hits[k] {
+                last = c;
+            }
+            let keep = c + 1 - last <= gap + 1 && !(at_end && c + 1 >= self.n);
+            if keep {
+                self.open[w] = (i, last);
+                w += 1;
+            } else {
+                self.raw_e[i] = last;
+            }
+        }
+        self.open.truncate(w);
+        self.hits = hits;
+        self.raw_s.push(s);
+        self.raw_e.push(OPEN);
+        self.open.push((c, c));
+        self.next_row = c + 1;
+    }
+
+    /// Contours, candidates and cuts after new final rows (module docs, steps 3–5).
+    fn update(&mut self) {
+        let r0 = self.runs_final;
+        while self.runs_final < self.next_row && self.raw_e[self.runs_final] != OPEN {
+            self.runs_final += 1;
+        }
+        let r = self.runs_final;
+        if r == r0 {
+            return;
+        }
+        let mode = self.resolved.monotone;
+        // Start contour: forward running maximum (final up to R), except `outer`.
+        if mode != Monotone::Outer {
+            for i in self.start.len()..r {
+                let prev = if i == 0 { 0 } else { self.start[i - 1] };
+                self.start.push(self.raw_s[i].max(prev).min(i));
+            }
+        }
+        // End contour.
+        match mode {
+            Monotone::RunningMax | Monotone::Outer => {
+                for i in self.end.len()..r {
+                    let prev = if i == 0 { 0 } else { self.end[i - 1] };
+                    self.end.push(self.raw_e[i].max(prev).max(i));
+                }
+            }
+            Monotone::Inner => {
+                let f = self.end.len();
+                self.scratch.clear();
+                let mut m = usize::MAX;
+                for i in (f..r).rev() {
+                    m = m.min(self.raw_e[i]);
+                    self.scratch.push(m);
+                }
+                // scratch holds rows r−1 … f; final where the suffix minimum is ≤ R.
+                for (k, &m) in self.scratch.iter().rev().enumerate() {
+                    if m > r {
+                        break;
+                    }
+                    self.end.push(m.max(f + k));
+                }
+            }
+        }
+        // Candidates (paper §4.2).
+        let b = self.resolved.segment.ignoreband_frames as i64;
+        for i in self.end_flags..self.end.len() {
+            let prev = if i == 0 { -1 } else { self.end[i - 1] as i64 };
+            if self.end[i] as i64 - prev > b {
+                self.end_cands.push((i, self.end[i]));
+            }
+        }
+        self.end_flags = self.end.len();
+        while self.start_flags + 1 < self.start.len() {
+            let i = self.start_flags;
+            if self.start[i + 1] as i64 - self.start[i] as i64 > b {
+                self.start_cand_rows.push(i);
+            }
+            self.start_flags += 1;
+        }
+        self.find_cut();
+    }
+
+    /// Checks the cuts that have become decidable and merges up to the last certain one
+    /// (module docs, step 5).
+    fn find_cut(&mut self) {
+        let Some(&s_last) = self.start.last() else { return };
+        let limit = self.end.len().min(s_last);
+        let mut best = None;
+        for c in self.decided + 1..=limit {
+            // (a) The last end candidate before c ends before c.
+            while self.end_ptr < self.end_cands.len() && self.end_cands[self.end_ptr].0 < c {
+                self.end_ptr += 1;
+            }
+            let a = self.end_ptr == 0 || self.end_cands[self.end_ptr - 1].1 < c;
+            // (b) No start candidate in [c, m) where m is the first row ≥ c with s ≥ c.
+            self.m_ptr = self.m_ptr.max(c);
+            while self.start[self.m_ptr] < c {
+                self.m_ptr += 1;
+            }
+            while self.start_ptr < self.start_cand_rows.len() && self.start_cand_rows[self.start_ptr] < c {
+                self.start_ptr += 1;
+            }
+            let b = self.start_ptr == self.start_cand_rows.len() || self.start_cand_rows[self.start_ptr] >= self.m_ptr;
+            if a && b {
+                best = Some(c);
+            }
+        }
+        self.decided = self.decided.max(limit);
+        let Some(cut) = best else { return };
+        if cut <= self.committed {
+            return;
+        }
+        let ne = self.end_cands.partition_point(|&(row, _)| row < cut);
+        let ns = self.start_cand_rows.partition_point(|&row| row < cut);
+        let ends: Vec<Interval> = self.end_cands[..ne].iter().map(|&(row, e)| Interval::inclusive(row, e)).collect();
+        let mut starts: Vec<Interval> = self.start_cand_rows[..ns].iter().map(|&row| Interval::inclusive(self.start[row], row)).collect();
+        starts.sort();
+        self.end_cands.drain(..ne);
+        self.start_cand_rows.drain(..ns);
+        self.end_ptr -= ne.min(self.end_ptr);
+        self.start_ptr -= ns.min(self.start_ptr);
+        let reported = self.merge_part(&ends, &starts);
+        self.delays.extend(reported.iter().map(|s| self.n.saturating_sub(s.end_frame)));
+        self.committed = cut;
+        self.revision += 1;
+    }
+
+    /// Merges the candidates of one closed part (paper §4.3) and folds its segments into
+    /// the neighbour merge; returns the part's segments before the neighbour merge.
+    fn merge_part(&mut self, ends: &[Interval], starts: &[Interval]) -> Vec<Interval> {
+        let p = self.resolved.segment;
+        let tail = self.tail.take();
+        let (part, mut list) = {
+            let this = &*self;
+            let mut memo: HashMap<(Interval, u64), bool> = HashMap::new();
+            let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| this.square_at_least(iv, t));
+            let part = {
+                let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
+                segment::merge_candidates(ends, starts, p.overlap_rule, &mut accept).2
+            };
+            let mut list: Vec<Interval> = tail.into_iter().chain(part.iter().copied()).collect();
+            if let Some(threshold) = p.merge_neighbours_density {
+                list = segment::merge_neighbours(list, &mut populated, threshold);
+            }
+            (part, list)
+        };
+        if p.merge_neighbours_density.is_some() {
+            self.tail = list.pop();
+        }
+        for s in list {
+            self.push_final(s);
+        }
+        part
+    }
+
+    fn push_final(&mut self, s: Interval) {
+        if s.len() >= self.resolved.segment.min_segment_frames {
+            self.final_segments.push(s);
+        }
+    }
+
+    /// The offline reprojection test on a window of the points that holds every slot of
+    /// the square (the border clamps of the window are those of the stream).
+    fn square_at_least(&self, iv: Interval, threshold: f64) -> bool {
+        let w0 = iv.start_frame.saturating_sub(self.back);
+        let w1 = (iv.end_frame + self.lead).min(self.n);
+        let window = self.points[w0 * POINT_DIM..w1 * POINT_DIM].to_vec();
+        let sssm = Sssm::banded(window, POINT_DIM, &self.offsets, self.radius_mm);
+        sssm.square_at_least(Interval::new(iv.start_frame - w0, iv.end_frame - w0), threshold)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::{segment_points, Method};
+    use crate::segment::OverlapRule;
+
+    /// 15-D points: rests, holds and ramps of various lengths with a little deterministic
+    /// wobble, so bands, gaps and merges all occur.
+    fn motion(seed: u64) -> Vec<f64> {
+        let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+        let mut rnd = move || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) as f64 / (1u64 << 31) as f64
+        };
+        let mut level = 0.0;
+        let mut x = Vec::new();
+        for _ in 0..8 {
+            let hold = 20 + (rnd() * 60.0) as usize;
+            for _ in 0..hold {
+                x.push(level + (rnd() - 0.5) * 3.0);
+            }
+            let target = (rnd() - 0.5) * 200.0;
+            let ramp = 8 + (rnd() * 30.0) as usize;
+            for k in 0..ramp {
+                x.push(level + (target - level) * k as f64 / ramp as f64);
+            }
+            level = target;
+        }
+        x.iter().enumerate().flat_map(|(i, &v)| (0..POINT_DIM).map(move |d| v * (1.0 + 0.1 * d as f64) + (i % 3) as f64 * 0.2)).collect()
+    }
+
+    fn online(points: &[f64], params: &Params) -> (OnlineSegmenter, Vec<Vec<Interval>>) {
+        let mut o = OnlineSegmenter::new(params).unwrap();
+        let mut history = Vec::new();
+        for p in points.chunks_exact(POINT_DIM) {
+            o.push_point(p).unwrap();
+            history.push(o.final_segments().to_vec());
+        }
+        o.finish();
+        (o, history)
+    }
+
+    fn param_variants() -> Vec<Params> {
+        let mut v: Vec<Params> = [Method::Paper, Method::PaperNr, Method::Handseg].into_iter().map(Params::for_method).collect();
+        v.push(Params { max_gap: Some(1), ..Params::default() });
+        v.push(Params { monotone: Some(Monotone::RunningMax), merge_neighbours_density: Some(0.7), ..Params::default() });
+        v.push(Params { monotone: Some(Monotone::Outer), ..Params::default() });
+        v.push(Params { overlap_rule: Some(OverlapRule::Smaller), min_segment_frames: Some(15), ..Params::default() });
+        v.push(Params { offsets: vec![-3, 0, 2], radius_const_mm: 3.0, ignoreband_frames: 2, ..Params::default() });
+        v
+    }
+
+    #[test]
+    fn online_equals_offline_on_generated_motion() {
+        for seed in 1..6 {
+            let pts = motion(seed);
+            for params in param_variants() {
+                let offline = segment_points(&pts, &params).unwrap();
+                let (o, history) = online(&pts, &params);
+                assert_eq!(o.segments(), offline.segments(), "seed {seed} {params:?}");
+                assert_eq!(o.final_contours().0, &offline.contours.start[..]);
+                assert_eq!(o.final_contours().1, &offline.contours.end[..]);
+                // Final segments never change: each list is a prefix of the next.
+                for w in history.windows(2) {
+                    assert!(w[1].starts_with(&w[0]), "seed {seed}: {:?} then {:?}", w[0], w[1]);
+                }
+                // And of the end result.
+                assert!(o.final_segments().starts_with(history.last().unwrap()));
+                if params.monotone != Some(Monotone::Outer) {
+                    assert!(!history.last().unwrap().is_empty() || offline.segments().len() <= 1, "seed {seed}: nothing reported while streaming");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn edges_and_errors() {
+        let params = Params::default();
+        let mut o = OnlineSegmenter::new(&params).unwrap();
+        o.finish();
+        assert!(o.segments().is_empty());
+        assert!(o.push_point(&[0.0; POINT_DIM]).is_err());
+        // Shorter than the stacking reach, one frame, constant.
+        for n in [1, 3, 7, 12] {
+            let pts = vec![1.0; n * POINT_DIM];
+            let (o, _) = online(&pts, &params);
+            assert_eq!(o.segments(), segment_points(&pts, &params).unwrap().segments(), "{n} frames");
+        }
+        let mut o = OnlineSegmenter::new(&params).unwrap();
+        assert!(o.push_point(&[0.0; 3]).is_err());
+        let mut bad = [0.0; POINT_DIM];
+        bad[2] = f64::NAN;
+        assert!(o.push_point(&bad).is_err());
+        assert_eq!(o.n_frames(), 0);
+        assert!(OnlineSegmenter::new(&Params { radius_const_mm: 0.0, ..Params::default() }).is_err());
+    }
+}
