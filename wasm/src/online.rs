@@ -11,12 +11,15 @@
 //! 2. **Row runs.** Every row keeps scanning its run upwards, one final column per frame,
 //!    until the run breaks (more than `max_gap` empty cells); its downward run is scanned
 //!    once, when its row becomes final (reusing this frame's upward results).
-//! 3. **Contours** ([`crate::sssm::Contours`]) follow for a prefix of rows: a forward
-//!    running maximum needs the runs up to that row; the `inner` end contour (a backward
-//!    minimum) is final for row `i` once `min(e_i … e_{R−1}) ≤ R` with R the first row whose
-//!    run is still open (a later row's run end is at least R). The `outer` start contour is a
-//!    backward minimum over all later rows: it is final only at the end, so with
-//!    `monotone = outer` segments come at [`OnlineSegmenter::finish`] only.
+//! 3. **Contours** ([`crate::sssm::Contours`]) follow for a prefix of rows. The start
+//!    contour (a forward running maximum of the downward runs) is final for every final
+//!    row; the end contour needs the closed upward runs: as a running maximum up to the
+//!    first row whose run is still open; as the `inner` backward minimum for row `i` once
+//!    the smallest closed run end among the rows `≥ i` is at most what the open runs (at
+//!    least their last neighbour) and the rows to come (at least their index) can still
+//!    end at. The `outer` start
+//!    contour is a backward minimum over all later rows: it is final only at the end, so
+//!    with `monotone = outer` segments come at [`OnlineSegmenter::finish`] only.
 //! 4. **Candidates** (paper §4.2) are row-local: row `i` of the end list needs `e_{i−1}, e_i`,
 //!    row `i` of the start list `s_i, s_{i+1}`.
 //! 5. **Cuts.** A frame C that no candidate interval crosses splits the candidate lists into
@@ -29,18 +32,26 @@
 //!    (reprojection) hold only final cells.
 //! 6. **Neighbour merge** (`handseg` preset): left to right, each segment merges into the
 //!    one before while their hull is populated enough ([`crate::segment::merge_neighbours`]).
-//!    Run as a fold, it stays exact, but the last segment can still merge with the next one
-//!    when that closes: it is reported as the *open* segment
-//!    ([`OnlineSegmenter::open_segment`]); every segment before it is final. Without the
-//!    neighbour merge (`paper`, `paper-nr`) every reported segment is final.
+//!    Run as a fold it stays exact, but the last segment of the merged parts can still merge
+//!    with the next one when that closes, so it is held back (not final) until then.
 //!
-//! **Delay.** A segment ending at frame b (exclusive) is reported once the transition after
-//! it has been seen for `o_max + w + 2` frames, where w is the width of the SSSM band (the
-//! row runs) at the start of that transition: o_max frames for the cells to become final,
-//! w rows until the start contour passes the cut, one row for the candidate test. It is
-//! measured, per segment, by [`OnlineSegmenter::delays_frames`] (README: on the real trials
-//! the median is about 10 frames). A rest or grasp is a block of mutually similar frames;
-//! its runs stay open until it ends, so a segment is never reported before it is over.
+//! **Final and pending segments.** [`OnlineSegmenter::final_segments`] never change once
+//! reported. A cut is certain only when no candidate interval crosses it, and the candidates
+//! of a chain of overlapping blocks (a grasp re-adjusted several times, an ex02 interaction)
+//! can overlap for many seconds, so final segments can lag (measured on the real trials:
+//! README). [`OnlineSegmenter::pending_segments`] run the same merges on every candidate known
+//! so far after the last cut (squares memoised, only when a candidate changed); they may
+//! still change, and after [`OnlineSegmenter::finish`] everything is final and equals the
+//! offline result.
+//!
+//! **Delay.** A pending segment ending at frame b (exclusive) appears once its two
+//! candidates are final: about `o_max + w + 2` frames after b, where w is the width of the
+//! SSSM band (the row runs) at the start of the transition after it — o_max frames for the
+//! cells to become final, w rows until the run ends, one row for the candidate test
+//! ([`OnlineSegmenter::delays_frames`] gives the delays of final segments; the tests and
+//! the README measure both on the real trials). A rest or grasp is a block of mutually
+//! similar frames whose runs stay open until it ends, so no segment appears before it is
+//! over.
 //!
 //! **Cost per frame**: one stacked-distance test (|offsets| × 15 values) per row whose run is
 //! still open — the rows of the current block — plus one downward run; contours, candidates
@@ -82,6 +93,7 @@ pub struct OnlineSegmenter {
     start: Vec<usize>,
     end: Vec<usize>,
     scratch: Vec<usize>,
+    bounds: Vec<usize>,
     /// End candidates not yet merged: (row, e) with the interval [row, e]; rows below
     /// `end_flags` are decided.
     end_cands: Vec<(usize, usize)>,
@@ -100,6 +112,10 @@ pub struct OnlineSegmenter {
     start_ptr: usize,
     final_segments: Vec<Interval>,
     tail: Option<Interval>,
+    /// Segments after the final ones as the candidates known so far give them.
+    pending: Vec<Interval>,
+    pending_key: (usize, usize, usize),
+    memo: HashMap<(Interval, u64), bool>,
     delays: Vec<usize>,
     revision: u64,
 }
@@ -131,6 +147,7 @@ impl OnlineSegmenter {
             start: Vec::new(),
             end: Vec::new(),
             scratch: Vec::new(),
+            bounds: Vec::new(),
             end_cands: Vec::new(),
             end_flags: 0,
             start_cand_rows: Vec::new(),
@@ -142,6 +159,9 @@ impl OnlineSegmenter {
             start_ptr: 0,
             final_segments: Vec::new(),
             tail: None,
+            pending: Vec::new(),
+            pending_key: (0, 0, 0),
+            memo: HashMap::new(),
             delays: Vec::new(),
             revision: 0,
         })
@@ -194,6 +214,7 @@ impl OnlineSegmenter {
         self.committed = self.n;
         self.end_cands.clear();
         self.start_cand_rows.clear();
+        self.pending.clear();
         self.revision += 1;
     }
 
@@ -217,19 +238,22 @@ impl OnlineSegmenter {
         &self.final_segments
     }
 
-    /// The last reported segment while it may still grow by the neighbour merge (module
-    /// docs, step 6); `None` without the neighbour merge and after the end.
-    pub fn open_segment(&self) -> Option<Interval> {
-        self.tail
+    /// Segments after the final ones, as the candidates known so far give them: they
+    /// appear soon after a segment ends (module docs, "Delay") but may still change — the
+    /// last final-looking one can grow by the neighbour merge, and candidates still to come
+    /// can move or join the others. Empty after the end.
+    pub fn pending_segments(&self) -> &[Interval] {
+        &self.pending
     }
 
-    /// Every reported segment: the final ones and the open one.
+    /// Every segment reported so far: the final ones, then the pending ones.
     pub fn segments(&self) -> Vec<Interval> {
-        self.final_segments.iter().copied().chain(self.tail).collect()
+        self.final_segments.iter().chain(&self.pending).copied().collect()
     }
 
     /// [`OnlineSegmenter::segments`] as flat half-open pairs `[start_frame, end_frame, …]`
-    /// (0-based), what the live view draws.
+    /// (0-based), what the live view draws; the first `2 × final_segments().len()` values
+    /// are final.
     pub fn segments_flat(&self) -> Vec<u32> {
         self.segments().iter().flat_map(|s| [s.start_frame as u32, s.end_frame as u32]).collect()
     }
@@ -315,25 +339,22 @@ impl OnlineSegmenter {
         self.next_row = c + 1;
     }
 
-    /// Contours, candidates and cuts after new final rows (module docs, steps 3–5).
+    /// Contours, candidates and cuts after a new final row (module docs, steps 3–5).
     fn update(&mut self) {
-        let r0 = self.runs_final;
-        while self.runs_final < self.next_row && self.raw_e[self.runs_final] != OPEN {
-            self.runs_final += 1;
-        }
-        let r = self.runs_final;
-        if r == r0 {
-            return;
-        }
         let mode = self.resolved.monotone;
-        // Start contour: forward running maximum (final up to R), except `outer`.
+        // Start contour: a forward running maximum of the downward runs, which are known
+        // for every final row (not for `outer`, a backward minimum).
         if mode != Monotone::Outer {
-            for i in self.start.len()..r {
+            for i in self.start.len()..self.next_row {
                 let prev = if i == 0 { 0 } else { self.start[i - 1] };
                 self.start.push(self.raw_s[i].max(prev).min(i));
             }
         }
-        // End contour.
+        while self.runs_final < self.next_row && self.raw_e[self.runs_final] != OPEN {
+            self.runs_final += 1;
+        }
+        let r = self.runs_final;
+        // End contour: needs closed upward runs.
         match mode {
             Monotone::RunningMax | Monotone::Outer => {
                 for i in self.end.len()..r {
@@ -341,22 +362,7 @@ impl OnlineSegmenter {
                     self.end.push(self.raw_e[i].max(prev).max(i));
                 }
             }
-            Monotone::Inner => {
-                let f = self.end.len();
-                self.scratch.clear();
-                let mut m = usize::MAX;
-                for i in (f..r).rev() {
-                    m = m.min(self.raw_e[i]);
-                    self.scratch.push(m);
-                }
-                // scratch holds rows r−1 … f; final where the suffix minimum is ≤ R.
-                for (k, &m) in self.scratch.iter().rev().enumerate() {
-                    if m > r {
-                        break;
-                    }
-                    self.end.push(m.max(f + k));
-                }
-            }
+            Monotone::Inner => self.extend_inner_end(),
         }
         // Candidates (paper §4.2).
         let b = self.resolved.segment.ignoreband_frames as i64;
@@ -375,6 +381,43 @@ impl OnlineSegmenter {
             self.start_flags += 1;
         }
         self.find_cut();
+        self.update_pending();
+    }
+
+    /// The `inner` end contour `e_i = min_{k ≥ i} e_k` (raw run ends) is final for row `i`
+    /// once the smallest closed run end among rows `≥ i` is at most every bound on the
+    /// others: an open run ends at or after its last neighbour, a row not yet final at or
+    /// after `next_row`.
+    fn extend_inner_end(&mut self) {
+        let f = self.end.len();
+        let top = self.next_row;
+        if f >= top {
+            return;
+        }
+        self.scratch.clear();
+        self.scratch.extend(self.raw_e[f..top].iter().map(|&e| if e == OPEN { usize::MAX } else { e }));
+        self.bounds.clear();
+        self.bounds.resize(top - f, usize::MAX);
+        for &(row, last) in self.open.iter().rev() {
+            if row < f {
+                break;
+            }
+            self.bounds[row - f] = last;
+        }
+        let (mut closed, mut open) = (usize::MAX, top);
+        for k in (0..top - f).rev() {
+            closed = closed.min(self.scratch[k]);
+            open = open.min(self.bounds[k]);
+            // Reuse scratch for the verdict: the contour value, or MAX when not final.
+            self.scratch[k] = if closed <= open { closed } else { usize::MAX };
+        }
+        for k in 0..top - f {
+            let e = self.scratch[k];
+            if e == usize::MAX {
+                break;
+            }
+            self.end.push(e.max(f + k));
+        }
     }
 
     /// Checks the cuts that have become decidable and merges up to the last certain one
@@ -416,38 +459,70 @@ impl OnlineSegmenter {
         self.start_cand_rows.drain(..ns);
         self.end_ptr -= ne.min(self.end_ptr);
         self.start_ptr -= ns.min(self.start_ptr);
+        let before = (self.final_segments.len(), self.tail);
         let reported = self.merge_part(&ends, &starts);
         self.delays.extend(reported.iter().map(|s| self.n.saturating_sub(s.end_frame)));
         self.committed = cut;
-        self.revision += 1;
+        if (self.final_segments.len(), self.tail) != before {
+            self.revision += 1;
+        }
     }
 
-    /// Merges the candidates of one closed part (paper §4.3) and folds its segments into
-    /// the neighbour merge; returns the part's segments before the neighbour merge.
-    fn merge_part(&mut self, ends: &[Interval], starts: &[Interval]) -> Vec<Interval> {
+    /// The merges of paper §4.3 on candidate lists, folded after `tail` into the neighbour
+    /// merge: `(the lists' segments, the folded list)`. Squares are memoised in `memo`
+    /// (their cells are final, so answers never change).
+    fn merged(&self, tail: Option<Interval>, ends: &[Interval], starts: &[Interval], memo: &mut HashMap<(Interval, u64), bool>) -> (Vec<Interval>, Vec<Interval>) {
         let p = self.resolved.segment;
-        let tail = self.tail.take();
-        let (part, mut list) = {
-            let this = &*self;
-            let mut memo: HashMap<(Interval, u64), bool> = HashMap::new();
-            let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| this.square_at_least(iv, t));
-            let part = {
-                let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
-                segment::merge_candidates(ends, starts, p.overlap_rule, &mut accept).2
-            };
-            let mut list: Vec<Interval> = tail.into_iter().chain(part.iter().copied()).collect();
-            if let Some(threshold) = p.merge_neighbours_density {
-                list = segment::merge_neighbours(list, &mut populated, threshold);
-            }
-            (part, list)
+        let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| self.square_at_least(iv, t));
+        let part = {
+            let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
+            segment::merge_candidates(ends, starts, p.overlap_rule, &mut accept).2
         };
-        if p.merge_neighbours_density.is_some() {
+        let mut list: Vec<Interval> = tail.into_iter().chain(part.iter().copied()).collect();
+        if let Some(threshold) = p.merge_neighbours_density {
+            list = segment::merge_neighbours(list, &mut populated, threshold);
+        }
+        (part, list)
+    }
+
+    /// Merges the candidates of one closed part and folds its segments into the final ones
+    /// (the last stays the tail while the neighbour merge may still grow it); returns the
+    /// part's segments before the neighbour merge.
+    fn merge_part(&mut self, ends: &[Interval], starts: &[Interval]) -> Vec<Interval> {
+        let mut memo = std::mem::take(&mut self.memo);
+        let tail = self.tail.take();
+        let (part, mut list) = self.merged(tail, ends, starts, &mut memo);
+        memo.clear();
+        self.memo = memo;
+        if self.resolved.segment.merge_neighbours_density.is_some() {
             self.tail = list.pop();
         }
         for s in list {
             self.push_final(s);
         }
         part
+    }
+
+    /// The pending segments: the merges run on every candidate known so far after the last
+    /// cut (module docs, "Pending segments"), when the candidates changed.
+    fn update_pending(&mut self) {
+        let key = (self.committed, self.end_cands.len(), self.start_cand_rows.len());
+        if key == self.pending_key {
+            return;
+        }
+        self.pending_key = key;
+        let ends: Vec<Interval> = self.end_cands.iter().map(|&(row, e)| Interval::inclusive(row, e)).collect();
+        let mut starts: Vec<Interval> = self.start_cand_rows.iter().map(|&row| Interval::inclusive(self.start[row], row)).collect();
+        starts.sort();
+        let mut memo = std::mem::take(&mut self.memo);
+        let (_, mut list) = self.merged(self.tail, &ends, &starts, &mut memo);
+        self.memo = memo;
+        let min = self.resolved.segment.min_segment_frames;
+        list.retain(|s| s.len() >= min);
+        if list != self.pending {
+            self.pending = list;
+            self.revision += 1;
+        }
     }
 
     fn push_final(&mut self, s: Interval) {

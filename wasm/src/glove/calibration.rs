@@ -29,9 +29,10 @@
 //! **Two-pose fit** ([`fit_two_pose`]): raw means of a flat hand on the table and of a fist
 //! against target angles of both poses. Default targets ([`PoseTargets::graspdb14`]) come
 //! from the real trials: *flat* = the mean of the rest frames (1–24, 234–282) of the
-//! annotated trial `01_11_ex03-rad-004-grasp-su04`; *fist* = the mean of the 30 most-flexed
-//! real frames (smallest sum of the eight finger MCP and PIP angles), which all lie in the
-//! calibration stream `00_calib-rad-su01` (frames 814–943). We use real frames, not the
+//! annotated trial `01_11_ex03-rad-004-grasp-su04`; *fist* = the mean of the most-flexed real
+//! frames: the 177 frames whose sum of the eight finger MCP and PIP angles is the smallest
+//! of all real frames (−15.71 rad, the sensors saturate in a held fist), frames 809–985 of
+//! the calibration stream `00_calib-rad-su01`. We use real frames, not the
 //! skeleton's limits, because the database's flexions exceed them (PIP to −2.35 rad against
 //! a 100° limit) and the segmentation radius was tuned on the database's values. Gains are
 //! fitted only where a fist bends the joint on every hand — thumb MCP and IP, the finger
@@ -266,9 +267,9 @@ impl PoseTargets {
                 0.12990,
             ],
             fist_rad: [
-                -1.90080, -0.19988, -0.62788, 0.15662, -1.38976, -2.34899, -1.36635, 0.09960, -1.53525, -2.36324, -1.38542,
-                -0.02073, -1.24747, -2.39592, -1.42963, -0.05745, -1.66300, -2.76640, -1.97866, -0.11109, -0.11163, -0.10183,
-                -0.03136,
+                -1.89901, -0.19989, -0.62788, 0.15627, -1.38976, -2.34899, -1.36635, 0.09869, -1.53525, -2.36324, -1.38542,
+                -0.02044, -1.24747, -2.39592, -1.42963, -0.05716, -1.66300, -2.76640, -1.97866, -0.11080, -0.11444, -0.09805,
+                -0.03063,
             ],
         }
     }

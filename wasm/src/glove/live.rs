@@ -201,7 +201,7 @@ mod tests {
             frames += live.feed(chunk, k as f64 * 10.0).unwrap();
         }
         assert_eq!(frames, 300);
-        let during = live.online().final_segments().len() + usize::from(live.online().open_segment().is_some());
+        let during = live.online().segments().len();
         live.finish();
         assert_eq!(live.counters(), Counters { good: 300, bad: 0, dropped: 0, discarded_bytes: 0 });
         let saved = live.trial("live.txt", 60.0).unwrap();
