@@ -11,7 +11,7 @@ import { basename, dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const pkg = join(root, 'web', 'src', 'wasm', 'pkg');
+const pkg = process.env.HANDSEG_PKG ?? join(root, 'web', 'src', 'wasm', 'pkg');
 const { BenchTrial, initSync } = await import(join(pkg, 'handseg.js'));
 
 const args = process.argv.slice(2);

@@ -49,7 +49,7 @@ const MATRIX: Readonly<Record<Palette, { near: string; far: string; empty: strin
 };
 
 const IMAGE_DEBOUNCE_MS = 120;
-const HINT = 'hover: read a cell · click: seek to row i · wheel, + / −: zoom · drag, arrows: pan · 0: reset';
+const HINT = 'hover: read a cell · click: seek · wheel, ±: zoom · drag: pan · 0: reset';
 
 export class HeatmapView {
   readonly root: HTMLElement;
