@@ -21,8 +21,9 @@ function nativeCli(): string | null {
   return bins[0] ?? null;
 }
 
-function segment(t: CoreTrial, p: Partial<SegParams> = {}, countMax = 20000, rows = 37): { seg: CoreSegmentation; stages: string[] } {
-  const job = t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, ...p }), countMax);
+/** Segments in small steps as the worker does, then counts the populated cells (unless `count` is false). */
+function segment(t: CoreTrial, p: Partial<SegParams> = {}, count = true, rows = 37): { seg: CoreSegmentation; stages: string[] } {
+  const job = t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, ...p }));
   const stages: string[] = [];
   for (;;) {
     const done = job.step(rows);
@@ -30,7 +31,16 @@ function segment(t: CoreTrial, p: Partial<SegParams> = {}, countMax = 20000, row
     const s = job.progress().stage;
     if (stages.at(-1) !== s) stages.push(s);
   }
-  return { seg: job.finish(), stages };
+  const seg = job.finish();
+  if (count) {
+    let last = -1;
+    while (!seg.countStep(rows)) {
+      const c = seg.countProgress();
+      if (!(c.done > last && c.done < c.total)) throw new Error(`count progress ${JSON.stringify(c)}`);
+      last = c.done;
+    }
+  }
+  return { seg, stages };
 }
 
 beforeAll(() => {
@@ -48,7 +58,7 @@ describe.skipIf(!haveReal)('segmentation of the real annotated trial', () => {
     const t = open();
     const { seg, stages } = segment(t, { method: 'paper' });
     const r = seg.summary('k');
-    expect(stages).toEqual(['contours', 'segments', 'populated']);
+    expect(stages).toEqual(['contours', 'segments']);
     expect(r.cuts).toHaveLength(4);
     // 1-based inclusive as the command line prints them.
     const oneBased = r.segments.map((s) => [s.startFrame + 1, s.endFrame]);
@@ -85,8 +95,12 @@ describe.skipIf(!haveReal)('segmentation of the real annotated trial', () => {
     const l = lists.seg.summary('l');
     expect(l.segments).toEqual(band.segments);
     expect(l.populatedFraction).toBe(band.populatedFraction);
-    // Not counted beyond the limit.
-    expect(segment(t, {}, 100).seg.summary('x').populatedFraction).toBeNull();
+    // Not known on the band before the count.
+    const uncounted = segment(t, {}, false).seg;
+    expect(uncounted.populatedFraction).toBeNull();
+    expect(uncounted.summary('x').populatedFraction).toBeNull();
+    expect(uncounted.countStep(1e9)).toBe(true);
+    expect(uncounted.populatedFraction).toBe(band.populatedFraction);
     // A larger R populates more of the matrix.
     const wide = segment(t, { radiusConstMm: 5.5 }).seg.summary('w');
     expect(wide.populatedFraction ?? 0).toBeGreaterThan(band.populatedFraction ?? 1);
@@ -125,8 +139,8 @@ describe('segmentation errors', () => {
   it('name the problem in the parameters', () => {
     const text = Array.from({ length: 40 }, (_, i) => `2014 09 15 08 02 ${(9 + i / 60).toFixed(5).padStart(8, '0')} 1 ${Array(23).fill('0.00000').join(' ')}`).join('\n');
     const t = CoreTrial.parse('03_ex01-rad-001-grasp-su02.txt', text);
-    expect(() => t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, radiusConstMm: -1 }), 0)).toThrow(CoreError);
-    expect(() => t.segmentJob('{"method":"nope"}', 0)).toThrow(/parameters/);
+    expect(() => t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, radiusConstMm: -1 }))).toThrow(CoreError);
+    expect(() => t.segmentJob('{"method":"nope"}')).toThrow(/parameters/);
     const r = segment(t).seg.summary('z');
     expect(r.segments).toEqual([{ startFrame: 0, endFrame: 40 }]); // one rest
     expect(r.scores).toBeNull();

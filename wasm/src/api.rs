@@ -275,12 +275,11 @@ fn params_from_json(json: &str) -> Result<Params, JsError> {
 #[wasm_bindgen]
 impl TrialHandle {
     /// A segmentation job on this trial (paper §4) with `params_json` (see
-    /// `pipeline::Params`), scored against the attached annotation when there is one. The
-    /// populated fraction of a banded SSSM is counted when the trial has at most
-    /// `count_max_frames` frames. Step it with [`SegmentJob::step`].
-    pub fn segment_job(&self, params_json: &str, count_max_frames: u32) -> Result<SegmentJob, JsError> {
+    /// `pipeline::Params`), scored against the attached annotation when there is one.
+    /// Step it with [`SegmentJob::step`].
+    pub fn segment_job(&self, params_json: &str) -> Result<SegmentJob, JsError> {
         let params = params_from_json(params_json)?;
-        ViewJob::new(&self.trial, self.annotation.as_ref(), &params, count_max_frames as usize)
+        ViewJob::new(&self.trial, self.annotation.as_ref(), &params)
             .map(|job| SegmentJob { job })
             .map_err(|e| JsError::new(&format!("{}: {e}", self.trial.name)))
     }
@@ -301,17 +300,17 @@ impl SegmentJob {
         self.job.is_done()
     }
 
-    /// The current stage: `neighbours`, `contours`, `segments`, `populated` or `done`.
+    /// The current stage: `neighbours`, `contours`, `segments` or `done`.
     pub fn stage(&self) -> String {
         self.job.progress().stage.name().to_string()
     }
 
-    /// Units (rows, or cells while counting) done in the current stage.
+    /// Rows done in the current stage.
     pub fn done(&self) -> f64 {
         self.job.progress().done
     }
 
-    /// Units in the current stage.
+    /// Rows in the current stage.
     pub fn total(&self) -> f64 {
         self.job.progress().total
     }
@@ -357,6 +356,23 @@ impl SegmentationResult {
         // At most 4096² pixels: a canvas never needs more, and it bounds the allocation.
         let (w, h) = (width.min(4096) as usize, height.min(4096) as usize);
         Ok(self.result.image(row0 as usize, row1 as usize, col0 as usize, col1 as usize, w, h, palette))
+    }
+
+    /// Counts the populated cells of at most `max_rows` more rows of a banded SSSM (O(n)
+    /// per row); true once the populated fraction is known (at once for full lists).
+    pub fn count_step(&mut self, max_rows: u32) -> bool {
+        self.result.count_step(max_rows as usize)
+    }
+
+    /// Progress of the count: `[cells counted, cells in all]` (strict upper triangle).
+    pub fn count_progress(&self) -> Vec<f64> {
+        let (done, total) = self.result.count_progress();
+        vec![done, total]
+    }
+
+    /// The populated fraction when known (full lists, or counted), else undefined.
+    pub fn populated_fraction(&self) -> Option<f64> {
+        self.result.populated_fraction
     }
 
     /// Cell `(i, j)` (0-based): `[distance_mm, in_radius (1 or 0)]`, empty outside the matrix.

@@ -1,13 +1,14 @@
 //! What the browser's SSSM view needs from one segmentation (issue 3 point 5), pure Rust so
 //! it is tested natively; `api.rs` only binds it.
 //!
-//! A [`ViewJob`] is a [`SegmentationJob`] (paper §4, steppable) followed by an optional
-//! step-wise count of the populated fraction (paper §6.2 reports it; the banded SSSM does
-//! not keep full lists, so it is counted row chunk by row chunk with
-//! [`Sssm::upper_populated_rows`]). Its [`ViewResult`] answers what the view asks: the
-//! summary with the paper §6.2 measures against the trial's annotation, the RGBA image of a
-//! window ([`crate::raster`], paper Fig. 2 colours or a colour-blind-safe palette), and the
-//! readout of one cell (stacked distance in mm, inside the radius or not).
+//! A [`ViewJob`] is a [`SegmentationJob`] (paper §4, steppable). Its [`ViewResult`] answers
+//! what the view asks: the summary with the paper §6.2 measures against the trial's
+//! annotation, the RGBA image of a window ([`crate::raster`], paper Fig. 2 colours or a
+//! colour-blind-safe palette), the readout of one cell (stacked distance in mm, inside the
+//! radius or not), and — when the SSSM is banded and so keeps no full lists — a step-wise
+//! count of its populated fraction ([`ViewResult::count_step`], row chunk by row chunk with
+//! [`crate::sssm::Sssm::upper_populated_rows`]), so the segments can be shown before the
+//! O(n²) count is done.
 use crate::features::{clamp_frame, POINT_DIM};
 use crate::graspdb14::{Annotation, Trial};
 use crate::hand_model::HandModel;
@@ -18,7 +19,7 @@ use crate::pipeline::{self, Params, PipelineError, Search, Segmentation, Segment
 use crate::raster::{EMPTY_RGBA, FAR_GREY};
 use serde::Serialize;
 
-/// The stage a [`ViewJob`] is in: the pipeline's, then the populated-fraction count.
+/// The stage a [`ViewJob`] is in (the pipeline's).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ViewStage {
@@ -28,26 +29,23 @@ pub enum ViewStage {
     Contours,
     /// Candidates, merges, reprojection (one step).
     Segments,
-    /// Counting the populated cells of the banded SSSM (cells of the upper triangle).
-    Populated,
     /// Finished.
     Done,
 }
 
 impl ViewStage {
-    /// The kebab-case name (`neighbours`, `contours`, `segments`, `populated`, `done`).
+    /// The kebab-case name (`neighbours`, `contours`, `segments`, `done`).
     pub fn name(self) -> &'static str {
         match self {
             ViewStage::Neighbours => "neighbours",
             ViewStage::Contours => "contours",
             ViewStage::Segments => "segments",
-            ViewStage::Populated => "populated",
             ViewStage::Done => "done",
         }
     }
 }
 
-/// Progress of a [`ViewJob`]: `done` of `total` units (rows, or cells while counting).
+/// Progress of a [`ViewJob`]: `done` of `total` rows.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ViewProgress {
     /// The stage the next step works on.
@@ -66,8 +64,7 @@ struct Count {
 
 enum State {
     Pipeline(SegmentationJob),
-    Counting(Box<Segmentation>, Count),
-    Done(Box<Segmentation>, Option<f64>),
+    Done(Box<Segmentation>),
     Taken,
 }
 
@@ -77,32 +74,19 @@ pub struct ViewJob {
     points_mm: Vec<f64>,
     params: Params,
     reference: Option<Vec<Interval>>,
-    count_max_frames: usize,
 }
 
 impl ViewJob {
     /// A job on `trial` with `params`; the measures are scored against `annotation` when
-    /// given. The populated fraction of a banded SSSM is counted when the trial has at
-    /// most `count_max_frames` frames (the count is O(n²)); full lists give it for free.
-    pub fn new(trial: &Trial, annotation: Option<&Annotation>, params: &Params, count_max_frames: usize) -> Result<ViewJob, PipelineError> {
+    /// given.
+    pub fn new(trial: &Trial, annotation: Option<&Annotation>, params: &Params) -> Result<ViewJob, PipelineError> {
         let points_mm = pipeline::trial_points_mm(trial, &HandModel::graspdb14_default(), params.wrist)?;
         let job = SegmentationJob::from_points_at(&points_mm, trial.rate_hz, params)?;
-        Ok(ViewJob {
-            state: State::Pipeline(job),
-            points_mm,
-            params: params.clone(),
-            reference: annotation.map(pipeline::reference_segments),
-            count_max_frames,
-        })
-    }
-
-    fn n_frames(&self) -> usize {
-        self.points_mm.len() / POINT_DIM
+        Ok(ViewJob { state: State::Pipeline(job), points_mm, params: params.clone(), reference: annotation.map(pipeline::reference_segments) })
     }
 
     /// Where the job stands, without working.
     pub fn progress(&self) -> ViewProgress {
-        let n = self.n_frames();
         match &self.state {
             State::Pipeline(job) => {
                 let p = job.progress();
@@ -110,15 +94,9 @@ impl ViewJob {
                     Stage::Neighbours => ViewStage::Neighbours,
                     Stage::Contours => ViewStage::Contours,
                     Stage::Segments => ViewStage::Segments,
-                    // A finished pipeline moves on at the next step.
-                    Stage::Done => ViewStage::Populated,
+                    Stage::Done => ViewStage::Done,
                 };
                 ViewProgress { stage, done: p.done as f64, total: p.total as f64 }
-            }
-            State::Counting(_, c) => {
-                // Cells of the strict upper triangle in rows [0, next_row).
-                let cells = |rows: usize| (0..rows).map(|i| (n - 1 - i) as f64).sum::<f64>();
-                ViewProgress { stage: ViewStage::Populated, done: cells(c.next_row), total: cells(n) }
             }
             State::Done(..) | State::Taken => ViewProgress { stage: ViewStage::Done, done: 1.0, total: 1.0 },
         }
@@ -126,33 +104,15 @@ impl ViewJob {
 
     /// Works on at most `max_rows` rows of the current stage; returns the progress after.
     pub fn step(&mut self, max_rows: usize) -> ViewProgress {
-        let rows = max_rows.max(1);
-        let n = self.n_frames();
         self.state = match std::mem::replace(&mut self.state, State::Taken) {
             State::Pipeline(mut job) => {
                 if !job.is_done() {
-                    job.step(rows);
+                    job.step(max_rows.max(1));
                 }
                 if job.is_done() {
-                    let seg = job.finish();
-                    match seg.populated_fraction() {
-                        Some(f) => State::Done(Box::new(seg), Some(f)),
-                        None if n > 0 && n <= self.count_max_frames => State::Counting(Box::new(seg), Count { next_row: 0, upper: 0 }),
-                        None => State::Done(Box::new(seg), None),
-                    }
+                    State::Done(Box::new(job.finish()))
                 } else {
                     State::Pipeline(job)
-                }
-            }
-            State::Counting(seg, mut c) => {
-                let to = c.next_row.saturating_add(rows).min(n);
-                c.upper += seg.sssm.upper_populated_rows(c.next_row, to);
-                c.next_row = to;
-                if c.next_row >= n {
-                    let cells = (n * n) as f64;
-                    State::Done(seg, Some((2 * c.upper + n) as f64 / cells))
-                } else {
-                    State::Counting(seg, c)
                 }
             }
             done => done,
@@ -170,12 +130,19 @@ impl ViewJob {
         while !self.is_done() {
             self.step(usize::MAX);
         }
-        let (seg, populated) = match std::mem::replace(&mut self.state, State::Taken) {
-            State::Done(seg, populated) => (seg, populated),
+        let seg = match std::mem::replace(&mut self.state, State::Taken) {
+            State::Done(seg) => seg,
             // The loop above ends only on `Done`.
             _ => unreachable!("a finished view job holds its segmentation"),
         };
-        ViewResult { seg: *seg, populated_fraction: populated, points_mm: self.points_mm, params: self.params, reference: self.reference }
+        ViewResult {
+            populated_fraction: seg.populated_fraction(),
+            seg: *seg,
+            count: Count { next_row: 0, upper: 0 },
+            points_mm: self.points_mm,
+            params: self.params,
+            reference: self.reference,
+        }
     }
 }
 
@@ -260,8 +227,9 @@ pub struct ViewSummary {
 pub struct ViewResult {
     /// The segmentation.
     pub seg: Segmentation,
-    /// Populated fraction of the whole SSSM, when known.
+    /// Populated fraction of the whole SSSM, when known (full lists, or counted).
     pub populated_fraction: Option<f64>,
+    count: Count,
     points_mm: Vec<f64>,
     params: Params,
     reference: Option<Vec<Interval>>,
@@ -296,6 +264,34 @@ impl ViewResult {
             populated_fraction: self.populated_fraction,
             scores,
         }
+    }
+
+    /// Counts the populated cells of at most `max_rows` more rows (strict upper triangle,
+    /// doubled, plus the diagonal); true once the populated fraction is known.
+    pub fn count_step(&mut self, max_rows: usize) -> bool {
+        if self.populated_fraction.is_some() {
+            return true;
+        }
+        let n = self.n_frames();
+        let to = self.count.next_row.saturating_add(max_rows.max(1)).min(n);
+        self.count.upper += self.seg.sssm.upper_populated_rows(self.count.next_row, to);
+        self.count.next_row = to;
+        if to >= n {
+            self.populated_fraction = Some(if n == 0 { 0.0 } else { (2 * self.count.upper + n) as f64 / (n * n) as f64 });
+        }
+        self.populated_fraction.is_some()
+    }
+
+    /// The count's progress: cells of the strict upper triangle counted and in all.
+    pub fn count_progress(&self) -> (f64, f64) {
+        let n = self.n_frames() as f64;
+        let rows = self.count.next_row as f64;
+        // Σ_{i<rows} (n − 1 − i) = rows·(n − 1) − rows·(rows − 1)/2.
+        let cells = |r: f64| r * (n - 1.0) - r * (r - 1.0) / 2.0;
+        if self.populated_fraction.is_some() {
+            return (cells(n), cells(n));
+        }
+        (cells(rows), cells(n))
     }
 
     /// Cell `(i, j)`: its stacked distance (mm) and whether it is populated; `None` outside
@@ -396,10 +392,11 @@ mod tests {
     fn job_counts_the_populated_fraction_of_the_band_as_the_lists_give_it() {
         let trial = rest_bend_rest();
         let n = trial.n_frames();
-        let lists = ViewJob::new(&trial, None, &Params { search: Search::BruteForce, ..Params::default() }, 0).unwrap().finish();
+        let mut lists = ViewJob::new(&trial, None, &Params { search: Search::BruteForce, ..Params::default() }).unwrap().finish();
         let want = lists.populated_fraction.unwrap();
         assert!(want > 0.1 && want < 0.9, "{want}");
-        let mut job = ViewJob::new(&trial, None, &Params::default(), 10_000).unwrap();
+        assert!(lists.count_step(1), "full lists need no count");
+        let mut job = ViewJob::new(&trial, None, &Params::default()).unwrap();
         let mut stages = Vec::new();
         let mut last = -1.0;
         while !job.is_done() {
@@ -411,13 +408,21 @@ mod tests {
             assert!(p.done >= last && p.done <= p.total, "{p:?}");
             last = p.done;
         }
-        assert_eq!(stages, vec![ViewStage::Contours, ViewStage::Segments, ViewStage::Populated, ViewStage::Done]);
-        let band = job.finish();
-        assert_eq!(band.populated_fraction, Some(want));
+        assert_eq!(stages, vec![ViewStage::Contours, ViewStage::Segments, ViewStage::Done]);
+        let mut band = job.finish();
+        assert_eq!(band.populated_fraction, None);
         assert_eq!(band.summary().segments, lists.summary().segments);
-        // Over the limit the band is not counted.
-        let big = ViewJob::new(&trial, None, &Params::default(), n - 1).unwrap().finish();
-        assert_eq!(big.populated_fraction, None);
+        // Counted in chunks that straddle the band's 64-row blocks; progress in cells.
+        let (_, total) = band.count_progress();
+        assert_eq!(total, (n * (n - 1) / 2) as f64);
+        let mut last = -1.0;
+        while !band.count_step(23) {
+            let (done, t) = band.count_progress();
+            assert!(done > last && done < t, "{done} of {t}");
+            last = done;
+        }
+        assert_eq!(band.count_progress(), (total, total));
+        assert_eq!(band.populated_fraction, Some(want));
     }
 
     #[test]
@@ -425,7 +430,7 @@ mod tests {
         let trial = rest_bend_rest();
         let n = trial.n_frames();
         let annot = parse_annotation("x_annot.txt", "1 40 .rest\n41 70 reach\n71 120 .grasp\n121 150 retract\n151 190 .rest\n", Some(n)).unwrap();
-        let r = ViewJob::new(&trial, Some(&annot), &Params::for_method(Method::Paper), 0).unwrap().finish();
+        let r = ViewJob::new(&trial, Some(&annot), &Params::for_method(Method::Paper)).unwrap().finish();
         let s = r.summary();
         assert_eq!((s.n_frames, s.method, s.dim), (190, "paper", 75));
         assert!((s.radius_mm - 4.25 * 75f64.sqrt()).abs() < 1e-12);
@@ -472,7 +477,7 @@ mod tests {
     #[test]
     fn errors_are_the_pipelines() {
         let trial = rest_bend_rest();
-        let e = ViewJob::new(&trial, None, &Params { radius_const_mm: 0.0, ..Params::default() }, 0).err().unwrap();
+        let e = ViewJob::new(&trial, None, &Params { radius_const_mm: 0.0, ..Params::default() }).err().unwrap();
         assert!(e.to_string().contains("radius"), "{e}");
     }
 }

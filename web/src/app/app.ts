@@ -6,7 +6,7 @@ import { DEFAULT_QUERY, type LibraryQuery, type TrialEntry } from '../model/libr
 import { displayLabel, intervalAt } from '../model/phases';
 import { clampFrame, frameAtTime, nextSpeed } from '../model/timeline-math';
 import {
-  coreParamsJson, DEFAULT_PARAMS, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
+  COUNT_PLAN, coreParamsJson, DEFAULT_PARAMS, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
 } from '../model/seg-params';
 import type { ImageRequest } from '../model/sssm-view-math';
 import type { LibraryStore } from '../store/db';
@@ -34,7 +34,8 @@ const RESULT_CACHE = 32;
 
 /** The segmentation state the end-to-end tests read. */
 export interface SegState {
-  status: 'idle' | 'running' | 'done' | 'error' | 'cancelled';
+  /** `running`: segmenting; `counting`: segments shown, populated cells being counted. */
+  status: 'idle' | 'running' | 'counting' | 'done' | 'error' | 'cancelled';
   /** Key of the result shown (null: none). */
   key: string | null;
   method: string | null;
@@ -103,6 +104,8 @@ export class App {
   /** The parameters of the last finished segmentation per trial key (Cancel goes back to them). */
   private readonly lastDone = new Map<string, SegParams>();
   private segSeq = 0;
+  /** Results whose populated-cell count was cancelled: not counted again by themselves. */
+  private readonly noCount = new Set<string>();
   private segStatus: SegState['status'] = 'idle';
   private progressEvents = 0;
   private computed = 0;
@@ -421,12 +424,11 @@ export class App {
       this.timeline.setSegments({ segments: this.segResult.segments, method: this.segResult.method, stale: true });
     } else this.showResult(null, 'computing…');
     this.progressEvents = 0;
-    const count = params.search === 'band' && o.nFrames <= COUNT_MAX_FRAMES;
-    const plan = stagePlan(params.search, count);
+    const plan = stagePlan(params.search);
     this.segStatus = 'running';
     if (!known) this.panel.setStatus({ kind: 'running', fraction: 0, label: 'starting' });
     try {
-      const res = await this.client.request('segment', { key, paramsJson: coreParamsJson(params), countMaxFrames: COUNT_MAX_FRAMES },
+      const res = await this.client.request('segment', { key, paramsJson: coreParamsJson(params) },
         (done, total, stage) => {
           if (seq !== this.segSeq) return;
           this.progressEvents++;
@@ -435,13 +437,16 @@ export class App {
         });
       if (seq !== this.segSeq) return;
       if (res.elapsedMs > 0 && !known) this.computed++;
-      this.results.delete(key);
-      this.results.set(key, res);
-      while (this.results.size > RESULT_CACHE) this.results.delete(this.results.keys().next().value as string);
+      // A count made earlier (the worker's summary may predate it).
+      if (res.populatedFraction === null && known?.populatedFraction != null) res.populatedFraction = known.populatedFraction;
+      this.remember(res);
       this.lastDone.set(o.trialKey, params);
       this.showResult(res);
-      this.segStatus = 'done';
-      this.panel.setStatus({ kind: 'done' });
+      if (res.populatedFraction === null && o.nFrames <= COUNT_MAX_FRAMES && !this.noCount.has(key)) await this.countPopulated(res, seq);
+      else {
+        this.segStatus = 'done';
+        this.panel.setStatus({ kind: 'done' });
+      }
     } catch (e) {
       if (seq !== this.segSeq) return;
       if (e instanceof ComputeError && (e.cancelled || e.crashed)) return; // handled where the worker was replaced
@@ -452,10 +457,46 @@ export class App {
     }
   }
 
+  private remember(res: SegResult): void {
+    this.results.delete(res.key);
+    this.results.set(res.key, res);
+    while (this.results.size > RESULT_CACHE) this.results.delete(this.results.keys().next().value as string);
+  }
+
+  /**
+   * Counts the populated cells of a banded result in the worker (O(n²), progress in the
+   * panel) while its segments are already shown.
+   */
+  private async countPopulated(res: SegResult, seq: number): Promise<void> {
+    this.segStatus = 'counting';
+    this.panel.setStatus({ kind: 'running', fraction: 0, label: STAGE_LABEL.populated });
+    this.panel.setResult(res, 'counting…');
+    try {
+      const { populatedFraction } = await this.client.request('countPopulated', { key: res.key }, (done, total) => {
+        if (seq !== this.segSeq) return;
+        this.progressEvents++;
+        this.panel.setStatus({ kind: 'running', fraction: overallProgress(COUNT_PLAN, 'populated', done, total), label: STAGE_LABEL.populated });
+      });
+      if (seq !== this.segSeq) return;
+      res.populatedFraction = populatedFraction;
+      this.remember(res);
+      if (this.segResult === res) this.panel.setResult(res);
+      this.segStatus = 'done';
+      this.panel.setStatus({ kind: 'done' });
+    } catch (e) {
+      if (seq !== this.segSeq || (e instanceof ComputeError && (e.cancelled || e.crashed))) return;
+      this.segStatus = 'done';
+      this.panel.setStatus({ kind: 'error', message: `populated fraction not counted: ${e instanceof ComputeError ? e.error.message : String(e)}` });
+    }
+  }
+
   /** Shows a segmentation in the heatmap, the timeline and the panel (null: `message` instead). */
   private showResult(res: SegResult | null, message = ''): void {
     this.segResult = res;
-    this.panel.setResult(res);
+    const note = res && res.populatedFraction === null
+      ? (res.nFrames > COUNT_MAX_FRAMES ? `not counted (over ${COUNT_MAX_FRAMES.toLocaleString('en-US')} frames)` : this.noCount.has(res.key) ? 'not counted (cancelled)' : 'counting…')
+      : '';
+    this.panel.setResult(res, note);
     if (!res) {
       this.heatmap.setData(null, message || null);
       this.timeline.setSegments(null, message);
@@ -471,6 +512,8 @@ export class App {
    * new worker and that result recomputed there (its summary is still shown meanwhile).
    */
   private cancelSegmentation(): void {
+    // A cancelled count is not started again by the recompute below.
+    if (this.segStatus === 'counting' && this.segResult) this.noCount.add(this.segResult.key);
     this.segSeq++;
     this.client.cancel();
     this.segStatus = 'cancelled';

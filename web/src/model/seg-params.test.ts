@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
-  coreParamsJson, DEFAULT_PARAMS, formOf, FULL_LISTS_MAX_FRAMES, overallProgress, parseOffsets, searchRadiusMm, segmentationKey, stagePlan,
+  COUNT_PLAN, coreParamsJson, DEFAULT_PARAMS, formOf, FULL_LISTS_MAX_FRAMES, overallProgress, parseOffsets, searchRadiusMm, segmentationKey, stagePlan,
   validateForm, type ParamForm,
 } from './seg-params';
 
@@ -67,18 +67,15 @@ describe('core parameters', () => {
   });
 
   it('progress runs from 0 to 1 through the stages of the plan, weighted by their shares', () => {
-    const plan = stagePlan('band', true);
-    expect(plan.map((p) => p.stage)).toEqual(['contours', 'segments', 'populated']);
-    expect(stagePlan('kd-tree', true).map((p) => p.stage)).toEqual(['neighbours', 'contours', 'segments']);
-    for (const p of [plan, stagePlan('band', false), stagePlan('brute-force', false)]) {
-      expect(p.reduce((a, s) => a + s.share, 0)).toBeCloseTo(1, 12);
-    }
+    const plan = stagePlan('band');
+    expect(plan.map((p) => p.stage)).toEqual(['contours', 'segments']);
+    expect(stagePlan('kd-tree').map((p) => p.stage)).toEqual(['neighbours', 'contours', 'segments']);
+    for (const p of [plan, stagePlan('brute-force'), COUNT_PLAN]) expect(p.reduce((a, s) => a + s.share, 0)).toBeCloseTo(1, 12);
     const seq = [overallProgress(plan, 'contours', 0, 100), overallProgress(plan, 'contours', 50, 100), overallProgress(plan, 'segments', 0, 1),
-      overallProgress(plan, 'populated', 10, 20), overallProgress(plan, 'done', 1, 1)];
-    expect(seq.map((x) => Number(x.toFixed(12)))).toEqual([0, 0.1, 0.2, 0.675, 1]);
-    for (let k = 1; k < seq.length; k++) expect(seq[k] ?? 0).toBeGreaterThan(seq[k - 1] ?? 0);
+      overallProgress(plan, 'done', 1, 1)];
+    expect(seq.map((x) => Number(x.toFixed(12)))).toEqual([0, 0.2, 0.4, 1]);
     expect(overallProgress(plan, 'neighbours', 1, 2)).toBe(0);
-    const lists = stagePlan('brute-force', false);
-    expect(overallProgress(lists, 'neighbours', 1, 2)).toBeCloseTo(0.47, 12);
+    expect(overallProgress(stagePlan('brute-force'), 'neighbours', 1, 2)).toBeCloseTo(0.47, 12);
+    expect(overallProgress(COUNT_PLAN, 'populated', 30, 120)).toBe(0.25);
   });
 });

@@ -171,23 +171,24 @@ export function segmentationKey(trialKey: string, p: SegParams): string {
   return `${trialKey}|${coreParamsJson(p)}`;
 }
 
-/** Stages a job passes through, in order (`populated` only when it is counted). */
+/** Stages a job passes through, in order; `populated` is the separate count on the band. */
 export type SegStage = 'neighbours' | 'contours' | 'segments' | 'populated' | 'done';
 
 /** The stages a job runs, each with its rough share of the time (they add up to 1). */
 export type StagePlan = readonly { stage: SegStage; share: number }[];
 
 /**
- * The stages a job with `search` runs and their shares of the time, as measured by
- * `npm run bench`: full lists spend nearly everything in the neighbour search; on the band
- * the O(n²) count of populated cells, when made, outweighs contours and segments.
+ * The stages a segmentation with `search` runs and their shares of the time, as measured
+ * by `npm run bench`: full lists spend nearly everything in the neighbour search. The
+ * count of populated cells on the band is a request of its own (one stage).
  */
-export function stagePlan(search: Search, count: boolean): StagePlan {
+export function stagePlan(search: Search): StagePlan {
   if (search !== 'band') return [{ stage: 'neighbours', share: 0.94 }, { stage: 'contours', share: 0.03 }, { stage: 'segments', share: 0.03 }];
-  return count
-    ? [{ stage: 'contours', share: 0.2 }, { stage: 'segments', share: 0.15 }, { stage: 'populated', share: 0.65 }]
-    : [{ stage: 'contours', share: 0.55 }, { stage: 'segments', share: 0.45 }];
+  return [{ stage: 'contours', share: 0.4 }, { stage: 'segments', share: 0.6 }];
 }
+
+/** The plan of the populated-fraction count. */
+export const COUNT_PLAN: StagePlan = [{ stage: 'populated', share: 1 }];
 
 /** Overall progress 0–1 of a job at `stage` with `done` of `total` units, along `plan`. */
 export function overallProgress(plan: StagePlan, stage: SegStage, done: number, total: number): number {

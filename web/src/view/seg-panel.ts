@@ -194,15 +194,15 @@ export class SegPanel {
     this.root.dataset.status = s.kind;
   }
 
-  /** Shows a finished result (or clears it). */
-  setResult(r: SegResult | null): void {
+  /** Shows a finished result (or clears it); `populatedNote` stands in for a populated fraction not known. */
+  setResult(r: SegResult | null, populatedNote = 'not counted'): void {
     if (!r) {
       this.resultLine.textContent = '';
       this.measures.replaceChildren();
       return;
     }
     const n = r.segments.length;
-    const pf = r.populatedFraction === null ? 'populated fraction not counted (long trial)' : `populated ${(100 * r.populatedFraction).toFixed(1)} %`;
+    const pf = r.populatedFraction === null ? `populated fraction ${populatedNote}` : `populated ${(100 * r.populatedFraction).toFixed(1)} %`;
     const ms = r.elapsedMs > 0 ? ` · ${r.elapsedMs < 10 ? r.elapsedMs.toFixed(1) : r.elapsedMs.toFixed(0)} ms` : '';
     this.resultLine.replaceChildren(
       h('strong', {}, `${n} segment${n === 1 ? '' : 's'}`), ` · ${r.cuts.length} cut${r.cuts.length === 1 ? '' : 's'} · `,

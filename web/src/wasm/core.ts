@@ -107,12 +107,11 @@ export class CoreTrial {
 
   /**
    * A segmentation job on this trial with `paramsJson` (the core's `pipeline::Params`),
-   * scored against the attached annotation; the populated fraction of a banded SSSM is
-   * counted up to `countMaxFrames` frames. Throws a {@link CoreError} for bad parameters.
+   * scored against the attached annotation. Throws a {@link CoreError} for bad parameters.
    */
-  segmentJob(paramsJson: string, countMaxFrames: number): CoreSegmentJob {
+  segmentJob(paramsJson: string): CoreSegmentJob {
     try {
-      return new CoreSegmentJob(this.handle.segment_job(paramsJson, countMaxFrames));
+      return new CoreSegmentJob(this.handle.segment_job(paramsJson));
     } catch (e) {
       throw new CoreError(readerError(this.handle.name(), e));
     }
@@ -190,6 +189,22 @@ export class CoreSegmentation {
   image(row0: number, row1: number, col0: number, col1: number, width: number, height: number, palette: Palette): Uint8ClampedArray {
     const bytes = this.result.image(row0, row1, col0, col1, width, height, palette);
     return new Uint8ClampedArray(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  }
+
+  /** Counts populated cells of at most `maxRows` more rows (banded SSSM); true once the fraction is known. */
+  countStep(maxRows: number): boolean {
+    return this.result.count_step(Math.max(1, Math.min(0xffffffff, Math.floor(maxRows))));
+  }
+
+  /** The count's progress in cells of the upper triangle. */
+  countProgress(): { done: number; total: number } {
+    const [done = 0, total = 0] = this.result.count_progress();
+    return { done, total };
+  }
+
+  /** The populated fraction, null until counted (banded SSSM). */
+  get populatedFraction(): number | null {
+    return this.result.populated_fraction() ?? null;
   }
 
   /** Cell (i, j): stacked distance in mm and whether it is within the radius; null off the matrix. */

@@ -3,11 +3,11 @@
 // It answers each request with one `result` or `error`; a WASM trap (Rust panic) makes
 // the instance unusable, so it then posts `fatal` and the client replaces the worker.
 //
-// A segmentation runs in chunks of rows sized to take ~25 ms each; between chunks the worker
-// posts `progress` and yields to its event loop, so image and cell requests for finished
-// segmentations are answered meanwhile and a newer `segment` request supersedes the running
-// one. Cancel is done by the main thread: it terminates this worker (a chunk cannot be
-// interrupted) and starts a fresh one.
+// A segmentation (and the count of its populated cells) runs in chunks of rows sized to take
+// ~25 ms each; between chunks the worker posts `progress` and yields to its event loop, so
+// image and cell requests for finished segmentations are answered meanwhile and a newer
+// long request supersedes the running one. Cancel is done by the main thread: it terminates
+// this worker (a chunk cannot be interrupted) and starts a fresh one.
 import { CoreError, CoreSegmentation, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation } from '../wasm/core';
 import type { Api, Kind, Request, Response, SegResult } from './protocol';
 
@@ -22,7 +22,7 @@ let synth: CoreSynthPlan | null = null;
 /** Finished segmentations, least recently used first (their SSSM stays here for images). */
 const cache = new Map<string, { seg: CoreSegmentation; summary: SegResult }>();
 const CACHE_SIZE = 6;
-/** The running segmentation; a newer request sets `superseded` on it. */
+/** The running long request (segmentation or count); a newer one sets `superseded` on it. */
 let running: { superseded: boolean } | null = null;
 
 /** Target wall time of one chunk of a segmentation, ms. */
@@ -56,6 +56,40 @@ function cached(key: string): { seg: CoreSegmentation; summary: SegResult } {
   cache.delete(key);
   cache.set(key, c); // most recently used
   return c;
+}
+
+/**
+ * Runs `step(rows)` until it reports done, in chunks of rows sized to take ~{@link CHUNK_MS}
+ * each (the size restarts small in each new stage, whose rows cost differently); posts
+ * `progress` for request `id` and yields between chunks. A newer long request supersedes
+ * this one: it then throws.
+ */
+async function inChunks(id: number, step: (rows: number) => boolean, progress: () => { stage: string; done: number; total: number }): Promise<void> {
+  if (running) running.superseded = true;
+  const me = { superseded: false };
+  running = me;
+  let rows = 8;
+  let stage = progress().stage;
+  try {
+    for (;;) {
+      const s = performance.now();
+      const done = step(rows);
+      const dt = performance.now() - s;
+      if (dt < CHUNK_MS / 2) rows = Math.min(rows * 2, 1 << 24);
+      else if (dt > CHUNK_MS * 2) rows = Math.max(1, Math.floor(rows / 2));
+      if (done) return;
+      const p = progress();
+      if (p.stage !== stage) {
+        stage = p.stage;
+        rows = 8;
+      }
+      self.postMessage({ id, kind: 'progress', done: p.done, total: p.total, stage: p.stage } satisfies Response);
+      await tick();
+      if (me.superseded) throw workerError('superseded by a newer request');
+    }
+  } finally {
+    if (running === me) running = null;
+  }
 }
 
 type Out<K extends Kind> = { result: Api[K]['res']; transfer: Transferable[] };
@@ -107,44 +141,22 @@ const handlers: Handlers = {
     const positionsMm = open.jointPositionsMm(wrist);
     return { result: { positionsMm }, transfer: [positionsMm.buffer] };
   },
-  segment: async ({ id, key, paramsJson, countMaxFrames }) => {
-    if (running) running.superseded = true;
+  segment: async ({ id, key, paramsJson }) => {
     const hit = cache.get(key);
     if (hit) {
+      if (running) running.superseded = true;
       cached(key);
       const result = { ...hit.summary, contours: hit.summary.contours.slice() };
       return { result, transfer: [result.contours.buffer] };
     }
     if (!open) throw workerError('no trial is open');
-    const me = { superseded: false };
-    running = me;
-    const job = open.segmentJob(paramsJson, countMaxFrames);
+    const job = open.segmentJob(paramsJson);
     const t0 = performance.now();
-    let rows = 32;
-    let stage = job.progress().stage;
     try {
-      for (;;) {
-        const s = performance.now();
-        const done = job.step(rows);
-        const dt = performance.now() - s;
-        if (dt < CHUNK_MS / 2) rows = Math.min(rows * 2, 1 << 24);
-        else if (dt > CHUNK_MS * 2) rows = Math.max(1, Math.floor(rows / 2));
-        if (done) break;
-        const p = job.progress();
-        // Rows cost differently in each stage: start small again in a new one.
-        if (p.stage !== stage) {
-          stage = p.stage;
-          rows = 8;
-        }
-        self.postMessage({ id, kind: 'progress', done: p.done, total: p.total, stage: p.stage } satisfies Response);
-        await tick();
-        if (me.superseded) {
-          job.free();
-          throw workerError('superseded by a newer segmentation request');
-        }
-      }
-    } finally {
-      if (running === me) running = null;
+      await inChunks(id, (rows) => job.step(rows), () => job.progress());
+    } catch (e) {
+      job.free();
+      throw e;
     }
     const seg = job.finish();
     const summary = seg.summary(key, performance.now() - t0);
@@ -156,6 +168,13 @@ const handlers: Handlers = {
     }
     const result = { ...summary, contours: summary.contours.slice() };
     return { result, transfer: [result.contours.buffer] };
+  },
+  countPopulated: async ({ id, key }) => {
+    const entry = cached(key);
+    await inChunks(id, (rows) => entry.seg.countStep(rows), () => ({ stage: 'populated', ...entry.seg.countProgress() }));
+    const populatedFraction = entry.seg.populatedFraction ?? 0;
+    entry.summary = { ...entry.summary, populatedFraction };
+    return { result: { key, populatedFraction }, transfer: [] };
   },
   sssmImage: ({ key, row0, row1, col0, col1, width, height, palette }) => {
     const { seg } = cached(key);

@@ -69,7 +69,7 @@ export interface SegResult {
   segments: { startFrame: number; endFrame: number }[];
   /** Cut positions (a cut at p lies between frames p − 1 and p). */
   cuts: number[];
-  /** Populated fraction of the whole SSSM; null when not counted (long trial, band). */
+  /** Populated fraction of the whole SSSM; null until counted (band: `countPopulated`). */
   populatedFraction: number | null;
   /** Measures against the reference; null without a reference annotation. */
   scores: SegScores | null;
@@ -119,7 +119,12 @@ export interface Api {
    * Segments the open trial (in steps, posting `progress`); answers from the worker's
    * cache when `key` was computed already. A newer `segment` request supersedes it.
    */
-  segment: { req: { key: string; paramsJson: string; countMaxFrames: number }; res: SegResult };
+  segment: { req: { key: string; paramsJson: string }; res: SegResult };
+  /**
+   * Counts the populated fraction of a cached segmentation's banded SSSM (O(n²), in steps
+   * with `progress`); a newer `segment` or count request supersedes it.
+   */
+  countPopulated: { req: { key: string }; res: { key: string; populatedFraction: number } };
   /** Renders the window of a cached segmentation's SSSM; fails when `key` is not cached. */
   sssmImage: {
     req: { key: string; row0: number; row1: number; col0: number; col1: number; width: number; height: number; palette: Palette };
