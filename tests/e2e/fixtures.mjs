@@ -71,3 +71,21 @@ export function variedTrialText(nFrames) {
   }
   return `${lines.join('\n')}\n`;
 }
+
+/**
+ * A GraspDB14 trial text of `nFrames` frames at 60 Hz with the five phases `annotText`
+ * marks: rest (hand flat), closing ramp, grasp held, opening ramp, rest; so it segments
+ * into rest, grasp, rest like a real transport.
+ */
+export function graspTrialText(nFrames) {
+  const c = [0.15, 0.35, 0.65, 0.85].map((x) => Math.round(x * nFrames));
+  const lines = [];
+  for (let i = 0; i < nFrames; i++) {
+    const sec = 9.024 + i / 60;
+    const ramp = (a, b) => Math.min(1, Math.max(0, (i - a) / (b - a)));
+    const bend = -0.9 * (i < c[2] ? ramp(c[0], c[1]) : 1 - ramp(c[2], c[3]));
+    const angles = Array.from({ length: 23 }, (_, k) => (k === 7 || k === 20 ? 0 : bend * (k % 4 === 3 ? 0.2 : 1)));
+    lines.push(`2014 09 15 08 02 ${sec.toFixed(5).padStart(8, '0')} 1 ${angles.map((a) => a.toFixed(5)).join(' ')}`);
+  }
+  return `${lines.join('\n')}\n`;
+}

@@ -1,7 +1,7 @@
 // End-to-end tests of the SSSM view, the parameter panel and segmentation in the worker.
 import { existsSync, readFileSync } from 'node:fs';
 import { assert, test } from './harness.mjs';
-import { annotText, NO_REAL, openApp, REAL_ANNOT, REAL_TRIAL, state, trialText, variedTrialText } from './fixtures.mjs';
+import { annotText, graspTrialText, NO_REAL, openApp, REAL_ANNOT, REAL_TRIAL, state, variedTrialText } from './fixtures.mjs';
 
 const file = (name, text) => ({ name, mimeType: 'text/plain', buffer: Buffer.from(text) });
 const seg = (page) => page.evaluate(() => window.__handseg.seg());
@@ -14,7 +14,7 @@ async function openAnnotated(page, url) {
     return { id: '01_11_ex03-rad-004-grasp-su04.txt', n: 282, real: true };
   }
   const id = '03_ex01-rad-001-grasp-su02.txt';
-  await page.setInputFiles('input[type=file]', [file(id, trialText(240)), file('03_ex01-rad-001-grasp-su02_annot.txt', annotText(240))]);
+  await page.setInputFiles('input[type=file]', [file(id, graspTrialText(240)), file('03_ex01-rad-001-grasp-su02_annot.txt', annotText(240))]);
   return { id, n: 240, real: false };
 }
 
