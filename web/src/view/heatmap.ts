@@ -97,7 +97,7 @@ export class HeatmapView {
     this.canvas = h('canvas', { class: 'sssm-canvas', tabindex: 0, role: 'img', 'aria-label': 'Self-similarity matrix (no trial)' });
     this.overlay = h('div', { class: 'sssm-overlay', hidden: true });
     this.wrap = h('div', { class: 'sssm-wrap' }, this.canvas, this.overlay);
-    this.readout = h('output', { class: 'sssm-readout', 'aria-live': 'polite' }, HINT);
+    this.readout = h('output', { class: 'sssm-readout', 'aria-live': 'polite', title: HINT }, HINT);
     this.legend = h('div', { class: 'sssm-legend', 'aria-hidden': 'true' });
     this.root = h('section', { class: 'sssm', 'aria-label': 'Self-similarity matrix' }, tools, this.wrap, this.readout, this.legend);
     this.renderLegend();
