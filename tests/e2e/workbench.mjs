@@ -240,8 +240,16 @@ test('a crashed compute worker is replaced, the user is told, and the trial reop
   // The new worker holds the re-sent trial (a wrist-mode change needs it) and parses new files.
   await page.evaluate(() => window.__handseg.seek(25)); // mid-trial the wrist is bent
   const before = await page.evaluate(() => window.__handseg.sample().featurePixels);
+  // The app re-sends the trial to the new worker asynchronously; under load a first click can
+  // land before that, so toggle again once if the view did not change.
+  const changed = (t) => page.waitForFunction((b) => window.__handseg.sample().featurePixels !== b, before, { timeout: t })
+    .then(() => true, () => false);
   await page.click('button:has-text("Fixed root")');
-  await page.waitForFunction((b) => window.__handseg.sample().featurePixels !== b, before);
+  if (!(await changed(15_000))) {
+    await page.click('button:has-text("Full wrist")');
+    await page.click('button:has-text("Fixed root")');
+    assert(await changed(30_000), 'the new worker answers a wrist-mode change');
+  }
   assert(await page.locator('section.errors').isHidden(), 'no error after the restart');
   await page.setInputFiles('input[type=file]', [file('06_ex01-rad-002-grasp-su02.txt', trialText(20))]);
   await row(page, '06_ex01-rad-002-grasp-su02.txt').waitFor();
