@@ -1,16 +1,21 @@
 #!/usr/bin/env node
 // Builds the core for the browser: cargo (wasm32, release) → version check → wasm-bindgen
 // --target web into web/src/wasm/pkg (generated, gitignored). Skips work when the output is
-// newer than every source file.
+// newer than every source file and was built with the same profile.
+// HANDSEG_WASM_FAST=1 builds the `wasm-fast` profile (no LTO, parallel codegen: about 4×
+// quicker to build, somewhat slower to run) for iterating on the front end; tests, benches
+// and `npm start` use the release profile unless it is set.
 import { execFileSync, spawnSync } from 'node:child_process';
-import { existsSync, readdirSync, statSync } from 'node:fs';
+import { existsSync, readdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const crate = dirname(fileURLToPath(import.meta.url));
 const root = join(crate, '..');
 const outDir = join(root, 'web', 'src', 'wasm', 'pkg');
-const wasmOut = join(crate, 'target', 'wasm32-unknown-unknown', 'release', 'handseg.wasm');
+const profile = process.env.HANDSEG_WASM_FAST === '1' ? 'wasm-fast' : 'release';
+const wasmOut = join(crate, 'target', 'wasm32-unknown-unknown', profile, 'handseg.wasm');
+const stamp = join(outDir, '.profile');
 
 function newest(dir) {
   let t = 0;
@@ -32,12 +37,13 @@ function run(cmd, args) {
 const glue = join(outDir, 'handseg_bg.wasm');
 const sources = Math.max(newest(join(crate, 'src')), statSync(join(crate, 'Cargo.toml')).mtimeMs,
   statSync(join(crate, 'Cargo.lock')).mtimeMs);
-if (existsSync(glue) && statSync(glue).mtimeMs > sources && !process.argv.includes('--force')) {
-  console.log('[build-wasm] up to date');
+const sameProfile = existsSync(stamp) && readFileSync(stamp, 'utf8').trim() === profile;
+if (existsSync(glue) && sameProfile && statSync(glue).mtimeMs > sources && !process.argv.includes('--force')) {
+  console.log(`[build-wasm] up to date (${profile})`);
   process.exit(0);
 }
 
-run('cargo', ['build', '--lib', '--release', '--target', 'wasm32-unknown-unknown']);
+run('cargo', ['build', '--lib', '--profile', profile, '--target', 'wasm32-unknown-unknown']);
 
 const lock = execFileSync('cargo', ['metadata', '--format-version', '1', '--locked'],
   { cwd: crate, encoding: 'utf8', maxBuffer: 64 << 20 });
@@ -48,4 +54,5 @@ if (!pinned || !cli.endsWith(pinned)) {
   process.exit(1);
 }
 run('wasm-bindgen', ['--target', 'web', '--out-dir', outDir, '--out-name', 'handseg', wasmOut]);
-console.log(`[build-wasm] ${(statSync(glue).size / 1024).toFixed(0)} KiB → ${outDir}`);
+writeFileSync(stamp, `${profile}\n`);
+console.log(`[build-wasm] ${(statSync(glue).size / 1024).toFixed(0)} KiB (${profile}) → ${outDir}`);

@@ -23,6 +23,7 @@ import { ErrorList, Notices } from '../view/messages';
 import { TimelineView } from '../view/timeline';
 import { ingest, toReaderError, type Readers, type TextFile } from './ingest';
 import { actionFor, isTypingTarget, type Action } from './keymap';
+import { Pages, type PageHost } from './pages';
 
 /** Files larger than this are refused before reading (the core's reader limit is 64 MiB). */
 export const MAX_FILE_BYTES = 64 * 1024 * 1024;
@@ -111,6 +112,10 @@ export class App {
   private computed = 0;
   private ghost: number | null = null;
   private palette: Palette = 'paper';
+  /** The tab bar over the centre column; the workbench page is the first. */
+  readonly pages = new Pages();
+  private readonly libraryListeners: (() => void)[] = [];
+  private readonly selectListeners: ((id: string | null) => void)[] = [];
 
   constructor(private readonly root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
     this.library = new LibraryView({
@@ -180,8 +185,9 @@ export class App {
         h('div', { class: 'actions' }, addButton, this.fileInput, demoButton, generateButton, helpButton), this.status),
       h('main', { class: 'layout' },
         h('aside', { class: 'side' }, this.library.root, this.panel.root, this.errors.root),
-        h('div', { class: 'centre' }, this.views, this.timeline.root)),
+        h('div', { class: 'centre' }, this.pages.bar, this.pages.root)),
       this.notices.root, this.help.root, this.generator.root, dropOverlay);
+    this.pages.add({ id: 'workbench', label: 'Workbench', root: h('div', { class: 'workbench' }, this.views, this.timeline.root) });
     this.installDrop(dropOverlay);
     new ResizeObserver(() => this.sizeViews()).observe(this.views);
     document.addEventListener('keydown', (e) => this.onKey(e));
@@ -237,6 +243,27 @@ export class App {
   private async refresh(): Promise<void> {
     this.entries = await this.store.list();
     this.renderLibrary();
+    for (const l of this.libraryListeners) l();
+  }
+
+  /** What the other pages may use of the app (see `PageHost`). */
+  host(): PageHost {
+    return {
+      store: this.store,
+      client: this.client,
+      entries: () => this.entries,
+      onLibraryChange: (l) => { this.libraryListeners.push(l); },
+      selectedId: () => this.selectedId,
+      onSelect: (l) => { this.selectListeners.push(l); },
+      open: async (id, show = true) => {
+        if (show) this.pages.show('workbench');
+        if (id !== this.selectedId) await this.select(id);
+      },
+      refresh: () => this.refresh(),
+      segParams: () => ({ ...this.segParams, offsets: [...this.segParams.offsets] }),
+      setSegParams: (p) => { this.panel.setParams(p); void this.setSegParams(p); },
+      notify: (message, tone = 'info') => this.notices.notify(message, { tone }),
+    };
   }
 
   private renderLibrary(): void {
@@ -305,6 +332,7 @@ export class App {
     if (!source) return;
     this.selectedId = id;
     this.renderLibrary();
+    for (const l of this.selectListeners) l(id);
     void this.store.setSetting('selectedId', id);
     try {
       const opened = await this.client.request('openTrial', { name: id, text: source.trialText, annotation: source.annotation, wrist: this.wrist });
@@ -336,6 +364,7 @@ export class App {
 
   private close(): void {
     this.selectedId = null;
+    for (const l of this.selectListeners) l(null);
     this.opened = null;
     this.playing = false;
     this.segSeq++;
@@ -606,6 +635,8 @@ export class App {
     if (this.help.isOpen && e.key !== '?' && e.key !== 'Escape') return;
     const a = actionFor(e);
     if (!a) return;
+    // Playback keys belong to the workbench page; help and Escape work everywhere.
+    if (this.pages.shownId() !== 'workbench' && a.type !== 'help' && a.type !== 'escape') return;
     e.preventDefault();
     this.run(a);
   }
