@@ -26,6 +26,7 @@ pub mod interval;
 pub mod metrics;
 pub mod neighbours;
 pub mod online;
+pub mod online_bench;
 pub mod pipeline;
 pub mod raster;
 pub mod scoreboard;

@@ -19,6 +19,9 @@ mod synth_cli;
 #[path = "handseg/cluster_cli.rs"]
 mod cluster_cli;
 
+#[path = "handseg/glove_cli.rs"]
+mod glove_cli;
+
 #[path = "handseg/annotation_cli.rs"]
 mod annotation_cli;
 
@@ -67,11 +70,13 @@ fn usage() -> String {
          segmentation options (segment, evaluate, bench, predict):\n{}\n\
          clustering:\n{}\n\
          annotations and the parameter sweep:\n{}\n\
-         baselines and peers (bench/):\n{}",
+         baselines and peers (bench/):\n{}\n\
+         data gloves and online segmentation:\n{}",
         segment_cli::OPTIONS_HELP,
         cluster_cli::HELP,
         annotation_cli::HELP,
-        peers_cli::HELP
+        peers_cli::HELP,
+        glove_cli::HELP
     )
 }
 
@@ -152,6 +157,11 @@ fn main() -> ExitCode {
         Some("score") => peers_cli::score(rest).map(|()| ExitCode::SUCCESS),
         Some("generate") => synth_cli::generate(rest),
         Some("synth-stats") => synth_cli::synth_stats(rest),
+        Some("simulate-glove") => glove_cli::simulate_glove(rest).map(|()| ExitCode::SUCCESS),
+        Some("decode-glove") => glove_cli::decode_glove(rest).map(|()| ExitCode::SUCCESS),
+        Some("bench-online") => {
+            glove_cli::bench_online_cmd(rest, &|| (LIVE.load(Ordering::Relaxed), PEAK.load(Ordering::Relaxed))).map(|()| ExitCode::SUCCESS)
+        }
         Some("sweep") => annotation_cli::sweep(rest).map(|()| ExitCode::SUCCESS),
         Some("convert-annotation") => annotation_cli::convert_annotation(rest).map(|()| ExitCode::SUCCESS),
         Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
