@@ -69,6 +69,21 @@ use std::collections::HashMap;
 /// Marks a run end not known yet.
 const OPEN: usize = usize::MAX;
 
+/// Relative margin under the radius within which the triangle-inequality bound decides a
+/// cell without computing it: far above the bound's accumulated rounding (≤ 10⁻¹¹ after
+/// 10⁵ frames), so the decision is the exact test's.
+const BOUND_MARGIN: f64 = 1e-6;
+
+/// A row still scanning its run upwards.
+#[derive(Clone, Copy, Debug)]
+struct OpenRun {
+    row: usize,
+    /// Last neighbour column found.
+    last: usize,
+    /// An upper bound (mm) on the stacked distance from this row to the last tested column.
+    bound_mm: f64,
+}
+
 /// The online segmentation of one stream (module docs).
 pub struct OnlineSegmenter {
     resolved: Resolved,
@@ -84,8 +99,8 @@ pub struct OnlineSegmenter {
     next_row: usize,
     raw_s: Vec<usize>,
     raw_e: Vec<usize>,
-    /// Rows still scanning upwards: (row, last neighbour column), ascending.
-    open: Vec<(usize, usize)>,
+    /// Rows still scanning upwards, ascending.
+    open: Vec<OpenRun>,
     hits: Vec<bool>,
     /// Rows below this have final run ends.
     runs_final: usize,
@@ -196,8 +211,8 @@ impl OnlineSegmenter {
         for c in self.next_row..self.n {
             self.advance_column(c, true);
         }
-        for (i, last) in std::mem::take(&mut self.open) {
-            self.raw_e[i] = last;
+        for run in std::mem::take(&mut self.open) {
+            self.raw_e[run.row] = run.last;
         }
         self.runs_final = self.n;
         let contours = Contours::from_runs(self.raw_s.clone(), self.raw_e.clone(), self.resolved.monotone);
@@ -280,24 +295,45 @@ impl OnlineSegmenter {
         &self.delays
     }
 
-    /// Squared stacked distance test of a final cell (the offline band's sum, in order).
-    fn is_neighbour(&self, i: usize, j: usize) -> bool {
+    /// Squared stacked distance of a final cell (the offline band's sum, in order).
+    fn stacked_d2(&self, i: usize, j: usize) -> f64 {
         let mut sum = 0.0;
         for &o in &self.offsets {
             let a = clamp_frame(i as i64 + i64::from(o), self.n);
             let b = clamp_frame(j as i64 + i64::from(o), self.n);
             sum += squared_distance(&self.points[a * POINT_DIM..(a + 1) * POINT_DIM], &self.points[b * POINT_DIM..(b + 1) * POINT_DIM]);
         }
-        sum <= self.r2
+        sum
     }
 
     /// Column/row `c` has become final (module docs, steps 1–2). `at_end`: the stream is
     /// over, so a run also stops at the last frame.
+    ///
+    /// Open rows use the triangle inequality on the stacked vectors: with δ the distance
+    /// from column c − 1 to c, `d(i, c) ≤ d(i, c − 1) + δ`, so a row whose bound stays below
+    /// the radius (by [`BOUND_MARGIN`]) is a neighbour without computing the cell; the cell
+    /// is computed, and the bound reset to it, only when the bound reaches the radius. A
+    /// still hand (δ = 0, the glove's dead band) costs one addition per open row.
     fn advance_column(&mut self, c: usize, at_end: bool) {
         let gap = self.resolved.max_gap;
+        let safe_mm = self.radius_mm * (1.0 - BOUND_MARGIN);
+        let step_mm = if c == 0 { 0.0 } else { self.stacked_d2(c - 1, c).sqrt() };
         let mut hits = std::mem::take(&mut self.hits);
         hits.clear();
-        hits.extend(self.open.iter().map(|&(i, _)| self.is_neighbour(i, c)));
+        for k in 0..self.open.len() {
+            let run = &mut self.open[k];
+            let bound = run.bound_mm + step_mm;
+            let hit = if bound <= safe_mm {
+                run.bound_mm = bound;
+                true
+            } else {
+                let row = run.row;
+                let d2 = self.stacked_d2(row, c);
+                self.open[k].bound_mm = d2.sqrt();
+                d2 <= self.r2
+            };
+            hits.push(hit);
+        }
         // Downward run of row c, reusing the open rows' results for column c (symmetry).
         let s = if c == 0 {
             0
@@ -305,10 +341,10 @@ impl OnlineSegmenter {
             let (mut last, mut j, mut k) = (c, c, self.open.len());
             loop {
                 j -= 1;
-                while k > 0 && self.open[k - 1].0 > j {
+                while k > 0 && self.open[k - 1].row > j {
                     k -= 1;
                 }
-                let hit = if k > 0 && self.open[k - 1].0 == j { hits[k - 1] } else { self.is_neighbour(c, j) };
+                let hit = if k > 0 && self.open[k - 1].row == j { hits[k - 1] } else { self.stacked_d2(c, j) <= self.r2 };
                 if hit {
                     last = j;
                 }
@@ -319,23 +355,23 @@ impl OnlineSegmenter {
         };
         let mut w = 0;
         for k in 0..self.open.len() {
-            let (i, mut last) = self.open[k];
+            let mut run = self.open[k];
             if hits[k] {
-                last = c;
+                run.last = c;
             }
-            let keep = c + 1 - last <= gap + 1 && !(at_end && c + 1 >= self.n);
+            let keep = c + 1 - run.last <= gap + 1 && !(at_end && c + 1 >= self.n);
             if keep {
-                self.open[w] = (i, last);
+                self.open[w] = run;
                 w += 1;
             } else {
-                self.raw_e[i] = last;
+                self.raw_e[run.row] = run.last;
             }
         }
         self.open.truncate(w);
         self.hits = hits;
         self.raw_s.push(s);
         self.raw_e.push(OPEN);
-        self.open.push((c, c));
+        self.open.push(OpenRun { row: c, last: c, bound_mm: 0.0 });
         self.next_row = c + 1;
     }
 
@@ -398,11 +434,11 @@ impl OnlineSegmenter {
         self.scratch.extend(self.raw_e[f..top].iter().map(|&e| if e == OPEN { usize::MAX } else { e }));
         self.bounds.clear();
         self.bounds.resize(top - f, usize::MAX);
-        for &(row, last) in self.open.iter().rev() {
-            if row < f {
+        for run in self.open.iter().rev() {
+            if run.row < f {
                 break;
             }
-            self.bounds[row - f] = last;
+            self.bounds[run.row - f] = run.last;
         }
         let (mut closed, mut open) = (usize::MAX, top);
         for k in (0..top - f).rev() {
@@ -531,14 +567,76 @@ impl OnlineSegmenter {
         }
     }
 
-    /// The offline reprojection test on a window of the points that holds every slot of
-    /// the square (the border clamps of the window are those of the stream).
+    /// The offline reprojection test ([`Sssm::square_at_least`]), answered from bounds
+    /// when they settle it: with ρ_i the distance of row i's stacked vector to the mean of
+    /// the interval's, cell (i, j) is populated when `ρ_i + ρ_j` is below the radius (by
+    /// [`BOUND_MARGIN`]) and empty when `|ρ_i − ρ_j|` is above it, so the populated count
+    /// lies between the two tallies (O(L log L) instead of O(L²) for an L-frame square: a
+    /// long rest of a still hand costs no more than a short one). Otherwise it runs the
+    /// offline test on a window of the points that holds every slot of the square (the
+    /// window's border clamps are the stream's).
     fn square_at_least(&self, iv: Interval, threshold: f64) -> bool {
-        let w0 = iv.start_frame.saturating_sub(self.back);
-        let w1 = (iv.end_frame + self.lead).min(self.n);
+        let (a, b) = (iv.start_frame.min(self.n), iv.end_frame.min(self.n));
+        let len = b.saturating_sub(a);
+        if len == 0 {
+            return true;
+        }
+        let cells = (len * len) as f64;
+        let rho = self.distances_to_mean(a, b);
+        let safe = self.radius_mm * (1.0 - BOUND_MARGIN);
+        let far = self.radius_mm * (1.0 + BOUND_MARGIN);
+        // Ordered pairs (i, j) with ρ_i + ρ_j ≤ safe, and with ρ_j − ρ_i > far.
+        let (mut full, mut empty) = (0usize, 0usize);
+        let (mut hi, mut lo) = (len, 0);
+        for &x in &rho {
+            while hi > 0 && x + rho[hi - 1] > safe {
+                hi -= 1;
+            }
+            full += hi;
+            while lo < len && rho[lo] - x <= far {
+                lo += 1;
+            }
+            empty += 2 * (len - lo);
+        }
+        if full as f64 / cells >= threshold {
+            return true;
+        }
+        if ((len * len - empty) as f64) / cells < threshold {
+            return false;
+        }
+        let w0 = a.saturating_sub(self.back);
+        let w1 = (b + self.lead).min(self.n);
         let window = self.points[w0 * POINT_DIM..w1 * POINT_DIM].to_vec();
         let sssm = Sssm::banded(window, POINT_DIM, &self.offsets, self.radius_mm);
-        sssm.square_at_least(Interval::new(iv.start_frame - w0, iv.end_frame - w0), threshold)
+        sssm.square_at_least(Interval::new(a - w0, b - w0), threshold)
+    }
+
+    /// Distances (mm, ascending) of the stacked vectors of rows `[a, b)` to their mean.
+    fn distances_to_mean(&self, a: usize, b: usize) -> Vec<f64> {
+        let k = self.offsets.len();
+        let slot = |i: usize, o: i32| clamp_frame(i as i64 + i64::from(o), self.n) * POINT_DIM;
+        let mut mean = vec![0.0; k * POINT_DIM];
+        for i in a..b {
+            for (m, &o) in mean.chunks_exact_mut(POINT_DIM).zip(&self.offsets) {
+                for (x, &p) in m.iter_mut().zip(&self.points[slot(i, o)..slot(i, o) + POINT_DIM]) {
+                    *x += p;
+                }
+            }
+        }
+        let inv = 1.0 / (b - a) as f64;
+        mean.iter_mut().for_each(|x| *x *= inv);
+        let mut rho: Vec<f64> = (a..b)
+            .map(|i| {
+                let d2: f64 = mean
+                    .chunks_exact(POINT_DIM)
+                    .zip(&self.offsets)
+                    .map(|(m, &o)| squared_distance(m, &self.points[slot(i, o)..slot(i, o) + POINT_DIM]))
+                    .sum();
+                d2.sqrt()
+            })
+            .collect();
+        rho.sort_by(f64::total_cmp);
+        rho
     }
 }
 
@@ -615,6 +713,47 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn still_holds_like_the_gloves_dead_band() {
+        // Exactly constant holds (the bound path: δ = 0) of up to 900 frames, ramps between,
+        // and one hold that drifts very slowly (the bound grows until it needs a real test).
+        let mut x: Vec<f64> = Vec::new();
+        for (k, (len, level)) in [(900usize, 0.0), (300, 80.0), (40, -30.0), (600, 10.0)].into_iter().enumerate() {
+            let from = x.last().copied().unwrap_or(level);
+            x.extend((0..25).map(|t| from + (level - from) * t as f64 / 25.0));
+            x.extend((0..len).map(|t| if k == 1 { level + t as f64 * 0.002 } else { level }));
+        }
+        let pts: Vec<f64> = x.iter().flat_map(|&v| (0..POINT_DIM).map(move |d| v * (1.0 + 0.05 * d as f64))).collect();
+        for params in param_variants() {
+            let offline = segment_points(&pts, &params).unwrap();
+            let (o, _) = online(&pts, &params);
+            assert_eq!(o.segments(), offline.segments(), "{params:?}");
+            assert_eq!(o.final_contours().1, &offline.contours.end[..]);
+        }
+    }
+
+    #[test]
+    fn bounded_squares_equal_the_offline_test() {
+        let mut pts = motion(3);
+        // A still stretch too, where the bounds settle every square.
+        let still = pts[..POINT_DIM].repeat(150);
+        pts.extend(still);
+        let n = pts.len() / POINT_DIM;
+        let (o, _) = online(&pts, &Params::default());
+        let sssm = Sssm::banded(pts.clone(), POINT_DIM, &crate::features::DEFAULT_OFFSETS, o.radius_mm);
+        let mut checked = 0;
+        for a in (0..n).step_by(23) {
+            for len in [1, 2, 7, 30, 61, 140, 400] {
+                let iv = Interval::new(a, (a + len).min(n));
+                for t in [0.0, 0.5, 0.8, 0.95, 1.0, 1.01] {
+                    assert_eq!(o.square_at_least(iv, t), sssm.square_at_least(iv, t), "{iv:?} {t}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000);
     }
 
     #[test]

@@ -6,7 +6,7 @@ use handseg::bench::long_trial_angles;
 use handseg::glove::calibration::Calibration;
 use handseg::glove::simulate::{raw_sidecar_csv, records_to_trial, trial_bytes};
 use handseg::glove::Protocol;
-use handseg::graspdb14::{parse_trial, write_trial};
+use handseg::graspdb14::{parse_trial, write_trial, N_SENSORS};
 use handseg::hand_model::HandModel;
 use handseg::online_bench::bench_online;
 use handseg::pipeline::{Method, Params};
@@ -19,9 +19,10 @@ pub const HELP: &str = "  simulate-glove TRIAL.txt --protocol P [--out FILE]   t
   decode-glove FILE --protocol P [--out TRIAL.txt] [--raw-out RAW.csv] [--rate-hz 60] [--chunk N] [--json]
                          decode a glove byte stream: counts of good, bad and dropped records,
                          discarded bytes; the GraspDB14 trial and the raw values
-  bench-online TRIAL.txt… [--minutes 30] [--rate-hz 60] [--method M] [--json]
+  bench-online TRIAL.txt… [--minutes 30] [--rate-hz 60] [--method M] [--hold-minutes H] [--json]
                          cost per incoming frame of the online segmentation over a long stream
-                         made from the trials, with time per frame and memory per minute
+                         made from the trials, with time per frame and memory per minute;
+                         --hold-minutes: the stream starts with the hand still for H minutes
  glove options: --protocol cyber8|cyber8-22|cyber16|opengloves   --status (CyberGlove status byte)
    --multiplier M (CyberGlove III, 30*M Hz; default 2)   --analog-max N (OpenGloves; default 1023)
    --calibration CAL.json (default: the database-grid calibration of the protocol)
@@ -156,8 +157,8 @@ fn proc_status_mb(key: &str) -> Option<f64> {
 
 /// `handseg bench-online TRIAL.txt… [--minutes 30] [--rate-hz 60] [--method M] [--json]`.
 pub fn bench_online_cmd(raw: &[String], heap: &dyn Fn() -> (usize, usize)) -> Result<(), String> {
-    let args = Args::parse(raw, &["minutes", "rate-hz", "method"])?;
-    args.only(&["minutes", "rate-hz", "method", "json"])?;
+    let args = Args::parse(raw, &["minutes", "rate-hz", "method", "hold-minutes"])?;
+    args.only(&["minutes", "rate-hz", "method", "hold-minutes", "json"])?;
     if args.positional.is_empty() {
         return Err(format!("bench-online needs at least one trial file\n{HELP}"));
     }
@@ -177,7 +178,17 @@ pub fn bench_online_cmd(raw: &[String], heap: &dyn Fn() -> (usize, usize)) -> Re
     let refs: Vec<&[f64]> = sources.iter().map(|t| t.angles_rad.as_slice()).collect();
     let per_minute = (rate_hz * 60.0).round() as usize;
     let frames = (minutes * per_minute as f64).round() as usize;
-    let angles = long_trial_angles(&refs, frames);
+    let hold_minutes: f64 = args.options.get("hold-minutes").map_or(Ok(0.0), |v| v.parse().map_err(|_| format!("--hold-minutes: '{v}' is not a number")))?;
+    let hold = ((hold_minutes.max(0.0) * per_minute as f64).round() as usize).min(frames);
+    // A resting hand on the glove reads exactly constant (the sensors' dead band).
+    let angles = if hold == 0 {
+        long_trial_angles(&refs, frames)
+    } else {
+        let mut a = Vec::with_capacity(frames * N_SENSORS);
+        a.extend(refs.first().map(|r| r[..N_SENSORS.min(r.len())].repeat(hold)).unwrap_or_default());
+        a.extend(long_trial_angles(&refs, frames - hold));
+        a
+    };
     drop(sources);
     let start = Instant::now();
     let mut clock = || start.elapsed().as_secs_f64() * 1000.0;
@@ -197,7 +208,7 @@ pub fn bench_online_cmd(raw: &[String], heap: &dyn Fn() -> (usize, usize)) -> Re
         return Ok(());
     }
     println!(
-        "online segmentation ({}), {} frames = {minutes} min at {rate_hz} Hz from {} trial(s)",
+        "online segmentation ({}), {} frames = {minutes} min at {rate_hz} Hz from {} trial(s), the first {hold} frames still",
         method.name(),
         report.frames,
         args.positional.len()
