@@ -34,8 +34,9 @@
 //! **Summaries** per set and method ([`MethodSummary`]): the paper's measures pooled as in
 //! [`crate::metrics::summarise`] (mean ± population std over all reference intervals /
 //! cuts / trials); the field's as mean ± std over trials plus the median; time as the
-//! largest first call (in a fresh process it includes JIT compilation for the numba
-//! peers) and the median warm call per trial; memory as the largest peak.
+//! median and the largest first call (in a fresh process the largest includes the JIT
+//! compilation of the numba peers; for the others it is mostly scheduling noise) and the
+//! median warm call per trial; memory as the largest peak.
 use crate::interval::Interval;
 use crate::metrics::{cut_localisation, cuts_to_intervals, overlap_union, overlap_union_ratio, MeanStd, OverlapReading};
 use serde::{Deserialize, Serialize};
@@ -188,13 +189,16 @@ pub struct MethodSummary {
     pub hausdorff_frames: Spread,
     /// Trials where the Hausdorff distance is undefined (no cut predicted or referenced).
     pub hausdorff_undefined: usize,
-    /// Largest first call, seconds.
+    /// Median first call per trial, seconds.
+    pub first_call_median_s: Option<f64>,
+    /// Largest first call, seconds (for numba peers the compilation; for the others
+    /// mostly the machine's scheduling noise).
     pub first_call_max_s: Option<f64>,
     /// Median warm call per trial, seconds.
     pub warm_median_s: Option<f64>,
     /// Largest peak heap, bytes.
     pub peak_heap_max_bytes: Option<u64>,
-    /// Every trial's measures, by trial name.
+    /// Every trial's measures, by trial name (emptied by [`Scores::without_per_trial`]).
     pub per_trial: Vec<TrialScore>,
 }
 
@@ -220,6 +224,16 @@ pub struct Scores {
     pub meta: serde_json::Map<String, serde_json::Value>,
     /// One entry per set, in first-appearance order.
     pub sets: Vec<SetScores>,
+}
+
+impl Scores {
+    /// The same scores with every `per_trial` list emptied (a small file for tables).
+    pub fn without_per_trial(mut self) -> Scores {
+        for m in self.sets.iter_mut().flat_map(|s| s.methods.iter_mut()) {
+            m.per_trial.clear();
+        }
+        self
+    }
 }
 
 /// Covering of the reference partition by the predicted one (module docs).
@@ -309,6 +323,10 @@ fn summarise(method: &str, failed: usize, trials: Vec<TrialScore>) -> MethodSumm
         f1_1_percent: Spread::of(&each(&|t| Some(t.f1_1_percent))),
         hausdorff_undefined: trials.len() - hd.len(),
         hausdorff_frames: Spread::of(&hd),
+        first_call_median_s: {
+            let f = each(&|t| t.first_call_s);
+            (!f.is_empty()).then(|| median(&f))
+        },
         first_call_max_s: max(each(&|t| t.first_call_s)),
         warm_median_s: {
             let w = each(&|t| t.warm_s);
@@ -431,7 +449,7 @@ pub fn markdown(scores: &Scores) -> String {
     let mut out = String::new();
     for set in &scores.sets {
         out.push_str(&format!("**{}** ({} trials)\n\n", if set.set.is_empty() { "all" } else { &set.set }, set.trials));
-        out.push_str("| method | cuts | overlap union (best IoU) | overlap union (literal) | cut loc. (frames) | covering | F1 @5 | F1 @1 % | Hausdorff (frames) | first call | warm | peak heap |\n");
+        out.push_str("| method | cuts | overlap union (best IoU) | overlap union (literal) | cut loc. (frames) | covering | F1 @5 | F1 @1 % | Hausdorff (frames) | first call (median / max) | warm | peak heap |\n");
         out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
         for m in &set.methods {
             let ms = |v: &MeanStd, d: usize| format!("{:.d$} ± {:.d$}", v.mean, v.std);
@@ -444,7 +462,7 @@ pub fn markdown(scores: &Scores) -> String {
                 format!("{:.1}", m.hausdorff_frames.mean)
             };
             out.push_str(&format!(
-                "| {}{} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {} |\n",
+                "| {}{} | {} | {} | {} | {} | {:.3} | {:.3} | {:.3} | {} | {} / {} | {} | {} |\n",
                 m.method,
                 failed,
                 ms(&m.number_of_cuts, 2),
@@ -455,6 +473,7 @@ pub fn markdown(scores: &Scores) -> String {
                 m.f1_5_frames.mean,
                 m.f1_1_percent.mean,
                 hd,
+                fmt_time(m.first_call_median_s),
                 fmt_time(m.first_call_max_s),
                 fmt_time(m.warm_median_s),
                 fmt_bytes(m.peak_heap_max_bytes),
@@ -531,7 +550,8 @@ mod tests {
         assert_eq!((m2.trials, m2.failed, m2.overlap_union.mean, m2.f1_5_frames.median), (1, 1, 1.0, 1.0));
         let md = markdown(&s);
         assert!(md.contains("| m2 (1 failed) | 3.00 ± 0.00 | 1.000 ± 0.000 |"), "{md}");
-        assert!(md.contains("| 15.0 (1 n/a) | 2.0 s | 200.0 ms | 0.0 MB |"), "{md}");
+        assert!(md.contains("| 15.0 (1 n/a) | 1.2 s / 2.0 s | 200.0 ms | 0.0 MB |"), "{md}");
+        assert!(s.clone().without_per_trial().sets[0].methods.iter().all(|m| m.per_trial.is_empty()));
         // The JSON reads back (floats to the last digit or so).
         let json = serde_json::to_string(&s).unwrap();
         let back: Scores = serde_json::from_str(&json).unwrap();

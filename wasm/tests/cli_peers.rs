@@ -58,7 +58,7 @@ fn predict_equals_segment_and_scores() {
     let file = dir.join("predictions.jsonl");
     std::fs::write(&file, &lines).unwrap();
     let json = dir.join("scores.json");
-    let (ok, md, err) = handseg(&["score", file.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+    let (ok, md, err) = handseg(&["score", file.to_str().unwrap(), "--json", json.to_str().unwrap(), "--per-trial"]);
     assert!(ok, "{err}");
     assert!(md.contains("**g** (2 trials)") && md.contains("| voegele-2017 |"), "{md}");
     let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
@@ -66,6 +66,10 @@ fn predict_equals_segment_and_scores() {
     let methods = v["sets"][0]["methods"].as_array().unwrap();
     assert_eq!(methods.len(), 6);
     assert!(methods.iter().all(|m| m["trials"] == 2 && m["per_trial"].as_array().unwrap().len() == 2));
+    // Without --per-trial the JSON holds the summaries only.
+    let (ok, _, _) = handseg(&["score", file.to_str().unwrap(), "--json", json.to_str().unwrap()]);
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert!(ok && v["sets"][0]["methods"][0]["per_trial"] == serde_json::json!([]), "{v}");
     // Broken input names the line.
     std::fs::write(&file, "{\"trial\": \"x\", \"method\": \"m\", \"frames\": 3}\n").unwrap();
     let (ok, _, err) = handseg(&["score", file.to_str().unwrap()]);

@@ -24,10 +24,20 @@ pub const HELP: &str = "\
                              predictions in the shared JSON-lines format of bench/ (cuts,
                              first-call and warm seconds from the 15-D points, peak heap);
                              --reference: the annotations' cuts instead
-  score PREDICTIONS.jsonl… [--json OUT.json] [--markdown OUT.md]
+  score PREDICTIONS.jsonl… [--json OUT.json] [--per-trial] [--markdown OUT.md]
                              the one scorer: paper §6.2 measures (both overlap readings),
-                             covering, F1 at 5 frames and 1 %, Hausdorff, time, memory
+                             covering, F1 at 5 frames and 1 %, Hausdorff, time, memory;
+                             --per-trial: every trial's measures in the JSON too
 ";
+
+/// Seconds to 4 significant digits (the machine is noisier than that).
+fn seconds(s: f64) -> f64 {
+    if s <= 0.0 || !s.is_finite() {
+        return s;
+    }
+    let scale = 10f64.powi(3 - s.log10().floor() as i32);
+    (s * scale).round() / scale
+}
 
 /// Rounds to 0.1 µm for export (the file is text; the features are mm).
 fn fixed(v: f64) -> String {
@@ -161,7 +171,7 @@ pub fn predict(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &
                     let base = peak().0;
                     let t0 = Instant::now();
                     let first = run();
-                    line.first_call_s = Some(t0.elapsed().as_secs_f64());
+                    line.first_call_s = Some(seconds(t0.elapsed().as_secs_f64()));
                     line.peak_heap_bytes = Some(peak().1.saturating_sub(base) as u64);
                     match first {
                         Err(e) => line.error = Some(e.to_string()),
@@ -176,7 +186,7 @@ pub fn predict(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &
                                 })
                                 .collect();
                             warm.sort_by(f64::total_cmp);
-                            line.warm_s = warm.get(warm.len() / 2).copied();
+                            line.warm_s = warm.get(warm.len() / 2).copied().map(seconds);
                         }
                     }
                 }
@@ -188,10 +198,11 @@ pub fn predict(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &
     Ok(())
 }
 
-/// `handseg score PREDICTIONS.jsonl… [--json OUT] [--markdown OUT]`: prints the markdown
-/// table and saves the JSON and markdown where asked.
+/// `handseg score PREDICTIONS.jsonl… [--json OUT [--per-trial]] [--markdown OUT]`: prints
+/// the markdown table and saves the JSON (summaries; with `--per-trial` every trial's
+/// measures too) and markdown where asked.
 pub fn score(args: &[String]) -> Result<(), String> {
-    let (mut json_out, mut md_out, mut files) = (None::<String>, None::<String>, Vec::new());
+    let (mut json_out, mut md_out, mut files, mut per_trial) = (None::<String>, None::<String>, Vec::new(), false);
     let mut k = 0;
     while k < args.len() {
         match args[k].as_str() {
@@ -204,6 +215,7 @@ pub fn score(args: &[String]) -> Result<(), String> {
                 }
                 k += 1;
             }
+            "--per-trial" => per_trial = true,
             s if s.starts_with("--") => return Err(format!("unknown option '{s}'\nusage:\n{HELP}")),
             f => files.push(f.to_string()),
         }
@@ -222,6 +234,7 @@ pub fn score(args: &[String]) -> Result<(), String> {
     let md = markdown(&scores);
     print!("{md}");
     if let Some(p) = json_out {
+        let scores = if per_trial { scores } else { scores.without_per_trial() };
         let body = serde_json::to_string(&scores).map_err(|e| e.to_string())?;
         std::fs::write(&p, body + "\n").map_err(|e| format!("{p}: {e}"))?;
     }
