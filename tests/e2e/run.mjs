@@ -3,6 +3,7 @@ import { assert, runAll, test } from './harness.mjs';
 import './workbench.mjs';
 import './generate.mjs';
 import './sssm.mjs';
+import './evaluate.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

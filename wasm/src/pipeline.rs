@@ -575,6 +575,22 @@ impl SegmentationJob {
         }
     }
 
+    /// The segments with other contour-to-segment parameters `p` (ignoreband,
+    /// reprojection, merges; paper §4.3) once the job's contours are done (stage
+    /// [`Stage::Segments`], a method that uses contours); None otherwise. The contours and
+    /// the neighbour search depend on R only, so the parameter sweep ([`crate::sweep`],
+    /// paper §6.1) shares them across B and reprojection. `memo` caches the populated-square
+    /// tests (keyed by square and threshold; valid for this job's SSSM only).
+    pub fn segments_with(&self, p: &SegmentParams, memo: &mut std::collections::HashMap<(Interval, u64), bool>) -> Option<Vec<Interval>> {
+        match &self.state {
+            JobState::Segments { sssm, contours } if self.method.uses_contours() => {
+                let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| sssm.square_at_least(iv, t));
+                Some(segment::segment(&contours.start, &contours.end, &mut populated, p).segments)
+            }
+            _ => None,
+        }
+    }
+
     /// True when the segmentation is ready.
     pub fn is_done(&self) -> bool {
         matches!(self.state, JobState::Done(_))

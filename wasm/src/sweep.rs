@@ -2,10 +2,19 @@
 //! trials on a grid of radius constant R × ignoreband B, with and without reprojection.
 //! Pure and cell by cell ([`sweep_cell`]), so a worker can run it with progress; every
 //! cell goes through [`pipeline::evaluate_trial`], the one orchestration.
+//!
+//! [`SweepJob`] computes the same cells faster and in steps (one trial × one radius per
+//! step, for a worker's progress and cancel): the neighbour search and the contours depend
+//! on R only, so for one R they are built once ([`pipeline::SegmentationJob`]) and only the
+//! segment stage runs for every B × reprojection ([`pipeline::SegmentationJob::segments_with`]).
+//! Tested equal to [`sweep`] cell by cell.
 use crate::graspdb14::{Annotation, Trial};
 use crate::hand_model::HandModel;
-use crate::pipeline::{self, Params, PipelineError};
+use crate::interval::Interval;
+use crate::metrics::{self, TrialScores};
+use crate::pipeline::{self, Params, PipelineError, SegmentationJob, Stage};
 use serde::Serialize;
+use std::collections::HashMap;
 
 /// The grid: every radius × every ignoreband × every reprojection setting.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +92,146 @@ pub fn sweep(trials: &[(Trial, Annotation)], model: &HandModel, base: &Params, g
     grid.cells().into_iter().map(|(r, b, rp)| sweep_cell(trials, model, base, r, b, rp)).collect()
 }
 
+/// One annotated trial waiting in a [`SweepJob`]: its 15-D points and reference segments.
+struct PendingTrial {
+    points_mm: Vec<f64>,
+    rate_hz: f64,
+    reference: Vec<Interval>,
+    /// The original trial and annotation, for methods without contours (evaluated cell by cell).
+    trial: Trial,
+    annotation: Annotation,
+    /// Index of the next radius to run.
+    next_radius: usize,
+}
+
+/// The sweep in steps, sharing the contours of one R across B and reprojection (module docs).
+pub struct SweepJob {
+    base: Params,
+    grid: SweepGrid,
+    model: HandModel,
+    /// Per cell (in [`SweepGrid::cells`] order), the scores of every finished trial, in order.
+    scores: Vec<Vec<TrialScores>>,
+    /// Per cell, the scores of the trial in progress.
+    current: Vec<Option<TrialScores>>,
+    pending: std::collections::VecDeque<PendingTrial>,
+    /// Trial × radius units done and queued so far.
+    units_done: usize,
+    units_total: usize,
+    trials_done: usize,
+}
+
+impl SweepJob {
+    /// A sweep of `grid` around `base` (its method, offsets, wrist, search…).
+    pub fn new(base: &Params, grid: SweepGrid) -> Result<SweepJob, PipelineError> {
+        base.check()?;
+        if grid.radii_mm.iter().any(|r| !(r.is_finite() && *r > 0.0)) {
+            return Err(PipelineError::Params(format!("sweep radii {:?} must be positive numbers", grid.radii_mm)));
+        }
+        let n = grid.cells().len();
+        Ok(SweepJob {
+            base: base.clone(),
+            grid,
+            model: HandModel::graspdb14_default(),
+            scores: vec![Vec::new(); n],
+            current: vec![None; n],
+            pending: Default::default(),
+            units_done: 0,
+            units_total: 0,
+            trials_done: 0,
+        })
+    }
+
+    /// Queues an annotated trial (its points are computed now; trials in raw counts are refused).
+    pub fn push_trial(&mut self, trial: Trial, annotation: Annotation) -> Result<(), PipelineError> {
+        let points_mm = pipeline::trial_points_mm(&trial, &self.model, self.base.wrist)?;
+        let reference = pipeline::reference_segments(&annotation);
+        self.units_total += self.grid.radii_mm.len().max(1);
+        self.pending.push_back(PendingTrial { points_mm, rate_hz: trial.rate_hz, reference, trial, annotation, next_radius: 0 });
+        Ok(())
+    }
+
+    /// `[units done, units queued]`, a unit being one trial at one radius.
+    pub fn progress(&self) -> (usize, usize) {
+        (self.units_done, self.units_total)
+    }
+
+    /// Number of trials finished.
+    pub fn trials_done(&self) -> usize {
+        self.trials_done
+    }
+
+    /// Runs one trial at one radius (every B × reprojection cell of it); true when nothing
+    /// is left queued.
+    pub fn step(&mut self) -> Result<bool, PipelineError> {
+        let Some(t) = self.pending.front_mut() else { return Ok(true) };
+        if self.grid.radii_mm.is_empty() {
+            self.pending.pop_front();
+            self.units_done += 1;
+            self.trials_done += 1;
+            return Ok(self.pending.is_empty());
+        }
+        let r = self.grid.radii_mm[t.next_radius];
+        let cells = self.grid.cells();
+        let n_frames = t.points_mm.len() / crate::features::POINT_DIM;
+        let first = cells.iter().position(|c| c.0 == r);
+        let shared = match first {
+            Some(k) if self.base.method.uses_contours() => {
+                let (_, b, rp) = cells[k];
+                let mut job = SegmentationJob::from_points_at(&t.points_mm, t.rate_hz, &cell_params(&self.base, r, b, rp))?;
+                while job.progress().stage != Stage::Segments && !job.is_done() {
+                    job.step(usize::MAX);
+                }
+                Some(job)
+            }
+            _ => None,
+        };
+        let mut memo = HashMap::new();
+        for (k, &(cr, b, rp)) in cells.iter().enumerate() {
+            if cr != r {
+                continue;
+            }
+            let params = cell_params(&self.base, r, b, rp);
+            let segments = match shared.as_ref().and_then(|job| job.segments_with(&params.resolved().segment, &mut memo)) {
+                Some(s) => s,
+                None => pipeline::evaluate_trial(&t.trial, &t.annotation, &self.model, &params)?.segments,
+            };
+            self.current[k] = Some(metrics::score_trial(&t.reference, &segments, n_frames, self.base.overlap_reading));
+        }
+        t.next_radius += 1;
+        self.units_done += 1;
+        if t.next_radius >= self.grid.radii_mm.len() {
+            for (k, c) in self.current.iter_mut().enumerate() {
+                if let Some(s) = c.take() {
+                    self.scores[k].push(s);
+                }
+            }
+            self.pending.pop_front();
+            self.trials_done += 1;
+        }
+        Ok(self.pending.is_empty())
+    }
+
+    /// The cells over the trials finished so far (means pooled as [`pipeline::summarise`]).
+    pub fn cells(&self) -> Vec<SweepCell> {
+        self.grid
+            .cells()
+            .into_iter()
+            .zip(&self.scores)
+            .map(|((radius, ignoreband, reproject), scores)| {
+                let s = metrics::summarise(scores);
+                SweepCell {
+                    radius,
+                    ignoreband,
+                    reproject,
+                    overlap_union: s.overlap_union.mean,
+                    cut_localisation: s.cut_localisation.mean,
+                    number_of_cuts: s.number_of_cuts.mean,
+                }
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -118,5 +267,71 @@ mod tests {
         assert_eq!(c.overlap_union, e.scores.mean_overlap_union());
         assert_eq!(c.number_of_cuts, e.scores.number_of_cuts as f64);
         assert!(c.overlap_union > 0.3, "{c:?}");
+    }
+
+    /// The demo trials with their annotations (data/demo), the first `max`; None when absent.
+    fn demo_pairs(max: usize) -> Option<Vec<(Trial, Annotation)>> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/demo");
+        let mut names: Vec<String> = std::fs::read_dir(&dir)
+            .ok()?
+            .filter_map(|e| e.ok()?.file_name().into_string().ok())
+            .filter(|n| n.ends_with(".txt") && !n.ends_with("_annot.txt"))
+            .collect();
+        names.sort();
+        let mut out = Vec::new();
+        for n in names.into_iter().take(max) {
+            let stem = n.trim_end_matches(".txt");
+            let t = std::fs::read_to_string(dir.join(&n)).ok()?;
+            let a = std::fs::read_to_string(dir.join(format!("{stem}_annot.txt"))).ok()?;
+            let trial = crate::graspdb14::parse_trial(&n, &t).ok()?;
+            let annotation = crate::graspdb14::parse_annotation(&n, &a, Some(trial.n_frames())).ok()?;
+            out.push((trial, annotation));
+        }
+        Some(out)
+    }
+
+    fn run_job(pairs: &[(Trial, Annotation)], base: &Params, grid: &SweepGrid) -> Vec<SweepCell> {
+        let mut job = SweepJob::new(base, grid.clone()).unwrap();
+        for (t, a) in pairs {
+            job.push_trial(t.clone(), a.clone()).unwrap();
+        }
+        let mut steps = 0;
+        let mut last = 0;
+        while !job.step().unwrap() {
+            steps += 1;
+            let (done, total) = job.progress();
+            assert!(done > last && done < total, "{done}/{total}");
+            last = done;
+        }
+        assert_eq!(steps + 1, pairs.len() * grid.radii_mm.len());
+        assert_eq!(job.progress(), (steps + 1, steps + 1));
+        assert_eq!(job.trials_done(), pairs.len());
+        job.cells()
+    }
+
+    #[test]
+    fn the_stepped_job_equals_the_cell_by_cell_sweep() {
+        let Some(pairs) = demo_pairs(3) else {
+            println!("skipped: data/demo not found");
+            return;
+        };
+        // The whole default grid with the default method (contours shared per R)…
+        let grid = SweepGrid::default();
+        let base = Params::default();
+        assert_eq!(run_job(&pairs, &base, &grid), sweep(&pairs, &HandModel::graspdb14_default(), &base, &grid).unwrap());
+        // …the paper's preset, and the baselines without contours (evaluated cell by cell).
+        let small = SweepGrid { radii_mm: vec![3.75, 4.25, 5.5], ignorebands_frames: vec![2, 4, 6], reproject: vec![true, false] };
+        for method in [pipeline::Method::Paper, pipeline::Method::Voegele] {
+            let base = Params::for_method(method);
+            let want = sweep(&pairs, &HandModel::graspdb14_default(), &base, &small).unwrap();
+            let got = run_job(&pairs, &base, &small);
+            assert_eq!(got, want, "{method:?}");
+            // The cells differ across the grid (the sweep measures something).
+            assert!(got.iter().any(|c| c.overlap_union != got[0].overlap_union), "{method:?}");
+        }
+        // No trials: every cell is zero; bad radii are refused.
+        let empty = SweepJob::new(&base, grid.clone()).unwrap();
+        assert!(empty.cells().iter().all(|c| c.overlap_union == 0.0 && c.number_of_cuts == 0.0));
+        assert!(SweepJob::new(&base, SweepGrid { radii_mm: vec![f64::NAN], ..grid }).is_err());
     }
 }

@@ -2,7 +2,7 @@
 // playback state and the frame loop. Views render what they are given; the worker
 // computes; this file decides.
 import { demoFiles } from '../demo/demo';
-import { DEFAULT_QUERY, type LibraryQuery, type TrialEntry } from '../model/library';
+import { DEFAULT_QUERY, queryLibrary, type LibraryQuery, type TrialEntry } from '../model/library';
 import { displayLabel, intervalAt } from '../model/phases';
 import { clampFrame, frameAtTime, nextSpeed } from '../model/timeline-math';
 import {
@@ -21,6 +21,9 @@ import { HelpOverlay } from '../view/help';
 import { LibraryView, shortName } from '../view/library-view';
 import { ErrorList, Notices } from '../view/messages';
 import { TimelineView } from '../view/timeline';
+import { ComparePage } from '../view/compare-page';
+import { EvaluatePage } from '../view/evaluate-page';
+import { SweepPage } from '../view/sweep-page';
 import { ingest, toReaderError, type Readers, type TextFile } from './ingest';
 import { actionFor, isTypingTarget, type Action } from './keymap';
 import { Pages, type PageHost } from './pages';
@@ -188,6 +191,9 @@ export class App {
         h('div', { class: 'centre' }, this.pages.bar, this.pages.root)),
       this.notices.root, this.help.root, this.generator.root, dropOverlay);
     this.pages.add({ id: 'workbench', label: 'Workbench', root: h('div', { class: 'workbench' }, this.views, this.timeline.root) });
+    this.pages.add(new ComparePage(this.host()));
+    this.pages.add(new EvaluatePage(this.host()));
+    this.pages.add(new SweepPage(this.host()));
     this.installDrop(dropOverlay);
     new ResizeObserver(() => this.sizeViews()).observe(this.views);
     document.addEventListener('keydown', (e) => this.onKey(e));
@@ -263,6 +269,9 @@ export class App {
       segParams: () => ({ ...this.segParams, offsets: [...this.segParams.offsets] }),
       setSegParams: (p) => { this.panel.setParams(p); void this.setSegParams(p); },
       notify: (message, tone = 'info') => this.notices.notify(message, { tone }),
+      filteredEntries: () => queryLibrary(this.entries, this.query),
+      seek: (f) => { this.playing = false; this.seek(f); },
+      frame: () => this.frame,
     };
   }
 

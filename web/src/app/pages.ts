@@ -41,6 +41,12 @@ export interface PageHost {
   segParams(): SegParams;
   /** Sets the panel's parameters and re-segments the open trial. */
   setSegParams(p: SegParams): void;
+  /** The entries the library's filter shows, in its order. */
+  filteredEntries(): readonly TrialEntry[];
+  /** Moves the workbench's playhead to `frame` of the open trial (clamped). */
+  seek(frame: number): void;
+  /** The workbench's playhead frame. */
+  frame(): number;
   /** A transient message at the bottom of the page. */
   notify(message: string, tone?: 'info' | 'warn'): void;
 }

@@ -2,12 +2,13 @@
 // worker and in Node tests. It turns the binding's flat arrays and `file:line: message`
 // errors into the app's types; it computes nothing itself.
 import init, {
-  AnnotationIntervals, SegmentJob, SegmentationResult, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints,
-  initSync, joint_names, parse_annotation, skeleton_parents, version,
+  AnnotationIntervals, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints,
+  initSync, joint_names, parse_annotation, score_segments_json, skeleton_parents, version,
 } from './pkg/handseg.js';
+import type { Span, SweepGridSpec, TrialMeasures } from '../model/analysis';
 import type { Interval, ReaderError, Setup, TrialSummary } from '../model/trial';
 import type { SegStage } from '../model/seg-params';
-import type { Palette, SegResult, SegScores, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
+import type { Palette, SegResult, SegScores, Skeleton, SweepCellResult, SynthPlanConfig, WristMode } from '../worker/protocol';
 
 /** Loads the WASM module in a browser (fetches the bundled `.wasm`). */
 export async function loadCore(): Promise<void> {
@@ -115,6 +116,20 @@ export class CoreTrial {
     } catch (e) {
       throw new CoreError(readerError(this.handle.name(), e));
     }
+  }
+
+  /**
+   * Segments the trial at once with `paramsJson` (any method of the core, `handseg
+   * evaluate`'s path): segments, half-open 0-based, sorted. Throws a {@link CoreError}.
+   */
+  segments(paramsJson: string): Span[] {
+    let flat: Uint32Array;
+    try {
+      flat = this.handle.segments_flat(paramsJson);
+    } catch (e) {
+      throw new CoreError(readerError(this.handle.name(), e));
+    }
+    return spans(flat);
   }
 
   /** Releases the WASM-side trial. */
@@ -268,5 +283,94 @@ export class CoreSynthPlan {
 
   free(): void {
     this.plan.free();
+  }
+}
+
+/** Spans from flat half-open pairs. */
+function spans(flat: ArrayLike<number>): Span[] {
+  const out: Span[] = [];
+  for (let k = 0; k + 1 < flat.length; k += 2) out.push({ startFrame: flat[k] ?? 0, endFrame: flat[k + 1] ?? 0 });
+  return out;
+}
+
+/** Flat `[start, end, …]` pairs of spans. */
+function flatPairs(s: readonly Span[]): Uint32Array {
+  return Uint32Array.from(s.flatMap((iv) => [iv.startFrame, iv.endFrame]));
+}
+
+interface TrialScoresJson { overlap_union: number[]; cut_localisation_frames: number[]; number_of_cuts: number; reference_number_of_cuts: number }
+
+/**
+ * The paper §6.2 measures of `segments` against a reference annotation (its `.`-labelled
+ * intervals are the segments) of a trial of `nFrames` frames, both overlap readings
+ * (`metrics::score_trial`). Throws a {@link CoreError} for intervals outside the trial.
+ */
+export function scoreSegments(reference: readonly Interval[], segments: readonly Span[], nFrames: number): TrialMeasures {
+  let text: string;
+  try {
+    text = score_segments_json(flatPairs(reference), reference.map((r) => r.label), flatPairs(segments), nFrames);
+  } catch (e) {
+    throw new CoreError(readerError('scores', e));
+  }
+  const j = JSON.parse(text) as { best_iou: TrialScoresJson; literal: TrialScoresJson };
+  return {
+    overlapUnion: j.best_iou.overlap_union, overlapUnionLiteral: j.literal.overlap_union,
+    cutLocalisationFrames: j.best_iou.cut_localisation_frames, numberOfCuts: j.best_iou.number_of_cuts,
+    referenceNumberOfCuts: j.best_iou.reference_number_of_cuts,
+  };
+}
+
+/** The parameter sweep in steps (paper §6.1, `sweep::SweepJob`). Call {@link CoreSweep.free} when done. */
+export class CoreSweep {
+  private readonly run: SweepRun;
+
+  /** A sweep of `grid` around `paramsJson`; throws a {@link CoreError} for bad parameters. */
+  constructor(paramsJson: string, grid: SweepGridSpec) {
+    try {
+      this.run = new SweepRun(paramsJson, Float64Array.from(grid.radiiMm), Uint32Array.from(grid.ignorebandsFrames), Uint8Array.from(grid.reproject.map((r) => (r ? 1 : 0))));
+    } catch (e) {
+      throw new CoreError(readerError('sweep', e));
+    }
+  }
+
+  /** Queues an annotated trial; throws a {@link CoreError} naming file, line and problem. */
+  push(name: string, text: string, reference: readonly Interval[]): void {
+    try {
+      this.run.push_trial(name, text, flatPairs(reference), reference.map((r) => r.label));
+    } catch (e) {
+      throw new CoreError(readerError(name, e));
+    }
+  }
+
+  /** Runs one trial at one radius; true when nothing is left. */
+  step(): boolean {
+    try {
+      return this.run.step();
+    } catch (e) {
+      throw new CoreError(readerError('sweep', e));
+    }
+  }
+
+  /** Units (trial × radius) done and queued. */
+  progress(): { done: number; total: number } {
+    const [done = 0, total = 0] = this.run.progress();
+    return { done, total };
+  }
+
+  get trialsDone(): number {
+    return this.run.trials_done();
+  }
+
+  /** The cells over the finished trials (reprojection, then R, then B). */
+  cells(): SweepCellResult[] {
+    const raw = JSON.parse(this.run.cells_json()) as { radius: number; ignoreband: number; reproject: boolean; overlap_union: number; cut_localisation: number; number_of_cuts: number }[];
+    return raw.map((c) => ({
+      radius: c.radius, ignoreband: c.ignoreband, reproject: c.reproject,
+      overlapUnion: c.overlap_union, cutLocalisation: c.cut_localisation, numberOfCuts: c.number_of_cuts,
+    }));
+  }
+
+  free(): void {
+    this.run.free();
   }
 }

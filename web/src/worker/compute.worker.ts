@@ -8,8 +8,9 @@
 // image and cell requests for finished segmentations are answered meanwhile and a newer
 // long request supersedes the running one. Cancel is done by the main thread: it terminates
 // this worker (a chunk cannot be interrupted) and starts a fresh one.
-import { CoreError, CoreSegmentation, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation } from '../wasm/core';
-import type { Api, Kind, Request, Response, SegResult } from './protocol';
+import { CoreError, CoreSegmentation, CoreSweep, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation, scoreSegments } from '../wasm/core';
+import { segmentsToCuts } from '../model/analysis';
+import type { Api, Kind, MethodRun, Request, Response, SegResult, TrialAnalysis } from './protocol';
 
 declare const self: DedicatedWorkerGlobalScope;
 
@@ -18,6 +19,9 @@ const ready = loadCore();
 let open: CoreTrial | null = null;
 /** The synthetic database being generated (kept between its chunks). */
 let synth: CoreSynthPlan | null = null;
+
+/** The parameter sweep started by `sweepStart` (the analysis worker's). */
+let sweep: CoreSweep | null = null;
 
 /** Finished segmentations, least recently used first (their SSSM stays here for images). */
 const cache = new Map<string, { seg: CoreSegmentation; summary: SegResult }>();
@@ -184,6 +188,66 @@ const handlers: Handlers = {
   sssmCell: ({ key, i, j }) => {
     const c = cached(key).seg.cell(i, j);
     return { result: c && { i, j, ...c }, transfer: [] };
+  },
+  // The analysis views (compare, evaluate, sweep). They post progress and yield between
+  // steps; they are cancelled by replacing the worker (client.cancel).
+  analyseTrials: async ({ id, trials, methods, paramsJson }) => {
+    const out: TrialAnalysis[] = [];
+    const total = trials.length * methods.length;
+    let done = 0;
+    for (const tr of trials) {
+      let t: CoreTrial | null = null;
+      let parseError: string | null = null;
+      try {
+        t = CoreTrial.parse(tr.name, tr.text);
+      } catch (e) {
+        parseError = e instanceof Error ? e.message : String(e);
+      }
+      const nFrames = t?.nFrames ?? 0;
+      const runs: MethodRun[] = [];
+      for (const method of methods) {
+        const t0 = performance.now();
+        const run: MethodRun = { method, segments: [], cuts: [], elapsedMs: 0, error: parseError, measures: [] };
+        if (t) {
+          try {
+            run.segments = t.segments(paramsJson[method] ?? JSON.stringify({ method }));
+            run.elapsedMs = performance.now() - t0;
+            run.cuts = segmentsToCuts(run.segments, nFrames);
+            run.measures = tr.references.map((r) => ({ reference: r.name, measures: scoreSegments(r.intervals, run.segments, nFrames) }));
+          } catch (e) {
+            if (e instanceof WebAssembly.RuntimeError) throw e;
+            run.error = e instanceof Error ? e.message : String(e);
+          }
+        }
+        runs.push(run);
+        done++;
+        self.postMessage({ id, kind: 'progress', done, total, stage: `${tr.name} · ${method}` } satisfies Response);
+        await tick();
+      }
+      t?.free();
+      out.push({ name: tr.name, nFrames, runs });
+    }
+    return { result: out, transfer: [] };
+  },
+  sweepStart: ({ paramsJson, radiiMm, ignorebandsFrames, reproject }) => {
+    sweep?.free();
+    sweep = null;
+    sweep = new CoreSweep(paramsJson, { radiiMm, ignorebandsFrames, reproject });
+    return { result: { cells: radiiMm.length * ignorebandsFrames.length * reproject.length }, transfer: [] };
+  },
+  sweepTrials: async ({ id, trials }) => {
+    const s = sweep;
+    if (!s) throw workerError('no sweep started');
+    for (const t of trials) s.push(t.name, t.text, t.reference);
+    for (;;) {
+      const finished = s.step();
+      const p = s.progress();
+      self.postMessage({ id, kind: 'progress', done: p.done, total: p.total, stage: 'sweep' } satisfies Response);
+      if (finished) break;
+      await tick();
+      if (sweep !== s) throw workerError('superseded by a newer sweep');
+    }
+    return { result: { trialsDone: s.trialsDone, cells: s.cells() }, transfer: [] };
   },
 };
 

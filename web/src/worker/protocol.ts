@@ -3,6 +3,7 @@
 // (and any number of `progress` messages before). `fatal` means the WASM instance is
 // unusable (a Rust panic or trap): the client replaces the worker.
 import type { Interval, ReaderError, TrialSummary } from '../model/trial';
+import type { Span, TrialMeasures } from '../model/analysis';
 
 /** The skeleton as the core defines it (GraspDB14 `default.xmlskel`, method.md §2). */
 export interface Skeleton {
@@ -94,6 +95,52 @@ export interface SssmImage {
 /** Colours of the SSSM image: paper Fig. 2, or colour-blind and greyscale safe. */
 export type Palette = 'paper' | 'safe';
 
+/** A named reference annotation of a trial (paper §6.2), as the analysis views compare with it. */
+export interface ReferenceSet {
+  name: string;
+  /** Half-open 0-based intervals with their labels (`.rest`, `reach-…`, …; `.`-labels are segments). */
+  intervals: Interval[];
+}
+
+/** A trial to analyse: its GraspDB14 text and its reference sets. */
+export interface AnalysisTrial {
+  name: string;
+  text: string;
+  references: ReferenceSet[];
+}
+
+/** One method on one trial: segments, cuts and the measures against each reference set. */
+export interface MethodRun {
+  method: string;
+  /** Segments (rests, grasps), half-open 0-based, sorted. */
+  segments: Span[];
+  /** Cut positions (paper §6.2). */
+  cuts: number[];
+  /** Worker time of the segmentation, ms. */
+  elapsedMs: number;
+  /** Why the method failed on this trial, or null. */
+  error: string | null;
+  /** Per reference set (same order as the request's), the paper §6.2 measures. */
+  measures: { reference: string; measures: TrialMeasures }[];
+}
+
+/** Every method on one trial. */
+export interface TrialAnalysis {
+  name: string;
+  nFrames: number;
+  runs: MethodRun[];
+}
+
+/** One cell of the sweep (`sweep::SweepCell`): means over the trials done. */
+export interface SweepCellResult {
+  radius: number;
+  ignoreband: number;
+  reproject: boolean;
+  overlapUnion: number;
+  cutLocalisation: number;
+  numberOfCuts: number;
+}
+
 /** Every request kind with its payload (`req`) and the payload of its result (`res`). */
 export interface Api {
   /** Loads the core; answers its version and skeleton. */
@@ -132,6 +179,19 @@ export interface Api {
   };
   /** One cell of a cached segmentation: stacked distance (mm) and whether it is populated. */
   sssmCell: { req: { key: string; i: number; j: number }; res: { i: number; j: number; distanceMm: number; inRadius: boolean } | null };
+  /**
+   * Segments each trial with each method (`methodParamsJson` per method) and scores every
+   * run against each reference set (both overlap readings); `progress` after every
+   * trial × method. The analysis views (compare, evaluate) use it.
+   */
+  analyseTrials: { req: { trials: AnalysisTrial[]; methods: string[]; paramsJson: Record<string, string> }; res: TrialAnalysis[] };
+  /** Starts a parameter sweep (paper §6.1) around `paramsJson`; replaces one already started. */
+  sweepStart: { req: { paramsJson: string; radiiMm: number[]; ignorebandsFrames: number[]; reproject: boolean[] }; res: { cells: number } };
+  /**
+   * Adds annotated trials to the started sweep and runs them (one trial × one radius per
+   * step, `progress` in those units); answers the cells over every trial added so far.
+   */
+  sweepTrials: { req: { trials: { name: string; text: string; reference: Interval[] }[] }; res: { trialsDone: number; cells: SweepCellResult[] } };
 }
 
 /** A request kind. */

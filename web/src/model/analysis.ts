@@ -1,0 +1,272 @@
+// Pure maths of the analysis views (issue 5 points 3–5): the methods compared, cuts and the
+// intervals between them (paper §6.2, as `metrics.rs` defines them), best-matched reference
+// colouring (paper Fig. 5), Table 2 pooling (mean ± population std, the core's order of
+// summation so the numbers equal `handseg evaluate`), Fig. 6 histograms, the sweep's colour
+// scale and the CSV text. Tested in web/src/model/analysis.test.ts.
+
+/** A half-open 0-based frame interval `[startFrame, endFrame)`. */
+export interface Span {
+  startFrame: number;
+  endFrame: number;
+}
+
+/** The methods of the core's pipeline (`pipeline::Method`), in the order the tables list them. */
+export const ANALYSIS_METHODS = ['paper', 'paper-nr', 'handseg', 'voegele', 'speed'] as const;
+/** One of {@link ANALYSIS_METHODS}. */
+export type AnalysisMethod = (typeof ANALYSIS_METHODS)[number];
+
+/** Display names (paper Table 2 wording where the paper has the method). */
+export const METHOD_LABEL: Readonly<Record<AnalysisMethod, string>> = {
+  paper: 'paper (our method)',
+  'paper-nr': 'paper (nr)',
+  handseg: 'handseg',
+  voegele: 'Vögele et al.',
+  speed: 'speed threshold',
+};
+
+/**
+ * The measures of one trial against one reference (the core's `metrics::TrialScores`,
+ * both readings of the overlap union ratio).
+ */
+export interface TrialMeasures {
+  /** Overlap union ratio (best IoU) per reference interval. */
+  overlapUnion: number[];
+  /** Overlap union ratio (literal reading: the largest overlapping interval) per reference interval. */
+  overlapUnionLiteral: number[];
+  /** Distance of each reference cut to the closest computed cut, frames. */
+  cutLocalisationFrames: number[];
+  /** Cuts of the computed segmentation. */
+  numberOfCuts: number;
+  /** Cuts of the reference. */
+  referenceNumberOfCuts: number;
+}
+
+/** Mean and population standard deviation. */
+export interface MeanStd {
+  mean: number;
+  std: number;
+}
+
+/**
+ * Cuts of segments (paper §6.2, `metrics::segments_to_cuts`): sorted, distinct boundary
+ * positions strictly inside `(0, nFrames)`; a cut at `p` lies between frames `p − 1` and `p`.
+ */
+export function segmentsToCuts(segments: readonly Span[], nFrames: number): number[] {
+  const cuts = segments.flatMap((s) => [s.startFrame, s.endFrame]).filter((p) => p > 0 && p < nFrames);
+  cuts.sort((a, b) => a - b);
+  return cuts.filter((c, i) => i === 0 || c !== cuts[i - 1]);
+}
+
+/** The intervals between consecutive cuts: the partition of `[0, nFrames)` (`metrics::cuts_to_intervals`). */
+export function cutsToIntervals(cuts: readonly number[], nFrames: number): Span[] {
+  const bounds = [0, ...cuts.filter((c) => c > 0 && c < nFrames), nFrames];
+  const out: Span[] = [];
+  for (let i = 1; i < bounds.length; i++) {
+    const a = bounds[i - 1] ?? 0, b = bounds[i] ?? 0;
+    if (b > a) out.push({ startFrame: a, endFrame: b });
+  }
+  return out;
+}
+
+/** `|a ∩ b| / |a ∪ b|` (paper §6.2); 0 without overlap. */
+export function overlapRatio(a: Span, b: Span): number {
+  const inter = Math.max(0, Math.min(a.endFrame, b.endFrame) - Math.max(a.startFrame, b.startFrame));
+  if (inter === 0) return 0;
+  return inter / (a.endFrame - a.startFrame + (b.endFrame - b.startFrame) - inter);
+}
+
+/**
+ * For each computed interval, the index of the reference interval it matches best (largest
+ * overlap union ratio; ties: the earlier one), or −1 when it overlaps none (paper Fig. 5:
+ * "segments are colour-coded according to the best matched reference segment").
+ */
+export function bestMatch(reference: readonly Span[], computed: readonly Span[]): number[] {
+  return computed.map((c) => {
+    let best = -1, bestRatio = 0;
+    reference.forEach((r, k) => {
+      const q = overlapRatio(r, c);
+      if (q > bestRatio) { best = k; bestRatio = q; }
+    });
+    return best;
+  });
+}
+
+/** Okabe–Ito colours (colour-blind safe) for reference intervals by index; cycles. */
+export const MATCH_COLOURS = ['#E69F00', '#56B4E9', '#009E73', '#F0E442', '#0072B2', '#D55E00', '#CC79A7'] as const;
+/** Colour of a computed interval that matches no reference interval. */
+export const NO_MATCH_COLOUR = '#8a8a8a';
+
+/** The colour of reference interval `k` (or of a computed interval matched to it; −1: none). */
+export function matchColour(k: number): string {
+  return k < 0 ? NO_MATCH_COLOUR : MATCH_COLOURS[k % MATCH_COLOURS.length] ?? NO_MATCH_COLOUR;
+}
+
+/** Mean and population std, summed in order (as the core's `MeanStd::of`); 0, 0 when empty. */
+export function meanStd(values: readonly number[]): MeanStd {
+  if (values.length === 0) return { mean: 0, std: 0 };
+  let sum = 0;
+  for (const v of values) sum += v;
+  const mean = sum / values.length;
+  let sq = 0;
+  for (const v of values) sq += (v - mean) * (v - mean);
+  return { mean, std: Math.sqrt(sq / values.length) };
+}
+
+/** One method's line of paper Table 2 over a set of trials (values pooled as `metrics::summarise`). */
+export interface Table2Row {
+  method: string;
+  trials: number;
+  overlapUnion: MeanStd;
+  overlapUnionLiteral: MeanStd;
+  cutLocalisation: MeanStd;
+  numberOfCuts: MeanStd;
+}
+
+/**
+ * Pools trials' measures (in the order given): overlap union over all reference intervals,
+ * cut localisation over all reference cuts, number of cuts over trials.
+ */
+export function table2Row(method: string, trials: readonly TrialMeasures[]): Table2Row {
+  return {
+    method,
+    trials: trials.length,
+    overlapUnion: meanStd(trials.flatMap((t) => t.overlapUnion)),
+    overlapUnionLiteral: meanStd(trials.flatMap((t) => t.overlapUnionLiteral)),
+    cutLocalisation: meanStd(trials.flatMap((t) => t.cutLocalisationFrames)),
+    numberOfCuts: meanStd(trials.map((t) => t.numberOfCuts)),
+  };
+}
+
+/** Counts per bin: bin `k` holds values in `[k·width, (k+1)·width)`; the last bin also takes everything above. */
+export interface Histogram {
+  /** Width of a bin (same unit as the values). */
+  width: number;
+  /** Count per bin, `bins` values. */
+  counts: number[];
+  /** Values in the last (overflow) bin that lie above its range. */
+  overflow: number;
+}
+
+/** Histogram of non-negative values into `bins` bins of `width`; negative values count in bin 0. */
+export function histogram(values: readonly number[], width: number, bins: number): Histogram {
+  const counts = new Array<number>(Math.max(1, bins)).fill(0);
+  let overflow = 0;
+  const last = counts.length - 1;
+  for (const v of values) {
+    if (!Number.isFinite(v)) continue;
+    let k = Math.floor(Math.max(0, v) / width);
+    if (k > last) { overflow++; k = last; }
+    counts[k] = (counts[k] ?? 0) + 1;
+  }
+  return { width, counts, overflow };
+}
+
+/** The colour scale of the sweep heatmaps: viridis stops (perceptually uniform, colour-blind safe). */
+const VIRIDIS: readonly [number, number, number][] = [
+  [68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37],
+];
+
+/** RGB of the scale at `t` ∈ [0, 1] (clamped; NaN gives the lowest colour). */
+export function scaleColour(t: number): [number, number, number] {
+  const x = Number.isFinite(t) ? Math.min(1, Math.max(0, t)) : 0;
+  const f = x * (VIRIDIS.length - 1);
+  const i = Math.min(VIRIDIS.length - 2, Math.floor(f));
+  const u = f - i;
+  const a = VIRIDIS[i] ?? [0, 0, 0], b = VIRIDIS[i + 1] ?? [0, 0, 0];
+  return [0, 1, 2].map((c) => Math.round((a[c] ?? 0) + ((b[c] ?? 0) - (a[c] ?? 0)) * u)) as [number, number, number];
+}
+
+/** `#rrggbb` of an RGB triple. */
+export function hex([r, g, b]: readonly [number, number, number]): string {
+  return `#${[r, g, b].map((v) => v.toString(16).padStart(2, '0')).join('')}`;
+}
+
+/** Black or white, whichever contrasts more with `rgb` (WCAG relative luminance). */
+export function textOn(rgb: readonly [number, number, number]): '#000000' | '#ffffff' {
+  const lin = rgb.map((v) => {
+    const c = v / 255;
+    return c <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4;
+  });
+  const l = 0.2126 * (lin[0] ?? 0) + 0.7152 * (lin[1] ?? 0) + 0.0722 * (lin[2] ?? 0);
+  return (l + 0.05) / 0.05 >= 1.05 / (l + 0.05) ? '#000000' : '#ffffff';
+}
+
+/**
+ * Position of `value` on the scale from `lo` to `hi`, 1 meaning best: for a measure where
+ * lower is better (cut localisation) pass `lowerIsBetter`. A flat range gives 0.5.
+ */
+export function scalePosition(value: number, lo: number, hi: number, lowerIsBetter = false): number {
+  if (!(hi > lo)) return 0.5;
+  const t = (value - lo) / (hi - lo);
+  return lowerIsBetter ? 1 - t : t;
+}
+
+/** One CSV field: quoted when it holds a comma, quote or line break (RFC 4180). */
+export function csvField(v: string | number): string {
+  const s = typeof v === 'number' ? (Number.isFinite(v) ? String(v) : '') : v;
+  return /[",\r\n]/.test(s) ? `"${s.replace(/"/g, '""')}"` : s;
+}
+
+/** CSV text from a header and rows (`\n` line ends, final newline). */
+export function csvText(header: readonly string[], rows: readonly (readonly (string | number)[])[]): string {
+  return [header, ...rows].map((r) => r.map(csvField).join(',')).join('\n') + '\n';
+}
+
+/** Header of the Table 2 CSV. */
+export const TABLE2_CSV_HEADER = [
+  'method', 'trials', 'overlap_union_mean', 'overlap_union_std', 'overlap_union_literal_mean', 'overlap_union_literal_std',
+  'cut_localisation_mean', 'cut_localisation_std', 'number_of_cuts_mean', 'number_of_cuts_std',
+] as const;
+
+/** Paper Table 2 as CSV (full precision), one row per method. */
+export function table2Csv(rows: readonly Table2Row[]): string {
+  return csvText(TABLE2_CSV_HEADER, rows.map((r) => [
+    r.method, r.trials, r.overlapUnion.mean, r.overlapUnion.std, r.overlapUnionLiteral.mean, r.overlapUnionLiteral.std,
+    r.cutLocalisation.mean, r.cutLocalisation.std, r.numberOfCuts.mean, r.numberOfCuts.std,
+  ]));
+}
+
+/** The parameters the analysis views segment with (the fields of the panel they keep). */
+export interface AnalysisParams {
+  radiusConstMm: number;
+  ignorebandFrames: number;
+  offsets: number[];
+  wrist: 'full' | 'fixed-root';
+  search: 'band' | 'kd-tree' | 'brute-force';
+}
+
+/**
+ * The core's `pipeline::Params` JSON for `method` with the panel's R, B, offsets, wrist and
+ * search; reprojection and the other open choices are left to the method's preset (so
+ * `paper-nr` is without reprojection), as `handseg evaluate --method M` runs it.
+ */
+export function methodParamsJson(method: string, p: AnalysisParams): string {
+  return JSON.stringify({
+    method, radius_const_mm: p.radiusConstMm, ignoreband_frames: p.ignorebandFrames, offsets: p.offsets, wrist: p.wrist, search: p.search,
+  });
+}
+
+/** The sweep's grid (paper Fig. 3 ranges by default). */
+export interface SweepGridSpec {
+  /** Radius constants R, mm. */
+  radiiMm: number[];
+  /** Ignorebands B, frames. */
+  ignorebandsFrames: number[];
+  /** Reprojection off and/or on, in the order of the cells. */
+  reproject: boolean[];
+}
+
+/** R 3.5…5.5 mm step 0.25 × B 2…6 frames × reprojection off, on: 90 cells (`sweep::SweepGrid::default`). */
+export const DEFAULT_SWEEP_GRID: Readonly<SweepGridSpec> = Object.freeze({
+  radiiMm: [3.5, 3.75, 4, 4.25, 4.5, 4.75, 5, 5.25, 5.5],
+  ignorebandsFrames: [2, 3, 4, 5, 6],
+  reproject: [false, true],
+});
+
+/** `from, from + step, …` up to `to` (inclusive within 1e-9), rounded to 1e-9; empty for a bad range. */
+export function range(from: number, to: number, step: number): number[] {
+  if (!(Number.isFinite(from) && Number.isFinite(to) && step > 0) || to < from) return [];
+  const n = Math.floor((to - from) / step + 1e-9);
+  if (n > 1000) return [];
+  return Array.from({ length: n + 1 }, (_, k) => Math.round((from + k * step) * 1e9) / 1e9);
+}
