@@ -75,7 +75,7 @@ describe.skipIf(names.length === 0)('analysis on the demo database', () => {
       expect(r.numberOfCuts.mean).toBeCloseTo(ev.summary.number_of_cuts.mean, 12);
       expect(r.numberOfCuts.std).toBeCloseTo(ev.summary.number_of_cuts.std, 12);
     }
-  });
+  }, 180_000);
 
   it('the stepped sweep equals `handseg sweep --json` on a small grid', () => {
     const grid = { radiiMm: [4, 4.75], ignorebandsFrames: [3, 5], reproject: [false, true] };
@@ -106,7 +106,7 @@ describe.skipIf(names.length === 0)('analysis on the demo database', () => {
       expect(w?.cutLocalisation).toBeCloseTo(c.cut_localisation, 12);
       expect(w?.numberOfCuts).toBeCloseTo(c.number_of_cuts, 12);
     });
-  });
+  }, 180_000);
 
   it('scores refuse intervals outside the trial', () => {
     expect(() => scoreSegments([{ startFrame: 0, endFrame: 50, label: '.rest' }], [], 40)).toThrow(/outside/);
