@@ -111,6 +111,15 @@ test('evaluation view: Table 2 of the demo database equals the CLI; CSV, PNG and
   const peerText = await page.textContent('table.peers tbody tr');
   assert(/claspy-default/.test(peerText) && /0\.610 ± 0\.200/.test(peerText), `peer row ${peerText}`);
   await axe(page, 'evaluate page');
+  // Only the trials the library filter shows.
+  const su01 = demoTrials.filter((n) => n.includes('-su01')).length;
+  await page.fill('input[type=search]', 'su01');
+  await page.selectOption('#evaluate-scope', 'filter');
+  await page.locator('.evaluate button.primary').click();
+  await page.waitForFunction((n) => document.querySelector('.evaluate')?.getAttribute('data-status') === 'done'
+    && document.querySelector('.evaluate')?.getAttribute('data-trials') === String(n), su01, { timeout: 120000 });
+  assert(su01 > 0 && su01 < demoTrials.length, `${su01} su01 trials`);
+  assert((await page.textContent('table.table2:not(.peers) tbody tr[data-method=handseg] td')) === String(su01), 'handseg row counts the filtered trials');
 }, { skip: NO_DEMO });
 
 test('compare page: a track per method and reference on the open trial; clicking an interval seeks', async ({ page, url }) => {

@@ -11,7 +11,7 @@ import { displayLabel } from '../model/phases';
 import type { Interval } from '../model/trial';
 import { ComputeError } from '../worker/client';
 import type { ReferenceSet, TrialAnalysis } from '../worker/protocol';
-import { AnalysisWorker, analysisTrial } from '../app/analysis-source';
+import { AnalysisWorker, analysisTrial, PAIRED_SET } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
 import { ProgressLine } from './analysis-ui';
 import { h } from './dom';
@@ -69,7 +69,7 @@ export class ComparePage implements Page {
         h('th', { scope: 'col' }, 'Track'), h('th', { scope: 'col', class: 'strip-col' }, 'Intervals between cuts'),
         h('th', { scope: 'col', class: 'num', title: 'mean over the reference intervals, best IoU reading' }, 'Overlap union'),
         h('th', { scope: 'col', class: 'num', title: 'mean over the reference intervals, the largest overlapping interval (paper’s literal wording)' }, 'Overlap (literal)'),
-        h('th', { scope: 'col', class: 'num', title: 'mean distance of the reference cuts to the closest computed cut' }, 'Cut loc. (frames)'),
+        h('th', { scope: 'col', class: 'num', title: 'mean distance of the reference cuts to the closest computed cut' }, 'Cut loc. (fr.)'),
         h('th', { scope: 'col', class: 'num', title: 'cuts found / cuts in the reference' }, 'Cuts'),
         h('th', { scope: 'col', class: 'num' }, 'Time'))),
       this.body);
@@ -206,7 +206,7 @@ export class ComparePage implements Page {
       const match = r === k ? parts.map((_, i) => i) : bestMatch(primaryParts, parts);
       const strip = this.strip(ref.name, parts, n, (i) => match[i] ?? -1, (i) => labelAt(ref.intervals, parts[i]?.startFrame ?? 0));
       const nCuts = Math.max(0, parts.length - 1);
-      rows.push(h('tr', { class: 'reference', 'data-reference': ref.name }, h('th', { scope: 'row' }, `${ref.name} (reference)`), h('td', { class: 'strip-cell' }, strip),
+      rows.push(h('tr', { class: 'reference', 'data-reference': ref.name }, h('th', { scope: 'row' }, ref.name === PAIRED_SET ? 'reference' : `${ref.name} (reference)`), h('td', { class: 'strip-cell' }, strip),
         h('td', { class: 'num muted' }, r === k ? '1.000' : '—'), h('td', { class: 'num muted' }, r === k ? '1.000' : '—'),
         h('td', { class: 'num muted' }, r === k ? '0.00' : '—'), h('td', { class: 'num' }, `${nCuts}`), h('td', {})));
     });

@@ -27,6 +27,13 @@ interface Gathered {
   perMethod: Map<AnalysisMethod, TrialMeasures[]>;
   failures: string[];
   elapsedMs: number;
+  /** The parameters used, as text. */
+  params: string;
+}
+
+/** `R 4.25 mm, B 4 frames, offsets −6,−1,0,1,6, full wrist, band` */
+function paramsText(p: { radiusConstMm: number; ignorebandFrames: number; offsets: number[]; wrist: string; search: string }): string {
+  return `R ${p.radiusConstMm} mm, B ${p.ignorebandFrames} frames, offsets ${p.offsets.join(',')}, ${p.wrist} wrist, ${p.search} search`;
 }
 
 export class EvaluatePage implements Page {
@@ -114,7 +121,7 @@ export class EvaluatePage implements Page {
     const params = this.host.segParams();
     const methods = [...ANALYSIS_METHODS];
     const paramsJson = Object.fromEntries(methods.map((m) => [m, methodParamsJson(m, params)]));
-    const g: Gathered = { trials: [], perMethod: new Map(methods.map((m) => [m, []])), failures: [], elapsedMs: 0 };
+    const g: Gathered = { trials: [], perMethod: new Map(methods.map((m) => [m, []])), failures: [], elapsedMs: 0, params: paramsText(params) };
     const total = entries.length * methods.length;
     this.setStatus('running', `Evaluating ${entries.length} trials × ${methods.length} methods…`);
     this.runButton.disabled = true;
@@ -163,7 +170,7 @@ export class EvaluatePage implements Page {
 
   private show(g: Gathered): void {
     this.rows = ANALYSIS_METHODS.map((m) => ({ ...table2Row(m, g.perMethod.get(m) ?? []) }));
-    this.caption.textContent = `${g.trials.length} annotated trials; mean ± population std (overlap union and cut localisation pooled over the reference intervals and cuts, cuts over trials).`;
+    this.caption.textContent = `${g.trials.length} annotated trials, ${g.params}; mean ± population std (overlap union and cut localisation pooled over the reference intervals and cuts, cuts over trials).`;
     this.tableBody.replaceChildren(...this.rows.map((r) => h('tr', { 'data-method': r.method },
       h('th', { scope: 'row' }, METHOD_LABEL[r.method as AnalysisMethod] ?? r.method), h('td', { class: 'num' }, String(r.trials)),
       h('td', { class: 'num' }, pm(r.overlapUnion, 3)), h('td', { class: 'num' }, pm(r.overlapUnionLiteral, 3)),

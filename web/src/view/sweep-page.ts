@@ -97,7 +97,7 @@ export class SweepPage implements Page {
     const params = this.host.segParams();
     const client = this.worker.get();
     this.runButton.disabled = true;
-    this.setStatus('running', `Sweeping ${grid.radiiMm.length} × ${grid.ignorebandsFrames.length} × 2 cells over ${entries.length} trials…`);
+    this.setStatus('running', `Sweeping ${grid.radiiMm.length} × ${grid.ignorebandsFrames.length} × 2 cells of method ${params.method} over ${entries.length} trials…`);
     this.progress.set(0, `0 of ${entries.length} trials`);
     const t0 = performance.now();
     try {
@@ -120,7 +120,7 @@ export class SweepPage implements Page {
       this.progress.hide();
       this.root.dataset.elapsedMs = String(Math.round(ms));
       this.root.dataset.trials = String(entries.length);
-      this.setStatus('done', `Swept ${this.cells.length} cells over ${entries.length} trials in ${(ms / 1000).toFixed(1)} s. Click a cell to apply its parameters.`);
+      this.setStatus('done', `Swept ${this.cells.length} cells of method ${params.method} (offsets ${params.offsets.join(',')}, ${params.wrist} wrist) over ${entries.length} trials in ${(ms / 1000).toFixed(1)} s. Click a cell to apply its parameters.`);
     } catch (e) {
       if (seq !== this.seq) return;
       this.progress.hide();
