@@ -120,6 +120,14 @@ test('evaluation view: Table 2 of the demo database equals the CLI; CSV, PNG and
     && document.querySelector('.evaluate')?.getAttribute('data-trials') === String(n), su01, { timeout: 120000 });
   assert(su01 > 0 && su01 < demoTrials.length, `${su01} su01 trials`);
   assert((await page.textContent('table.table2:not(.peers) tbody tr[data-method=handseg] td')) === String(su01), 'handseg row counts the filtered trials');
+  // Cancel while it runs: the page says so and the button works again.
+  await page.selectOption('#evaluate-scope', 'all');
+  await page.locator('.evaluate button.primary').click();
+  await page.waitForSelector('.evaluate[data-status=running]');
+  await page.locator('.evaluate .progress-line').getByRole('button', { name: 'Cancel' }).click();
+  await page.waitForSelector('.evaluate[data-status=cancelled]');
+  assert(await page.locator('.evaluate button.primary').isEnabled(), 'Evaluate enabled after Cancel');
+  assert((await state(page)).workerRestarts === 0 && (await seg(page)).cancels === 0, 'workbench worker untouched');
 }, { skip: NO_DEMO });
 
 test('compare page: a track per method and reference on the open trial; clicking an interval seeks', async ({ page, url }) => {
