@@ -4,6 +4,7 @@ import './workbench.mjs';
 import './generate.mjs';
 import './sssm.mjs';
 import './evaluate.mjs';
+import './cluster.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

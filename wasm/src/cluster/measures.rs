@@ -25,11 +25,11 @@
 //!   the sets' F1, not the F1 of the mean P and R); trials, found, correct, incorrect and
 //!   unidentified are totals.
 use super::ClusterError;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// The measures of one set (one row group of Table 3, one column there).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SetScores {
     /// Trial clusters with at least two trials.
     pub clusters: usize,

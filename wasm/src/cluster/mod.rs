@@ -7,7 +7,10 @@
 //!
 //! The work is a [`ClusterJob`], steppable so that a browser worker can post progress
 //! between chunks of segment pairs; [`cluster_set`] runs it in one go. It is pure: no
-//! threads, files or clocks.
+//! threads, files or clocks. It is also partitionable: [`ClusterJob::new_part`] takes part
+//! `k` of `n` (the segments `a` with `a mod n = k`, each against the later trials), several
+//! workers run the parts, and [`merge_parts`] forms the same clusters as one job (the edges
+//! are sorted, so the merge does not depend on the order the parts finish).
 //!
 //! Decisions on the open points (each a field of [`ClusterParams`] where a user could
 //! want another choice):
@@ -193,6 +196,33 @@ pub struct ClusterProgress {
     pub total_pairs: usize,
 }
 
+/// Which share of a set's segment pairs a [`ClusterJob`] evaluates: part `index` of
+/// `count`, the segments `a` with `a mod count = index`, each against every segment of the
+/// later trials. Interleaving balances the parts (early segments have more partners).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Partition {
+    /// This part, `0..count`.
+    pub index: usize,
+    /// Number of parts, at least 1.
+    pub count: usize,
+}
+
+impl Partition {
+    /// The whole set in one part.
+    pub const WHOLE: Partition = Partition { index: 0, count: 1 };
+}
+
+/// What one part of a set found (see [`Partition`]): merge the parts with [`merge_parts`].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ClusterPart {
+    /// The part's edges, sorted by `(a, b)`.
+    pub edges: Vec<SegmentEdge>,
+    /// Segment pairs evaluated.
+    pub pairs_compared: usize,
+    /// Cross-trial neighbour pairs of frames found.
+    pub neighbour_entries: usize,
+}
+
 /// The clustering of one set (flat, for the CLI and the browser).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ClusterResult {
@@ -238,6 +268,8 @@ pub struct ClusterJob {
     index: Option<(PointIndex, Vec<usize>)>,
     scratch: blocks::Scratch,
     block: Block,
+    /// Step between this part's segments (the partition's count).
+    stride: usize,
     next_segment: usize,
     pairs_done: usize,
     total_pairs: usize,
@@ -249,7 +281,16 @@ impl ClusterJob {
     /// Prepares the segments of `trials` for the stacking `offsets` (the feature vector of
     /// frame `i` is `[p(i + o) for o in offsets]`, indices clamped to the trial; paper §4.1).
     pub fn new(trials: &[SegmentedTrial<'_>], offsets: &[i32], params: &ClusterParams) -> Result<ClusterJob, ClusterError> {
+        ClusterJob::new_part(trials, offsets, params, Partition::WHOLE)
+    }
+
+    /// As [`new`](Self::new), for part `part` of the set's pairs only (see [`Partition`]);
+    /// finish it with [`finish_part`](Self::finish_part).
+    pub fn new_part(trials: &[SegmentedTrial<'_>], offsets: &[i32], params: &ClusterParams, part: Partition) -> Result<ClusterJob, ClusterError> {
         check_params(params)?;
+        if part.count == 0 || part.index >= part.count {
+            return Err(ClusterError(format!("part {} of {} does not exist", part.index, part.count)));
+        }
         if offsets.is_empty() {
             return Err(ClusterError("the offset list is empty".into()));
         }
@@ -296,8 +337,7 @@ impl ClusterJob {
             }
         };
         let n_segments = seg_trial.len();
-        let total_pairs = n_segments * n_segments.saturating_sub(1) / 2
-            - trials.iter().map(|t| t.segments.len() * t.segments.len().saturating_sub(1) / 2).sum::<usize>();
+        let total_pairs = (part.index..n_segments).step_by(part.count).map(|a| n_segments - trial_seg_start[seg_trial[a] + 1]).sum();
         Ok(ClusterJob {
             params: *params,
             offsets: offsets.to_vec(),
@@ -310,7 +350,8 @@ impl ClusterJob {
             index,
             scratch: blocks::Scratch::default(),
             block: Block::default(),
-            next_segment: 0,
+            stride: part.count,
+            next_segment: part.index,
             pairs_done: 0,
             total_pairs,
             neighbour_entries: 0,
@@ -339,7 +380,7 @@ impl ClusterJob {
         let target = self.pairs_done.saturating_add(max_pairs.max(1));
         while !self.is_done() && self.pairs_done < target {
             self.compare_segment(self.next_segment)?;
-            self.next_segment += 1;
+            self.next_segment += self.stride;
         }
         Ok(self.progress())
     }
@@ -410,38 +451,71 @@ impl ClusterJob {
         Ok(())
     }
 
-    /// Evaluates the remaining pairs and forms the segment and trial clusters.
-    pub fn finish(mut self) -> Result<ClusterResult, ClusterError> {
+    /// Evaluates the remaining pairs and forms the segment and trial clusters (a job made
+    /// by [`new`](Self::new); for a part, this is its share of the graph only).
+    pub fn finish(self) -> Result<ClusterResult, ClusterError> {
+        let (starts, trial_seg_start, params) = (self.seg_start_frame.clone(), self.trial_seg_start.clone(), self.params);
+        let part = self.finish_part()?;
+        Ok(assemble(&starts, trial_seg_start, &params, vec![part]))
+    }
+
+    /// Evaluates the remaining pairs of this part and returns what it found.
+    pub fn finish_part(mut self) -> Result<ClusterPart, ClusterError> {
         while !self.is_done() {
             self.step(usize::MAX)?;
         }
-        let n_segments = self.n_segments();
-        let mut uf = UnionFind::new(n_segments);
-        for e in &self.edges {
-            uf.union(e.a as usize, e.b as usize);
-        }
-        let (segment_cluster, n_segment_clusters) = uf.labels();
-        let n_trials = self.trial_seg_start.len() - 1;
-        let sequences: Vec<Vec<u32>> = (0..n_trials)
-            .map(|t| {
-                let mut segs: Vec<usize> = (self.trial_seg_start[t]..self.trial_seg_start[t + 1]).collect();
-                segs.sort_by_key(|&s| (self.seg_start_frame[s], s));
-                let ids: Vec<u32> = segs.iter().map(|&s| segment_cluster[s]).collect();
-                sequence::collapse_runs(&ids)
-            })
-            .collect();
-        let (trial_cluster, n_trial_clusters) = group_trials(&sequences, self.params.lcs_threshold, self.params.min_common_ids);
-        Ok(ClusterResult {
-            segment_cluster,
-            trial_segment_start: self.trial_seg_start,
-            n_segment_clusters,
-            sequences,
-            trial_cluster,
-            n_trial_clusters,
-            edges: self.edges,
-            pairs_compared: self.pairs_done,
-            neighbour_entries: self.neighbour_entries,
+        Ok(ClusterPart { edges: self.edges, pairs_compared: self.pairs_done, neighbour_entries: self.neighbour_entries })
+    }
+}
+
+/// Forms the clusters of a set from its parts (see [`Partition`]): the same result as one
+/// [`ClusterJob`] over the whole set when the parts are `0..n` of one `n`, in any order.
+/// `segments` are the trials' segments as given to [`ClusterJob::new_part`].
+pub fn merge_parts(segments: &[&[Interval]], params: &ClusterParams, parts: Vec<ClusterPart>) -> Result<ClusterResult, ClusterError> {
+    let mut starts = Vec::new();
+    let mut trial_seg_start = vec![0];
+    for segs in segments {
+        starts.extend(segs.iter().map(|s| s.start_frame));
+        trial_seg_start.push(starts.len());
+    }
+    if let Some(e) = parts.iter().flat_map(|p| &p.edges).find(|e| e.a.max(e.b) as usize >= starts.len()) {
+        return Err(ClusterError(format!("edge ({}, {}) is outside the set's {} segments", e.a, e.b, starts.len())));
+    }
+    Ok(assemble(&starts, trial_seg_start, params, parts))
+}
+
+/// The segment components, sequences and trial clusters from the parts' edges.
+fn assemble(seg_start_frame: &[usize], trial_seg_start: Vec<usize>, params: &ClusterParams, parts: Vec<ClusterPart>) -> ClusterResult {
+    let pairs_compared = parts.iter().map(|p| p.pairs_compared).sum();
+    let neighbour_entries = parts.iter().map(|p| p.neighbour_entries).sum();
+    let mut edges: Vec<SegmentEdge> = parts.into_iter().flat_map(|p| p.edges).collect();
+    edges.sort_by_key(|e| (e.a, e.b));
+    let n_segments = seg_start_frame.len();
+    let mut uf = UnionFind::new(n_segments);
+    for e in &edges {
+        uf.union(e.a as usize, e.b as usize);
+    }
+    let (segment_cluster, n_segment_clusters) = uf.labels();
+    let n_trials = trial_seg_start.len() - 1;
+    let sequences: Vec<Vec<u32>> = (0..n_trials)
+        .map(|t| {
+            let mut segs: Vec<usize> = (trial_seg_start[t]..trial_seg_start[t + 1]).collect();
+            segs.sort_by_key(|&s| (seg_start_frame[s], s));
+            let ids: Vec<u32> = segs.iter().map(|&s| segment_cluster[s]).collect();
+            sequence::collapse_runs(&ids)
         })
+        .collect();
+    let (trial_cluster, n_trial_clusters) = group_trials(&sequences, params.lcs_threshold, params.min_common_ids);
+    ClusterResult {
+        segment_cluster,
+        trial_segment_start: trial_seg_start,
+        n_segment_clusters,
+        sequences,
+        trial_cluster,
+        n_trial_clusters,
+        edges,
+        pairs_compared,
+        neighbour_entries,
     }
 }
 

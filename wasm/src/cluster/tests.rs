@@ -192,6 +192,39 @@ fn steps_give_the_same_result_as_one_go() {
 }
 
 #[test]
+fn parts_merged_in_any_order_equal_one_job() {
+    // The decomposition a worker pool uses: part k of n (segments a ≡ k mod n), merged.
+    let set = make_set(&[Grasp::Static { k: 0, extra: 0.0 }, Grasp::Drift { forwards: true }, Grasp::Static { k: 0, extra: 8.0 }], 5);
+    let trials: Vec<SegmentedTrial> = set.iter().map(|m| SegmentedTrial { points_mm: &m.points, segments: &m.segments }).collect();
+    let segments: Vec<&[Interval]> = set.iter().map(|m| m.segments.as_slice()).collect();
+    for criterion in [Criterion::Area, Criterion::Path] {
+        let p = params(criterion);
+        let once = cluster_set(&trials, &OFFSETS, &p).unwrap();
+        assert!(!once.edges.is_empty());
+        for n in [1, 2, 3, 7, 60] {
+            let mut parts: Vec<ClusterPart> = (0..n)
+                .map(|k| {
+                    let mut job = ClusterJob::new_part(&trials, &OFFSETS, &p, Partition { index: k, count: n }).unwrap();
+                    let total = job.progress().total_pairs;
+                    job.step(17).unwrap();
+                    let part = job.finish_part().unwrap();
+                    assert_eq!(part.pairs_compared, total);
+                    part
+                })
+                .collect();
+            assert_eq!(parts.iter().map(|q| q.pairs_compared).sum::<usize>(), once.pairs_compared, "n = {n}");
+            parts.reverse();
+            assert_eq!(merge_parts(&segments, &p, parts).unwrap(), once, "{criterion:?}, {n} parts");
+        }
+    }
+    let p = params(Criterion::Path);
+    assert!(ClusterJob::new_part(&trials, &OFFSETS, &p, Partition { index: 2, count: 2 }).is_err());
+    assert!(ClusterJob::new_part(&trials, &OFFSETS, &p, Partition { index: 0, count: 0 }).is_err());
+    let part = ClusterJob::new_part(&trials, &OFFSETS, &p, Partition::WHOLE).unwrap().finish_part().unwrap();
+    assert!(merge_parts(&segments[..2], &p, vec![part]).is_err(), "edges beyond the segments given");
+}
+
+#[test]
 fn unstacked_points_and_all_searches_agree_on_the_drift_set() {
     // Offsets [0]: the points themselves (r = 4.25·√15); and the drifting grasps, where the
     // bounding balls prune less.

@@ -24,6 +24,7 @@ import { TimelineView } from '../view/timeline';
 import { ComparePage } from '../view/compare-page';
 import { EvaluatePage } from '../view/evaluate-page';
 import { SweepPage } from '../view/sweep-page';
+import { ClusterPage } from '../view/cluster-page';
 import { ingest, toReaderError, type Readers, type TextFile } from './ingest';
 import { actionFor, isTypingTarget, type Action } from './keymap';
 import { Pages, type PageHost } from './pages';
@@ -194,6 +195,7 @@ export class App {
     this.pages.add(new ComparePage(this.host()));
     this.pages.add(new EvaluatePage(this.host()));
     this.pages.add(new SweepPage(this.host()));
+    this.pages.add(new ClusterPage(this.host()));
     this.installDrop(dropOverlay);
     new ResizeObserver(() => this.sizeViews()).observe(this.views);
     document.addEventListener('keydown', (e) => this.onKey(e));
@@ -272,6 +274,11 @@ export class App {
       filteredEntries: () => queryLibrary(this.entries, this.query),
       seek: (f) => { this.playing = false; this.seek(f); },
       frame: () => this.frame,
+      setSegmentColour: (colour) => {
+        const bound = colour && ((seg: { startFrame: number; endFrame: number }) => (this.selectedId ? colour(this.selectedId, seg) : null));
+        this.timeline.setSegmentFill(bound);
+        this.heatmap.setSquareColour(bound);
+      },
     };
   }
 

@@ -49,7 +49,15 @@ export interface PageHost {
   frame(): number;
   /** A transient message at the bottom of the page. */
   notify(message: string, tone?: 'info' | 'warn'): void;
+  /**
+   * Colours the workbench's computed segments (timeline lane, SSSM squares) by `colour`
+   * (trial id, segment) → CSS colour or null for the default; null clears it.
+   */
+  setSegmentColour(colour: SegmentColourOf | null): void;
 }
+
+/** A segment's colour on the workbench (e.g. its cluster), or null for the default. */
+export type SegmentColourOf = (trialId: string, seg: { startFrame: number; endFrame: number }) => string | null;
 
 /** The tab bar and the page container. */
 export class Pages {

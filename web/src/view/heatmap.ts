@@ -67,6 +67,7 @@ export class HeatmapView {
   private palette: Palette = 'paper';
   private frame = 0;
   private ghost: number | null = null;
+  private squareColour: ((seg: { startFrame: number; endFrame: number }) => string | null) | null = null;
   private hover: { i: number; j: number } | null = null;
   private raf = 0;
   private imageTimer = 0;
@@ -131,6 +132,12 @@ export class HeatmapView {
   setPlayhead(frame: number): void {
     if (frame === this.frame) return;
     this.frame = frame;
+    this.schedule();
+  }
+
+  /** Outlines each segment square in `colour(seg)` (e.g. its cluster), null: the palette's. */
+  setSquareColour(colour: ((seg: { startFrame: number; endFrame: number }) => string | null) | null): void {
+    this.squareColour = colour;
     this.schedule();
   }
 
@@ -285,8 +292,9 @@ export class HeatmapView {
       ctx.lineWidth = 4;
       ctx.strokeStyle = 'rgba(0,0,0,0.6)';
       ctx.strokeRect(x, y, w, w);
-      ctx.lineWidth = 2;
-      ctx.strokeStyle = o.square;
+      const own = this.squareColour?.(s) ?? null;
+      ctx.lineWidth = own ? 3 : 2;
+      ctx.strokeStyle = own ?? o.square;
       ctx.strokeRect(x, y, w, w);
       if (w > 22) {
         const label = String(k + 1);

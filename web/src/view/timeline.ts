@@ -45,6 +45,9 @@ export interface TimelineSegments {
   stale: boolean;
 }
 
+/** A computed segment's own fill (e.g. its cluster colour), or null for the default. */
+export type SegmentFill = (seg: { startFrame: number; endFrame: number }) => string | null;
+
 /** Fill colours of computed segments, alternating (slate: apart from every phase colour). */
 export const SEGMENT_FILL = ['#34495e', '#5f7287'] as const;
 
@@ -59,6 +62,7 @@ export class TimelineView {
   private trial: TimelineTrial | null = null;
   private segs: TimelineSegments | null = null;
   private segMessage = '';
+  private segFill: SegmentFill | null = null;
   private readonly segLabel: HTMLElement;
   private pendingFrame = -1;
   private raf = 0;
@@ -141,6 +145,12 @@ export class TimelineView {
     this.segs = segs;
     this.segMessage = message;
     this.segLabel.textContent = segs ? segs.method : 'segments';
+    this.draw();
+  }
+
+  /** Fills the computed segments by `fill` (null: the default alternating slate). */
+  setSegmentFill(fill: SegmentFill | null): void {
+    this.segFill = fill;
     this.draw();
   }
 
@@ -248,7 +258,7 @@ export class TimelineView {
     if (s.stale) ctx.globalAlpha = 0.45;
     s.segments.forEach((iv, k) => {
       const x0 = xOfFrameEdge(iv.startFrame, w, nFrames), x1 = xOfFrameEdge(iv.endFrame, w, nFrames);
-      ctx.fillStyle = SEGMENT_FILL[k % 2] ?? '#34495e';
+      ctx.fillStyle = this.segFill?.(iv) ?? SEGMENT_FILL[k % 2] ?? '#34495e';
       ctx.fillRect(x0, y, Math.max(1, x1 - x0 - 1), hgt);
       if (x1 - x0 > 16) {
         ctx.fillStyle = '#ffffff';

@@ -2,22 +2,26 @@
 // worker and in Node tests. It turns the binding's flat arrays and `file:line: message`
 // errors into the app's types; it computes nothing itself.
 import init, {
-  AnnotationIntervals, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints,
-  initSync, joint_names, parse_annotation, score_segments_json, skeleton_parents, version,
+  AnnotationIntervals, ClusterPartJob, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints,
+  cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, initSync, joint_names, parse_annotation, score_segments_json, skeleton_parents, version,
 } from './pkg/handseg.js';
 import type { Span, SweepGridSpec, TrialMeasures } from '../model/analysis';
 import type { Interval, ReaderError, Setup, TrialSummary } from '../model/trial';
 import type { SegStage } from '../model/seg-params';
 import type { Palette, SegResult, SegScores, Skeleton, SweepCellResult, SynthPlanConfig, WristMode } from '../worker/protocol';
+import type { ClusterSummary, FlatSet, MergeRequest, PartResult, SegmentSource, SetClustering, SetScores } from '../worker/cluster-protocol';
+
+/** The instance's linear memory (for the benchmark's memory figures). */
+let memory: WebAssembly.Memory | null = null;
 
 /** Loads the WASM module in a browser (fetches the bundled `.wasm`). */
 export async function loadCore(): Promise<void> {
-  await init();
+  memory = (await init()).memory;
 }
 
 /** Loads the WASM module from its bytes (Node tests). */
 export function loadCoreSync(wasmBytes: BufferSource): void {
-  initSync({ module: wasmBytes });
+  memory = initSync({ module: wasmBytes }).memory;
 }
 
 /** The crate version. */
@@ -130,6 +134,24 @@ export class CoreTrial {
       throw new CoreError(readerError(this.handle.name(), e));
     }
     return spans(flat);
+  }
+
+  /**
+   * The clustering input of this trial (issue 6): feature points and segments, computed with
+   * `paramsJson` (`pipeline::Params`) or the attached annotation's `.` segments.
+   */
+  clusterInput(paramsJson: string, source: SegmentSource): { pointsMm: Float64Array; segments: Uint32Array } {
+    let input;
+    try {
+      input = this.handle.cluster_input(paramsJson, source);
+    } catch (e) {
+      throw new CoreError(readerError(this.handle.name(), e));
+    }
+    try {
+      return { pointsMm: input.points_mm(), segments: input.segments() };
+    } finally {
+      input.free();
+    }
   }
 
   /** Releases the WASM-side trial. */
@@ -373,4 +395,87 @@ export class CoreSweep {
   free(): void {
     this.run.free();
   }
+}
+/** A core error from a clustering call (no file: the message names set, trial or parameter). */
+function clusterError(e: unknown): CoreError {
+  return new CoreError({ file: 'clustering', line: null, message: e instanceof Error ? e.message : String(e) });
+}
+
+/** One part of a set's segment pairs (paper §5.1, `cluster::Partition`), evaluated in steps. */
+export class CoreClusterPart {
+  private readonly job: ClusterPartJob;
+
+  constructor(set: FlatSet, offsets: readonly number[], paramsJson: string, part: number, parts: number) {
+    try {
+      this.job = new ClusterPartJob(set.pointsMm, set.frames, set.segments, set.segmentCounts, Int32Array.from(offsets), paramsJson, part, parts);
+    } catch (e) {
+      throw clusterError(e);
+    }
+  }
+
+  /** Evaluates at least `maxPairs` more pairs; true when done. */
+  step(maxPairs: number): boolean {
+    return this.job.step(Math.max(1, Math.min(0xffffffff, Math.floor(maxPairs))));
+  }
+
+  /** Pairs done and in this part. */
+  progress(): { done: number; total: number } {
+    return { done: this.job.done(), total: this.job.total() };
+  }
+
+  /** The part's edges (the job is used up). */
+  finish(): PartResult {
+    const r = this.job.finish();
+    try {
+      return { edgePairs: r.edge_pairs(), edgeAreas: r.edge_areas(), edgePaths: r.edge_paths(), pairsCompared: r.pairs_compared(), neighbourEntries: r.neighbour_entries() };
+    } finally {
+      r.free();
+    }
+  }
+
+  /** Drops an unfinished part. */
+  free(): void {
+    this.job.free();
+  }
+}
+
+/** Concatenates typed arrays of one kind. */
+function concat<T extends Uint32Array | Float64Array>(parts: readonly T[], make: (n: number) => T): T {
+  const out = make(parts.reduce((n, p) => n + p.length, 0));
+  let at = 0;
+  for (const p of parts) {
+    out.set(p, at);
+    at += p.length;
+  }
+  return out;
+}
+
+/** The clusters and Table 3 measures of one set from all its parts (api.rs `cluster_merge`). */
+export function clusterMerge(req: MergeRequest): SetClustering {
+  try {
+    const json = cluster_merge(req.segments, req.segmentCounts, req.paramsJson,
+      concat(req.parts.map((p) => p.edgePairs), (n) => new Uint32Array(n)),
+      concat(req.parts.map((p) => p.edgeAreas), (n) => new Float64Array(n)),
+      concat(req.parts.map((p) => p.edgePaths), (n) => new Float64Array(n)),
+      req.parts.reduce((n, p) => n + p.pairsCompared, 0), req.parts.reduce((n, p) => n + p.neighbourEntries, 0), req.classes);
+    return JSON.parse(json) as SetClustering;
+  } catch (e) {
+    throw clusterError(e);
+  }
+}
+
+/** Table 3's mean/total column of the sets' scores. */
+export function clusterSummary(scores: readonly SetScores[]): ClusterSummary {
+  try {
+    return JSON.parse(cluster_summary(JSON.stringify(scores))) as ClusterSummary;
+  } catch (e) {
+    throw clusterError(e);
+  }
+}
+
+/** Heap of the core (live and peak since the last reset, bytes) and its linear memory size. */
+export function coreHeap(reset: boolean): { live: number; peak: number; memoryBytes: number } {
+  const [live = 0, peak = 0] = heap_bytes();
+  if (reset) heap_reset_peak();
+  return { live, peak, memoryBytes: memory?.buffer.byteLength ?? 0 };
 }

@@ -1,0 +1,93 @@
+// End-to-end: the clustering page (issue 6) clusters the demo database on the worker pool,
+// shows the Fig. 7 matrix and Table 3's measures, a cell lists its trials, one opens in the
+// workbench by keyboard alone, and the timeline's segments lane shows the cluster colours.
+import { existsSync, readdirSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { assert, test } from './harness.mjs';
+import { openApp, state } from './fixtures.mjs';
+
+const DEMO_DIR = resolve('data', 'demo');
+const demoTrials = existsSync(DEMO_DIR) ? readdirSync(DEMO_DIR).filter((n) => n.endsWith('.txt') && !/_annot-?\.txt$/.test(n)) : [];
+/** The page starts on the controlled-transport trials (the paper's). */
+const controlled = demoTrials.filter((n) => /_ex03-/.test(n));
+/** web/src/model/cluster-view.ts SEGMENT_CLUSTER_COLOURS. */
+const CLUSTER_COLOURS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#6a3d9a', '#8c510a', '#117733', '#882255', '#332288', '#44546a', '#b15928', '#1f6f8b'];
+
+async function axeCheck(page, where) {
+  if (!(await page.evaluate(() => 'axe' in window))) await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
+  const res = await page.evaluate(async () => {
+    const r = await window.axe.run(document, { resultTypes: ['violations'] });
+    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
+      .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+  });
+  assert(res.length === 0, `${where}:\n      ${res.join('\n      ')}`);
+}
+
+test('clustering page: the demo database clusters on the pool; matrix, measures, a cell opens a trial, cluster colours on the timeline',
+  async ({ page, url }) => {
+    await openApp(page, url, { demo: true });
+    await page.waitForFunction((n) => window.__handseg.state().trials === n, demoTrials.length);
+    await page.getByRole('tab', { name: 'Clustering' }).click();
+    const chosen = await page.locator('.cluster-chosen').textContent();
+    assert(new RegExp(`^${controlled.length} trials in 2 sets`).test(chosen ?? ''), `chosen: ${chosen}`);
+    await axeCheck(page, 'clustering page before a run');
+
+    // Cancel stops a run; a second run completes.
+    await page.getByRole('button', { name: 'Cluster', exact: true }).click();
+    await page.getByRole('button', { name: 'Cancel' }).click();
+    await page.waitForFunction(() => /^cancelled|clustered in/.test(document.querySelector('.cluster-status')?.textContent ?? ''));
+    await page.getByRole('button', { name: 'Cluster', exact: true }).click();
+    await page.waitForFunction(() => /clustered in/.test(document.querySelector('.cluster-status')?.textContent ?? ''), null, { timeout: 180_000 });
+    const status = await page.locator('.cluster-status').textContent();
+    assert(new RegExp(`^${controlled.length} trials in 2 sets clustered in [\\d.]+ s on \\d+ workers?`).test(status ?? ''), `status: ${status}`);
+
+    // The matrix and the measures.
+    const cells = page.locator('table.cluster-matrix button.cell');
+    assert(await cells.count() > 0, 'the matrix has cells');
+    const measures = await page.locator('table.cluster-measures tbody tr').allInnerTexts();
+    assert(measures.length === 13 && measures.some((r) => /^F1\s/.test(r)), `measures rows ${measures.length}`);
+    const trialsRow = measures.find((r) => /^# trials/.test(r)) ?? '';
+    assert(trialsRow.trim().endsWith(String(controlled.length)), `# trials row: ${trialsRow}`);
+    const bg = await cells.first().evaluate((b) => getComputedStyle(b).backgroundColor);
+    assert(/^rgb/.test(bg) && bg !== 'rgba(0, 0, 0, 0)', `cell colour ${bg}`);
+    await axeCheck(page, 'clustering page with results');
+
+    // Keyboard only: Tab to the first matrix cell, Enter lists its trials, Enter opens the first.
+    await page.getByRole('tab', { name: 'Clustering' }).focus();
+    let reached = false;
+    for (let k = 0; k < 120 && !reached; k++) {
+      await page.keyboard.press('Tab');
+      reached = await page.evaluate(() => document.activeElement?.matches('table.cluster-matrix button.cell') ?? false);
+    }
+    assert(reached, 'a matrix cell is reachable by Tab');
+    const label = await page.evaluate(() => document.activeElement?.getAttribute('aria-label'));
+    const m = /^(\d+)\/\d+ trials of /.exec(label ?? '');
+    assert(m, `cell label ${label}`);
+    await page.keyboard.press('Enter');
+    const listed = page.locator('.cluster-cell button.open-trial');
+    await listed.first().waitFor();
+    assert(await listed.count() === Number(m[1]), `the cell lists ${await listed.count()} trials, its label says ${m[1]}`);
+    const name = await listed.first().textContent();
+    assert(await page.evaluate(() => document.activeElement?.classList.contains('open-trial')), 'focus moves to the list');
+    await page.keyboard.press('Enter');
+    await page.waitForFunction((id) => window.__handseg.state().selectedId === id && window.__handseg.state().nFrames > 0, name);
+    assert(await page.getByRole('tab', { name: 'Workbench' }).getAttribute('aria-selected') === 'true', 'the workbench is shown');
+    const s = await state(page);
+    assert(s.selectedId === name, `opened ${s.selectedId}`);
+
+    // The segments lane shows cluster colours once the segmentation is drawn.
+    const colours = CLUSTER_COLOURS.map((c) => [1, 3, 5].map((i) => parseInt(c.slice(i, i + 2), 16)));
+    await page.waitForFunction((palette) => {
+      const c = document.querySelector('.track-canvas');
+      const ctx = c?.getContext('2d');
+      if (!c || !ctx) return false;
+      const dpr = c.height / 74;
+      const y = Math.round((18 + 30 + 2 + 8) * dpr);
+      const row = ctx.getImageData(0, y, c.width, 1).data;
+      for (let x = 0; x < c.width; x++) {
+        const [r, g, b] = [row[4 * x], row[4 * x + 1], row[4 * x + 2]];
+        if (palette.some(([pr, pg, pb]) => Math.abs(pr - r) + Math.abs(pg - g) + Math.abs(pb - b) < 6)) return true;
+      }
+      return false;
+    }, colours, { timeout: 60_000 });
+  });

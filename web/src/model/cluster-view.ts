@@ -1,0 +1,219 @@
+// Pure logic of the clustering page (issue 6): which trials form which sets (paper §6.3:
+// one set per person), the Fig. 7 matrix as the page draws it (colour by agreement), the
+// trials of a cell, and the colour of each segment's cluster on the workbench.
+// Tested in web/src/model/cluster-view.test.ts.
+import type { ClassClusterMatrix, SetClustering } from '../worker/cluster-protocol';
+import { queryLibrary, type TrialEntry } from './library';
+import type { Setup } from './trial';
+
+/** What a trial's class is (paper §6.3: objects). */
+export type ClassKey = 'object' | 'grasp';
+
+/** Which trials to cluster and how to group them into sets. */
+export interface TrialChoice {
+  /** The library's text filter (the same matching as the library list). */
+  text: string;
+  setup: Setup | 'all';
+  /** Only this person (null: all). */
+  subject: number | null;
+  /** Only this object (null: all). */
+  object: number | null;
+  /** Per person and object only the trials of the smallest grasp id (the paper's excerpt, `--excerpt`). */
+  excerpt: boolean;
+  /** One set per person (the paper's) or all chosen trials as one set. */
+  grouping: 'person' | 'one';
+  classKey: ClassKey;
+}
+
+export const DEFAULT_CHOICE: Readonly<TrialChoice> = Object.freeze({
+  text: '', setup: 'controlled', subject: null, object: null, excerpt: false, grouping: 'person', classKey: 'object',
+});
+
+/** A set as chosen: trial ids (sorted by name, as the command line reads a directory) and classes. */
+export interface ChosenSet {
+  key: string;
+  label: string;
+  ids: string[];
+  classes: number[];
+}
+
+/** The class of an entry, or null when its name carries none. */
+export function classOf(e: TrialEntry, key: ClassKey): number | null {
+  return key === 'object' ? e.summary.meta.objectId : e.summary.meta.graspId;
+}
+
+/**
+ * The sets of `choice` over the library, as `handseg cluster` forms them: trials without a
+ * person or a class are left out (counted in `left`), sets are by person (ascending), each
+ * set's trials sorted by name.
+ */
+export function chooseSets(entries: readonly TrialEntry[], c: TrialChoice): { sets: ChosenSet[]; left: number } {
+  const listed = queryLibrary(entries, { text: c.text, setup: c.setup, sort: 'name', descending: false });
+  let left = 0;
+  let picked = listed.filter((e) => {
+    const m = e.summary.meta;
+    if (c.subject !== null && m.subject !== c.subject) return false;
+    if (c.object !== null && m.objectId !== c.object) return false;
+    if (m.subject === null || classOf(e, c.classKey) === null) {
+      left++;
+      return false;
+    }
+    return true;
+  });
+  if (c.excerpt) {
+    const first = new Map<string, number>();
+    for (const e of picked) {
+      const k = `${e.summary.meta.subject}/${e.summary.meta.objectId}`;
+      const g = e.summary.meta.graspId ?? -1;
+      first.set(k, Math.min(first.get(k) ?? Infinity, g));
+    }
+    picked = picked.filter((e) => first.get(`${e.summary.meta.subject}/${e.summary.meta.objectId}`) === (e.summary.meta.graspId ?? -1));
+  }
+  picked.sort((a, b) => (a.id < b.id ? -1 : a.id > b.id ? 1 : 0));
+  const bySubject = new Map<number, TrialEntry[]>();
+  for (const e of picked) {
+    const s = c.grouping === 'person' ? e.summary.meta.subject ?? 0 : 0;
+    bySubject.set(s, [...(bySubject.get(s) ?? []), e]);
+  }
+  const sets = [...bySubject.entries()].sort(([a], [b]) => a - b).map(([s, list]) => ({
+    key: c.grouping === 'person' ? `su${String(s).padStart(2, '0')}` : 'all',
+    label: c.grouping === 'person' ? `set ${String(s).padStart(2, '0')}` : 'all trials',
+    ids: list.map((e) => e.id),
+    classes: list.map((e) => classOf(e, c.classKey) ?? 0),
+  }));
+  return { sets, left };
+}
+
+/**
+ * Agreement of a cell (Fig. 7's colouring): the share of the class in the cluster times the
+ * share of the cluster in the class, n² / (class trials · cluster trials). 1: the cluster is
+ * exactly the class; small: a class split over clusters, or a cluster mixing classes.
+ */
+export function agreement(n: number, classTrials: number, clusterTrials: number): number {
+  return n > 0 && classTrials > 0 && clusterTrials > 0 ? (n * n) / (classTrials * clusterTrials) : 0;
+}
+
+/** Fig. 7's colour of an agreement in [0, 1]: red (0) over yellow (0.5) to green (1), light enough for dark text. */
+export function agreementColour(a: number): string {
+  const t = Math.max(0, Math.min(1, a));
+  return `hsl(${Math.round(120 * t)}, 75%, 72%)`;
+}
+
+/** Colour of the unidentified column's cells. */
+export const ALONE_COLOUR = '#d5d9de';
+
+/** One cell of the drawn matrix. */
+export interface MatrixCell {
+  /** Trials of the row's class in the column. */
+  count: number;
+  /** Trials of the row's class (Fig. 7's right-hand number). */
+  classTrials: number;
+  /** Agreement (0 for empty and unidentified cells). */
+  agreement: number;
+  /** Background colour, or null for an empty cell. */
+  colour: string | null;
+}
+
+/** The matrix as drawn: columns are the clusters of ≥ 2 trials, then one "unidentified" column. */
+export interface MatrixView {
+  classes: number[];
+  /** Per column: the trial-cluster ids it holds (one, or every singleton for the last). */
+  columns: { clusters: number[]; majority: number | null; trials: number; alone: boolean }[];
+  /** Row-major `classes × columns`. */
+  cells: MatrixCell[];
+}
+
+/** The drawn matrix of a set (see {@link MatrixView}). */
+export function matrixView(m: ClassClusterMatrix): MatrixView {
+  const nc = m.clusters.length;
+  const grouped: number[] = [];
+  const alone: number[] = [];
+  m.clusters.forEach((_, k) => ((m.cluster_trials[k] ?? 0) >= 2 ? grouped : alone).push(k));
+  const columns: MatrixView['columns'] = grouped.map((k) => ({
+    clusters: [m.clusters[k] ?? 0], majority: m.majority[k] ?? null, trials: m.cluster_trials[k] ?? 0, alone: false,
+  }));
+  if (alone.length) columns.push({ clusters: alone.map((k) => m.clusters[k] ?? 0), majority: null, trials: alone.length, alone: true });
+  const cells: MatrixCell[] = [];
+  m.classes.forEach((_, r) => {
+    const classTrials = m.class_trials[r] ?? 0;
+    for (const k of grouped) {
+      const count = m.counts[r * nc + k] ?? 0;
+      const a = agreement(count, classTrials, m.cluster_trials[k] ?? 0);
+      cells.push({ count, classTrials, agreement: a, colour: count > 0 ? agreementColour(a) : null });
+    }
+    if (alone.length) {
+      const count = alone.reduce((n, k) => n + (m.counts[r * nc + k] ?? 0), 0);
+      cells.push({ count, classTrials, agreement: 0, colour: count > 0 ? ALONE_COLOUR : null });
+    }
+  });
+  return { classes: m.classes, columns, cells };
+}
+
+/** Indices (in set order) of the trials of class `cls` in any of the trial clusters `clusters`. */
+export function cellTrials(r: SetClustering, classes: readonly number[], cls: number, clusters: readonly number[]): number[] {
+  const want = new Set(clusters);
+  const out: number[] = [];
+  r.trial_cluster.forEach((k, t) => {
+    if (classes[t] === cls && want.has(k)) out.push(t);
+  });
+  return out;
+}
+
+/** Colours of segment clusters (Okabe–Ito and Tol's muted, dark enough for white labels). */
+export const SEGMENT_CLUSTER_COLOURS = [
+  '#0072B2', '#D55E00', '#009E73', '#CC79A7', '#6a3d9a', '#8c510a', '#117733', '#882255', '#332288', '#44546a', '#b15928', '#1f6f8b',
+] as const;
+
+/** Colour of segments alone in their cluster (similar to no other segment). */
+export const LONE_SEGMENT_COLOUR = '#7b838c';
+
+/** The colour of segment cluster `id` holding `size` segments. */
+export function segmentClusterColour(id: number, size: number): string {
+  if (size < 2) return LONE_SEGMENT_COLOUR;
+  return SEGMENT_CLUSTER_COLOURS[id % SEGMENT_CLUSTER_COLOURS.length] ?? LONE_SEGMENT_COLOUR;
+}
+
+/** A trial's clustered segments with their cluster colour. */
+export interface ColouredSegments {
+  /** Half-open 0-based. */
+  segments: { startFrame: number; endFrame: number; cluster: number; colour: string }[];
+}
+
+/** Per trial name, its segments coloured by their cluster (every set of a run). */
+export function segmentColouring(sets: readonly { names: readonly string[]; segments: readonly Uint32Array[]; result: SetClustering }[]): Map<string, ColouredSegments> {
+  const out = new Map<string, ColouredSegments>();
+  for (const s of sets) {
+    const size = new Map<number, number>();
+    for (const k of s.result.segment_cluster) size.set(k, (size.get(k) ?? 0) + 1);
+    s.names.forEach((name, t) => {
+      const flat = s.segments[t] ?? new Uint32Array();
+      const base = s.result.trial_segment_start[t] ?? 0;
+      const segments = [];
+      for (let k = 0; 2 * k + 1 < flat.length; k++) {
+        const cluster = s.result.segment_cluster[base + k] ?? -1;
+        segments.push({ startFrame: flat[2 * k] ?? 0, endFrame: flat[2 * k + 1] ?? 0, cluster, colour: segmentClusterColour(cluster, size.get(cluster) ?? 0) });
+      }
+      out.set(name, { segments });
+    });
+  }
+  return out;
+}
+
+/**
+ * The clustered segment that a shown segment is (the clustering may have used other
+ * segmentation parameters than the workbench shows): the one with the largest overlap
+ * union ratio, if it is at least one half; else null.
+ */
+export function matchSegment<T extends { startFrame: number; endFrame: number }>(clustered: readonly T[], seg: { startFrame: number; endFrame: number }): T | null {
+  let best: T | null = null, bestIou = 0.5;
+  for (const c of clustered) {
+    const inter = Math.min(c.endFrame, seg.endFrame) - Math.max(c.startFrame, seg.startFrame);
+    if (inter <= 0) continue;
+    const iou = inter / (Math.max(c.endFrame, seg.endFrame) - Math.min(c.startFrame, seg.startFrame));
+    if (iou >= bestIou) {
+      best = c;
+      bestIou = iou;
+    }
+  }
+  return best;
+}

@@ -1,0 +1,50 @@
+/// <reference lib="webworker" />
+// A clustering pool worker (issue 6): its own WASM core, answering the requests of
+// cluster-protocol.ts one at a time. Cancel terminates it (the pool starts fresh ones).
+import { CoreError, loadCore } from '../wasm/core';
+import { heap, merge, prepare, runPart, summary } from './cluster-exec';
+import type { ClusterRequest, ClusterResponse, PartResult } from './cluster-protocol';
+
+declare const self: DedicatedWorkerGlobalScope;
+
+const ready = loadCore();
+
+/** Resolves on the next turn of the event loop. */
+const tick = () => new Promise<void>((resolve) => setTimeout(resolve, 0));
+
+function transferOf(r: PartResult): Transferable[] {
+  return [r.edgePairs.buffer, r.edgeAreas.buffer, r.edgePaths.buffer];
+}
+
+self.onmessage = async (ev: MessageEvent<ClusterRequest>) => {
+  const req = ev.data;
+  try {
+    await ready;
+    let result: unknown;
+    let transfer: Transferable[] = [];
+    switch (req.kind) {
+      case 'prepare': {
+        const out = prepare(req);
+        result = out;
+        transfer = out.flatMap((t) => [t.pointsMm.buffer, t.segments.buffer]);
+        break;
+      }
+      case 'part': {
+        const out = await runPart(req, async (done, total) => {
+          self.postMessage({ id: req.id, kind: 'progress', done, total } satisfies ClusterResponse);
+          await tick();
+        });
+        result = out;
+        transfer = transferOf(out);
+        break;
+      }
+      case 'merge': result = merge(req); break;
+      case 'summary': result = summary(req); break;
+      case 'heap': result = heap(req); break;
+    }
+    self.postMessage({ id: req.id, kind: 'result', result } as ClusterResponse, transfer);
+  } catch (e) {
+    const error = e instanceof CoreError ? e.error : { file: 'clustering worker', line: null, message: e instanceof Error ? e.message : String(e) };
+    self.postMessage({ id: req.id, kind: 'error', error } satisfies ClusterResponse);
+  }
+};
