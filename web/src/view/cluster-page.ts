@@ -61,6 +61,8 @@ export class ClusterPage implements Page {
   private run: ClusterRun | null = null;
   private colours: Map<string, ColouredSegments> | null = null;
   private running = false;
+  /** Cancel was pressed during this run (also while the trials were still being read). */
+  private cancelled = false;
 
   constructor(private readonly host: PageHost) {
     const field = (label: string, control: HTMLElement, title = '') =>
@@ -87,7 +89,10 @@ export class ClusterPage implements Page {
     }
     this.runButton = h('button', { type: 'submit', class: 'primary' }, 'Cluster');
     this.cancelButton = h('button', { type: 'button', disabled: true }, 'Cancel');
-    this.cancelButton.addEventListener('click', () => this.pool.cancel());
+    this.cancelButton.addEventListener('click', () => {
+      this.cancelled = true;
+      this.pool.cancel();
+    });
     this.progress = h('progress', { max: 1, value: 0, 'aria-label': 'Clustering progress' });
     this.status = h('p', { class: 'cluster-status', role: 'status' }, 'Choose trials and press Cluster.');
     const form = h('form', { class: 'cluster-form', 'aria-label': 'Clustering' },
@@ -183,6 +188,7 @@ export class ClusterPage implements Page {
     const { sets } = chooseSets(this.host.entries(), choice);
     const workers = Math.max(1, Math.min(16, Math.floor(Number(this.workers.value)) || defaultWorkers()));
     this.running = true;
+    this.cancelled = false;
     this.runButton.disabled = true;
     this.cancelButton.disabled = false;
     this.progress.value = 0;
@@ -197,6 +203,7 @@ export class ClusterPage implements Page {
         }
         specSets.push({ key: s.key, label: s.label, trials, classes: s.classes });
       }
+      if (this.cancelled) throw new ClusterError({ file: 'clustering', line: null, message: 'cancelled' }, true);
       const seg = this.host.segParams();
       const run = await this.pool.run({
         sets: specSets, segParamsJson: coreParamsJson(seg), offsets: seg.offsets,
