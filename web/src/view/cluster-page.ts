@@ -10,6 +10,7 @@ import {
 } from '../model/cluster-view';
 import { coreParamsJson } from '../model/seg-params';
 import type { Setup } from '../model/trial';
+import type { TrialEntry } from '../model/library';
 import type { ClusterSummary, SegmentSource, SetScores } from '../worker/cluster-protocol';
 import { ClusterError, ClusterPool, defaultWorkers, type ClusterRun, type ClusterRunSet } from '../worker/cluster-pool';
 import type { Page, PageHost } from '../app/pages';
@@ -42,6 +43,7 @@ export class ClusterPage implements Page {
   private readonly subject: HTMLSelectElement;
   private readonly object: HTMLSelectElement;
   private readonly excerpt: HTMLInputElement;
+  private readonly listed: HTMLInputElement;
   private readonly grouping: HTMLSelectElement;
   private readonly criterion: HTMLSelectElement;
   private readonly classKey: HTMLSelectElement;
@@ -74,6 +76,7 @@ export class ClusterPage implements Page {
     this.subject = select('subject', [['', 'all people']]);
     this.object = select('object', [['', 'all objects']]);
     this.excerpt = h('input', { type: 'checkbox', name: 'excerpt' });
+    this.listed = h('input', { type: 'checkbox', name: 'listed' });
     this.grouping = select('grouping', [['person', 'one set per person (paper)'], ['one', 'one set of all chosen']]);
     this.criterion = select('criterion', [['path', 'path coverage'], ['area', 'segment area coverage']]);
     this.classKey = select('class', [['object', 'object (paper)'], ['grasp', 'grasp']]);
@@ -83,7 +86,7 @@ export class ClusterPage implements Page {
       this.numbers.set(n.key, h('input', { type: 'number', name: n.key, min: n.min, max: n.max, step: n.int ? 1 : 'any', value: n.value, inputmode: 'decimal' }));
     }
     this.chosenLine = h('p', { class: 'cluster-chosen', 'aria-live': 'polite' });
-    for (const el of [this.text, this.setup, this.subject, this.object, this.excerpt, this.grouping, this.classKey]) {
+    for (const el of [this.text, this.setup, this.subject, this.object, this.excerpt, this.listed, this.grouping, this.classKey]) {
       el.addEventListener('input', () => this.updateChosen());
       el.addEventListener('change', () => this.updateChosen());
     }
@@ -100,6 +103,7 @@ export class ClusterPage implements Page {
         field('Filter', this.text, 'the library’s text filter: every word must occur'), field('Set-up', this.setup),
         field('Person', this.subject), field('Object', this.object),
         h('label', { class: 'field check', title: 'per person and object only the trials of the smallest grasp id (the paper’s excerpt)' }, this.excerpt, h('span', {}, 'one grasp per object')),
+        h('label', { class: 'field check', title: 'only the trials the library list shows (its filter)' }, this.listed, h('span', {}, 'library filter')),
         field('Sets', this.grouping), this.chosenLine),
       h('fieldset', {}, h('legend', {}, 'Similarity'),
         field('Criterion', this.criterion), field('Class', this.classKey), field('Segments', this.source),
@@ -144,6 +148,11 @@ export class ClusterPage implements Page {
     this.updateChosen();
   }
 
+  /** The library, or what its list shows when *library filter* is on. */
+  private poolEntries(): readonly TrialEntry[] {
+    return this.listed.checked ? this.host.filteredEntries() : this.host.entries();
+  }
+
   private choice(): TrialChoice {
     const num = (v: string) => (v === '' ? null : Number(v));
     return {
@@ -154,7 +163,7 @@ export class ClusterPage implements Page {
   }
 
   private updateChosen(): void {
-    const { sets, left } = chooseSets(this.host.entries(), this.choice());
+    const { sets, left } = chooseSets(this.poolEntries(), this.choice());
     const n = sets.reduce((k, s) => k + s.ids.length, 0);
     this.chosenLine.textContent = `${n} trials in ${sets.length} set${sets.length === 1 ? '' : 's'}` +
       (left ? ` (${left} without a person or class left out)` : '');
@@ -185,7 +194,7 @@ export class ClusterPage implements Page {
       return;
     }
     const choice = this.choice();
-    const { sets } = chooseSets(this.host.entries(), choice);
+    const { sets } = chooseSets(this.poolEntries(), choice);
     const workers = Math.max(1, Math.min(16, Math.floor(Number(this.workers.value)) || defaultWorkers()));
     this.running = true;
     this.cancelled = false;
