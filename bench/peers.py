@@ -2,11 +2,12 @@
 """The Python peers of the side-by-side comparison (issue 7; ../shared/reference/peers.md §5).
 
 Reads the features handseg exports (`handseg features --json [--stacked]`: one JSON object
-per trial per line, `values` = frame-major rows, mm) and the reference lines
-(`handseg predict --reference`: only their cut counts are used, for the configurations
-that are told the number of segments), runs one peer configuration per process, and
-writes predictions in the shared JSON-lines format that `handseg score` reads (see
-bench/README.md and wasm/src/scoreboard.rs):
+per trial per line, `values` = frame-major rows, mm; `--features` the 15-D points,
+`--features75` the 75-D stacked vectors) and the reference lines (`handseg predict
+--reference`: only their cut counts are used, for the configurations that are told the
+number of segments), runs the given peer configurations one after the other in this one
+process (`--config`, repeatable), and writes predictions in the shared JSON-lines format
+that `handseg score` reads (see bench/README.md and wasm/src/scoreboard.rs):
 
   {"set": ..., "trial": ..., "method": ..., "frames": n, "cuts": [...],
    "first_call_s": ..., "warm_s": ..., "peak_heap_bytes": ...}
@@ -27,9 +28,12 @@ Configurations (`--config`):
 Every ClaSP run has n_jobs=1; the process runs single-threaded (NUMBA_NUM_THREADS=1 and the
 BLAS thread variables are set to 1 before numpy/numba load).
 
-Timing: per trial the first call (in this fresh process: the first trial's includes numba
-loading its compiled code, or compiling it on a cold cache) and the median of --repeat warm
-calls. Memory: tracemalloc's peak (Python and numpy allocations) in one extra call on the
+Timing: per trial the first call and the median of --repeat warm calls. With --prewarm
+each configuration is first called once, untimed, on the first trial, so that numba's
+compilation (claspy's `_profile` is `cache=False`: it compiles in every new process,
+1-3 minutes on a loaded 2-core machine) is paid once per process and not charged to
+whichever configuration happens to run first; without it the first trial's first call
+includes the process's compilation (bench/run.mjs times one such cold process). Memory: tracemalloc's peak (Python and numpy allocations) in one extra call on the
 first --memory-trials trials; numba-internal allocations are not seen.
 """
 import os
@@ -111,47 +115,62 @@ def runner_for(config):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--config", required=True)
-    ap.add_argument("--features", required=True, help="handseg features --json output (15-D, or 75-D for the -75d configs)")
+    ap.add_argument("--config", required=True, action="append", help="repeatable; run in the order given")
+    ap.add_argument("--features", required=True, help="handseg features --json output (15-D)")
+    ap.add_argument("--features75", help="handseg features --json --stacked output (75-D, for the -75d configs)")
     ap.add_argument("--references", required=True, help="handseg predict --reference output")
     ap.add_argument("--set", default="")
     ap.add_argument("--repeat", type=int, default=1, help="warm calls per trial (median)")
     ap.add_argument("--memory-trials", type=int, default=10)
+    ap.add_argument("--prewarm", action="store_true", help="one untimed call per configuration first")
     ap.add_argument("--out", required=True)
     a = ap.parse_args()
-    dim, run = runner_for(a.config)
+    runners = [(config, *runner_for(config)) for config in a.config]
+    features = {15: list(read_jsonl(a.features))}
+    if any(dim == 75 for _, dim, _ in runners):
+        if not a.features75:
+            raise SystemExit("peers.py: a -75d configuration needs --features75")
+        features[75] = list(read_jsonl(a.features75))
     ref = {r["trial"]: r for r in read_jsonl(a.references)}
     with open(a.out, "w", encoding="utf-8") as out:
-        for k, feat in enumerate(read_jsonl(a.features)):
-            if feat["dim"] != dim:
-                raise SystemExit(f"peers.py: {a.config} needs {dim}-D features, {a.features} has {feat['dim']}-D")
-            trial = feat["trial"]
-            x = np.asarray(feat["values"], dtype=np.float64)
-            n = x.shape[0]
-            n_cuts = len(ref[trial]["cuts"]) if trial in ref else 4
-            line = {"set": a.set, "trial": trial, "method": a.config, "frames": n}
-            try:
-                t0 = time.perf_counter()
-                cuts = run(x, n_cuts)
-                line["first_call_s"] = seconds(time.perf_counter() - t0)
-                warm = []
-                for _ in range(max(a.repeat, 0)):
+        for config, dim, run in runners:
+            t_config = time.perf_counter()
+            if a.prewarm and features[dim]:
+                try:
+                    feat = features[dim][0]
+                    run(np.asarray(feat["values"], dtype=np.float64), len(ref[feat["trial"]]["cuts"]) if feat["trial"] in ref else 4)
+                except Exception:
+                    pass  # the timed call below reports the error
+            for k, feat in enumerate(features[dim]):
+                if feat["dim"] != dim:
+                    raise SystemExit(f"peers.py: {config} needs {dim}-D features, got {feat['dim']}-D")
+                trial = feat["trial"]
+                x = np.asarray(feat["values"], dtype=np.float64)
+                n = x.shape[0]
+                n_cuts = len(ref[trial]["cuts"]) if trial in ref else 4
+                line = {"set": a.set, "trial": trial, "method": config, "frames": n}
+                try:
                     t0 = time.perf_counter()
-                    run(x, n_cuts)
-                    warm.append(time.perf_counter() - t0)
-                if warm:
-                    line["warm_s"] = seconds(float(np.median(warm)))
-                if k < a.memory_trials:
-                    tracemalloc.start()
-                    run(x, n_cuts)
-                    line["peak_heap_bytes"] = tracemalloc.get_traced_memory()[1]
-                    tracemalloc.stop()
-                line["cuts"] = sorted(set(c for c in cuts if 0 < c < n))
-            except Exception as e:  # a peer failing on a trial is a result, not a crash
-                line["error"] = f"{type(e).__name__}: {e}"
-            out.write(json.dumps(line) + "\n")
-            out.flush()
-
+                    cuts = run(x, n_cuts)
+                    line["first_call_s"] = seconds(time.perf_counter() - t0)
+                    warm = []
+                    for _ in range(max(a.repeat, 0)):
+                        t0 = time.perf_counter()
+                        run(x, n_cuts)
+                        warm.append(time.perf_counter() - t0)
+                    if warm:
+                        line["warm_s"] = seconds(float(np.median(warm)))
+                    if k < a.memory_trials:
+                        tracemalloc.start()
+                        run(x, n_cuts)
+                        line["peak_heap_bytes"] = tracemalloc.get_traced_memory()[1]
+                        tracemalloc.stop()
+                    line["cuts"] = sorted(set(c for c in cuts if 0 < c < n))
+                except Exception as e:  # a peer failing on a trial is a result, not a crash
+                    line["error"] = f"{type(e).__name__}: {e}"
+                out.write(json.dumps(line) + "\n")
+                out.flush()
+            print(f"  {config} on {a.set or 'all'}: {time.perf_counter() - t_config:.1f} s", file=sys.stderr, flush=True)
 
 if __name__ == "__main__":
     sys.exit(main())

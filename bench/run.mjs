@@ -5,6 +5,7 @@
 //   npm run bench:peers                 the full run; writes bench/results/
 //   npm run bench:peers:smoke           a few trials, no tuning, nothing written to results
 //   node bench/run.mjs --out DIR        results elsewhere
+//   node bench/run.mjs --all            every generated trial instead of every 4th (slow)
 //
 // Steps (bench/README.md): build handseg (release) → create bench/.venv from the pinned
 // bench/requirements.txt (once) → generate the synthetic trials into a temp dir with fixed
@@ -30,9 +31,12 @@ const opt = (name, fallback) => {
 const smoke = argv.includes('--smoke');
 const outDir = opt('--out', smoke ? null : join(bench, 'results'));
 const keep = argv.includes('--keep');
+const all = argv.includes('--all');
 
 /** The data (stated in the README and in the meta line). */
-const SYNTH = { subjects: 2, setup: 'both', seed: 7 };
+/** The synthetic set: every 4th trial of the sorted 400 (100: 38 uncontrolled, 62 controlled,
+ * both people) keeps a full run near 10 minutes on 2 shared cores; `--all` takes all 400. */
+const SYNTH = { subjects: 2, setup: 'both', seed: 7, every: all ? 1 : 4 };
 const TUNING = { subjects: 1, setup: 'both', seed: 1001, every: 10 };
 const REAL_DIR = join(root, '..', 'shared', 'data', 'graspdb14');
 const REAL = ['01_11_ex03-rad-004-grasp-su04.txt'];
@@ -100,7 +104,9 @@ const realFiles = REAL.map((f) => join(REAL_DIR, f)).filter(existsSync);
 if (realFiles.length) sets.push({ name: 'real', files: realFiles });
 else log(`the real annotated trial is absent (${REAL_DIR}): the real set is skipped`);
 let synthFiles = generate('synthetic', smoke ? { subjects: 1, setup: 'controlled', seed: SYNTH.seed } : SYNTH);
+const synthGenerated = synthFiles.length;
 if (smoke) synthFiles = synthFiles.slice(0, 3);
+else synthFiles = synthFiles.filter((_, k) => k % SYNTH.every === 0);
 sets.push({ name: 'synthetic', files: synthFiles });
 log(`data: ${sets.map((s) => `${s.name} ${s.files.length} trials`).join(', ')} (temp dir ${tmp})`);
 
@@ -126,13 +132,16 @@ function features(set) {
   writeFileSync(f75, sh(handseg, ['features', '--json', '--stacked', ...set.files]));
   return { 15: f15, 75: f75 };
 }
-function peer(config, set, refFile, feats, { repeat: rep = repeat, memory = '10' } = {}) {
-  const dim = /-75d$/.test(config) ? 75 : 15;
-  const out = join(tmp, `${set.name}.${config}.jsonl`);
+/** The peers: one Python process per set runs every configuration in turn, each first called
+ * once untimed (numba compiles claspy in every new process: paid once, not by whichever
+ * configuration comes first; the cold process is timed once, below). */
+function peers(configs, set, refFile, feats, { repeat: rep = repeat, memory = '10', cold = false } = {}) {
+  const out = join(tmp, `${set.name}.peers.jsonl`);
   const t = Date.now();
-  sh(py, [join(bench, 'peers.py'), '--config', config, '--features', feats[dim], '--references', refFile, '--set', set.name,
-    '--repeat', rep, '--memory-trials', memory, '--out', out], { stdio: ['ignore', 'inherit', 'inherit'] });
-  log(`  ${config} on ${set.name}: ${((Date.now() - t) / 1000).toFixed(1)} s`);
+  sh(py, [join(bench, 'peers.py'), ...configs.flatMap((c) => ['--config', c]), '--features', feats[15], '--features75', feats[75],
+    '--references', refFile, '--set', set.name, '--repeat', rep, '--memory-trials', memory, '--out', out, ...(cold ? [] : ['--prewarm'])],
+    { stdio: ['ignore', 'inherit', 'inherit'] });
+  log(`  ${configs.length} peer configuration(s) on ${set.name}: ${((Date.now() - t) / 1000).toFixed(1)} s`);
   return readFileSync(out, 'utf8');
 }
 
@@ -144,7 +153,7 @@ function peer(config, set, refFile, feats, { repeat: rep = repeat, memory = '10'
     const refFile = reference(set);
     const feats = features(set);
     const t = Date.now();
-    peer('clasp-euclid-K-w10', set, refFile, feats, { repeat: '0', memory: '0' });
+    peers(['clasp-euclid-K-w10'], set, refFile, feats, { repeat: '0', memory: '0', cold: true });
     writeFileSync(warm, String((Date.now() - t) / 1000));
   }
   jitWarmupS = Number(readFileSync(warm, 'utf8'));
@@ -161,8 +170,8 @@ if (!smoke) {
   const refFile = reference(set);
   const feats = features(set);
   const text = [readFileSync(refFile, 'utf8')];
-  for (const d of [15, 75]) for (const b of BETAS) text.push(peer(`kcpd-pen${b}-${d}d`, set, refFile, feats, { repeat: '0', memory: '0' }));
-  for (const w of WINDOWS) text.push(peer(`clasp-euclid-K-w${w}`, set, refFile, feats, { repeat: '0', memory: '0' }));
+  const grid = [...[15, 75].flatMap((d) => BETAS.map((b) => `kcpd-pen${b}-${d}d`)), ...WINDOWS.map((w) => `clasp-euclid-K-w${w}`)];
+  text.push(peers(grid, set, refFile, feats, { repeat: '0', memory: '0' }));
   const file = join(tmp, 'tuning.jsonl');
   writeFileSync(file, text.join(''));
   const scoreFile = join(tmp, 'tuning.scores.json');
@@ -185,7 +194,7 @@ for (const set of sets) {
   const { refFile, text } = predictOurs(set);
   lines.push(text);
   const feats = features(set);
-  for (const config of PEERS) lines.push(peer(config, set, refFile, feats));
+  lines.push(peers(PEERS, set, refFile, feats));
 }
 
 // --- meta, score, write ------------------------------------------------------------------
@@ -201,10 +210,10 @@ const meta = {
   data: {
     real: realFiles.length ? `${REAL.join(', ')} (../shared/data/graspdb14, annotated by the database authors)` : 'absent',
     synthetic: smoke ? `smoke: first 3 trials of handseg generate --subjects 1 --setup controlled --seed ${SYNTH.seed}`
-      : `handseg generate --subjects ${SYNTH.subjects} --setup ${SYNTH.setup} --seed ${SYNTH.seed} (all ${synthFiles.length} trials, annotated by the generator)`,
+      : `handseg generate --subjects ${SYNTH.subjects} --setup ${SYNTH.setup} --seed ${SYNTH.seed} (${SYNTH.every === 1 ? 'all' : `every ${SYNTH.every}th of the sorted`} ${synthGenerated} trials: ${synthFiles.length}, annotated by the generator)`,
   },
   features: '15-D points (thumb tip + 4 DIP joints - wrist, mm, paper §4.1) from handseg features; 75-D = stacked [-6,-1,0,1,6] with clamped borders',
-  timing: 'single-threaded; from the 15-D points (parsing and forward kinematics excluded); first call = first call in a fresh process per method and set; warm = median of the repeats',
+  timing: 'single-threaded; from the 15-D points (parsing and forward kinematics excluded); first call = the first call of the method on the trial (ours: one fresh process per method and set; peers: one process per set, every configuration called once untimed first, so the compilation of numba is not in it: see clasp_cold_process_s); warm = median of the repeats',
   memory: 'handseg: peak heap of the first call (counting allocator); Python: tracemalloc peak of one call on the first 10 trials (numba-internal allocations not seen)',
   clasp_cold_process_s: jitWarmupS,
   tuning,
