@@ -353,9 +353,17 @@ mod xmlskel {
     }
 
     pub(super) fn parse(file: &str, text: &str) -> Result<HandModel, ParseError> {
+        // (offset, line there) of the last query: joints are met in order, so counting
+        // from there keeps line numbers O(n) in total (issue 9: 3000 joints took 0.2 s).
+        let mark = std::cell::Cell::new((0usize, 1usize));
         let line_at = |offset: usize| {
-            text.get(..offset)
-                .map_or(1, |t| t.matches('\n').count() + 1)
+            let (mut from, mut line) = mark.get();
+            if offset < from {
+                (from, line) = (0, 1);
+            }
+            line += text.get(from..offset).map_or(0, |t| t.matches('\n').count());
+            mark.set((offset, line));
+            line
         };
         let err = |offset: usize, msg: String| ParseError {
             file: file.to_string(),

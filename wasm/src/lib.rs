@@ -19,6 +19,7 @@ pub mod bench;
 pub mod cluster;
 pub mod annotation_io;
 pub mod features;
+pub mod fuzz;
 pub mod glove;
 pub mod graspdb14;
 pub mod hand_model;

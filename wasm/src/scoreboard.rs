@@ -49,6 +49,14 @@ pub const FORMAT: &str = "handseg-peer-scores/1";
 /// The method name of reference lines.
 pub const REFERENCE: &str = "reference";
 
+/// Largest `frames` of a line (about 190 days at 60 Hz): sums of interval lengths stay
+/// far from overflow (issue 9 fuzzing found `frames` near `usize::MAX` overflowing).
+pub const MAX_FRAMES: usize = 1_000_000_000;
+
+/// Most cuts on one line: the measures compare every reference cut with every predicted
+/// one, so this bounds the time of a line (issue 9).
+pub const MAX_CUTS: usize = 10_000;
+
 /// One prediction (or reference) line of the shared format (module docs).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PredictionLine {
@@ -339,6 +347,9 @@ fn summarise(method: &str, failed: usize, trials: Vec<TrialScore>) -> MethodSumm
 
 fn check_cuts(line: &PredictionLine, at: usize) -> Result<(), ScoreError> {
     let fail = |message: String| ScoreError { line: at, message };
+    if line.cuts.len() > MAX_CUTS {
+        return Err(fail(format!("{} / {}: {} cuts; the limit is {MAX_CUTS}", line.method, line.trial, line.cuts.len())));
+    }
     if let Some(w) = line.cuts.windows(2).find(|w| w[0] >= w[1]) {
         return Err(fail(format!("{} / {}: cuts are not strictly ascending ({} then {})", line.method, line.trial, w[0], w[1])));
     }
@@ -370,7 +381,10 @@ pub fn score_jsonl(text: &str) -> Result<Scores, ScoreError> {
         }
         let line: PredictionLine =
             serde_json::from_value(value).map_err(|e| ScoreError { line: at, message: format!("not a prediction line: {e}") })?;
-        if line.error.is_none() {
+        if line.frames > MAX_FRAMES {
+            return Err(ScoreError { line: at, message: format!("{} / {}: {} frames; the limit is {MAX_FRAMES}", line.method, line.trial, line.frames) });
+        }
+        if line.error.is_none() || line.method == REFERENCE {
             check_cuts(&line, at)?;
         }
         if line.method == REFERENCE {

@@ -28,6 +28,9 @@ mod annotation_cli;
 #[path = "handseg/peers_cli.rs"]
 mod peers_cli;
 
+#[path = "handseg/fuzz_cli.rs"]
+mod fuzz_cli;
+
 /// The system allocator, counting live and peak heap bytes for `handseg bench`.
 struct CountingAlloc;
 
@@ -71,12 +74,14 @@ fn usage() -> String {
          clustering:\n{}\n\
          annotations and the parameter sweep:\n{}\n\
          baselines and peers (bench/):\n{}\n\
-         data gloves and online segmentation:\n{}",
+         data gloves and online segmentation:\n{}\n\
+         robustness:\n{}",
         segment_cli::OPTIONS_HELP,
         cluster_cli::HELP,
         annotation_cli::HELP,
         peers_cli::HELP,
-        glove_cli::HELP
+        glove_cli::HELP,
+        fuzz_cli::HELP
     )
 }
 
@@ -163,6 +168,7 @@ fn main() -> ExitCode {
             glove_cli::bench_online_cmd(rest, &|| (LIVE.load(Ordering::Relaxed), PEAK.load(Ordering::Relaxed))).map(|()| ExitCode::SUCCESS)
         }
         Some("sweep") => annotation_cli::sweep(rest).map(|()| ExitCode::SUCCESS),
+        Some("fuzz") => fuzz_cli::fuzz(rest),
         Some("convert-annotation") => annotation_cli::convert_annotation(rest).map(|()| ExitCode::SUCCESS),
         Some(other) => Err(format!("unknown command '{other}'\n{}", usage())),
     };
