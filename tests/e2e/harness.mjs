@@ -57,7 +57,9 @@ export async function runAll({ dist = 'dist' } = {}) {
   let passed = 0, failed = 0, skipped = 0;
   for (const t of tests) {
     if (t.skip) { skipped++; console.log(`  - ${t.name} (skipped: ${t.skip})`); continue; }
-    const context = await browser.newContext({ acceptDownloads: true });
+    // bypassCSP: tests inject axe-core with addScriptTag (an inline script); the build's
+    // CSP itself is tested in strict contexts of their own (security.mjs, strictPage).
+    const context = await browser.newContext({ acceptDownloads: true, bypassCSP: true });
     const page = await context.newPage();
     const errors = [];
     const logs = [];
@@ -84,6 +86,23 @@ export async function runAll({ dist = 'dist' } = {}) {
   close();
   console.log(`${passed} passed, ${failed} failed, ${skipped} skipped`);
   process.exit(failed ? 1 : 0);
+}
+
+/**
+ * A page in a context that enforces the build's Content-Security-Policy (the default test
+ * contexts bypass it), with its console errors, page errors and CSP violations collected.
+ */
+export async function strictPage(browser) {
+  const context = await browser.newContext({ acceptDownloads: true });
+  const page = await context.newPage();
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  await page.addInitScript(() => {
+    window.__csp = [];
+    document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
+  });
+  return { page, context, errors, close: () => context.close() };
 }
 
 /** Throws with `message` unless `cond`. */

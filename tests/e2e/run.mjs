@@ -5,6 +5,9 @@ import './generate.mjs';
 import './sssm.mjs';
 import './evaluate.mjs';
 import './cluster.mjs';
+import './security.mjs';
+import './robustness.mjs';
+import './accessibility.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

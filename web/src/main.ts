@@ -22,6 +22,13 @@ async function main(): Promise<void> {
 
 main().catch((e: unknown) => {
   const root = document.getElementById('app');
-  if (root) root.textContent = `handseg could not start: ${e instanceof Error ? e.message : String(e)}`;
+  if (root) {
+    const p = document.createElement('p');
+    p.className = 'fatal';
+    p.setAttribute('role', 'alert');
+    p.textContent = `handseg could not start: ${e instanceof Error ? e.message : String(e)}`;
+    root.replaceChildren(p);
+  }
+  document.body.dataset.ready = 'failed';
   console.error(e);
 });

@@ -1,6 +1,8 @@
 // The workbench: wires the library store, the compute worker and the views, owns the
 // playback state and the frame loop. Views render what they are given; the worker
 // computes; this file decides.
+import { LibraryChannel } from '../store/backup';
+import { libraryFileControls } from './library-file';
 import { demoFiles } from '../demo/demo';
 import { DEFAULT_QUERY, queryLibrary, type LibraryQuery, type TrialEntry } from '../model/library';
 import { displayLabel, intervalAt } from '../model/phases';
@@ -120,6 +122,8 @@ export class App {
   readonly pages = new Pages();
   private readonly libraryListeners: (() => void)[] = [];
   private readonly selectListeners: ((id: string | null) => void)[] = [];
+  /** Change notices to and from the app's other open tabs (issue 9). */
+  private readonly channel = new LibraryChannel();
 
   constructor(private readonly root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
     this.library = new LibraryView({
@@ -186,7 +190,8 @@ export class App {
     this.views = h('div', { class: 'views' }, this.viewport, this.heatmap.root);
     this.root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
-        h('div', { class: 'actions' }, addButton, this.fileInput, demoButton, generateButton, helpButton), this.status),
+        h('div', { class: 'actions' }, addButton, this.fileInput, demoButton, generateButton,
+          ...libraryFileControls({ store, channel: this.channel, notify: (t, o) => this.notices.notify(t, o), refresh: () => this.refresh() }), helpButton), this.status),
       h('main', { class: 'layout' },
         h('aside', { class: 'side' }, this.library.root, this.panel.root, this.errors.root),
         h('div', { class: 'centre' }, this.pages.bar, this.pages.root)),
@@ -205,6 +210,7 @@ export class App {
   /** Loads the core, the library and (on first start) the demo; then runs the frame loop. */
   async start(): Promise<void> {
     this.client.onRestart = (message) => void this.onWorkerRestart(message);
+    this.channel.onChange = () => void this.onOtherTab();
     const saved = await this.store.setting<SegParams>('segParams');
     if (saved && typeof saved === 'object' && Array.isArray(saved.offsets)) {
       this.segParams = { ...DEFAULT_PARAMS, ...saved };
@@ -306,6 +312,7 @@ export class App {
       this.status.textContent = `reading ${done} of ${total}…`;
     });
     this.errors.add(result.errors);
+    if (result.stored.length) this.channel.changed(['trials', 'sources']);
     await this.refresh();
     const n = result.stored.length, a = result.annotated.length, bad = result.errors.length;
     this.status.textContent = `added ${n} trial${n === 1 ? '' : 's'}${a ? `, ${a} annotation${a === 1 ? '' : 's'}` : ''}${bad ? `, ${bad} not read` : ''}`;
@@ -368,6 +375,7 @@ export class App {
 
   private async remove(id: string): Promise<void> {
     const removed = await this.store.delete(id);
+    this.channel.changed(['trials', 'sources']);
     if (this.selectedId === id) this.close();
     await this.refresh();
     if (removed) {
@@ -419,6 +427,13 @@ export class App {
     } catch (e) {
       this.errors.add([toReaderError(opened.name, e)]);
     }
+  }
+
+  /** Another tab changed the library: re-read the list; reopen the open trial if it changed or went. */
+  private async onOtherTab(): Promise<void> {
+    await this.refresh();
+    if (this.selectedId && !this.entries.some((e) => e.id === this.selectedId)) this.close();
+    this.notices.notify('The library was changed in another tab; this tab shows the new state.', { ms: 6000 });
   }
 
   private async onWorkerRestart(message: string): Promise<void> {

@@ -4,6 +4,7 @@
 import { planBatch, type TrialEntry } from '../model/library';
 import type { Interval, ReaderError, TrialSummary } from '../model/trial';
 import type { TrialSource } from '../store/db';
+import { storageError } from '../store/backup';
 
 /** A file's name and text. */
 export interface TextFile {
@@ -112,8 +113,13 @@ export async function ingest(files: readonly TextFile[], store: IngestStore, rea
   }
 
   for (const [id, t] of parsed) {
-    await store.put(t.entry, t.source);
-    result.stored.push(id);
+    try {
+      await store.put(t.entry, t.source);
+      result.stored.push(id);
+    } catch (e) {
+      // One transaction per trial: a full disk (or any refused write) stores none of it.
+      result.errors.push({ file: id, line: null, message: storageError(e, 'this trial').message });
+    }
   }
   result.annotated = [...annotatedNow];
   return result;

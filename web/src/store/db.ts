@@ -3,6 +3,8 @@
 // opened). Both are written in one transaction, so they never disagree.
 import { openDB, type DBSchema, type IDBPDatabase } from 'idb';
 import type { TrialEntry } from '../model/library';
+import { unwrap } from 'idb';
+import { writeAll } from './backup';
 
 /** The raw texts of a trial and of its annotation, exactly as the files held them. */
 export interface TrialSource {
@@ -48,7 +50,7 @@ export class LibraryStore {
   /** Adds or replaces a trial with its texts. */
   async put(entry: TrialEntry, source: TrialSource): Promise<void> {
     const tx = this.db.transaction(['trials', 'sources'], 'readwrite');
-    await Promise.all([tx.objectStore('trials').put(entry), tx.objectStore('sources').put(source), tx.done]);
+    await writeAll(tx, `trial ${entry.id}`, [() => tx.objectStore('trials').put(entry), () => tx.objectStore('sources').put(source)]);
   }
 
   /** Removes trial `id`; resolves with what was removed (for undo), or null. */
@@ -67,6 +69,11 @@ export class LibraryStore {
   /** Stores a small setting. */
   async setSetting(key: string, value: unknown): Promise<void> {
     await this.db.put('settings', value, key);
+  }
+
+  /** The raw connection, for operations over every store (backup, restore: store/backup.ts). */
+  get connection(): IDBDatabase {
+    return unwrap(this.db);
   }
 
   /** Closes the connection. */

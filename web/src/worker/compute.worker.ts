@@ -14,7 +14,12 @@ import type { Api, Kind, MethodRun, Request, Response, SegResult, TrialAnalysis 
 
 declare const self: DedicatedWorkerGlobalScope;
 
-const ready = loadCore();
+/** The core, loaded once; a failed load (blocked or missing .wasm) fails every request with words a user can act on. */
+const ready = loadCore().catch((e: unknown) => {
+  throw workerError(`the WASM core (handseg_bg.wasm) could not be loaded: ${e instanceof Error ? e.message : String(e)}. `
+    + 'Reload the page; if this persists, the build is incomplete or a proxy, extension or security policy blocks .wasm files.');
+});
+ready.catch(() => {}); // reported through the requests, not as an unhandled rejection
 /** The trial the main thread is viewing (kept for later requests on it). */
 let open: CoreTrial | null = null;
 /** The synthetic database being generated (kept between its chunks). */

@@ -1,0 +1,50 @@
+// End-to-end tests of issue 9 points 2 and 3: a long generated recording loads, plays,
+// shows its SSSM and segments while the page stays responsive; two tabs of the app keep
+// each other's library up to date.
+import { assert, test } from './harness.mjs';
+import { graspTrialText, openApp, row, trialText } from './fixtures.mjs';
+
+const file = (name, text) => ({ name, mimeType: 'text/plain', buffer: Buffer.from(text) });
+/** 10 minutes at 60 Hz (the 30-minute figures are in `npm run bench:long`; this stays well under a minute). */
+const LONG_FRAMES = 36000;
+
+test('a 10-minute recording loads, plays, draws its SSSM and segments with the page responsive', async ({ page, url }) => {
+  await openApp(page, url);
+  const t0 = Date.now();
+  await page.setInputFiles('input[type=file]', [file('20_ex01-rad-001-grasp-su09.txt', graspTrialText(LONG_FRAMES))]);
+  await page.waitForFunction((n) => window.__handseg.state().nFrames === n, LONG_FRAMES, { timeout: 60000 });
+  const loadedMs = Date.now() - t0;
+  // While the worker segments, the page answers at once (heavy work is off the page thread).
+  let worstMs = 0;
+  for (let k = 0; k < 10; k++) {
+    const s = Date.now();
+    await page.evaluate(() => window.__handseg.state().frame);
+    worstMs = Math.max(worstMs, Date.now() - s);
+    await page.waitForTimeout(100);
+  }
+  await page.waitForFunction(() => window.__handseg.seg().segments.length > 0 && window.__handseg.seg().imagesDrawn > 0, null, { timeout: 60000 });
+  const segmentedMs = Date.now() - t0;
+  assert(worstMs < 1000, `page answered within ${worstMs} ms during segmentation`);
+  // The O(n²) populated count is not run on a trial this long: the panel says so.
+  await page.waitForFunction(() => /not counted \(over 12,000 frames\)/.test(document.body.textContent ?? ''), null, { timeout: 10000 });
+  // Playback advances.
+  await page.locator('body').click({ position: { x: 5, y: 200 } }).catch(() => {});
+  await page.evaluate((f) => window.__handseg.seek(f), LONG_FRAMES / 2);
+  await page.keyboard.press('Space');
+  await page.waitForFunction((f) => window.__handseg.state().frame > f + 10, LONG_FRAMES / 2, { timeout: 10000 });
+  await page.keyboard.press('Space');
+  console.log(`    ${LONG_FRAMES} frames: listed and opened in ${loadedMs} ms, segmented and drawn after ${segmentedMs} ms, page worst ${worstMs} ms`);
+});
+
+test('two tabs: a trial added in one appears in the other, a deletion disappears', async ({ page, context, url }) => {
+  await openApp(page, url);
+  const other = await context.newPage();
+  await openApp(other, url);
+  const id = '05_ex01-rad-002-grasp-su01.txt';
+  await page.setInputFiles('input[type=file]', [file(id, trialText(60))]);
+  await row(other, id).waitFor({ timeout: 10000 });
+  await other.waitForFunction(() => /changed in another tab/.test(document.body.textContent ?? ''));
+  await page.locator(`tr[data-id="${id}"] button[aria-label^="Delete"], tr[data-id="${id}"] button.delete`).first().click();
+  await other.waitForFunction((id) => !document.querySelector(`tr[data-id="${id}"]`), id, { timeout: 10000 });
+  await other.close();
+});
