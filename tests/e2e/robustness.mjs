@@ -2,16 +2,34 @@
 // shows its SSSM and segments while the page stays responsive; two tabs of the app keep
 // each other's library up to date.
 import { assert, test } from './harness.mjs';
-import { graspTrialText, openApp, row, trialText } from './fixtures.mjs';
+import { openApp, row, trialText } from './fixtures.mjs';
 
 const file = (name, text) => ({ name, mimeType: 'text/plain', buffer: Buffer.from(text) });
+/**
+ * A long GraspDB14 text: `nFrames` frames at 60 Hz on a clock that rolls over minutes and
+ * hours, the hand resting, closing, holding and opening again every 10 s.
+ */
+function longGraspText(nFrames) {
+  const lines = [];
+  for (let i = 0; i < nFrames; i++) {
+    const t = 9.024 + i / 60;
+    const stamp = `${String(8 + Math.floor(t / 3600)).padStart(2, '0')} ${String(Math.floor(t / 60) % 60).padStart(2, '0')} ${(t % 60).toFixed(5).padStart(8, '0')}`;
+    const p = (i % 600) / 600;
+    const ramp = (a, b) => Math.min(1, Math.max(0, (p - a) / (b - a)));
+    const bend = -0.9 * (p < 0.5 ? ramp(0.15, 0.35) : 1 - ramp(0.65, 0.85));
+    const angles = Array.from({ length: 23 }, (_, k) => (k === 7 || k === 20 ? 0 : bend * (k % 4 === 3 ? 0.2 : 1)));
+    lines.push(`2014 09 15 ${stamp} 1 ${angles.map((a) => a.toFixed(5)).join(' ')}`);
+  }
+  return `${lines.join('\n')}\n`;
+}
+
 /** 10 minutes at 60 Hz (the 30-minute figures are in `npm run bench:long`; this stays well under a minute). */
 const LONG_FRAMES = 36000;
 
 test('a 10-minute recording loads, plays, draws its SSSM and segments with the page responsive', async ({ page, url }) => {
   await openApp(page, url);
   const t0 = Date.now();
-  await page.setInputFiles('input[type=file]', [file('20_ex01-rad-001-grasp-su09.txt', graspTrialText(LONG_FRAMES))]);
+  await page.setInputFiles('input[type=file]', [file('20_ex01-rad-001-grasp-su09.txt', longGraspText(LONG_FRAMES))]);
   await page.waitForFunction((n) => window.__handseg.state().nFrames === n, LONG_FRAMES, { timeout: 60000 });
   const loadedMs = Date.now() - t0;
   // While the worker segments, the page answers at once (heavy work is off the page thread).

@@ -12,7 +12,7 @@ const file = (name, text) => ({ name, mimeType: 'text/plain', buffer: Buffer.fro
 
 test('the build carries a strict CSP and runs under it: read, show, segment', async ({ browser, url }) => {
   const html = readFileSync(join(DIST, 'index.html'), 'utf8');
-  const meta = /<meta http-equiv="Content-Security-Policy" content="([^"]+)"/.exec(html)?.[1] ?? '';
+  const meta = (/<meta http-equiv="Content-Security-Policy" content="([^"]+)"/.exec(html)?.[1] ?? '').replace(/&#39;/g, "'");
   for (const d of ["default-src 'self'", "script-src 'self' 'wasm-unsafe-eval'", "object-src 'none'", "style-src 'self'"]) {
     assert(meta.includes(d), `CSP has ${d}: ${meta}`);
   }
@@ -27,6 +27,11 @@ test('the build carries a strict CSP and runs under it: read, show, segment', as
   await page.waitForFunction(() => window.__handseg.seg().segments.length > 0 && window.__handseg.seg().imagesDrawn > 0, null, { timeout: 30000 });
   const status = await page.textContent('header .status');
   assert(/core \d+\.\d+\.\d+|added/.test(status ?? ''), `status ${status}`);
+  // Every page tab renders under the policy too.
+  for (const tab of await page.locator('[role=tab]').all()) {
+    await tab.click();
+    await page.waitForTimeout(300);
+  }
   const violations = await page.evaluate(() => window.__csp);
   assert(violations.length === 0, `CSP violations: ${violations.join(', ')}`);
   assert(errors.length === 0, `console errors under the CSP: ${errors.join(' | ')}`);
@@ -66,7 +71,7 @@ test('every request stays on the app origin (demo, worker, WASM)', async ({ page
 test('hostile file names and labels are shown as text, never as HTML', async ({ browser, url }) => {
   const { page, errors, close } = await strictPage(browser);
   await openApp(page, url);
-  const evil = '<img src=x onerror="window.__pwned=1">';
+  const evil = '<img src=x onerror=window.__pwned=1>';
   const name = `${evil}.txt`;
   const label = '<img_src=x_onerror=window.__pwned=2>';
   const n = 120;
@@ -74,7 +79,7 @@ test('hostile file names and labels are shown as text, never as HTML', async ({ 
   await page.setInputFiles('input[type=file]', [
     file(name, trialText(n)),
     file(`${evil}_annot.txt`, annot),
-    file(`<b onmouseover=alert(1)>broken</b>.txt`, trialText(20, { broken: 3 })),
+    file('<b onmouseover=alert(1)>broken.txt', trialText(20, { broken: 3 })),
   ]);
   await row(page, name).waitFor({ timeout: 15000 });
   await page.waitForFunction((n) => window.__handseg.state().nFrames === n, n);
@@ -84,7 +89,7 @@ test('hostile file names and labels are shown as text, never as HTML', async ({ 
   await page.evaluate(() => window.__handseg.seek(60));
   await page.waitForFunction((l) => document.querySelector('[role=slider]')?.getAttribute('aria-valuetext')?.includes(l), label, { timeout: 5000 });
   // The broken file's error names it as text.
-  await page.waitForFunction(() => document.querySelector('section.errors')?.textContent?.includes('<b onmouseover=alert(1)>broken</b>.txt'));
+  await page.waitForFunction(() => document.querySelector('section.errors')?.textContent?.includes('<b onmouseover=alert(1)>broken.txt'));
   const injected = await page.evaluate(() => ({
     imgs: [...document.querySelectorAll('#app img, #app b')].map((e) => e.outerHTML),
     pwned: window.__pwned ?? null,
