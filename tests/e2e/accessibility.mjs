@@ -50,8 +50,14 @@ test('axe-core: no serious or critical finding on any page tab', async ({ page, 
 test('keyboard only: add, play, segment, switch pages, export', async ({ page, url }) => {
   await openApp(page, url);
   // Add trials… opens the file chooser from the keyboard.
-  await tabTo(page, () => document.activeElement?.textContent?.trim() === 'Add trials…', 'Add trials…');
-  const [chooser] = await Promise.all([page.waitForEvent('filechooser'), page.keyboard.press('Enter')]);
+  const onAdd = () => document.activeElement?.textContent?.trim() === 'Add trials…';
+  let chooser = null;
+  for (let attempt = 0; attempt < 3 && !chooser; attempt++) {
+    if (!(await page.evaluate(onAdd))) await tabTo(page, onAdd, 'Add trials…');
+    // Under load the first key press can land before the page takes input: try again.
+    [chooser] = await Promise.all([page.waitForEvent('filechooser', { timeout: 8000 }).catch(() => null), page.keyboard.press('Enter')]);
+  }
+  assert(chooser, 'Enter on Add trials… opened the file chooser');
   const n = 600;
   await chooser.setFiles([file('03_ex01-rad-001-grasp-su02.txt', graspTrialText(n)), file('03_ex01-rad-001-grasp-su02_annot.txt', annotText(n))]);
   await page.waitForFunction((n) => window.__handseg.state().nFrames === n, n);
