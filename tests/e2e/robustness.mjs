@@ -66,3 +66,25 @@ test('two tabs: a trial added in one appears in the other, a deletion disappears
   await other.waitForFunction((id) => !document.querySelector(`tr[data-id="${id}"]`), id, { timeout: 10000 });
   await other.close();
 });
+
+test('without WebGL every page tab still opens and works without errors', async ({ page, url }) => {
+  await page.addInitScript(() => {
+    const original = HTMLCanvasElement.prototype.getContext;
+    HTMLCanvasElement.prototype.getContext = function (type, ...rest) {
+      return type === 'webgl2' || type === 'webgl' ? null : original.call(this, type, ...rest);
+    };
+  });
+  await openApp(page, url);
+  await page.setInputFiles('input[type=file]', [file('03_ex01-rad-001-grasp-su02.txt', longGraspText(1200))]);
+  await page.waitForFunction(() => window.__handseg.state().nFrames === 1200);
+  await page.locator('.no-webgl').waitFor();
+  await page.waitForFunction(() => window.__handseg.seg().segments.length > 0, null, { timeout: 30000 });
+  const tabs = await page.locator('[role=tab]').all();
+  for (const tab of tabs) {
+    await tab.click();
+    await page.waitForTimeout(300);
+    const id = await tab.getAttribute('id');
+    assert(await page.evaluate((id) => document.getElementById(id)?.getAttribute('aria-selected') === 'true', id), `${id} selected`);
+  }
+  // Harness: any console or page error fails this test.
+});
