@@ -123,7 +123,7 @@ test('changing R recomputes in the worker with progress; bad offsets are explain
   assert((await page.getAttribute('input[name=offsets]', 'aria-invalid')) === 'true', 'field marked');
   await page.waitForTimeout(700);
   assert((await seg(page)).key === wide.key, 'no recompute on invalid input');
-  await page.fill('input[name=offsets]', '-6,-1,0,1,6');
+  await page.fill('input[name=offsets]', '-8,-1,0,1,8');
   await page.locator('.field-errors').waitFor({ state: 'hidden' });
   // Back to R = 4.25: cached, no new computation.
   const computed = (await seg(page)).computed;

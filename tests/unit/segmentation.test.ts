@@ -6,7 +6,7 @@ import { existsSync, readFileSync, statSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { CoreError, CoreTrial, loadCoreSync, type CoreSegmentation } from '../../web/src/wasm/core';
-import { coreParamsJson, DEFAULT_PARAMS, type SegParams } from '../../web/src/model/seg-params';
+import { coreParamsJson, DEFAULT_PARAMS, methodOffsets, type SegParams } from '../../web/src/model/seg-params';
 
 const REAL = new URL('../../../shared/data/graspdb14/', import.meta.url);
 const TRIAL = '01_11_ex03-rad-004-grasp-su04.txt';
@@ -21,9 +21,10 @@ function nativeCli(): string | null {
   return bins[0] ?? null;
 }
 
-/** Segments in small steps as the worker does, then counts the populated cells (unless `count` is false). */
+/** Segments in small steps as the worker does (the method's own offsets unless `p` gives
+ * some, as the panel does), then counts the populated cells (unless `count` is false). */
 function segment(t: CoreTrial, p: Partial<SegParams> = {}, count = true, rows = 37): { seg: CoreSegmentation; stages: string[] } {
-  const job = t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, ...p }));
+  const job = t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, offsets: methodOffsets(p.method ?? DEFAULT_PARAMS.method), ...p }));
   const stages: string[] = [];
   for (;;) {
     const done = job.step(rows);

@@ -140,12 +140,12 @@ impl OnlineSegmenter {
     /// search choice is ignored — every search gives the same segments).
     pub fn new(params: &Params) -> Result<OnlineSegmenter, PipelineError> {
         params.check()?;
-        let omax = params.offsets.iter().copied().max().unwrap_or(0);
-        let omin = params.offsets.iter().copied().min().unwrap_or(0);
-        let radius_mm = search_radius_mm(params.radius_const_mm, POINT_DIM * params.offsets.len());
+        let omax = params.offsets().iter().copied().max().unwrap_or(0);
+        let omin = params.offsets().iter().copied().min().unwrap_or(0);
+        let radius_mm = search_radius_mm(params.radius_const_mm, POINT_DIM * params.offsets().len());
         Ok(OnlineSegmenter {
             resolved: params.resolved(),
-            offsets: params.offsets.clone(),
+            offsets: params.offsets().to_vec(),
             lead: omax.max(0) as usize,
             back: (-omin).max(0) as usize,
             radius_mm,
@@ -688,7 +688,7 @@ mod tests {
         v.push(Params { monotone: Some(Monotone::RunningMax), merge_neighbours_density: Some(0.7), ..Params::default() });
         v.push(Params { monotone: Some(Monotone::Outer), ..Params::default() });
         v.push(Params { overlap_rule: Some(OverlapRule::Smaller), min_segment_frames: Some(15), ..Params::default() });
-        v.push(Params { offsets: vec![-3, 0, 2], radius_const_mm: 3.0, ignoreband_frames: 2, ..Params::default() });
+        v.push(Params { offsets: Some(vec![-3, 0, 2]), radius_const_mm: 3.0, ignoreband_frames: 2, ..Params::default() });
         v
     }
 

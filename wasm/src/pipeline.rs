@@ -126,8 +126,10 @@ pub struct Params {
     pub radius_const_mm: f64,
     /// Ignoreband B in frames (paper §4.2). Default 4.
     pub ignoreband_frames: usize,
-    /// Time-stacking offsets in frames (paper §4.1). Default −6, −1, 0, 1, 6.
-    pub offsets: Vec<i32>,
+    /// Time-stacking offsets in frames (paper §4.1); `None`: the preset's (−6, −1, 0, 1, 6
+    /// for `paper`/`paper-nr`, paper §6.2; −8, −1, 0, 1, 8 for `handseg`). Read them
+    /// through [`Params::offsets`].
+    pub offsets: Option<Vec<i32>>,
     /// Hand-model wrist mode (method.md §2). Default full.
     pub wrist: Wrist,
     /// How the SSSM is built. Default band. The `voegele` method needs full lists: with
@@ -162,7 +164,7 @@ impl Default for Params {
             method: Method::default(),
             radius_const_mm: 4.25,
             ignoreband_frames: 4,
-            offsets: DEFAULT_OFFSETS.to_vec(),
+            offsets: None,
             wrist: Wrist::Full,
             search: Search::Band,
             reprojection: None,
@@ -191,10 +193,16 @@ pub struct Resolved {
 }
 
 /// The `handseg` preset (issue 3 point 7; README "Beyond the paper"): the paper's method
-/// with inner contours (tighter segment borders, paper §7's splits) and the neighbour
-/// merge at 0.8 (heals those splits). On the real annotated trial it gives the paper's
-/// segments; on 2 000 generated trials it has a better overlap union and cut localisation
-/// with about the same number of cuts.
+/// with a wider time stacking (outer offsets ±8 instead of ±6 frames: each feature vector
+/// spans 17 frames, 0.28 s, so a short wrist turn while an object is carried or a slow
+/// drift no longer opens a square of its own), inner contours (tighter segment borders,
+/// which alone show paper §7's splits) and the neighbour merge at 0.8 (heals those
+/// splits). Against `paper` (same R, B, reprojection): on the real annotated trial 0.875 /
+/// 3.50 frames / 4 cuts vs 0.874 / 3.75 / 4; on the 2 000 generated trials (seed 1)
+/// controlled 0.813 / 7.50 / 4.16 vs 0.782 / 9.38 / 4.24 and uncontrolled 0.797 / 8.24 /
+/// 4.40 vs 0.767 / 9.88 / 4.50; the real uncontrolled transports 01_ex01 and 04_ex01 give
+/// rest → grasp → rest (the paper's method over-segments both).
+pub const HANDSEG_OFFSETS: [i32; 5] = [-8, -1, 0, 1, 8];
 const HANDSEG_MAX_GAP: usize = 0;
 const HANDSEG_MONOTONE: Monotone = Monotone::Inner;
 const HANDSEG_OVERLAP_RULE: OverlapRule = OverlapRule::Each;
@@ -205,6 +213,16 @@ impl Params {
     /// The parameters for `method` with everything else at its default.
     pub fn for_method(method: Method) -> Params {
         Params { method, ..Params::default() }
+    }
+
+    /// The time-stacking offsets: the given ones, or the preset's ([`HANDSEG_OFFSETS`] for
+    /// `handseg`, the paper's [`DEFAULT_OFFSETS`] for every other method).
+    pub fn offsets(&self) -> &[i32] {
+        match (&self.offsets, self.method) {
+            (Some(o), _) => o,
+            (None, Method::Handseg) => &HANDSEG_OFFSETS,
+            (None, _) => &DEFAULT_OFFSETS,
+        }
     }
 
     /// Applies the method preset to the fields left `None`.
@@ -241,7 +259,7 @@ impl Params {
         if !(self.radius_const_mm.is_finite() && self.radius_const_mm > 0.0) {
             return Err(PipelineError::Params(format!("radius constant R = {} mm must be a positive number", self.radius_const_mm)));
         }
-        if self.offsets.is_empty() {
+        if self.offsets().is_empty() {
             return Err(PipelineError::Params("the offset list is empty".into()));
         }
         if !(0.0..=1.0).contains(&self.reprojection_threshold) {
@@ -441,7 +459,7 @@ impl SegmentationJob {
         if let Some(bad) = points_mm.iter().find(|v| !v.is_finite()) {
             return Err(PipelineError::Features(FeatureError(format!("feature value {bad} is not finite"))));
         }
-        let dim = POINT_DIM * params.offsets.len();
+        let dim = POINT_DIM * params.offsets().len();
         let n_frames = points_mm.len() / POINT_DIM;
         let radius_mm = search_radius_mm(params.radius_const_mm, dim);
         let lists = match (params.search, params.method) {
@@ -457,14 +475,14 @@ impl SegmentationJob {
             // The speed method needs no SSSM: the banded one (the points, nothing computed)
             // stands in for display.
             _ if params.method == Method::Speed => {
-                JobState::Segments { sssm: Sssm::banded(points_mm.to_vec(), POINT_DIM, &params.offsets, radius_mm), contours: no_contours() }
+                JobState::Segments { sssm: Sssm::banded(points_mm.to_vec(), POINT_DIM, params.offsets(), radius_mm), contours: no_contours() }
             }
             Some(method) => {
-                let stacked = features::stack(points_mm, POINT_DIM, &params.offsets)?;
+                let stacked = features::stack(points_mm, POINT_DIM, params.offsets())?;
                 JobState::Neighbours(Box::new(NeighbourSearch::new(&stacked, dim, radius_mm, method)?))
             }
             None => JobState::Contours {
-                sssm: Sssm::banded(points_mm.to_vec(), POINT_DIM, &params.offsets, radius_mm),
+                sssm: Sssm::banded(points_mm.to_vec(), POINT_DIM, params.offsets(), radius_mm),
                 start: Vec::with_capacity(n_frames),
                 end: Vec::with_capacity(n_frames),
             },
@@ -786,10 +804,10 @@ mod tests {
     fn errors_name_the_problem() {
         let pts = rest_move_hold_points();
         let ten: Vec<i32> = (0..10).collect();
-        let e = segment_points(&pts, &Params { offsets: ten.clone(), search: Search::KdTree, ..Params::default() }).err().unwrap();
+        let e = segment_points(&pts, &Params { offsets: Some(ten.clone()), search: Search::KdTree, ..Params::default() }).err().unwrap();
         assert!(e.to_string().contains("supports stacked dimensions"), "{e}");
         // The banded search takes any dimension.
-        assert!(segment_points(&pts, &Params { offsets: ten, search: Search::Band, ..Params::default() }).is_ok());
+        assert!(segment_points(&pts, &Params { offsets: Some(ten), search: Search::Band, ..Params::default() }).is_ok());
         let e = segment_points(&pts, &Params { radius_const_mm: -1.0, ..Params::default() }).err().unwrap();
         assert!(e.to_string().contains("radius"), "{e}");
         let e = segment_points(&pts[..20], &Params::default()).err().unwrap();

@@ -94,7 +94,13 @@ fn features_json_and_csv() {
     assert!((-200.0..0.0).contains(&x), "{x}");
     let (ok, out, _) = handseg(&["features", "--json", "--stacked", &trials[0]]);
     let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
-    assert!(ok && v["dim"] == 75 && v["offsets"] == serde_json::json!([-6, -1, 0, 1, 6]));
+    // The default method's stacking (`handseg`: −8, −1, 0, 1, 8).
+    assert!(ok && v["dim"] == 75 && v["offsets"] == serde_json::json!([-8, -1, 0, 1, 8]));
+    // Slot 0 of frame 10 is frame 2's point (offset −8).
+    assert_eq!(v["values"][10][0], values[2][0]);
+    let (ok, out, _) = handseg(&["features", "--json", "--stacked", "--method", "paper", &trials[0]]);
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    assert!(ok && v["offsets"] == serde_json::json!([-6, -1, 0, 1, 6]), "{v}");
     // Slot 0 of frame 10 is frame 4's point (offset −6).
     assert_eq!(v["values"][10][0], values[4][0]);
     let (ok, out, _) = handseg(&["features", "--csv", &trials[0]]);

@@ -30,7 +30,7 @@ fn segment_json_on_the_annotated_trial() {
     assert!(ok, "{stderr}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v["segments"].as_array().unwrap().len(), 3);
-    let (ok, stdout, _) = handseg(&["segment", &trial, "--search", "kd-tree"]);
+    let (ok, stdout, _) = handseg(&["segment", &trial, "--search", "kd-tree", "--method", "paper"]);
     assert!(ok && stdout.contains("SSSM populated: 17.1 %"), "{stdout}");
     let (ok, stdout, _) = handseg(&["segment", &trial, "--search", "brute-force", "--method", "paper", "--json"]);
     assert!(ok && stdout.contains("[232,282]"), "{stdout}");

@@ -38,7 +38,7 @@ fn generated_sets() -> BTreeMap<u32, (Vec<PreparedTrial>, Vec<u32>)> {
 fn generated_people_cluster_by_object() {
     let sets = generated_sets();
     assert_eq!(sets.len(), 2);
-    let offsets = Params::default().offsets;
+    let offsets = Params::default().offsets().to_vec();
     for (subject, (trials, classes)) in &sets {
         assert_eq!(trials.len(), 55, "11 objects × 5 trials");
         let views: Vec<SegmentedTrial> = trials.iter().map(|t| t.view()).collect();

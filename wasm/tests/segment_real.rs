@@ -116,51 +116,77 @@ fn annotated_trial_is_rest_grasp_rest_with_four_cuts() {
     assert_eq!(paper.segments, vec![Interval::new(0, 17), Interval::new(76, 163), Interval::new(231, 282)]);
     assert!((paper.scores.mean_overlap_union() - 0.874).abs() < 0.001);
     assert_eq!(paper.scores.cut_localisation_frames, vec![7.0, 5.0, 1.0, 2.0]);
+    // Issue 3 point 7: `handseg` beats `paper` here (and on generated data,
+    // tests/segment_synth.rs): a better overlap union and cut localisation, 4 cuts.
+    let ours = evaluate_trial(&trial, &annotation, &model, &Params::default()).unwrap();
+    assert_eq!(ours.segments, vec![Interval::new(0, 16), Interval::new(78, 162), Interval::new(232, 282)]);
+    assert_eq!(ours.scores.cut_localisation_frames, vec![8.0, 3.0, 2.0, 1.0]);
+    assert!(ours.scores.mean_overlap_union() > paper.scores.mean_overlap_union(), "{:?}", ours.scores);
+    assert!(ours.scores.mean_cut_localisation_frames() < paper.scores.mean_cut_localisation_frames());
+}
+
+/// Rest → grasp → rest: three segments, the first starting the trial, the last ending it,
+/// four cuts, and the grasp holding the most flexed frame (mean MCP/PIP flexion most
+/// negative).
+fn assert_rest_grasp_rest(trial: &Trial, params: &Params, what: &str) {
+    let seg = segment_trial(trial, &HandModel::graspdb14_default(), params).unwrap();
+    let n = trial.n_frames();
+    let s = seg.segments();
+    assert_eq!(s.len(), 3, "{what}: {s:?}");
+    assert_eq!(s[0].start_frame, 0, "{what}: first rest starts the trial");
+    assert_eq!(s[2].end_frame, n, "{what}: last rest ends the trial");
+    assert_eq!(seg.cuts().len(), 4, "{what}");
+    let flex = |i: usize| -> f64 { [4, 5, 8, 9, 12, 13, 16, 17].iter().map(|&k| trial.frame(i)[k]).sum() };
+    let most = (0..n).min_by(|&a, &b| flex(a).total_cmp(&flex(b))).unwrap();
+    assert!((s[1].start_frame..s[1].end_frame).contains(&most), "{what}: {s:?}, most flexed {most}");
 }
 
 #[test]
-fn uncontrolled_trials_are_rest_grasp_rest_in_the_hand_frame() {
+fn uncontrolled_trials_are_rest_grasp_rest() {
     let Some(dir) = real_dir() else {
         println!("skipped: ../shared/data/graspdb14 not found");
         return;
     };
-    // With the wrist rotations applied (wrist full) the transport's wrist flexion moves the
-    // finger points and splits the grasp of 01_ex01 (README); in the hand's own frame
-    // (fixed-root) every method finds rest → grasp → rest.
-    let model = HandModel::graspdb14_default();
     for name in UNCONTROLLED {
         let trial = load(&dir, name);
-        let n = trial.n_frames();
+        // The default (`handseg`, wrist full): the wider stacking keeps the carried grasp
+        // whole (README "Beyond the paper").
+        assert_rest_grasp_rest(&trial, &Params::default(), &format!("{name} default"));
+        // In the hand's own frame (fixed-root) every method finds it.
         for method in [Method::Paper, Method::PaperNr, Method::Handseg] {
             let params = Params { wrist: Wrist::FixedRoot, ..Params::for_method(method) };
-            let seg = segment_trial(&trial, &model, &params).unwrap();
-            let s = seg.segments();
-            assert_eq!(s.len(), 3, "{name} {method:?}: {s:?}");
-            assert_eq!(s[0].start_frame, 0, "{name} {method:?}: first rest starts the trial");
-            assert_eq!(s[2].end_frame, n, "{name} {method:?}: last rest ends the trial");
-            assert_eq!(seg.cuts().len(), 4, "{name} {method:?}");
-            // The grasp holds the most flexed frame (mean MCP/PIP flexion most negative).
-            let flex = |i: usize| -> f64 { [4, 5, 8, 9, 12, 13, 16, 17].iter().map(|&k| trial.frame(i)[k]).sum() };
-            let most = (0..n).min_by(|&a, &b| flex(a).total_cmp(&flex(b))).unwrap();
-            assert!((s[1].start_frame..s[1].end_frame).contains(&most), "{name} {method:?}: {s:?}, most flexed {most}");
+            assert_rest_grasp_rest(&trial, &params, &format!("{name} {method:?} fixed-root"));
         }
     }
+    // Wrist full, the paper's method over-segments both: the transport's wrist flexion
+    // (01_ex01) and a slow stretch of the retraction split them.
+    for name in UNCONTROLLED {
+        let trial = load(&dir, name);
+        let paper = segment_trial(&trial, &HandModel::graspdb14_default(), &Params::for_method(Method::Paper)).unwrap();
+        assert!(paper.segments().len() > 3, "{name}: {:?}", paper.segments());
+    }
+    // 10_ex01 (bottle crate) is not one transport: the hand changes shape several times
+    // while holding (README of the data). It still starts and ends in a rest.
+    let trial = load(&dir, "10_ex01-rad-003-grasp-su04.txt");
+    let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &Params::default()).unwrap();
+    let s = seg.segments();
+    assert!(s.len() > 3 && s[0].start_frame == 0 && s[s.len() - 1].end_frame == trial.n_frames(), "{s:?}");
 }
 
 #[test]
-fn handseg_heals_the_split_grasp_of_04_ex01() {
+fn handseg_keeps_the_grasp_of_04_ex01_whole() {
     let Some(dir) = real_dir() else {
         println!("skipped: ../shared/data/graspdb14 not found");
         return;
     };
     // Wrist full: the paper's method splits the mug's grasp at frame 127 (1-based); the
-    // `handseg` preset (inner contours + neighbour merge) finds rest, grasp, rest.
+    // `handseg` preset finds rest, grasp, rest.
     let trial = load(&dir, UNCONTROLLED[1]);
     let model = HandModel::graspdb14_default();
     let paper = segment_trial(&trial, &model, &Params::for_method(Method::Paper)).unwrap();
     assert_eq!(paper.segments(), [Interval::new(0, 32), Interval::new(74, 126), Interval::new(126, 143), Interval::new(223, 276)]);
     let ours = segment_trial(&trial, &model, &Params::for_method(Method::Handseg)).unwrap();
-    assert_eq!(ours.segments(), [Interval::new(0, 32), Interval::new(74, 143), Interval::new(223, 276)]);
+    assert_eq!(ours.segments(), [Interval::new(0, 30), Interval::new(76, 142), Interval::new(223, 276)]);
 }
 
 #[test]

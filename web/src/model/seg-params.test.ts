@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
-  COUNT_PLAN, coreParamsJson, DEFAULT_PARAMS, formOf, FULL_LISTS_MAX_FRAMES, overallProgress, parseOffsets, searchRadiusMm, segmentationKey, stagePlan,
+  COUNT_PLAN, coreParamsJson, DEFAULT_PARAMS, formOf, FULL_LISTS_MAX_FRAMES, methodOffsets, overallProgress, parseOffsets, searchRadiusMm, segmentationKey, stagePlan,
   validateForm, type ParamForm,
 } from './seg-params';
 
@@ -54,7 +54,7 @@ describe('the parameter form', () => {
 describe('core parameters', () => {
   it('are the snake_case JSON of pipeline::Params', () => {
     expect(JSON.parse(coreParamsJson({ ...DEFAULT_PARAMS, method: 'paper-nr', wrist: 'fixed-root', search: 'kd-tree' }))).toEqual({
-      method: 'paper-nr', radius_const_mm: 4.25, ignoreband_frames: 4, offsets: [-6, -1, 0, 1, 6], wrist: 'fixed-root',
+      method: 'paper-nr', radius_const_mm: 4.25, ignoreband_frames: 4, offsets: [-8, -1, 0, 1, 8], wrist: 'fixed-root',
       search: 'kd-tree', reprojection: true, reprojection_threshold: 0.95,
     });
     expect(segmentationKey('t#1', DEFAULT_PARAMS)).not.toBe(segmentationKey('t#1', { ...DEFAULT_PARAMS, radiusConstMm: 5 }));
@@ -63,6 +63,8 @@ describe('core parameters', () => {
 
   it('r = R·√N', () => {
     expect(searchRadiusMm(4.25, [-6, -1, 0, 1, 6])).toBeCloseTo(36.806, 3);
+    expect(methodOffsets('paper')).toEqual([-6, -1, 0, 1, 6]);
+    expect(methodOffsets('handseg')).toEqual(DEFAULT_PARAMS.offsets);
     expect(searchRadiusMm(1, [0])).toBeCloseTo(Math.sqrt(15), 12);
   });
 

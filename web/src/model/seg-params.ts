@@ -9,7 +9,7 @@ export type Method = 'paper' | 'paper-nr' | 'handseg';
 export type Search = 'band' | 'kd-tree' | 'brute-force';
 
 export const METHODS: readonly { value: Method; label: string; title: string }[] = [
-  { value: 'handseg', label: 'handseg', title: 'the paper plus inner contours and the neighbour merge (our default)' },
+  { value: 'handseg', label: 'handseg', title: 'the paper plus a wider stacking (±8 frames), inner contours and the neighbour merge (our default)' },
   { value: 'paper', label: 'paper', title: 'the paper’s method with the reprojection test (§4.3)' },
   { value: 'paper-nr', label: 'paper-nr', title: 'the paper’s method without reprojection' },
 ];
@@ -37,6 +37,12 @@ export interface SegParams {
   search: Search;
 }
 
+/** The time-stacking default of each method (the core's presets, `Params::offsets`): the
+ * paper's −6,−1,0,1,6 (§6.2), and −8,−1,0,1,8 for `handseg` (README "Beyond the paper"). */
+export function methodOffsets(method: Method): number[] {
+  return method === 'handseg' ? [-8, -1, 0, 1, 8] : [-6, -1, 0, 1, 6];
+}
+
 /** The reprojection default of each method (the core's presets). */
 export function methodReprojection(method: Method): boolean {
   return method !== 'paper-nr';
@@ -46,7 +52,7 @@ export const DEFAULT_PARAMS: Readonly<SegParams> = Object.freeze({
   method: 'handseg',
   radiusConstMm: 4.25,
   ignorebandFrames: 4,
-  offsets: [-6, -1, 0, 1, 6],
+  offsets: [-8, -1, 0, 1, 8],
   reprojection: true,
   reprojectionThreshold: 0.95,
   wrist: 'full',

@@ -4,7 +4,7 @@
 // (segments, cuts, populated fraction) and, with a reference annotation, the paper §6.2
 // measures the core computed.
 import {
-  formOf, METHODS, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
+  formatOffsets, formOf, METHODS, methodOffsets, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
   type FieldError, type Method, type ParamForm, type Search, type SegParams,
 } from '../model/seg-params';
 import type { SegResult, WristMode } from '../worker/protocol';
@@ -94,8 +94,9 @@ export class SegPanel {
 
     this.setParams(initial);
     this.method.addEventListener('change', () => {
-      // A method brings its own reprojection default (paper-nr: off).
+      // A method brings its own reprojection (paper-nr: off) and offsets (handseg ±8).
       this.reprojection.checked = methodReprojection(this.method.value as Method);
+      this.offsets.value = formatOffsets(methodOffsets(this.method.value as Method));
       this.apply(0);
     });
     for (const el of [this.search, this.wrist, this.reprojection]) el.addEventListener('change', () => this.apply(0));

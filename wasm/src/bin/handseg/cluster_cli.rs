@@ -251,7 +251,7 @@ pub fn cluster(raw: &[String]) -> Result<(), String> {
     let o = options(&args)?;
     let (trials, load_s) = load(&args.positional, &o)?;
     let started = Instant::now();
-    let runs = cluster_sets(&trials, &o.segmentation.offsets, &o.params)?;
+    let runs = cluster_sets(&trials, o.segmentation.offsets(), &o.params)?;
     let cluster_s = started.elapsed().as_secs_f64();
     let scores: Vec<SetScores> = runs.iter().map(|r| r.scores.clone()).collect();
     let summary = summarise(&scores);
@@ -402,7 +402,7 @@ pub fn bench_cluster(raw: &[String], heap: &dyn Fn() -> (usize, usize), reset_he
                 let base = heap().0;
                 let started = Instant::now();
                 let cpu_started = cpu_s();
-                runs = cluster_sets(input, &o.segmentation.offsets, &params)?;
+                runs = cluster_sets(input, o.segmentation.offsets(), &params)?;
                 best_s = best_s.min(started.elapsed().as_secs_f64());
                 best_cpu_s = best_cpu_s.min(cpu_s() - cpu_started);
                 heap_mb = heap_mb.max(heap().1.saturating_sub(base) as f64 / 1e6);

@@ -16,9 +16,10 @@ use std::time::Instant;
 
 /// Help for the three subcommands.
 pub const HELP: &str = "\
-  features TRIAL.txt… (--json | --csv) [--stacked] [--offsets …] [--wrist …]
+  features TRIAL.txt… (--json | --csv) [--stacked] [--offsets …] [--method M] [--wrist …]
                              the 15-D feature points (paper §4.1, mm, relative to the wrist)
-                             or, with --stacked, the time-stacked vectors our methods search;
+                             or, with --stacked, the time-stacked vectors our methods search
+                             (the method's offsets unless --offsets: handseg ±8, paper ±6);
                              --json: one object per trial per line; --csv: one trial
   predict TRIAL.txt… [--method M] [--set NAME] [--label NAME] [--repeat K] [--reference]
                              predictions in the shared JSON-lines format of bench/ (cuts,
@@ -76,13 +77,13 @@ pub fn features(args: &[String]) -> Result<(), String> {
         FEATURE_JOINTS.iter().flat_map(|&j| ["x", "y", "z"].map(|a| format!("{}_{a}_mm", JOINT_NAMES[j]))).collect();
     if stacked {
         let base = names.clone();
-        names = o.params.offsets.iter().flat_map(|off| base.iter().map(move |n| format!("t{off:+}_{n}"))).collect();
+        names = o.params.offsets().iter().flat_map(|off| base.iter().map(move |n| format!("t{off:+}_{n}"))).collect();
     }
     for path in &o.files {
         let trial = read_trial(path)?;
         let points = trial_points_mm(&trial, &model, o.params.wrist).map_err(|e| format!("{path}: {e}"))?;
         let (values, dim) = if stacked {
-            (stack(&points, POINT_DIM, &o.params.offsets).map_err(|e| format!("{path}: {e}"))?, POINT_DIM * o.params.offsets.len())
+            (stack(&points, POINT_DIM, o.params.offsets()).map_err(|e| format!("{path}: {e}"))?, POINT_DIM * o.params.offsets().len())
         } else {
             (points, POINT_DIM)
         };
@@ -96,7 +97,7 @@ pub fn features(args: &[String]) -> Result<(), String> {
                 "rate_hz": trial.rate_hz,
                 "dim": dim,
                 "unit": "mm",
-                "offsets": if stacked { json!(o.params.offsets) } else { json!(null) },
+                "offsets": if stacked { json!(o.params.offsets()) } else { json!(null) },
                 "wrist": o.params.wrist,
                 "columns": names,
             })

@@ -19,7 +19,8 @@ pub const OPTIONS_HELP: &str = "\
                          voegele = Vögele et al. 2014, speed = fingertip speed threshold
   --radius R             search radius constant R in mm, r = R*sqrt(N) (default 4.25)
   --ignoreband B         ignoreband in frames (default 4)
-  --offsets -6,-1,0,1,6  time-stacking offsets in frames
+  --offsets -6,-1,0,1,6  time-stacking offsets in frames (default: paper, paper-nr -6,-1,0,1,6;
+                         handseg -8,-1,0,1,8)
   --wrist full|fixed-root  hand-model wrist mode (default full)
   --json                 machine-readable output (1-based inclusive frames)
  further choices (default: the method's preset):
@@ -79,7 +80,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             }
             "--radius" => p.radius_const_mm = number(&val(&mut k)?, name)?,
             "--ignoreband" => p.ignoreband_frames = number(&val(&mut k)?, name)?,
-            "--offsets" => p.offsets = handseg::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--offsets: {e}"))?,
+            "--offsets" => p.offsets = Some(handseg::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--offsets: {e}"))?),
             "--wrist" => {
                 let v = val(&mut k)?;
                 p.wrist = Wrist::parse(&v).ok_or(format!("--wrist: '{v}' is not full or fixed-root"))?;
