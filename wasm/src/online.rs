@@ -742,7 +742,7 @@ mod tests {
         pts.extend(still);
         let n = pts.len() / POINT_DIM;
         let (o, _) = online(&pts, &Params::default());
-        let sssm = Sssm::banded(pts.clone(), POINT_DIM, &crate::features::DEFAULT_OFFSETS, o.radius_mm);
+        let sssm = Sssm::banded(pts.clone(), POINT_DIM, Params::default().offsets(), o.radius_mm);
         let mut checked = 0;
         for a in (0..n).step_by(23) {
             for len in [1, 2, 7, 30, 61, 140, 400] {

@@ -18,6 +18,7 @@
 //! sequence found up to t_j is monotonically increasing") admits several readings, all
 //! offered.
 use crate::interval::Interval;
+use crate::features::POINT_DIM;
 use crate::neighbours::{squared_distance, NeighbourLists};
 use serde::{Deserialize, Serialize};
 
@@ -113,7 +114,25 @@ impl Band {
 
     /// Squared point distance of frames `a` and `b` (both valid indices).
     fn d2(&self, a: usize, b: usize) -> f64 {
-        squared_distance(&self.points[a * self.dim..(a + 1) * self.dim], &self.points[b * self.dim..(b + 1) * self.dim])
+        let (pa, pb) = (&self.points[a * self.dim..(a + 1) * self.dim], &self.points[b * self.dim..(b + 1) * self.dim]);
+        match (<&[f64; POINT_DIM]>::try_from(pa), <&[f64; POINT_DIM]>::try_from(pb)) {
+            (Ok(x), Ok(y)) => d2_points(x, y),
+            _ => squared_distance(pa, pb),
+        }
+    }
+
+    /// Appends `d2(p, q)` for `q` in `[q0, q1]` to `out` (one row of point distances).
+    fn extend_d2_row(&self, p: usize, q0: usize, q1: usize, out: &mut Vec<f64>) {
+        let d = self.dim;
+        let a = &self.points[p * d..(p + 1) * d];
+        let cols = &self.points[q0 * d..(q1 + 1) * d];
+        match <&[f64; POINT_DIM]>::try_from(a) {
+            Ok(x) => out.extend(cols.chunks_exact(POINT_DIM).map(|b| match <&[f64; POINT_DIM]>::try_from(b) {
+                Ok(y) => d2_points(x, y),
+                Err(_) => squared_distance(a, b),
+            })),
+            Err(_) => out.extend(cols.chunks_exact(d.max(1)).map(|b| squared_distance(a, b))),
+        }
     }
 
     fn clamp(&self, t: i64) -> usize {
@@ -199,7 +218,9 @@ impl Band {
         let (omin, omax) = (self.offsets.iter().min().copied().unwrap_or(0), self.offsets.iter().max().copied().unwrap_or(0));
         let mut count = 0;
         let mut remaining = (b - a) * (b - a).saturating_sub(1) / 2;
+        let n = self.n();
         let mut acc: Vec<f64> = Vec::new();
+        let mut m: Vec<f64> = Vec::new();
         let mut i0 = a;
         while i0 < rows_end {
             let i1 = (i0 + BLOCK).min(rows_end);
@@ -208,21 +229,37 @@ impl Band {
             let rhi = self.clamp(i1 as i64 - 1 + omax);
             let chi = self.clamp(b as i64 - 1 + omax);
             let width = chi - lo + 1;
-            let mut m = Vec::with_capacity((rhi - lo + 1) * width);
+            m.clear();
+            m.reserve((rhi - lo + 1) * width);
             for p in lo..=rhi {
-                m.extend((lo..=chi).map(|q| self.d2(p, q)));
+                self.extend_d2_row(p, lo, chi, &mut m);
             }
-            // Column slot of each offset for the columns [i0, b).
-            let cols: Vec<Vec<usize>> =
-                self.offsets.iter().map(|&o| (i0..b).map(|j| self.clamp(j as i64 + o) - lo).collect()).collect();
             for i in i0..i1 {
-                let from = i + 1 - i0;
+                // Columns j in (i, b); offset o reads point column clamp(j + o): the first
+                // frame below j = −o, the last above j = n − 1 − o, contiguous in between.
+                let (j0, j1) = (i + 1, b);
                 acc.clear();
-                acc.resize(b - i0 - from, 0.0);
-                for (&o, col) in self.offsets.iter().zip(&cols) {
-                    let row = &m[(self.clamp(i as i64 + o) - lo) * width..];
-                    for (s, &c) in acc.iter_mut().zip(&col[from..]) {
-                        *s += row[c];
+                acc.resize(j1 - j0, 0.0);
+                for &o in &self.offsets {
+                    let row = &m[(self.clamp(i as i64 + o) - lo) * width..][..width];
+                    let first = ((-o).max(0) as usize).clamp(j0, j1);
+                    let past = ((n as i64 - o).max(0) as usize).clamp(first, j1);
+                    let (below, rest) = acc.split_at_mut(first - j0);
+                    let (inside, above) = rest.split_at_mut(past - first);
+                    if !below.is_empty() {
+                        let v = row[self.clamp(j0 as i64 + o) - lo];
+                        below.iter_mut().for_each(|s| *s += v);
+                    }
+                    if !inside.is_empty() {
+                        let c0 = (first as i64 + o) as usize - lo;
+                        let len = inside.len();
+                        for (s, &v) in inside.iter_mut().zip(&row[c0..c0 + len]) {
+                            *s += v;
+                        }
+                    }
+                    if !above.is_empty() {
+                        let v = row[n - 1 - lo];
+                        above.iter_mut().for_each(|s| *s += v);
                     }
                 }
                 count += acc.iter().filter(|&&s| s <= self.r2).count();
@@ -237,6 +274,18 @@ impl Band {
         }
         count
     }
+}
+
+/// [`squared_distance`] of two 15-D points with the length known to the compiler (unrolled,
+/// no bounds checks; the same sum in the same order, so the same bits).
+#[inline(always)]
+fn d2_points(a: &[f64; POINT_DIM], b: &[f64; POINT_DIM]) -> f64 {
+    let mut sum = 0.0;
+    for k in 0..POINT_DIM {
+        let t = a[k] - b[k];
+        sum += t * t;
+    }
+    sum
 }
 
 /// The sparse SSSM of one trial (paper §4.2), backed by neighbour lists or banded.

@@ -8,7 +8,7 @@ use handseg::interval::Interval;
 use handseg::metrics::overlap_union_ratio;
 use handseg::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
 use handseg::pipeline::{
-    evaluate_trial, reference_segments, segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist,
+    evaluate_trial, reference_segments, segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist, HANDSEG_OFFSETS,
 };
 use handseg::sssm::{Monotone, Sssm};
 use std::path::PathBuf;
@@ -59,6 +59,22 @@ fn kd_tree_and_band_equal_brute_force_on_real_trials() {
                 for iv in [Interval::new(0, 24), Interval::new(81, 164), Interval::new(30, 200)] {
                     assert_eq!(full.square_count(iv), band.square_count(iv), "{name} {iv:?}");
                 }
+            }
+            // The `handseg` stacking, and squares that reach the last frame (both clamps).
+            for offsets in [&DEFAULT_OFFSETS, &HANDSEG_OFFSETS] {
+                let f = stack(&p, POINT_DIM, offsets).unwrap();
+                let r = search_radius_mm(4.25, dim);
+                let full = Sssm::from_lists(neighbour_lists(&f, dim, r, SearchMethod::BruteForce).unwrap(), r);
+                let band = Sssm::banded(p.clone(), POINT_DIM, offsets, r);
+                let n = trial.n_frames();
+                for iv in [Interval::new(0, 70), Interval::new(n - 150, n), Interval::new(n - 9, n), Interval::new(0, n)] {
+                    assert_eq!(full.square_count(iv), band.square_count(iv), "{name} {offsets:?} {iv:?}");
+                    let d = full.square_density(iv);
+                    for t in [0.5, d, d + 1e-9, 0.95] {
+                        assert_eq!(full.square_at_least(iv, t), band.square_at_least(iv, t), "{name} {offsets:?} {iv:?} {t}");
+                    }
+                }
+                assert_eq!(full.upper_populated_rows(0, n), band.upper_populated_rows(0, n), "{name} {offsets:?}");
             }
         }
     }

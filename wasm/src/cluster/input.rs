@@ -58,7 +58,7 @@ impl PreparedTrial {
 }
 
 /// Feature points (hand model, paper §4.1) and segments of one trial, the segments
-/// computed by the pipeline or read from `annotation`. Cluster with `params.offsets`.
+/// computed by the pipeline or read from `annotation`. Cluster with `params.offsets()`.
 pub fn prepare_trial(
     trial: &Trial,
     annotation: Option<&Annotation>,
