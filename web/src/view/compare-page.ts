@@ -5,7 +5,7 @@
 // workbench's playhead there. Everything is computed in the analysis worker.
 import {
   ANALYSIS_METHODS, bestMatch, cutsToIntervals, matchColour, meanStd, METHOD_LABEL, methodParamsJson, segmentsToCuts,
-  type AnalysisMethod, type Span,
+  type AnalysisMethod, type Span, type TrialMeasures,
 } from '../model/analysis';
 import { displayLabel } from '../model/phases';
 import type { Interval } from '../model/trial';
@@ -19,6 +19,8 @@ import { shortName } from './library-view';
 
 /** Methods top to bottom (paper Fig. 5: the baseline on top, the reference at the bottom). */
 const TRACK_ORDER: readonly AnalysisMethod[] = ['speed', 'voegele', 'paper-nr', 'paper', 'handseg'];
+
+type Agreement = Map<string, TrialMeasures>;
 
 /** The reference segments (`.`-labelled intervals) of a set. */
 function referenceSegments(intervals: readonly Interval[]): Span[] {
@@ -49,7 +51,9 @@ export class ComparePage implements Page {
   private shownKey: string | null = null;
   private analysis: TrialAnalysis | null = null;
   private refs: ReferenceSet[] = [];
-  private readonly cache = new Map<string, { analysis: TrialAnalysis; refs: ReferenceSet[] }>();
+  private readonly cache = new Map<string, { analysis: TrialAnalysis; refs: ReferenceSet[]; agreement: Agreement }>();
+  /** Measures of reference set `r` against set `k`, under the key `k/r` (inter-annotator agreement). */
+  private agreement: Agreement = new Map();
   private cursorRaf = 0;
   private lastCursor = -1;
 
@@ -126,7 +130,7 @@ export class ComparePage implements Page {
     const hit = this.cache.get(key);
     if (hit) {
       this.shownKey = key;
-      this.show(hit.analysis, hit.refs);
+      this.show(hit.analysis, hit.refs, hit.agreement);
       return;
     }
     const seq = ++this.seq;
@@ -138,10 +142,19 @@ export class ComparePage implements Page {
       const [res] = await this.worker.get().request('analyseTrials', { trials: [trial], methods: [...ANALYSIS_METHODS], paramsJson },
         (done, total, stage) => { if (seq === this.seq) this.progress.set(done / Math.max(1, total), stage?.split(' · ').pop() ?? ''); });
       if (seq !== this.seq || !res) return;
-      this.cache.set(key, { analysis: res, refs: trial.references });
+      // Every reference set against every other (inter-annotator agreement).
+      const agreement: Agreement = new Map();
+      for (const [k, a] of trial.references.entries()) {
+        for (const [r, b] of trial.references.entries()) {
+          if (r === k) continue;
+          agreement.set(`${k}/${r}`, await this.worker.get().request('scoreAgainst', { reference: a.intervals, segments: referenceSegments(b.intervals), nFrames: res.nFrames }));
+        }
+      }
+      if (seq !== this.seq) return;
+      this.cache.set(key, { analysis: res, refs: trial.references, agreement });
       while (this.cache.size > 16) this.cache.delete(this.cache.keys().next().value as string);
       this.progress.hide();
-      this.show(res, trial.references);
+      this.show(res, trial.references, agreement);
       this.root.dataset.elapsedMs = String(Math.round(performance.now() - t0));
     } catch (e) {
       if (seq !== this.seq) return;
@@ -160,9 +173,10 @@ export class ComparePage implements Page {
     this.setStatus('cancelled', 'Cancelled. Recompute to try again.');
   }
 
-  private show(analysis: TrialAnalysis, refs: ReferenceSet[]): void {
+  private show(analysis: TrialAnalysis, refs: ReferenceSet[], agreement: Agreement): void {
     this.analysis = analysis;
     this.refs = refs;
+    this.agreement = agreement;
     const previous = this.refChoice.value;
     this.refChoice.replaceChildren(...refs.map((r, k) => h('option', { value: String(k) }, r.name)));
     if (previous && Number(previous) < refs.length) this.refChoice.value = previous;
@@ -206,9 +220,14 @@ export class ComparePage implements Page {
       const match = r === k ? parts.map((_, i) => i) : bestMatch(primaryParts, parts);
       const strip = this.strip(ref.name, parts, n, (i) => match[i] ?? -1, (i) => labelAt(ref.intervals, parts[i]?.startFrame ?? 0));
       const nCuts = Math.max(0, parts.length - 1);
-      rows.push(h('tr', { class: 'reference', 'data-reference': ref.name }, h('th', { scope: 'row' }, ref.name === PAIRED_SET ? 'reference' : `${ref.name} (reference)`), h('td', { class: 'strip-cell' }, strip),
-        h('td', { class: 'num muted' }, r === k ? '1.000' : '—'), h('td', { class: 'num muted' }, r === k ? '1.000' : '—'),
-        h('td', { class: 'num muted' }, r === k ? '0.00' : '—'), h('td', { class: 'num' }, `${nCuts}`), h('td', {})));
+      const vs = this.agreement.get(`${k}/${r}`);
+      const cells = r === k || !vs
+        ? [h('td', { class: 'num muted' }, r === k ? '1.000' : '—'), h('td', { class: 'num muted' }, r === k ? '1.000' : '—'),
+          h('td', { class: 'num muted' }, r === k ? '0.00' : '—'), h('td', { class: 'num' }, `${nCuts}`)]
+        : [h('td', { class: 'num' }, meanStd(vs.overlapUnion).mean.toFixed(3)), h('td', { class: 'num' }, meanStd(vs.overlapUnionLiteral).mean.toFixed(3)),
+          h('td', { class: 'num' }, meanStd(vs.cutLocalisationFrames).mean.toFixed(2)), h('td', { class: 'num' }, `${vs.numberOfCuts} / ${vs.referenceNumberOfCuts}`)];
+      rows.push(h('tr', { class: 'reference', 'data-reference': ref.name }, h('th', { scope: 'row' }, ref.name === PAIRED_SET ? 'reference' : `${ref.name} (reference)`),
+        h('td', { class: 'strip-cell' }, strip), ...cells, h('td', {})));
     });
     this.body.replaceChildren(...rows);
     this.table.hidden = false;

@@ -234,6 +234,7 @@ const handlers: Handlers = {
     }
     return { result: out, transfer: [] };
   },
+  scoreAgainst: ({ reference, segments, nFrames }) => ({ result: scoreSegments(reference, segments, nFrames), transfer: [] }),
   sweepStart: ({ paramsJson, radiiMm, ignorebandsFrames, reproject }) => {
     sweep?.free();
     sweep = null;

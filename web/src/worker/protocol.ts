@@ -185,6 +185,11 @@ export interface Api {
    * trial × method. The analysis views (compare, evaluate) use it.
    */
   analyseTrials: { req: { trials: AnalysisTrial[]; methods: string[]; paramsJson: Record<string, string> }; res: TrialAnalysis[] };
+  /**
+   * The paper §6.2 measures of `segments` against `reference` (e.g. one annotator's set
+   * against another's) on a trial of `nFrames` frames.
+   */
+  scoreAgainst: { req: { reference: Interval[]; segments: Span[]; nFrames: number }; res: TrialMeasures };
   /** Starts a parameter sweep (paper §6.1) around `paramsJson`; replaces one already started. */
   sweepStart: { req: { paramsJson: string; radiiMm: number[]; ignorebandsFrames: number[]; reproject: boolean[] }; res: { cells: number } };
   /**
