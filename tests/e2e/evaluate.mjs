@@ -110,6 +110,14 @@ test('evaluation view: Table 2 of the demo database equals the CLI; CSV, PNG and
   await page.waitForSelector('table.peers[data-set=demo] tbody tr');
   const peerText = await page.textContent('table.peers tbody tr');
   assert(/claspy-default/.test(peerText) && /0\.610 ± 0\.200/.test(peerText), `peer row ${peerText}`);
+  // The committed peer run, when present: every set as a table beside ours.
+  const scores = resolve('bench', 'results', 'scores.json');
+  if (existsSync(scores)) {
+    await page.setInputFiles('.evaluate input[type=file]', scores);
+    const sets = JSON.parse(readFileSync(scores, 'utf8')).sets;
+    await page.waitForSelector(`table.peers[data-set="${sets[0].set}"]`);
+    for (const s of sets) assert(await page.locator(`table.peers[data-set="${s.set}"] tbody tr`).count() === s.methods.length, `peer set ${s.set}`);
+  }
   await axe(page, 'evaluate page');
   // Only the trials the library filter shows.
   const su01 = demoTrials.filter((n) => n.includes('-su01')).length;

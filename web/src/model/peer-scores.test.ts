@@ -1,3 +1,4 @@
+import { existsSync, readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { parsePeerScores, PEER_FORMAT } from './peer-scores';
 
@@ -21,7 +22,7 @@ describe('peer scores (handseg score --json)', () => {
     const r = t.rows[0];
     expect(r).toMatchObject({ trials: 3, failed: 1, overlapUnion: ms(0.8, 0.1), overlapUnionLiteral: ms(0.7, 0.2), cutLocalisation: ms(5, 6),
       numberOfCuts: ms(4.2, 1), covering: 0.9, f1At5: 0.6, f1At1Percent: 0.5, hausdorffFrames: 12, warmMedianS: 0.002 });
-    expect(t.meta).toEqual([['machine', '2-core VM'], ['runs', '3']]);
+    expect(t.meta).toEqual([['machine', '2-core VM'], ['nested.x', '1'], ['runs', '3']]);
   });
 
   it('names what is wrong', () => {
@@ -35,5 +36,25 @@ describe('peer scores (handseg score --json)', () => {
     // Optional spreads may be absent.
     const sparse = { format: PEER_FORMAT, sets: [{ set: 's', methods: [{ ...method('m'), covering: undefined, warm_median_s: null }] }] };
     expect(parsePeerScores(JSON.stringify(sparse)).rows[0]).toMatchObject({ covering: null, warmMedianS: null });
+  });
+});
+
+describe('the committed peer run (bench/results/scores.json)', () => {
+  const path = new URL('../../../bench/results/scores.json', import.meta.url);
+  it.skipIf(!existsSync(path))('reads every set and method of it', () => {
+    const t = parsePeerScores(readFileSync(path, 'utf8'));
+    const sets = new Set(t.rows.map((r) => r.set));
+    expect(sets.size).toBeGreaterThan(0);
+    // Our five methods are in every set, beside the peers.
+    for (const s of sets) {
+      const methods = t.rows.filter((r) => r.set === s).map((r) => r.method);
+      for (const m of ['paper', 'paper-nr', 'handseg', 'voegele', 'speed']) expect(methods).toContain(m);
+      expect(methods.length).toBeGreaterThan(5);
+    }
+    for (const r of t.rows) {
+      expect(r.overlapUnion.mean).toBeGreaterThanOrEqual(0);
+      expect(r.overlapUnion.mean).toBeLessThanOrEqual(1);
+    }
+    expect(t.meta.some(([k]) => k.startsWith('machine'))).toBe(true);
   });
 });

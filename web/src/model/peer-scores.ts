@@ -32,7 +32,7 @@ export interface PeerRow {
 /** The rows of a scores file and what it says about where it was measured. */
 export interface PeerTable {
   rows: PeerRow[];
-  /** `meta` entries with text or number values (e.g. machine, date), sorted by key. */
+  /** `meta` entries with text or number values (e.g. date, `machine.cpu`; one level of objects flattened), sorted by key. */
   meta: [string, string][];
 }
 
@@ -97,9 +97,14 @@ export function parsePeerScores(text: string): PeerTable {
       });
     });
   });
-  const meta: [string, string][] = isObject(doc.meta)
-    ? Object.entries(doc.meta).filter(([, v]) => typeof v === 'string' || typeof v === 'number').map(([k, v]) => [k, String(v)] as [string, string])
-      .sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0))
-    : [];
+  const meta: [string, string][] = [];
+  const scalar = (v: unknown) => typeof v === 'string' || typeof v === 'number';
+  if (isObject(doc.meta)) {
+    for (const [k, v] of Object.entries(doc.meta)) {
+      if (scalar(v)) meta.push([k, String(v)]);
+      else if (isObject(v)) for (const [k2, v2] of Object.entries(v)) if (scalar(v2)) meta.push([`${k}.${k2}`, String(v2)]);
+    }
+  }
+  meta.sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0));
   return { rows, meta };
 }
