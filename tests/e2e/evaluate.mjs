@@ -130,9 +130,11 @@ test('evaluation view: Table 2 of the demo database equals the CLI; CSV, PNG and
   assert((await page.textContent('table.table2:not(.peers) tbody tr[data-method=handseg] td')) === String(su01), 'handseg row counts the filtered trials');
   // Cancel while it runs: the page says so and the button works again.
   await page.selectOption('#evaluate-scope', 'all');
-  await page.locator('.evaluate button.primary').click();
-  await page.waitForSelector('.evaluate[data-status=running]');
-  await page.locator('.evaluate .progress-line').getByRole('button', { name: 'Cancel' }).click();
+  // (Start and Cancel in one turn of the page's event loop: the run cannot finish first.)
+  await page.evaluate(() => {
+    document.querySelector('.evaluate button.primary')?.click();
+    document.querySelector('.evaluate .progress-line button')?.click();
+  });
   await page.waitForSelector('.evaluate[data-status=cancelled]');
   assert(await page.locator('.evaluate button.primary').isEnabled(), 'Evaluate enabled after Cancel');
   assert((await state(page)).workerRestarts === 0 && (await seg(page)).cancels === 0, 'workbench worker untouched');
