@@ -3,6 +3,7 @@
 // colouring (paper Fig. 5), Table 2 pooling (mean ± population std, the core's order of
 // summation so the numbers equal `handseg evaluate`), Fig. 6 histograms, the sweep's colour
 // scale and the CSV text. Tested in web/src/model/analysis.test.ts.
+import { DEFAULT_PARAMS, methodOffsets, type Method } from './seg-params';
 
 /** A half-open 0-based frame interval `[startFrame, endFrame)`. */
 export interface Span {
@@ -241,8 +242,11 @@ export interface AnalysisParams {
  * `paper-nr` is without reprojection), as `handseg evaluate --method M` runs it.
  */
 export function methodParamsJson(method: string, p: AnalysisParams): string {
+  // Untouched default offsets: each method takes its own preset (the core's
+  // `Params::offsets`: handseg ±8, every other method the paper's ±6), as `handseg evaluate` does.
+  const offsets = p.offsets.join(',') === DEFAULT_PARAMS.offsets.join(',') ? methodOffsets(method as Method) : p.offsets;
   return JSON.stringify({
-    method, radius_const_mm: p.radiusConstMm, ignoreband_frames: p.ignorebandFrames, offsets: p.offsets, wrist: p.wrist, search: p.search,
+    method, radius_const_mm: p.radiusConstMm, ignoreband_frames: p.ignorebandFrames, offsets, wrist: p.wrist, search: p.search,
   });
 }
 
