@@ -100,14 +100,16 @@ async function row(spec) {
   const input = sets(spec.db, spec.input);
   const job = { sets: input, segParamsJson: '{}', offsets: [-6, -1, 0, 1, 6], source: 'computed', paramsJson: JSON.stringify({ criterion: spec.criterion }) };
   for (const { ex } of workers) await ex.call('heap', { reset: true });
+  const cpu0 = process.cpuUsage();
   const run = await runClustering(workers.map((w) => w.ex), job);
+  const cpu = process.cpuUsage(cpu0);
   const heaps = [];
   for (const { ex } of workers) heaps.push(await ex.call('heap', { reset: false }));
   for (const { w } of workers) await w.terminate();
   const pairs = run.sets.reduce((n, s) => n + s.result.pairs_compared, 0);
   process.stdout.write(`${JSON.stringify({
     ...spec, db: undefined, trials: run.sets.reduce((n, s) => n + s.names.length, 0), sets: run.sets.length, pairs, parts: run.partsPerSet,
-    totalS: run.timing.totalMs / 1000, prepareS: run.timing.prepareMs / 1000, clusterS: (run.timing.clusterMs + run.timing.mergeMs) / 1000,
+    totalS: run.timing.totalMs / 1000, cpuS: (cpu.user + cpu.system) / 1e6, prepareS: run.timing.prepareMs / 1000, clusterS: (run.timing.clusterMs + run.timing.mergeMs) / 1000,
     maxRssMb: process.resourceUsage().maxRSS / 1024, heapPeakMb: Math.max(...heaps.map((h) => h.peak)) / 1e6,
     memoryMb: Math.max(...heaps.map((h) => h.memoryBytes)) / 1e6, summary: run.summary,
   })}\n`);
@@ -149,8 +151,9 @@ for (const [flag, inputs] of [[['--excerpt'], ['person', 'excerpt']], [[], [null
 const rows = [];
 const inputs = quick ? ['person', 'excerpt'] : ['person', 'excerpt', 'all'];
 const names = { person: 'one person (excerpt)', excerpt: 'excerpt, 10 people', all: 'all controlled, 10 people' };
-console.log(`\n| input | criterion | trials | segment pairs | native s | native MB (heap / VmHWM) | WASM 1 worker s (pairs) | WASM ${pool} workers s (pairs) | speed-up | WASM RSS MB (1 / ${pool}) | WASM heap MB per worker (1 / ${pool}) | F1 |`);
-console.log('|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+console.log(`\nwall s: segmenting included (pairs + merge alone in brackets); CPU s: all threads of the process (native: clustering only)`);
+console.log(`\n| input | criterion | trials | segment pairs | native wall / CPU s | native MB (heap / VmHWM) | WASM 1 worker wall s (pairs) | CPU s | WASM ${pool} workers wall s (pairs) | CPU s | wall speed-up | WASM RSS MB (1 / ${pool}) | WASM heap MB per worker (1 / ${pool}) | F1 |`);
+console.log('|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
 for (const input of inputs) {
   for (const criterion of ['area', 'path']) {
     const res = {};
@@ -164,8 +167,8 @@ for (const input of inputs) {
     if (n && Math.abs(n.f1 - one.summary.f1) > 5e-4) throw new Error(`${input} ${criterion}: WASM F1 ${one.summary.f1} ≠ native ${n.f1}`);
     if (one.summary.f1 !== many.summary.f1 || one.summary.unidentified !== many.summary.unidentified) throw new Error(`${input} ${criterion}: pool ≠ single`);
     rows.push({ input, criterion, one, many, n });
-    console.log(`| ${names[input]} | ${criterion} | ${one.trials} | ${one.pairs.toLocaleString('en-US')} | ${n ? n.timeS.toFixed(2) : '–'} | ${n ? `${n.heapMb.toFixed(1)} / ${n.hwmMb.toFixed(0)}` : '–'} | ` +
-      `${one.totalS.toFixed(2)} (${one.clusterS.toFixed(2)}) | ${many.totalS.toFixed(2)} (${many.clusterS.toFixed(2)}) | ${(one.totalS / many.totalS).toFixed(2)}× | ` +
+    console.log(`| ${names[input]} | ${criterion} | ${one.trials} | ${one.pairs.toLocaleString('en-US')} | ${n ? `${n.timeS.toFixed(2)} / ${n.cpuS.toFixed(2)}` : '–'} | ${n ? `${n.heapMb.toFixed(1)} / ${n.hwmMb.toFixed(0)}` : '–'} | ` +
+      `${one.totalS.toFixed(2)} (${one.clusterS.toFixed(2)}) | ${one.cpuS.toFixed(2)} | ${many.totalS.toFixed(2)} (${many.clusterS.toFixed(2)}) | ${many.cpuS.toFixed(2)} | ${(one.totalS / many.totalS).toFixed(2)}× | ` +
       `${one.maxRssMb.toFixed(0)} / ${many.maxRssMb.toFixed(0)} | ${one.heapPeakMb.toFixed(1)} / ${many.heapPeakMb.toFixed(1)} | ${one.summary.f1.toFixed(3)} |`);
   }
 }

@@ -39,6 +39,7 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     await page.getByRole('button', { name: 'Cluster', exact: true }).click();
     await page.waitForFunction(() => /clustered in/.test(document.querySelector('.cluster-status')?.textContent ?? ''), null, { timeout: 180_000 });
     const status = await page.locator('.cluster-status').textContent();
+    console.log(`    clustering: ${status}`);
     assert(new RegExp(`^${controlled.length} trials in 2 sets clustered in [\\d.]+ s on \\d+ workers?`).test(status ?? ''), `status: ${status}`);
 
     // The matrix and the measures.
