@@ -23,9 +23,9 @@ test('Generate… adds a synthetic database with progress, annotated, and Stop h
     null, { timeout: 120_000 });
   const s = await page.evaluate(() => window.__handseg.state());
   assert(s.trials === 75, `library holds ${s.trials}`);
-  const annotated = await page.locator('table tbody tr td:nth-child(8)').allInnerTexts();
+  const annotated = await page.locator('table.trials tbody tr td:nth-child(8)').allInnerTexts();
   assert(annotated.length === 75 && annotated.every((a) => a === 'yes'), `annotated ${annotated.filter((a) => a !== 'yes').length} not`);
-  const names = await page.locator('table tbody tr td:first-child').allInnerTexts();
+  const names = await page.locator('table.trials tbody tr td:first-child').allInnerTexts();
   assert(names.every((n) => /_ex01-rad-/.test(n) || n.includes('…')), 'uncontrolled file names');
 
   // Stop halts a second, larger run between chunks.

@@ -8,6 +8,7 @@ import './cluster.mjs';
 import './security.mjs';
 import './robustness.mjs';
 import './accessibility.mjs';
+import './annotate.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

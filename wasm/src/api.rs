@@ -852,3 +852,39 @@ pub fn cluster_summary(scores_json: &str) -> Result<String, JsError> {
 pub fn cluster_defaults() -> String {
     serde_json::to_string(&ClusterParams::default()).unwrap_or_else(|_| "{}".into())
 }
+
+// ---------------------------------------------------------------------------------------
+// Annotation sets: import and export of `_annot.txt`, JSON, CSV and `.eaf` (issue 5
+// point 2). Both directions cross as `handseg-annotations/1` JSON (frames 1-based
+// inclusive, `annotation_io::write_json`), so the browser reads one shape for every format.
+
+fn annotation_format(name: &str, format: &str) -> Result<crate::annotation_io::Format, JsError> {
+    use crate::annotation_io::Format;
+    let f = if format.is_empty() { Format::from_file_name(name) } else { Format::parse(format) };
+    f.ok_or_else(|| JsError::new(&format!("{name}: unknown annotation format '{format}' (graspdb14, json, csv or eaf; or name the file .txt, .json, .csv, .eaf)")))
+}
+
+/// Reads the annotation file `name` in `format` (`graspdb14`, `json`, `csv`, `eaf`, or
+/// empty: guessed from the name) and returns it as `handseg-annotations/1` JSON.
+/// `default_rate_hz` applies where the file carries no rate; `n_frames` (0 = unknown) checks
+/// a GraspDB14 file's intervals against its trial's length. Errors are `file:line: message`.
+#[wasm_bindgen]
+pub fn import_annotations(name: &str, text: &str, format: &str, default_rate_hz: f64, n_frames: u32) -> Result<String, JsError> {
+    use crate::annotation_io::{import, write_json, Format};
+    let format = annotation_format(name, format)?;
+    if format == Format::GraspDb14 && n_frames > 0 {
+        graspdb14::parse_annotation(name, text, Some(n_frames as usize)).map_err(|e| JsError::new(&e.to_string()))?;
+    }
+    let trials = import(name, text, format, default_rate_hz).map_err(|e| JsError::new(&e.to_string()))?;
+    Ok(write_json(&trials))
+}
+
+/// Writes the annotation sets given as `handseg-annotations/1` JSON in `format`
+/// (`graspdb14`: one trial with one set; `eaf`: one trial; `json`, `csv`: any number).
+#[wasm_bindgen]
+pub fn export_annotations(json: &str, format: &str) -> Result<String, JsError> {
+    use crate::annotation_io::{export, read_json};
+    let format = annotation_format("export", format)?;
+    let trials = read_json("export", json).map_err(|e| JsError::new(&e.to_string()))?;
+    export(&trials, format).map_err(|e| JsError::new(&e))
+}

@@ -28,7 +28,9 @@ import { EvaluatePage } from '../view/evaluate-page';
 import { SweepPage } from '../view/sweep-page';
 import { ClusterPage } from '../view/cluster-page';
 import { ingest, toReaderError, type Readers, type TextFile } from './ingest';
-import { actionFor, isTypingTarget, type Action } from './keymap';
+import { actionFor, isActivatable, isTypingTarget, type Action } from './keymap';
+import { Annotations, type AnnotationTestState } from './annotations';
+import { isSetFile } from '../model/annotation-io';
 import { Pages, type PageHost } from './pages';
 
 /** Files larger than this are refused before reading (the core's reader limit is 64 MiB). */
@@ -71,6 +73,8 @@ export interface TestHooks {
   sssmPixels(): { blue: number; grey: number; other: number; total: number };
   /** The SSSM view: css px per cell and the cell at its top left. */
   sssmView(): { scale: number; left: number; top: number; width: number; height: number; n: number };
+  /** The annotation editor: sets of the open trial, the active one, selection, pending writes. */
+  annotations(): AnnotationTestState;
 }
 
 export class App {
@@ -124,6 +128,8 @@ export class App {
   private readonly selectListeners: ((id: string | null) => void)[] = [];
   /** Change notices to and from the app's other open tabs (issue 9). */
   private readonly channel = new LibraryChannel();
+  /** The annotation editor under the timeline (issue 5). */
+  private readonly annotations: Annotations;
 
   constructor(private readonly root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
     this.library = new LibraryView({
@@ -144,7 +150,12 @@ export class App {
       },
     });
 
-    this.fileInput = h('input', { type: 'file', multiple: true, accept: '.txt,text/plain', class: 'visually-hidden', 'aria-label': 'GraspDB14 files to add', tabindex: -1 });
+    this.annotations = new Annotations({
+      store: this.store, client: this.client, entries: () => this.entries, seek: (f) => this.seek(f),
+      notify: (message, tone = 'info', action) => this.notices.notify(message, { tone, action, ms: action ? 10000 : undefined }),
+      errors: (list) => this.errors.add(list),
+    });
+    this.fileInput = h('input', { type: 'file', multiple: true, accept: '.txt,text/plain,.json,.csv,.eaf', class: 'visually-hidden', 'aria-label': 'GraspDB14 files to add', tabindex: -1 });
     this.fileInput.addEventListener('change', () => {
       const files = [...(this.fileInput.files ?? [])];
       this.fileInput.value = '';
@@ -186,7 +197,8 @@ export class App {
       h('div', { class: 'view-tools' }, reset, wristGroup),
       h('div', { class: 'legend', 'aria-hidden': 'true' }, h('span', { class: 'dot feature' }), 'feature points (th-tip, DIPs)'));
 
-    const dropOverlay = h('div', { class: 'drop-overlay', hidden: true }, h('p', {}, 'Drop GraspDB14 trials and _annot.txt files to add them'));
+    const dropOverlay = h('div', { class: 'drop-overlay', hidden: true }, h('p', {}, 'Drop GraspDB14 trials, _annot.txt and annotation files (.json, .csv, .eaf) to add them'));
+    this.timeline.root.append(this.annotations.root);
     this.views = h('div', { class: 'views' }, this.viewport, this.heatmap.root);
     this.root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
@@ -298,15 +310,20 @@ export class App {
    */
   async addFiles(files: readonly (File | TextFile)[], open = true): Promise<void> {
     if (files.length === 0) return;
-    const texts: TextFile[] = [];
+    const all: TextFile[] = [];
     const tooBig: string[] = [];
     for (const f of files) {
       if (f instanceof File) {
         if (f.size > MAX_FILE_BYTES) tooBig.push(f.name);
-        else texts.push({ name: f.name, text: await f.text() });
-      } else texts.push(f);
+        else all.push({ name: f.name, text: await f.text() });
+      } else all.push(f);
     }
     this.errors.add(tooBig.map((file) => ({ file, line: null, message: `larger than ${MAX_FILE_BYTES >> 20} MiB; not read` })));
+    // Annotation set files (JSON, CSV, .eaf, `<trial>@<set>_annot.txt`) go to the annotation sets.
+    const texts = all.filter((f) => !isSetFile(f.name));
+    const setFiles = all.filter((f) => isSetFile(f.name));
+    if (setFiles.length) await this.annotations.importFiles(setFiles);
+    if (texts.length === 0) return;
     this.status.textContent = `reading ${texts.length} file${texts.length === 1 ? '' : 's'}…`;
     const result = await ingest(texts, this.store, this.readers(), (done, total) => {
       this.status.textContent = `reading ${done} of ${total}…`;
@@ -364,6 +381,7 @@ export class App {
       this.playing = false;
       this.hand?.frameTrial(opened.positionsMm, opened.nJoints);
       this.timeline.setTrial(opened);
+      void this.annotations.setTrial(id, opened.nFrames);
       this.setGhost(null);
       this.seek(0);
       this.panel.setFrames(opened.nFrames);
@@ -381,7 +399,7 @@ export class App {
     if (removed) {
       this.notices.notify(`Deleted ${id}.`, {
         ms: 10000,
-        action: { label: 'Undo', run: () => void this.store.put(removed.entry, removed.source).then(() => this.refresh()) },
+        action: { label: 'Undo', run: () => void this.store.put(removed.entry, removed.source, removed.sets).then(() => this.refresh()) },
       });
     }
   }
@@ -396,6 +414,7 @@ export class App {
     this.panel.setStatus({ kind: 'idle', message: 'open a trial to segment it' });
     this.segStatus = 'idle';
     this.timeline.setTrial(null);
+    void this.annotations.setTrial(null, 0);
     this.hand?.setFrame(null, 0, 0);
     this.frameDirty = true;
   }
@@ -557,6 +576,7 @@ export class App {
       ? (res.nFrames > COUNT_MAX_FRAMES ? `not counted (over ${COUNT_MAX_FRAMES.toLocaleString('en-US')} frames)` : this.noCount.has(res.key) ? 'not counted (cancelled)' : 'counting…')
       : '';
     this.panel.setResult(res, note);
+    this.annotations.setCuts(res?.cuts ?? []);
     if (!res) {
       this.heatmap.setData(null, message || null);
       this.timeline.setSegments(null, message);
@@ -657,15 +677,19 @@ export class App {
       case 'speed': this.speed = nextSpeed(this.speed, a.dir); break;
       case 'reset-camera': this.hand?.resetCamera(); break;
       case 'help': this.help.toggle(); break;
-      case 'escape': if (this.help.isOpen) this.help.toggle(); else this.setGhost(null); break;
+      case 'escape': if (this.help.isOpen) this.help.toggle(); else if (!this.annotations.escape()) this.setGhost(null); break;
+      default: this.annotations.run(a, this.frame);
     }
   }
 
   private onKey(e: KeyboardEvent): void {
     if (isTypingTarget(e.target as HTMLElement | null) || e.defaultPrevented) return;
     if (this.help.isOpen && e.key !== '?' && e.key !== 'Escape') return;
+    if (document.querySelector('dialog.ask[open]')) return; // a prompt of the annotation editor has the keys
     const a = actionFor(e);
     if (!a) return;
+    // Enter on a button, link or tab activates it; it is the boundary key elsewhere.
+    if (a.type === 'boundary' && isActivatable(e.target as HTMLElement | null)) return;
     // Playback keys belong to the workbench page; help and Escape work everywhere.
     if (this.pages.shownId() !== 'workbench' && a.type !== 'help' && a.type !== 'escape') return;
     e.preventDefault();
@@ -713,6 +737,7 @@ export class App {
     }
     this.flushFrame();
     this.timeline.update(this.frame, this.playing, this.speed);
+    this.annotations.update(this.frame);
     this.heatmap.setPlayhead(this.frame);
     this.hand?.renderIfNeeded();
     requestAnimationFrame((t) => this.tick(t));
@@ -752,6 +777,7 @@ export class App {
         return { scale: v.scale, left: v.left, top: v.top, width: v.width, height: v.height, n: v.n };
       },
       seek: (f) => this.seek(f),
+      annotations: () => this.annotations.testState(),
       sample: () => {
         this.flushFrame();
         return this.hand?.sample() ?? null;

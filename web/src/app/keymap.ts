@@ -1,5 +1,7 @@
 // The one table of keyboard shortcuts. Keys are scoped to the app and ignored while the
-// user types in a field; Ctrl/Alt/Meta chords are left to the browser (Alt+← is Back).
+// user types in a field; Alt chords and Ctrl/Meta chords other than undo/redo are left to
+// the browser (Alt+← is Back, Alt+digit switches tabs).
+import { NUMBER_LABELS } from '../model/annotation-edit';
 
 /** What a shortcut does. */
 export type Action =
@@ -10,7 +12,18 @@ export type Action =
   | { type: 'speed'; dir: -1 | 0 | 1 }
   | { type: 'reset-camera' }
   | { type: 'help' }
-  | { type: 'escape' };
+  | { type: 'escape' }
+  // The annotation editor (issue 5): the active set of the open trial.
+  | { type: 'boundary' }
+  | { type: 'label'; label: string }
+  | { type: 'free-label' }
+  | { type: 'nudge'; frames: number }
+  | { type: 'split' }
+  | { type: 'merge'; dir: 1 | -1 }
+  | { type: 'select'; dir: 1 | -1 }
+  | { type: 'delete' }
+  | { type: 'undo' }
+  | { type: 'redo' };
 
 /** The parts of a KeyboardEvent the map looks at. */
 export interface KeyLike {
@@ -27,9 +40,18 @@ export interface Binding {
   description: string;
   match: (e: KeyLike) => boolean;
   action: Action;
+  /** True for Ctrl (or ⌘) chords; the others match only without Ctrl, ⌘ and Alt. */
+  chord?: boolean;
+  /** Heading of the help overlay's section (`Playback` when absent). */
+  group?: string;
+  /** False for the second key of a pair the row before names (`N / P`): not listed again. */
+  help?: false;
 }
 
 const plain = (key: string) => (e: KeyLike) => e.key === key && !e.shiftKey;
+const plainOrShift = (key: string) => (e: KeyLike) => e.key === key;
+const ANNOTATING = 'Annotating';
+
 const shifted = (key: string) => (e: KeyLike) => e.key === key && e.shiftKey;
 const anyShift = (...keys: string[]) => (e: KeyLike) => keys.includes(e.key);
 
@@ -47,13 +69,44 @@ export const KEYMAP: readonly Binding[] = [
   { keys: '0', description: 'real-time speed (1×)', match: anyShift('0'), action: { type: 'speed', dir: 0 } },
   { keys: 'R', description: 'reset the 3D camera', match: anyShift('r', 'R'), action: { type: 'reset-camera' } },
   { keys: '?', description: 'show / hide this help', match: anyShift('?'), action: { type: 'help' } },
-  { keys: 'Esc', description: 'close dialogs', match: anyShift('Escape'), action: { type: 'escape' } },
+  { keys: 'Esc', description: 'close dialogs; deselect', match: anyShift('Escape'), action: { type: 'escape' } },
+  ...(['rest', 'reaching', 'grasp', 'retraction', 'rest'] as const).map((name, k): Binding => ({
+    keys: String(k + 1), description: `label the segment ${name} (${NUMBER_LABELS[k]})`, group: ANNOTATING,
+    match: plainOrShift(String(k + 1)), action: { type: 'label', label: NUMBER_LABELS[k] ?? name },
+  })),
+  { keys: 'Enter', description: 'boundary at the playhead (also while playing)', group: ANNOTATING, match: anyShift('Enter'), action: { type: 'boundary' } },
+  { keys: 'L', description: 'free label for the segment…', group: ANNOTATING, match: anyShift('l', 'L'), action: { type: 'free-label' } },
+  { keys: 'N / P', description: 'select the next / previous segment or boundary', group: ANNOTATING, match: anyShift('n', 'N'), action: { type: 'select', dir: 1 } },
+  { keys: 'P', description: 'select the previous segment or boundary', group: ANNOTATING, match: anyShift('p', 'P'), action: { type: 'select', dir: -1 }, help: false },
+  { keys: ', / .', description: 'nudge the selected boundary 1 frame back / on', group: ANNOTATING, match: plain(','), action: { type: 'nudge', frames: -1 } },
+  { keys: '.', description: 'nudge the selected boundary 1 frame on', group: ANNOTATING, match: plain('.'), action: { type: 'nudge', frames: 1 }, help: false },
+  { keys: 'Shift+, / Shift+.', description: 'nudge the selected boundary 10 frames', group: ANNOTATING, match: (e) => e.key === '<' || shifted(',')(e), action: { type: 'nudge', frames: -10 } },
+  { keys: 'Shift+.', description: 'nudge 10 frames on', group: ANNOTATING, match: (e) => e.key === '>' || shifted('.')(e), action: { type: 'nudge', frames: 10 }, help: false },
+  { keys: 'X', description: 'split the segment in the middle', group: ANNOTATING, match: anyShift('x', 'X'), action: { type: 'split' } },
+  { keys: 'M / Shift+M', description: 'merge the segment with the next / previous', group: ANNOTATING, match: plain('m'), action: { type: 'merge', dir: 1 } },
+  { keys: 'Shift+M', description: 'merge with the previous', group: ANNOTATING, match: (e) => e.key === 'M', action: { type: 'merge', dir: -1 }, help: false },
+  { keys: 'Backspace, Delete', description: 'delete the selected boundary or segment', group: ANNOTATING, match: anyShift('Backspace', 'Delete'), action: { type: 'delete' } },
+  { keys: 'Ctrl+Z', description: 'undo', group: ANNOTATING, chord: true, match: (e) => e.key.toLowerCase() === 'z' && !e.shiftKey, action: { type: 'undo' } },
+  { keys: 'Ctrl+Shift+Z, Ctrl+Y', description: 'redo', group: ANNOTATING, chord: true,
+    match: (e) => (e.key.toLowerCase() === 'z' && e.shiftKey) || e.key.toLowerCase() === 'y', action: { type: 'redo' } },
 ];
 
-/** The action bound to `e`, or null (chords with Ctrl, Alt or Meta are never taken). */
+/** Rows the help overlay shows (pairs once). */
+export const HELP_ROWS: readonly Binding[] = KEYMAP.filter((b) => b.help !== false);
+
+/** The action bound to `e`, or null (Alt chords and unbound Ctrl/Meta chords are never taken). */
 export function actionFor(e: KeyLike): Action | null {
-  if (e.ctrlKey || e.altKey || e.metaKey) return null;
-  return KEYMAP.find((b) => b.match(e))?.action ?? null;
+  if (e.altKey) return null;
+  const chord = e.ctrlKey || e.metaKey;
+  return KEYMAP.find((b) => (b.chord === true) === chord && b.match(e))?.action ?? null;
+}
+
+/** Elements whose own Enter key activates them (Enter there is not the boundary key). */
+export function isActivatable(t: TargetLike & { getAttribute?: (n: string) => string | null } | null): boolean {
+  if (!t) return false;
+  const tag = (t.tagName ?? '').toLowerCase();
+  const role = t.getAttribute?.('role') ?? '';
+  return tag === 'button' || tag === 'a' || tag === 'summary' || ['button', 'tab', 'link', 'menuitem', 'option'].includes(role);
 }
 
 /** The parts of an event target the map needs to decide whether the user is typing. */

@@ -1,10 +1,40 @@
 // The trial library in IndexedDB. Two stores: `trials` holds what the list shows (small,
 // read at start), `sources` the raw file texts (the source of truth, read when a trial is
-// opened). Both are written in one transaction, so they never disagree.
-import { openDB, type DBSchema, type IDBPDatabase } from 'idb';
+// opened). Both are written in one transaction, so they never disagree. `annotations`
+// (version 2) holds the named annotation sets of each trial (issue 5; see AnnotationSet).
+import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction, type StoreNames } from 'idb';
+import { isPartition, toPartition } from '../model/annotation-edit';
 import type { TrialEntry } from '../model/library';
 import { unwrap } from 'idb';
 import { writeAll } from './backup';
+import type { Interval } from '../model/trial';
+
+/**
+ * One named annotation set of a trial (one per annotator; the paired `_annot.txt` becomes
+ * the set named {@link REFERENCE_SET}). `intervals` is always an ordered partition of the
+ * trial's frames: half-open 0-based `[startFrame, endFrame)`, the first starting at 0, each
+ * starting where the previous ended, the last ending at the trial's frame count, every
+ * label non-empty (`.rest`, `reaching`, `.grasp`, `retraction`, or free text).
+ */
+export interface AnnotationSet {
+  /** Unique key (opaque; survives a rename). */
+  id: string;
+  /** The trial's library id (its file name). */
+  trialId: string;
+  /** Annotator / set name, unique within the trial. */
+  name: string;
+  intervals: Interval[];
+  /** Last change, ms since the epoch. */
+  updatedAt: number;
+}
+
+/** The name of the set made from a trial's paired GraspDB14 `_annot.txt`. */
+export const REFERENCE_SET = 'reference';
+
+/** A new opaque set id. */
+export function newSetId(): string {
+  return globalThis.crypto?.randomUUID?.() ?? `set-${Date.now().toString(36)}-${Math.random().toString(36).slice(2)}`;
+}
 
 /** The raw texts of a trial and of its annotation, exactly as the files held them. */
 export interface TrialSource {
@@ -17,10 +47,28 @@ interface Schema extends DBSchema {
   trials: { key: string; value: TrialEntry };
   sources: { key: string; value: TrialSource };
   settings: { key: string; value: unknown };
+  annotations: { key: string; value: AnnotationSet; indexes: { trialId: string } };
 }
 
 /** Bump when the stores change shape (and migrate in `upgrade`). */
-const VERSION = 1;
+const VERSION = 2;
+
+/** Sets sorted for display: the reference first, then by name. */
+function sortSets(sets: AnnotationSet[]): AnnotationSet[] {
+  return sets.sort((a, b) => Number(b.name === REFERENCE_SET) - Number(a.name === REFERENCE_SET) || (a.name < b.name ? -1 : a.name > b.name ? 1 : 0));
+}
+
+type AnyTx = IDBPTransaction<Schema, StoreNames<Schema>[], 'readwrite' | 'versionchange'>;
+
+/** The reference set of `entry` made from its paired annotation (kept id when one exists), or null. */
+async function referenceFrom(tx: AnyTx, entry: TrialEntry, now: number): Promise<AnnotationSet | null> {
+  if (!entry.annotation) return null;
+  const old = (await tx.objectStore('annotations').index('trialId').getAll(entry.id)).find((s) => s.name === REFERENCE_SET);
+  return {
+    id: old?.id ?? newSetId(), trialId: entry.id, name: REFERENCE_SET,
+    intervals: toPartition(entry.annotation.intervals, entry.summary.nFrames), updatedAt: now,
+  };
+}
 
 export class LibraryStore {
   private constructor(private readonly db: IDBPDatabase<Schema>) {}
@@ -28,10 +76,21 @@ export class LibraryStore {
   /** Opens (creating on first use) the database `name`. */
   static async open(name = 'handseg'): Promise<LibraryStore> {
     const db = await openDB<Schema>(name, VERSION, {
-      upgrade(db) {
-        db.createObjectStore('trials', { keyPath: 'id' });
-        db.createObjectStore('sources', { keyPath: 'id' });
-        db.createObjectStore('settings');
+      async upgrade(db, oldVersion, _newVersion, tx) {
+        if (oldVersion < 1) {
+          db.createObjectStore('trials', { keyPath: 'id' });
+          db.createObjectStore('sources', { keyPath: 'id' });
+          db.createObjectStore('settings');
+        }
+        if (oldVersion < 2) {
+          // Annotation sets; every stored paired annotation becomes its trial's reference set.
+          db.createObjectStore('annotations', { keyPath: 'id' }).createIndex('trialId', 'trialId');
+          const now = Date.now();
+          for (const entry of await tx.objectStore('trials').getAll()) {
+            const set = await referenceFrom(tx as unknown as AnyTx, entry, now);
+            if (set) await tx.objectStore('annotations').put(set);
+          }
+        }
       },
     });
     return new LibraryStore(db);
@@ -47,18 +106,89 @@ export class LibraryStore {
     return this.db.get('sources', id);
   }
 
-  /** Adds or replaces a trial with its texts. */
-  async put(entry: TrialEntry, source: TrialSource): Promise<void> {
-    const tx = this.db.transaction(['trials', 'sources'], 'readwrite');
-    await writeAll(tx, `trial ${entry.id}`, [() => tx.objectStore('trials').put(entry), () => tx.objectStore('sources').put(source)]);
+  /**
+   * Adds or replaces a trial with its texts. A paired annotation whose text is new (or whose
+   * trial has no reference set yet) (re)makes the trial's {@link REFERENCE_SET} set; the
+   * other sets stay. With `sets` (an undone delete), exactly those sets are written instead.
+   */
+  async put(entry: TrialEntry, source: TrialSource, sets?: readonly AnnotationSet[]): Promise<void> {
+    const tx = this.db.transaction(['trials', 'sources', 'annotations'], 'readwrite');
+    const annotations = tx.objectStore('annotations');
+    const writes: (() => Promise<unknown>)[] = [() => tx.objectStore('trials').put(entry), () => tx.objectStore('sources').put(source)];
+    if (sets) for (const s of sets) writes.push(() => annotations.put(s));
+    else if (source.annotation) {
+      const old = await tx.objectStore('sources').get(entry.id);
+      const hasRef = (await annotations.index('trialId').getAll(entry.id)).some((s) => s.name === REFERENCE_SET);
+      if (!hasRef || old?.annotation?.text !== source.annotation.text) {
+        const ref = await referenceFrom(tx as unknown as AnyTx, entry, Date.now());
+        if (ref) writes.push(() => annotations.put(ref));
+      }
+    }
+    await writeAll(tx, `trial ${entry.id}`, writes);
   }
 
-  /** Removes trial `id`; resolves with what was removed (for undo), or null. */
-  async delete(id: string): Promise<{ entry: TrialEntry; source: TrialSource } | null> {
-    const tx = this.db.transaction(['trials', 'sources'], 'readwrite');
-    const [entry, source] = await Promise.all([tx.objectStore('trials').get(id), tx.objectStore('sources').get(id)]);
-    await Promise.all([tx.objectStore('trials').delete(id), tx.objectStore('sources').delete(id), tx.done]);
-    return entry && source ? { entry, source } : null;
+  /** Removes trial `id` and its annotation sets; resolves with what was removed (for undo), or null. */
+  async delete(id: string): Promise<{ entry: TrialEntry; source: TrialSource; sets: AnnotationSet[] } | null> {
+    const tx = this.db.transaction(['trials', 'sources', 'annotations'], 'readwrite');
+    const annotations = tx.objectStore('annotations');
+    const [entry, source, sets] = await Promise.all([tx.objectStore('trials').get(id), tx.objectStore('sources').get(id), annotations.index('trialId').getAll(id)]);
+    await Promise.all([tx.objectStore('trials').delete(id), tx.objectStore('sources').delete(id), ...sets.map((s) => annotations.delete(s.id)), tx.done]);
+    return entry && source ? { entry, source, sets } : null;
+  }
+
+  // --- annotation sets (issue 5) ------------------------------------------------------
+
+  /** The annotation sets of trial `trialId`: the reference first, then by name. */
+  async annotationSets(trialId: string): Promise<AnnotationSet[]> {
+    return sortSets(await this.db.getAllFromIndex('annotations', 'trialId', trialId));
+  }
+
+  /** Every annotation set of the library, by trial id, then as {@link LibraryStore.annotationSets}. */
+  async allAnnotationSets(): Promise<AnnotationSet[]> {
+    const all = sortSets(await this.db.getAll('annotations'));
+    return all.sort((a, b) => (a.trialId < b.trialId ? -1 : a.trialId > b.trialId ? 1 : 0));
+  }
+
+  /**
+   * Adds or replaces (by id) one set, written at once. Rejects, writing nothing, when its
+   * trial is not in the library, its intervals are not a partition of the trial's frames, or
+   * another set of the trial has its name.
+   */
+  putAnnotationSet(set: AnnotationSet): Promise<void> {
+    return this.putAnnotationSets([set]);
+  }
+
+  /** Adds or replaces several sets in one transaction: all are written or none (see putAnnotationSet). */
+  async putAnnotationSets(sets: readonly AnnotationSet[]): Promise<void> {
+    const tx = this.db.transaction(['trials', 'annotations'], 'readwrite');
+    const done = tx.done;
+    const annotations = tx.objectStore('annotations');
+    try {
+      for (const set of sets) {
+        const entry = await tx.objectStore('trials').get(set.trialId);
+        if (!entry) throw new Error(`annotation set '${set.name}': trial ${set.trialId} is not in the library`);
+        if (set.name.trim() === '') throw new Error(`annotation set of ${set.trialId}: the name is empty`);
+        if (!isPartition(set.intervals, entry.summary.nFrames)) {
+          throw new Error(`annotation set '${set.name}' of ${set.trialId}: the intervals do not tile its ${entry.summary.nFrames} frames`);
+        }
+        const clash = (await annotations.index('trialId').getAll(set.trialId)).find((s) => s.name === set.name && s.id !== set.id);
+        if (clash) throw new Error(`${set.trialId} already has an annotation set named '${set.name}'`);
+        await annotations.put(set);
+      }
+    } catch (e) {
+      tx.abort();
+      await done.catch(() => {});
+      throw e;
+    }
+    await done;
+  }
+
+  /** Removes set `id`; resolves with it (for undo), or null. */
+  async deleteAnnotationSet(id: string): Promise<AnnotationSet | null> {
+    const tx = this.db.transaction('annotations', 'readwrite');
+    const set = await tx.store.get(id);
+    await Promise.all([tx.store.delete(id), tx.done]);
+    return set ?? null;
   }
 
   /** A small setting, or undefined. */

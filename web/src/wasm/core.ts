@@ -2,10 +2,12 @@
 // worker and in Node tests. It turns the binding's flat arrays and `file:line: message`
 // errors into the app's types; it computes nothing itself.
 import init, {
-  AnnotationIntervals, ClusterPartJob, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, feature_joints,
-  cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, initSync, joint_names, parse_annotation, score_segments_json, skeleton_parents, version,
+  AnnotationIntervals, ClusterPartJob, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, export_annotations,
+  feature_joints, cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, import_annotations, initSync, joint_names, parse_annotation,
+  score_segments_json, skeleton_parents, version,
 } from './pkg/handseg.js';
 import type { Span, SweepGridSpec, TrialMeasures } from '../model/analysis';
+import { fromHandsegJson, toHandsegJson, type AnnotationFormat, type TrialAnnotations } from '../model/annotation-io';
 import type { Interval, ReaderError, Setup, TrialSummary } from '../model/trial';
 import type { SegStage } from '../model/seg-params';
 import type { Palette, SegResult, SegScores, Skeleton, SweepCellResult, SynthPlanConfig, WristMode } from '../worker/protocol';
@@ -478,4 +480,27 @@ export function coreHeap(reset: boolean): { live: number; peak: number; memoryBy
   const [live = 0, peak = 0] = heap_bytes();
   if (reset) heap_reset_peak();
   return { live, peak, memoryBytes: memory?.buffer.byteLength ?? 0 };
+}
+
+/**
+ * Reads annotation file `name` (`format`, or guessed from the name when null) into the
+ * annotation sets of its trials; `defaultRateHz` applies where the file has no rate,
+ * `nFrames` (0 = unknown) checks a GraspDB14 file against its trial. Throws a
+ * {@link CoreError} naming file, line and problem.
+ */
+export function importAnnotations(name: string, text: string, format: AnnotationFormat | null, defaultRateHz: number, nFrames: number): TrialAnnotations[] {
+  try {
+    return fromHandsegJson(import_annotations(name, text, format ?? '', defaultRateHz, nFrames));
+  } catch (e) {
+    throw new CoreError(readerError(name, e));
+  }
+}
+
+/** Writes `trials` in `format` (`graspdb14`: one trial, one set; `eaf`: one trial). Throws a {@link CoreError}. */
+export function exportAnnotations(trials: readonly TrialAnnotations[], format: AnnotationFormat): string {
+  try {
+    return export_annotations(toHandsegJson(trials), format);
+  } catch (e) {
+    throw new CoreError(readerError('export', e));
+  }
 }

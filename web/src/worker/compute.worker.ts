@@ -8,7 +8,10 @@
 // image and cell requests for finished segmentations are answered meanwhile and a newer
 // long request supersedes the running one. Cancel is done by the main thread: it terminates
 // this worker (a chunk cannot be interrupted) and starts a fresh one.
-import { CoreError, CoreSegmentation, CoreSweep, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, loadCore, parseAnnotation, scoreSegments } from '../wasm/core';
+import {
+  CoreError, CoreSegmentation, CoreSweep, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, exportAnnotations, importAnnotations, loadCore,
+  parseAnnotation, scoreSegments,
+} from '../wasm/core';
 import { segmentsToCuts } from '../model/analysis';
 import type { Api, Kind, MethodRun, Request, Response, SegResult, TrialAnalysis } from './protocol';
 
@@ -255,6 +258,9 @@ const handlers: Handlers = {
     }
     return { result: { trialsDone: s.trialsDone, cells: s.cells() }, transfer: [] };
   },
+  importAnnotations: ({ name, text, format, defaultRateHz, nFrames }) =>
+    ({ result: importAnnotations(name, text, format, defaultRateHz, nFrames), transfer: [] }),
+  exportAnnotations: ({ trials, format }) => ({ result: { text: exportAnnotations(trials, format) }, transfer: [] }),
 };
 
 self.onmessage = async (ev: MessageEvent<Request>) => {

@@ -4,6 +4,7 @@
 // unusable (a Rust panic or trap): the client replaces the worker.
 import type { Interval, ReaderError, TrialSummary } from '../model/trial';
 import type { Span, TrialMeasures } from '../model/analysis';
+import type { AnnotationFormat, TrialAnnotations } from '../model/annotation-io';
 
 /** The skeleton as the core defines it (GraspDB14 `default.xmlskel`, method.md §2). */
 export interface Skeleton {
@@ -197,6 +198,16 @@ export interface Api {
    * step, `progress` in those units); answers the cells over every trial added so far.
    */
   sweepTrials: { req: { trials: { name: string; text: string; reference: Interval[] }[] }; res: { trialsDone: number; cells: SweepCellResult[] } };
+  /**
+   * Reads an annotation file (`_annot.txt`, JSON, CSV, `.eaf`; `format` null: by its name)
+   * into annotation sets per trial (issue 5); `nFrames` (0 = unknown) checks a GraspDB14 file.
+   */
+  importAnnotations: {
+    req: { name: string; text: string; format: AnnotationFormat | null; defaultRateHz: number; nFrames: number };
+    res: TrialAnnotations[];
+  };
+  /** Writes annotation sets in `format` (`graspdb14`: one trial with one set; `eaf`: one trial). */
+  exportAnnotations: { req: { trials: TrialAnnotations[]; format: AnnotationFormat }; res: { text: string } };
 }
 
 /** A request kind. */

@@ -1,0 +1,452 @@
+// The annotation editor's controller (issue 5 points 1–2): the named sets of the open
+// trial, one AnnotationEditor (with its own undo history) per set, every edit written to
+// IndexedDB at once, and import/export through the worker's `annotation_io`. The editing
+// rules live in model/annotation-edit.ts, the drawing in view/annotation-lane.ts.
+import { AnnotationEditor, newPartition, NUMBER_LABELS, toPartition, type EditResult } from '../model/annotation-edit';
+import {
+  annotFileName, FILE_TYPE, formatOfFile, parseAnnotName, trialStem, zipStored, type AnnotationFormat, type TrialAnnotations,
+} from '../model/annotation-io';
+import type { TrialEntry } from '../model/library';
+import { displayLabel } from '../model/phases';
+import type { Interval, ReaderError } from '../model/trial';
+import { newSetId, REFERENCE_SET, type AnnotationSet, type LibraryStore } from '../store/db';
+import { AnnotationLane, askText } from '../view/annotation-lane';
+import type { ComputeClient } from '../worker/client';
+import type { TextFile } from './ingest';
+import { toReaderError } from './ingest';
+import type { Action } from './keymap';
+
+/** What the controller needs from the app. */
+export interface AnnotationHost {
+  store: LibraryStore;
+  client: ComputeClient;
+  entries(): readonly TrialEntry[];
+  seek(frame: number): void;
+  notify(message: string, tone?: 'info' | 'warn', action?: { label: string; run: () => void }): void;
+  errors(list: ReaderError[]): void;
+}
+
+/** What the end-to-end tests read (window.__handseg.annotations()). */
+export interface AnnotationTestState {
+  trialId: string | null;
+  activeId: string | null;
+  sets: { id: string; name: string; intervals: Interval[] }[];
+  selection: AnnotationEditor['selection'];
+  /** Writes not yet acknowledged by IndexedDB. */
+  pendingWrites: number;
+  imports: number;
+  exports: number;
+}
+
+/** Default rate for files that carry none and match no trial, Hz (GraspDB14 records at ~60 Hz). */
+const DEFAULT_RATE_HZ = 60;
+
+export class Annotations {
+  readonly lane: AnnotationLane;
+  private trial: { id: string; nFrames: number } | null = null;
+  private sets: AnnotationSet[] = [];
+  private activeId: string | null = null;
+  private readonly editors = new Map<string, AnnotationEditor>();
+  private frame = 0;
+  private seq = 0;
+  private writes: Promise<void> = Promise.resolve();
+  private pendingWrites = 0;
+  private imports = 0;
+  private exports = 0;
+
+  constructor(private readonly host: AnnotationHost) {
+    this.lane = new AnnotationLane({
+      seek: (f) => host.seek(f),
+      select: (sel) => { this.editor()?.select(sel); this.render(); this.announceSelection(); },
+      moveBoundary: (k, f) => this.edit((e) => e.moveBoundary(k, f)),
+      chooseSet: (id) => void this.choose(id),
+      newSet: () => void this.newSet(true),
+      renameSet: () => void this.renameSet(),
+      duplicateSet: () => void this.duplicateSet(),
+      deleteSet: () => void this.deleteSet(),
+      undo: () => this.edit((e) => e.undo()),
+      redo: () => this.edit((e) => e.redo()),
+      boundary: () => this.edit((e) => e.boundaryAt(this.frame)),
+      importFiles: (files) => void this.importFiles(files),
+      exportSets: (format, scope) => void this.exportSets(format, scope),
+    });
+  }
+
+  get root(): HTMLElement {
+    return this.lane.root;
+  }
+
+  /** Opens the sets of trial `id` (`nFrames` frames), or nothing. */
+  async setTrial(id: string | null, nFrames: number): Promise<void> {
+    const seq = ++this.seq;
+    if (!id || nFrames <= 0) {
+      this.trial = null;
+      this.sets = [];
+      this.activeId = null;
+      this.render();
+      return;
+    }
+    const sets = await this.host.store.annotationSets(id);
+    const remembered = await this.host.store.setting<string>(`annotationSet:${id}`);
+    if (seq !== this.seq) return;
+    this.trial = { id, nFrames };
+    this.sets = sets;
+    for (const s of sets) this.syncEditor(s);
+    this.activeId = sets.find((s) => s.id === remembered)?.id ?? sets[0]?.id ?? null;
+    this.render();
+  }
+
+  /** The editor of `s`, made or brought up to date with what the store holds. */
+  private syncEditor(s: AnnotationSet): AnnotationEditor {
+    const n = this.trial?.nFrames ?? 0;
+    let e = this.editors.get(s.id);
+    if (!e || e.nFrames !== n) {
+      e = new AnnotationEditor(s.intervals, n);
+      this.editors.set(s.id, e);
+    } else if (JSON.stringify(e.intervals) !== JSON.stringify(s.intervals)) {
+      e.replace(s.intervals, 'changed elsewhere');
+    }
+    return e;
+  }
+
+  /** The automatic segmentation's cuts (snapping targets). */
+  setCuts(cuts: readonly number[]): void {
+    this.lane.setCuts(cuts);
+  }
+
+  /** The playhead, from the frame loop. */
+  update(frame: number): void {
+    this.frame = frame;
+    this.lane.update(frame);
+  }
+
+  private active(): AnnotationSet | null {
+    return this.sets.find((s) => s.id === this.activeId) ?? null;
+  }
+
+  private editor(): AnnotationEditor | null {
+    const a = this.active();
+    return a ? (this.editors.get(a.id) ?? this.syncEditor(a)) : null;
+  }
+
+  private render(): void {
+    const e = this.editor();
+    this.lane.render({
+      nFrames: this.trial?.nFrames ?? 0,
+      sets: this.sets.map((s) => ({ id: s.id, name: s.name })),
+      activeId: this.activeId,
+      intervals: e?.intervals ?? [],
+      selection: e?.selection ?? null,
+      canUndo: e?.canUndo ?? false,
+      canRedo: e?.canRedo ?? false,
+    });
+  }
+
+  private announceSelection(): void {
+    const e = this.editor();
+    const s = e?.selection;
+    if (!e || !s) { this.lane.announce('nothing selected'); return; }
+    if (s.kind === 'boundary') {
+      this.lane.announce(`boundary ${s.index} of ${e.intervals.length - 1} at frame ${(e.intervals[s.index]?.startFrame ?? 0) + 1}`);
+    } else {
+      const iv = e.intervals[s.index];
+      if (iv) this.lane.announce(`segment ${s.index + 1} of ${e.intervals.length}: ${displayLabel(iv.label)}, frames ${iv.startFrame + 1}–${iv.endFrame}`);
+    }
+  }
+
+  /**
+   * Runs the annotation action `a` (from the keymap) at the playhead `frame`; true when it
+   * was an annotation action. Actions that create start a set when the trial has none.
+   */
+  run(a: Action, frame: number): boolean {
+    this.frame = frame;
+    switch (a.type) {
+      case 'boundary': this.edit((e) => e.boundaryAt(frame), true); return true;
+      case 'label': this.edit((e) => e.label(a.label, frame), true); return true;
+      case 'free-label': void this.freeLabel(); return true;
+      case 'nudge': this.edit((e) => e.nudge(a.frames)); return true;
+      case 'split': this.edit((e) => e.split(frame), true); return true;
+      case 'merge': this.edit((e) => e.merge(a.dir, frame)); return true;
+      case 'delete': this.edit((e) => e.deleteSelected()); return true;
+      case 'undo': this.edit((e) => e.undo()); return true;
+      case 'redo': this.edit((e) => e.redo()); return true;
+      case 'select': {
+        const e = this.editor();
+        if (e) { e.step(a.dir, frame); this.render(); this.announceSelection(); }
+        return true;
+      }
+      default: return false;
+    }
+  }
+
+  /** Esc: deselects; true when something was selected. */
+  escape(): boolean {
+    const e = this.editor();
+    if (!e?.selection) return false;
+    e.select(null);
+    this.render();
+    this.announceSelection();
+    return true;
+  }
+
+  /**
+   * Applies one edit to the active set (starting a set first with `start` when there is
+   * none), then writes the set at once and redraws.
+   */
+  private edit(fn: (e: AnnotationEditor) => EditResult, start = false): void {
+    if (!this.trial) return;
+    if (!this.active() && start) this.createSet(this.uniqueName('annotator-1'), newPartition(this.trial.nFrames));
+    const e = this.editor(), set = this.active();
+    if (!e || !set) return;
+    const what = fn(e);
+    if (what === null) { this.render(); return; }
+    this.save({ ...set, intervals: e.intervals.slice(), updatedAt: Date.now() });
+    this.render();
+    this.lane.announce(what);
+  }
+
+  /** Writes `set` (in order with earlier writes) and keeps it as the current version. */
+  private save(set: AnnotationSet): void {
+    this.sets = this.sets.map((s) => (s.id === set.id ? set : s));
+    this.pendingWrites++;
+    this.writes = this.writes.then(() => this.host.store.putAnnotationSet(set)).catch((err: unknown) => {
+      this.host.notify(`Annotation not saved: ${err instanceof Error ? err.message : String(err)}`, 'warn');
+    }).finally(() => { this.pendingWrites--; });
+  }
+
+  private uniqueName(base: string): string {
+    const names = new Set(this.sets.map((s) => s.name));
+    if (!names.has(base)) return base;
+    const stem = base.replace(/-\d+$/, '');
+    for (let k = 1; ; k++) if (!names.has(`${stem}-${k}`)) return `${stem}-${k}`;
+  }
+
+  private nameProblem(name: string, except: string | null): string | null {
+    return this.sets.some((s) => s.name === name && s.id !== except) ? `This trial already has a set named “${name}”.` : null;
+  }
+
+  private createSet(name: string, intervals: Interval[]): AnnotationSet | null {
+    if (!this.trial) return null;
+    const set: AnnotationSet = { id: newSetId(), trialId: this.trial.id, name, intervals, updatedAt: Date.now() };
+    this.sets = [...this.sets, set];
+    this.editors.set(set.id, new AnnotationEditor(intervals, this.trial.nFrames));
+    this.save(set);
+    this.setActive(set.id);
+    this.lane.announce(`new annotation set ${name}`);
+    return set;
+  }
+
+  private setActive(id: string | null): void {
+    this.activeId = id;
+    if (this.trial && id) void this.host.store.setSetting(`annotationSet:${this.trial.id}`, id);
+    this.render();
+  }
+
+  private async choose(id: string): Promise<void> {
+    if (this.sets.some((s) => s.id === id)) this.setActive(id);
+  }
+
+  private async newSet(ask: boolean): Promise<void> {
+    if (!this.trial) return;
+    const name = ask
+      ? await askText('New annotation set', 'Annotator name', this.uniqueName('annotator-1'), (t) => this.nameProblem(t, null))
+      : this.uniqueName('annotator-1');
+    if (name && this.trial) this.createSet(name, newPartition(this.trial.nFrames));
+  }
+
+  private async renameSet(): Promise<void> {
+    const set = this.active();
+    if (!set) return;
+    const name = await askText('Rename annotation set', 'New name', set.name, (t) => this.nameProblem(t, set.id));
+    if (!name || name === set.name) return;
+    const current = this.sets.find((s) => s.id === set.id);
+    if (!current) return;
+    this.save({ ...current, name, updatedAt: Date.now() });
+    this.render();
+    this.lane.announce(`renamed to ${name}`);
+  }
+
+  private duplicateSet(): void {
+    const set = this.active();
+    if (set) this.createSet(this.uniqueName(`${set.name}-copy`), set.intervals.slice());
+  }
+
+  private async deleteSet(): Promise<void> {
+    const set = this.active();
+    if (!set) return;
+    this.sets = this.sets.filter((s) => s.id !== set.id);
+    this.setActive(this.sets[0]?.id ?? null);
+    this.pendingWrites++;
+    this.writes = this.writes.then(async () => { await this.host.store.deleteAnnotationSet(set.id); }).finally(() => { this.pendingWrites--; });
+    await this.writes;
+    this.lane.announce(`deleted annotation set ${set.name}`);
+    this.host.notify(`Deleted annotation set ${set.name}.`, 'info', {
+      label: 'Undo',
+      run: () => void this.host.store.putAnnotationSet(set).then(() => this.reload(set.trialId, set.id)),
+    });
+  }
+
+  /** Re-reads the open trial's sets (after an import or an undone delete) and shows `activeId`. */
+  private async reload(trialId: string, activeId: string | null = null): Promise<void> {
+    if (!this.trial || this.trial.id !== trialId) return;
+    if (activeId) await this.host.store.setSetting(`annotationSet:${trialId}`, activeId);
+    await this.setTrial(trialId, this.trial.nFrames);
+  }
+
+  private async freeLabel(): Promise<void> {
+    if (!this.trial) return;
+    const e = this.editor();
+    const i = e ? e.targetSegment(this.frame) : 0;
+    const current = e?.intervals[i]?.label ?? NUMBER_LABELS[0] ?? '';
+    const used = new Set([...NUMBER_LABELS, ...this.sets.flatMap((s) => s.intervals.map((iv) => iv.label))]);
+    const label = await askText(`Label for segment ${i + 1}`, 'Label', current, () => null, [...used]);
+    if (label) this.edit((ed) => ed.labelSegment(i, label), true);
+  }
+
+  // --- import / export -------------------------------------------------------------------
+
+  /**
+   * Imports annotation files (`_annot.txt`, JSON, CSV, `.eaf`) into the library's sets:
+   * all files are read first; if any is malformed (or does not fit its trial) its
+   * `file:line: problem` is shown and nothing changes. Sets of trials not in the library
+   * are skipped with a warning. A set replaces the trial's set of the same name.
+   */
+  async importFiles(files: readonly (File | TextFile)[]): Promise<void> {
+    const texts: TextFile[] = [];
+    for (const f of files) texts.push(f instanceof File ? { name: f.name, text: await f.text() } : f);
+    const entries = new Map(this.host.entries().map((e) => [trialStem(e.id), e]));
+    const errors: ReaderError[] = [];
+    const found: { file: string; trial: TrialEntry; name: string; intervals: Interval[] }[] = [];
+    const skipped = new Set<string>();
+    for (const f of texts) {
+      const format = formatOfFile(f.name);
+      try {
+        if (!format) throw new Error('not an annotation file (expected _annot.txt, .json, .csv or .eaf)');
+        const named = format === 'graspdb14' ? parseAnnotName(f.name, REFERENCE_SET) : null;
+        const hinted = named ? entries.get(named.stem) : this.trial ? this.host.entries().find((e) => e.id === this.trial?.id) : undefined;
+        let trials = await this.read(f, format, hinted?.summary.rateHz ?? DEFAULT_RATE_HZ, named ? hinted?.summary.nFrames ?? 0 : 0);
+        // A file without its own rate was read at the hinted rate; read it again at its trial's.
+        const first = trials[0];
+        const byName = first && entries.get(first.trial);
+        if (!named && trials.length === 1 && byName && byName.summary.rateHz !== (hinted?.summary.rateHz ?? DEFAULT_RATE_HZ) && (format === 'eaf' || format === 'csv')) {
+          trials = await this.read(f, format, byName.summary.rateHz, 0);
+        }
+        for (const t of trials) {
+          const stem = named ? named.stem : t.trial;
+          const entry = entries.get(stem);
+          if (!entry) { skipped.add(stem); continue; }
+          for (const s of t.sets) {
+            const name = named ? named.set : s.name;
+            const end = Math.max(0, ...s.intervals.map((iv) => iv.endFrame));
+            if (end > entry.summary.nFrames) {
+              throw new Error(`trial '${stem}', set '${name}': an interval ends at frame ${end}, beyond the trial's ${entry.summary.nFrames} frames`);
+            }
+            found.push({ file: f.name, trial: entry, name, intervals: toPartition(s.intervals, entry.summary.nFrames) });
+          }
+        }
+      } catch (e) {
+        errors.push(toReaderError(f.name, e));
+      }
+    }
+    if (errors.length) {
+      this.host.errors(errors);
+      this.host.notify(`Import failed: ${errors.length} file${errors.length === 1 ? '' : 's'} could not be read; nothing was changed.`, 'warn');
+      this.lane.announce('import failed; nothing changed');
+      return;
+    }
+    // One set per (trial, name): the last file wins; an existing set of that name keeps its id.
+    const byKey = new Map<string, AnnotationSet>();
+    const now = Date.now();
+    for (const x of found) {
+      const key = `${x.trial.id}\u0000${x.name}`;
+      const old = byKey.get(key) ?? (await this.host.store.annotationSets(x.trial.id)).find((s) => s.name === x.name);
+      byKey.set(key, { id: old?.id ?? newSetId(), trialId: x.trial.id, name: x.name, intervals: x.intervals, updatedAt: now });
+    }
+    const sets = [...byKey.values()];
+    try {
+      await this.writes;
+      await this.host.store.putAnnotationSets(sets);
+    } catch (e) {
+      this.host.errors([toReaderError(texts[0]?.name ?? 'import', e)]);
+      this.host.notify('Import failed; nothing was changed.', 'warn');
+      return;
+    }
+    this.imports++;
+    const trials = new Set(sets.map((s) => s.trialId));
+    const skip = skipped.size ? `; skipped ${skipped.size} trial${skipped.size === 1 ? '' : 's'} not in the library (${[...skipped].slice(0, 3).join(', ')}${skipped.size > 3 ? ', …' : ''})` : '';
+    this.host.notify(`Imported ${sets.length} annotation set${sets.length === 1 ? '' : 's'} for ${trials.size} trial${trials.size === 1 ? '' : 's'}${skip}.`, skipped.size ? 'warn' : 'info');
+    const mine = this.trial ? sets.find((s) => s.trialId === this.trial?.id) : undefined;
+    if (this.trial && mine) await this.reload(this.trial.id, mine.id);
+    this.lane.announce(`imported ${sets.length} set${sets.length === 1 ? '' : 's'}`);
+  }
+
+  private read(f: TextFile, format: AnnotationFormat, defaultRateHz: number, nFrames: number): Promise<TrialAnnotations[]> {
+    return this.host.client.request('importAnnotations', { name: f.name, text: f.text, format, defaultRateHz, nFrames });
+  }
+
+  /** Exports the open trial's sets or the library's in `format` as a download (a ZIP when it makes several files). */
+  async exportSets(format: AnnotationFormat, scope: 'trial' | 'library'): Promise<void> {
+    await this.writes;
+    const sets = scope === 'trial' ? (this.trial ? await this.host.store.annotationSets(this.trial.id) : []) : await this.host.store.allAnnotationSets();
+    if (sets.length === 0) {
+      this.host.notify(scope === 'trial' ? 'This trial has no annotation sets to export.' : 'The library has no annotation sets to export.', 'warn');
+      return;
+    }
+    const entries = new Map(this.host.entries().map((e) => [e.id, e]));
+    const byTrial = new Map<string, AnnotationSet[]>();
+    for (const s of sets) if (entries.has(s.trialId)) byTrial.set(s.trialId, [...(byTrial.get(s.trialId) ?? []), s]);
+    const data = (trialId: string, list: AnnotationSet[]): TrialAnnotations => {
+      const e = entries.get(trialId);
+      return { trial: trialStem(trialId), rateHz: e?.summary.rateHz ?? DEFAULT_RATE_HZ, nFrames: e?.summary.nFrames ?? null, sets: list.map((s) => ({ name: s.name, intervals: s.intervals })) };
+    };
+    const files: TextFile[] = [];
+    try {
+      if (format === 'graspdb14') {
+        for (const [id, list] of byTrial) for (const s of list) files.push({ name: annotFileName(id, s.name, REFERENCE_SET), text: await this.write([data(id, [s])], format) });
+      } else if (format === 'eaf') {
+        for (const [id, list] of byTrial) files.push({ name: `${trialStem(id)}.eaf`, text: await this.write([data(id, list)], format) });
+      } else {
+        const all = [...byTrial].map(([id, list]) => data(id, list));
+        const base = scope === 'trial' && this.trial ? `${trialStem(this.trial.id)}.annotations` : 'handseg-annotations';
+        files.push({ name: `${base}${FILE_TYPE[format].ext}`, text: await this.write(all, format) });
+      }
+    } catch (e) {
+      this.host.errors([toReaderError('export', e)]);
+      return;
+    }
+    if (files.length === 1 && files[0]) download(files[0].name, new Blob([files[0].text], { type: FILE_TYPE[format].mime }));
+    else {
+      const base = scope === 'trial' && this.trial ? trialStem(this.trial.id) : 'handseg-annotations';
+      download(`${base}-${format === 'graspdb14' ? 'annot' : format}.zip`, new Blob([zipStored(files) as BlobPart], { type: 'application/zip' }));
+    }
+    this.exports++;
+    this.lane.announce(`exported ${sets.length} set${sets.length === 1 ? '' : 's'} in ${files.length} file${files.length === 1 ? '' : 's'}`);
+  }
+
+  private async write(trials: TrialAnnotations[], format: AnnotationFormat): Promise<string> {
+    return (await this.host.client.request('exportAnnotations', { trials, format })).text;
+  }
+
+  /** What the end-to-end tests read. */
+  testState(): AnnotationTestState {
+    const e = this.editor();
+    return {
+      trialId: this.trial?.id ?? null, activeId: this.activeId,
+      sets: this.sets.map((s) => ({ id: s.id, name: s.name, intervals: s.intervals })),
+      selection: e?.selection ?? null, pendingWrites: this.pendingWrites, imports: this.imports, exports: this.exports,
+    };
+  }
+}
+
+/** Saves `blob` as `name` through a temporary link. */
+function download(name: string, blob: Blob): void {
+  const url = URL.createObjectURL(blob);
+  const a = document.createElement('a');
+  a.href = url;
+  a.download = name;
+  a.hidden = true;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 30000);
+}
