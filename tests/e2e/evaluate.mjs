@@ -207,9 +207,11 @@ test('sweep: heatmaps over R × B with and without reprojection; a cell click ap
   await page.waitForFunction(() => window.__handseg.seg().status === 'done' && window.__handseg.seg().key?.includes('"radius_const_mm":5,'), null, { timeout: 30000 });
   // Cancel a running sweep: the maps keep what was done, a new run works.
   await page.fill('#sweep-r1', '4');
-  await page.getByRole('button', { name: 'Run sweep' }).click();
-  await page.waitForSelector('.sweep[data-status=running]');
-  await page.locator('.sweep .progress-line').getByRole('button', { name: 'Cancel' }).click();
+  // (Start and Cancel in one turn of the page's event loop: the run cannot finish first.)
+  await page.evaluate(() => {
+    document.querySelector('.sweep button.primary')?.click();
+    document.querySelector('.sweep .progress-line button')?.click();
+  });
   await page.waitForSelector('.sweep[data-status=cancelled]');
   await page.getByRole('button', { name: 'Run sweep' }).click();
   await page.waitForSelector('.sweep[data-status=done]', { timeout: 120000 });

@@ -38,7 +38,8 @@ test('the SSSM of the annotated trial: paper colours, hover readout, click seeks
   await segmented(page, t.n);
   const s = await seg(page);
   assert(s.method === 'handseg' && s.segments.length >= 2, `segments ${JSON.stringify(s.segments)}`);
-  if (t.real) assert(s.cuts.length === 4 && Math.abs(s.populatedFraction - 0.171) < 0.001, `real trial: ${s.cuts} cuts, populated ${s.populatedFraction}`);
+  // 16.1 % as `handseg segment --search kd-tree` prints for the handseg preset (±8 stacking).
+  if (t.real) assert(s.cuts.length === 4 && Math.abs(s.populatedFraction - 0.1613) < 0.001, `real trial: ${s.cuts} cuts, populated ${s.populatedFraction}`);
   // Non-uniform pixels: empty cells blue and populated cells grey both present.
   await page.waitForTimeout(150);
   const px = await page.evaluate(() => window.__handseg.sssmPixels());
