@@ -9,6 +9,7 @@ import './security.mjs';
 import './robustness.mjs';
 import './accessibility.mjs';
 import './annotate.mjs';
+import './live.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

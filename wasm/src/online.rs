@@ -295,6 +295,37 @@ impl OnlineSegmenter {
         &self.delays
     }
 
+    /// Whether cell `(i, j)` of the SSSM is populated (stacked distance within the radius,
+    /// paper §4.2, the offline band's test); `None` while it is not final (module docs,
+    /// step 1) or off the matrix.
+    pub fn cell_populated(&self, i: usize, j: usize) -> Option<bool> {
+        let last = i.max(j);
+        let is_final = last < self.n && (self.finished || last + self.lead < self.n);
+        is_final.then(|| self.stacked_d2(i, j) <= self.r2)
+    }
+
+    /// A `size × size` picture of the SSSM of every frame so far (row-major, row = frame i
+    /// down, column = frame j across; pixel (p, q) shows cell (⌊p·n/size⌋, ⌊q·n/size⌋)):
+    /// 1 populated, 0 empty, 2 not final yet. `size` is capped at the frame count.
+    pub fn mask(&self, size: usize) -> (usize, Vec<u8>) {
+        let size = size.min(self.n);
+        let mut out = vec![0u8; size * size];
+        for p in 0..size {
+            let i = p * self.n / size;
+            for q in p..size {
+                let j = q * self.n / size;
+                let v = match self.cell_populated(i, j) {
+                    Some(true) => 1,
+                    Some(false) => 0,
+                    None => 2,
+                };
+                out[p * size + q] = v;
+                out[q * size + p] = v;
+            }
+        }
+        (size, out)
+    }
+
     /// Squared stacked distance of a final cell (the offline band's sum, in order).
     fn stacked_d2(&self, i: usize, j: usize) -> f64 {
         let mut sum = 0.0;
@@ -754,6 +785,42 @@ mod tests {
             }
         }
         assert!(checked > 1000);
+    }
+
+    #[test]
+    fn cells_and_mask_follow_the_offline_sssm() {
+        let pts = motion(1);
+        let n = pts.len() / POINT_DIM;
+        let params = Params::default();
+        let mut o = OnlineSegmenter::new(&params).unwrap();
+        let half = n / 2;
+        for f in pts.chunks_exact(POINT_DIM).take(half) {
+            o.push_point(f).unwrap();
+        }
+        let sssm = Sssm::banded(pts.clone(), POINT_DIM, &crate::features::DEFAULT_OFFSETS, o.radius_mm);
+        let lead = *crate::features::DEFAULT_OFFSETS.iter().max().unwrap() as usize;
+        let (mut populated, mut checked) = (0, 0);
+        for i in (0..half).step_by(3) {
+            for j in (0..half).step_by(5) {
+                let c = o.cell_populated(i, j);
+                if i.max(j) + lead >= half {
+                    assert_eq!(c, None, "({i}, {j}) is not final");
+                } else {
+                    assert_eq!(c, Some(sssm.distance_mm(i, j).is_some()), "({i}, {j})");
+                    populated += usize::from(c == Some(true));
+                    checked += 1;
+                }
+            }
+        }
+        assert!(populated > 10 && populated < checked, "{populated} of {checked}");
+        let (size, mask) = o.mask(64);
+        assert_eq!((size, mask.len()), (64, 64 * 64));
+        assert_eq!(mask[0], 1, "the diagonal is populated");
+        assert_eq!(mask[64 * 64 - 1], 2, "the last cell is not final");
+        assert!(mask.iter().all(|&v| v <= 2));
+        assert_eq!(o.cell_populated(half, 0), None);
+        o.finish();
+        assert_eq!(o.cell_populated(half - 1, half - 1), Some(true));
     }
 
     #[test]

@@ -12,6 +12,12 @@ use crate::graspdb14::{parse_trial, write_trial, AngleUnits, ParseError, Trial, 
 /// The byte stream a glove with `calibration` would send while the hand moves as `trial`
 /// (frames in order, one record each).
 pub fn trial_bytes(trial: &Trial, protocol: &Protocol, calibration: &Calibration) -> Result<Vec<u8>, GloveError> {
+    trial_records(trial, protocol, calibration).map(|(bytes, _)| bytes)
+}
+
+/// [`trial_bytes`] with the end offset (exclusive) of every record in the bytes, one per
+/// frame, so a simulated port can send them at the trial's rate.
+pub fn trial_records(trial: &Trial, protocol: &Protocol, calibration: &Calibration) -> Result<(Vec<u8>, Vec<usize>), GloveError> {
     if trial.units == AngleUnits::RawCounts {
         return Err(GloveError(format!("{}: the trial holds raw counts, not angles", trial.name)));
     }
@@ -20,13 +26,15 @@ pub fn trial_bytes(trial: &Trial, protocol: &Protocol, calibration: &Calibration
         return Err(GloveError(format!("the calibration is for {:?}, not {protocol:?}", calibration.protocol)));
     }
     let mut out = Vec::with_capacity(trial.n_frames() * 64);
+    let mut ends = Vec::with_capacity(trial.n_frames());
     for i in 0..trial.n_frames() {
         let raw = calibration.raw_from_angles(trial.frame(i));
         let switch = trial.switch.get(i).copied().unwrap_or(1);
         let status = 1 | (u8::from(switch != 0) << 1);
         protocol.encode(&raw, Some(status), i as u64, &mut out)?;
+        ends.push(out.len());
     }
-    Ok(out)
+    Ok((out, ends))
 }
 
 /// The switch column value of a record (module docs).
@@ -150,6 +158,16 @@ mod tests {
         for p in [Protocol::Cyber8 { sensors: 22, status_byte: true }, Protocol::Cyber16 { multiplier: 2 }] {
             let cal = Calibration::default_for(p);
             let bytes = trial_bytes(&trial, &p, &cal).unwrap();
+            let (same, ends) = trial_records(&trial, &p, &cal).unwrap();
+            assert_eq!(same, bytes);
+            assert_eq!(ends.len(), 4);
+            assert_eq!(ends.last(), Some(&bytes.len()));
+            // Every record alone decodes to one record.
+            let mut from = 0;
+            for &e in &ends {
+                assert_eq!(decode_all(&p, &bytes[from..e]).unwrap().1.good, 1, "{p:?} record ending at {e}");
+                from = e;
+            }
             let (records, counters) = decode_all(&p, &bytes).unwrap();
             assert_eq!(counters.good, 4);
             let back = records_to_trial("t.txt", &records, &p, &cal, 60.0).unwrap();

@@ -32,6 +32,7 @@ import { actionFor, isActivatable, isTypingTarget, type Action } from './keymap'
 import { Annotations, type AnnotationTestState } from './annotations';
 import { isSetFile } from '../model/annotation-io';
 import { Pages, type PageHost } from './pages';
+import { LivePage } from './live-page';
 
 /** Files larger than this are refused before reading (the core's reader limit is 64 MiB). */
 export const MAX_FILE_BYTES = 64 * 1024 * 1024;
@@ -213,6 +214,7 @@ export class App {
     this.pages.add(new EvaluatePage(this.host()));
     this.pages.add(new SweepPage(this.host()));
     this.pages.add(new ClusterPage(this.host()));
+    this.pages.add(new LivePage(this.host()));
     this.installDrop(dropOverlay);
     new ResizeObserver(() => this.sizeViews()).observe(this.views);
     document.addEventListener('keydown', (e) => this.onKey(e));

@@ -43,15 +43,62 @@ export interface TrialSource {
   annotation: { name: string; text: string } | null;
 }
 
+/** A glove calibration saved per glove and person (issue 8; the core's `Calibration` JSON). */
+export interface SavedCalibration {
+  /** `<protocol id>|<glove>|<person>`. */
+  key: string;
+  protocolId: string;
+  glove: string;
+  person: string;
+  json: string;
+  savedAt: number;
+}
+
+/** A live recording in progress: its chunks are stored as they arrive, so a reload recovers it. */
+export interface LiveRecording {
+  id: string;
+  /** The library name it will be saved under. */
+  name: string;
+  protocolId: string;
+  /** The core's `glove::Protocol` JSON. */
+  protocolJson: string;
+  calibrationJson: string;
+  paramsJson: string;
+  rateHz: number;
+  startedAt: number;
+}
+
+/** One stored chunk of received bytes of a recording, in arrival order (`seq`). */
+export interface LiveChunk {
+  recording: string;
+  seq: number;
+  /** Page receive time of the chunk (ms, performance clock). */
+  hostTimeMs: number;
+  bytes: Uint8Array;
+}
+
+/** The raw glove values kept beside a recorded trial (sidecar CSV) and how it was calibrated. */
+export interface RawSidecar {
+  id: string;
+  /** `frame,device_time_s,status,<channels>` (the core's `raw_sidecar_csv`). */
+  csv: string;
+  protocolJson: string;
+  calibrationJson: string;
+}
+
 interface Schema extends DBSchema {
   trials: { key: string; value: TrialEntry };
   sources: { key: string; value: TrialSource };
   settings: { key: string; value: unknown };
   annotations: { key: string; value: AnnotationSet; indexes: { trialId: string } };
+  calibrations: { key: string; value: SavedCalibration };
+  liveRecordings: { key: string; value: LiveRecording };
+  liveChunks: { key: [string, number]; value: LiveChunk };
+  rawSidecars: { key: string; value: RawSidecar };
 }
 
 /** Bump when the stores change shape (and migrate in `upgrade`). */
-const VERSION = 2;
+const VERSION = 3;
 
 /** Sets sorted for display: the reference first, then by name. */
 function sortSets(sets: AnnotationSet[]): AnnotationSet[] {
@@ -81,6 +128,13 @@ export class LibraryStore {
           db.createObjectStore('trials', { keyPath: 'id' });
           db.createObjectStore('sources', { keyPath: 'id' });
           db.createObjectStore('settings');
+        }
+        if (oldVersion < 3) {
+          // Live capture (issue 8; created before the awaits of the v2 migration): calibrations, recordings in progress and their chunks, raw sidecars.
+          db.createObjectStore('calibrations', { keyPath: 'key' });
+          db.createObjectStore('liveRecordings', { keyPath: 'id' });
+          db.createObjectStore('liveChunks', { keyPath: ['recording', 'seq'] });
+          db.createObjectStore('rawSidecars', { keyPath: 'id' });
         }
         if (oldVersion < 2) {
           // Annotation sets; every stored paired annotation becomes its trial's reference set.
@@ -204,6 +258,58 @@ export class LibraryStore {
   /** The raw connection, for operations over every store (backup, restore: store/backup.ts). */
   get connection(): IDBDatabase {
     return unwrap(this.db);
+  }
+
+  /** Saves a glove calibration (replacing the one of the same glove, person and protocol). */
+  async putCalibration(c: SavedCalibration): Promise<void> {
+    await this.db.put('calibrations', c);
+  }
+
+  /** Every saved calibration, by key. */
+  calibrations(): Promise<SavedCalibration[]> {
+    return this.db.getAll('calibrations');
+  }
+
+  /** Registers a recording in progress (its chunks follow with {@link LibraryStore.putChunks}). */
+  async putRecording(r: LiveRecording): Promise<void> {
+    await this.db.put('liveRecordings', r);
+  }
+
+  /** Appends received chunks of a recording (one transaction). */
+  async putChunks(chunks: readonly LiveChunk[]): Promise<void> {
+    if (chunks.length === 0) return;
+    const tx = this.db.transaction('liveChunks', 'readwrite');
+    await Promise.all([...chunks.map((c) => tx.store.put(c)), tx.done]);
+  }
+
+  /** Recordings still in progress (interrupted by a reload or a crash when found at start). */
+  recordings(): Promise<LiveRecording[]> {
+    return this.db.getAll('liveRecordings');
+  }
+
+  /** The stored chunks of recording `id`, in arrival order. */
+  chunks(id: string): Promise<LiveChunk[]> {
+    return this.db.getAll('liveChunks', IDBKeyRange.bound([id, 0], [id, Number.MAX_SAFE_INTEGER]));
+  }
+
+  /**
+   * Ends recording `id`: its trial goes into the library with its raw sidecar, and the
+   * recording and its chunks are removed — all in one transaction.
+   */
+  async completeRecording(id: string, entry: TrialEntry | null, source: TrialSource | null, sidecar: RawSidecar | null): Promise<void> {
+    const tx = this.db.transaction(['trials', 'sources', 'rawSidecars', 'liveRecordings', 'liveChunks'], 'readwrite');
+    const work: Promise<unknown>[] = [
+      tx.objectStore('liveRecordings').delete(id),
+      tx.objectStore('liveChunks').delete(IDBKeyRange.bound([id, 0], [id, Number.MAX_SAFE_INTEGER])),
+    ];
+    if (entry && source) work.push(tx.objectStore('trials').put(entry), tx.objectStore('sources').put(source));
+    if (sidecar) work.push(tx.objectStore('rawSidecars').put(sidecar));
+    await Promise.all([...work, tx.done]);
+  }
+
+  /** The raw sidecar of trial `id`, or undefined. */
+  rawSidecar(id: string): Promise<RawSidecar | undefined> {
+    return this.db.get('rawSidecars', id);
   }
 
   /** Closes the connection. */

@@ -1,0 +1,284 @@
+// End-to-end: the Live page (issue 8 points 3–5) with a fake `navigator.serial` injected by
+// `page.addInitScript`. The fake port streams the bytes a CyberGlove (8-bit, 22 sensors,
+// status byte) would send for a generated GraspDB14 trial — encoded in Node by the same WASM
+// core — once it receives the start command `S`, in chunks cut at random byte offsets. The
+// recording must land in the library with the source's samples (within the 8-bit
+// quantisation: half a count of each sensor's gain), and its online segmentation must equal
+// the workbench's offline segmentation of the saved trial. A mid-stream disconnect and a
+// reload keep what was received; axe-core finds nothing serious on the page; without Web
+// Serial the page says so.
+import { readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { assert, test } from './harness.mjs';
+import { openApp } from './fixtures.mjs';
+import { default_calibration_json, GloveBytes, initSync, SynthPlan } from '../../web/src/wasm/pkg/handseg.js';
+
+initSync({ module: readFileSync(resolve('web/src/wasm/pkg/handseg_bg.wasm')) });
+
+const PROTOCOL = { kind: 'cyber8', sensors: 22, status_byte: true };
+// A generated controlled-transport trial (the synthetic database, subject 1, seed 11).
+const plan = new SynthPlan(1, 'controlled', 11n);
+const [SOURCE_NAME, SOURCE_TEXT] = plan.generate(0);
+plan.free();
+const glove = GloveBytes.simulate(SOURCE_NAME, SOURCE_TEXT, JSON.stringify(PROTOCOL), '');
+const BYTES = glove.bytes();
+const ENDS = [...glove.record_ends()];
+glove.free();
+const GAIN = JSON.parse(default_calibration_json(JSON.stringify(PROTOCOL), '', '')).gain_rad_per_count;
+const I_AA = 7;
+
+/** Rows of a GraspDB14 text: { switch, angles[23] } per frame. */
+function rows(text) {
+  return text.trim().split('\n').map((l) => {
+    const v = l.trim().split(/\s+/).map(Number);
+    return { switch: v[6], angles: v.slice(7, 30) };
+  });
+}
+const SOURCE = rows(SOURCE_TEXT);
+
+/** The fake Web Serial, run in the page before the app (serialised by addInitScript). */
+function fakeSerial({ bytes, ends, rateHz, disconnectAfter, seed }) {
+  const data = Uint8Array.from(atob(bytes), (c) => c.charCodeAt(0));
+  let rnd = seed;
+  const random = () => ((rnd = (rnd * 1103515245 + 12345) % 2147483648) / 2147483648);
+  const target = new EventTarget();
+  const log = { writes: [], sentRecords: 0, sentBytes: 0, opened: null };
+  class FakePort {
+    constructor() { this.readable = null; this.writable = null; this.timer = null; }
+    getInfo() { return { usbVendorId: 0x0403, usbProductId: 0x6001 }; }
+    async open(options) {
+      log.opened = options;
+      this.readable = new ReadableStream({ start: (c) => { this.controller = c; }, cancel: () => clearInterval(this.timer) });
+      this.writable = new WritableStream({ write: (chunk) => {
+        const b = [...chunk];
+        log.writes.push(b);
+        if (b.length === 1 && b[0] === 0x53) this.stream();
+        if (b.length === 1 && b[0] === 0x03) clearInterval(this.timer);
+      } });
+    }
+    stream() {
+      const t0 = performance.now();
+      const stop = Math.min(ends.length, disconnectAfter ?? ends.length);
+      this.timer = setInterval(() => {
+        const due = Math.min(stop, Math.floor(((performance.now() - t0) / 1000) * rateHz));
+        const until = due > 0 ? ends[due - 1] : 0;
+        // Chunks cut at random offsets (not at record boundaries).
+        while (log.sentBytes < until) {
+          const n = Math.min(until - log.sentBytes, 1 + Math.floor(random() * 97));
+          this.controller.enqueue(data.slice(log.sentBytes, log.sentBytes + n));
+          log.sentBytes += n;
+        }
+        log.sentRecords = due;
+        if (due >= stop) {
+          clearInterval(this.timer);
+          if (disconnectAfter !== null && disconnectAfter !== undefined) {
+            const ev = new Event('disconnect');
+            Object.defineProperty(ev, 'port', { value: this });
+            target.dispatchEvent(ev);
+            // The device is gone: what was sent is read, then the stream fails.
+            setTimeout(() => this.controller.error(new DOMException('The device has been lost.', 'NetworkError')), 100);
+          }
+        }
+      }, 20);
+    }
+    async close() { clearInterval(this.timer); }
+  }
+  const port = new FakePort();
+  const serial = {
+    requestPort: async (opts) => { log.requestOptions = opts; return port; },
+    getPorts: async () => [port],
+    addEventListener: (t, l) => target.addEventListener(t, l),
+    removeEventListener: (t, l) => target.removeEventListener(t, l),
+  };
+  Object.defineProperty(Navigator.prototype, 'serial', { configurable: true, get: () => serial });
+  window.__fakeSerial = log;
+}
+
+const fake = (extra = {}) => ({ bytes: Buffer.from(BYTES).toString('base64'), ends: ENDS, rateHz: 240, disconnectAfter: null, seed: 7, ...extra });
+
+async function openLive(page, url) {
+  await openApp(page, url);
+  await page.getByRole('tab', { name: 'Live' }).click();
+  await page.locator('#page-live').waitFor();
+}
+
+const liveState = (page) => page.evaluate(() => window.__handsegLive.state());
+
+/** The stored trial text and raw sidecar of library trial `id`. */
+function stored(page, id) {
+  return page.evaluate((id) => new Promise((ok, fail) => {
+    const r = indexedDB.open('handseg');
+    r.onerror = () => fail(r.error);
+    r.onsuccess = () => {
+      const tx = r.result.transaction(['sources', 'rawSidecars']);
+      const a = tx.objectStore('sources').get(id), b = tx.objectStore('rawSidecars').get(id);
+      tx.oncomplete = () => { ok({ text: a.result?.trialText ?? null, raw: b.result?.csv ?? null }); r.result.close(); };
+    };
+  }), id);
+}
+
+/** Largest |recorded − source| per column class over the first `n` frames; asserts the quantisation bound. */
+function compareSamples(text, n) {
+  const got = rows(text);
+  assert(got.length === n, `recorded ${got.length} frames, expected ${n}`);
+  let maxErr = 0, maxRel = 0;
+  for (let f = 0; f < n; f++) {
+    const a = got[f].angles, b = SOURCE[f].angles;
+    assert(got[f].switch === SOURCE[f].switch, `frame ${f + 1}: switch ${got[f].switch} vs ${SOURCE[f].switch}`);
+    for (let c = 0; c < 23; c++) {
+      if (c === I_AA) {
+        // Never measured: the database's rule from MI-AA and RM-AA (calibration.rs).
+        const rule = -2.03226 * a[11] - a[15];
+        assert(Math.abs(a[c] - rule) <= 1.5e-5, `frame ${f + 1}: I-AA ${a[c]} vs rule ${rule}`);
+        continue;
+      }
+      const err = Math.abs(a[c] - b[c]);
+      maxErr = Math.max(maxErr, err);
+      maxRel = Math.max(maxRel, err / GAIN[c]);
+      assert(err <= GAIN[c] / 2 + 1e-5, `frame ${f + 1} column ${c}: ${a[c]} vs ${b[c]} (gain ${GAIN[c]})`);
+    }
+  }
+  return { maxErr, maxRel };
+}
+
+async function connectAndRecord(page) {
+  await page.locator('#live-protocol').selectOption('cyber8-22');
+  await page.locator('#live-subject').fill('3');
+  await page.locator('#live-subject').dispatchEvent('change');
+  await page.locator('#live-setup').selectOption('controlled');
+  await page.locator('#live-object').fill('5');
+  await page.locator('#live-grasp').fill('11');
+  await page.getByRole('button', { name: 'Connect' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().connected);
+  await page.getByRole('button', { name: 'Record' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().recording !== null);
+  await page.getByRole('button', { name: 'Start stream' }).click();
+}
+
+test('live: a fake glove streams a generated trial; the recording equals the source and its online segments the offline ones', async ({ page, url, context }) => {
+  await context.addInitScript(fakeSerial, fake());
+  await openLive(page, url);
+  const note = await page.locator('.serial-note').textContent();
+  assert(/Web Serial is available/.test(note ?? ''), `note ${note}`);
+  await connectAndRecord(page);
+  const log0 = await page.evaluate(() => window.__fakeSerial);
+  assert(log0.opened?.baudRate === 115200, `opened ${JSON.stringify(log0.opened)}`);
+  assert(Array.isArray(log0.requestOptions?.filters) && log0.requestOptions.filters.some((f) => f.usbVendorId === 0x0403), 'USB filters passed');
+  // Segments appear while streaming, before the end.
+  await page.waitForFunction(() => window.__handsegLive.state().segments.length > 0, null, { timeout: 30000 });
+  const during = await liveState(page);
+  assert(during.nFrames < ENDS.length, `a segment appeared while streaming (frame ${during.nFrames} of ${ENDS.length})`);
+  await page.waitForFunction((n) => window.__handsegLive.state().nFrames === n, ENDS.length, { timeout: 60000 });
+  const streamed = await liveState(page);
+  assert(streamed.bad === 0 && streamed.dropped === 0 && streamed.discardedBytes === 0, `counters ${JSON.stringify(streamed)}`);
+  assert(streamed.rateHz > 100, `rate ${streamed.rateHz}`);
+  assert(streamed.storedChunks > 0, 'chunks stored while recording');
+  await page.getByRole('button', { name: 'Stop recording' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1);
+  const s0 = await liveState(page);
+  const name = s0.saved[0];
+  const s = s0.last;
+  assert(name === '05_11_ex03-rad-001-grasp-su03.txt', `name ${name}`);
+  assert(s.segments.length > 0 && s.segments.every((x) => x.final), 'all segments final after the end');
+  const writes = (await page.evaluate(() => window.__fakeSerial.writes)).map((w) => w.join(','));
+  assert(writes.includes('83') && writes.includes([0x54, 0x07, 0x80, 0x00, 0x01].join(',')) && writes.includes('85,1'), `commands ${writes.join(' | ')}`);
+  const { text, raw } = await stored(page, name);
+  assert(text, 'trial text stored');
+  const q = compareSamples(text, ENDS.length);
+  assert(raw && raw.split('\n').filter(Boolean).length === ENDS.length + 1, 'raw sidecar kept beside the trial');
+  console.log(`    samples: ${ENDS.length} frames, max |Δ| ${q.maxErr.toExponential(2)} rad = ${q.maxRel.toFixed(3)} counts (bound 0.5 count)`);
+  // The offline segmentation of the saved trial (the workbench) equals the online one.
+  await page.getByRole('tab', { name: 'Workbench' }).click();
+  await page.locator(`tr[data-id="${name}"]`).dblclick();
+  await page.waitForFunction((id) => window.__handseg.state().selectedId === id, name, { timeout: 20000 })
+    .catch(async (e) => { throw new Error(`${e.message}\n    state ${JSON.stringify(await page.evaluate(() => window.__handseg.state()))}`); });
+  await page.waitForFunction(() => ['done', 'counting'].includes(window.__handseg.seg().status), null, { timeout: 60000 })
+    .catch(async (e) => { throw new Error(`${e.message}\n    seg ${JSON.stringify(await page.evaluate(() => window.__handseg.seg()))}`); });
+  const offline = (await page.evaluate(() => window.__handseg.seg().segments)).map((x) => `${x.startFrame}-${x.endFrame}`).join(' ');
+  const online = s.segments.map((x) => `${x.startFrame}-${x.endFrame}`).join(' ');
+  assert(offline === online, `online ${online}\n    offline ${offline}`);
+  console.log(`    segments: ${s.segments.length} online = offline`);
+});
+
+test('live: a disconnect mid-stream keeps every sample received', async ({ page, url, context }) => {
+  const K = Math.floor(ENDS.length / 2);
+  await context.addInitScript(fakeSerial, fake({ disconnectAfter: K }));
+  await openLive(page, url);
+  await connectAndRecord(page);
+  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1, null, { timeout: 60000 });
+  const s = await liveState(page);
+  assert(s.last?.nFrames === K, `last recording ${s.last?.nFrames} frames`);
+  assert(!s.connected && s.recording === null, `after the disconnect ${JSON.stringify({ c: s.connected, r: s.recording })}`);
+  assert(/disconnected/.test(await page.locator('.live-status').textContent() ?? ''), 'says disconnected');
+  const { text } = await stored(page, s.saved[0]);
+  compareSamples(text, K);
+});
+
+test('live: a reload during a recording recovers what was stored', async ({ page, url, context }) => {
+  await context.addInitScript(fakeSerial, fake({ rateHz: 60 }));
+  await openLive(page, url);
+  await connectAndRecord(page);
+  await page.waitForFunction(() => window.__handsegLive.state().storedChunks > 3 && window.__handsegLive.state().nFrames > 60, null, { timeout: 30000 });
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction(() => window.__handsegLive?.state().recovered.length === 1, null, { timeout: 30000 });
+  const s = await liveState(page);
+  const { text } = await stored(page, s.recovered[0]);
+  const n = rows(text).length;
+  assert(n > 30 && n < ENDS.length, `recovered ${n} frames`);
+  compareSamples(text, n);
+  const left = await page.evaluate(() => new Promise((ok) => {
+    const r = indexedDB.open('handseg');
+    r.onsuccess = () => { const q = r.result.transaction('liveRecordings').objectStore('liveRecordings').count(); q.onsuccess = () => { ok(q.result); r.result.close(); }; };
+  }));
+  assert(left === 0, `${left} recordings left in progress`);
+});
+
+test('live: the simulated glove streams a library trial (CyberGlove III 16-bit) into a recording', async ({ page, url }) => {
+  await openApp(page, url);
+  await page.setInputFiles('input[type=file]', [{ name: SOURCE_NAME, mimeType: 'text/plain', buffer: Buffer.from(SOURCE_TEXT) }]);
+  await page.waitForFunction((id) => window.__handseg.state().selectedId === id, SOURCE_NAME);
+  await page.getByRole('tab', { name: 'Live' }).click();
+  await page.locator('#live-source').selectOption('simulate');
+  await page.locator('#live-protocol').selectOption('cyber16');
+  await page.locator('#live-speed').selectOption('8');
+  await page.getByRole('button', { name: 'Connect' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().connected);
+  await page.getByRole('button', { name: 'Record' }).click();
+  await page.getByRole('button', { name: 'Start stream' }).click();
+  // The simulated trial ends the stream: the recording is saved with every frame.
+  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1, null, { timeout: 60000 });
+  const s = await liveState(page);
+  assert(s.last?.nFrames === SOURCE.length && s.bad === 0 && s.dropped === 0, `frames ${s.last?.nFrames} of ${SOURCE.length}, bad ${s.bad}, dropped ${s.dropped}`);
+  const { text } = await stored(page, s.saved[0]);
+  assert(text && rows(text).length === SOURCE.length, 'saved');
+});
+
+test('live: axe-core finds no serious or critical problem on the Live page', async ({ page, url, context }) => {
+  await context.addInitScript(fakeSerial, fake());
+  await openLive(page, url);
+  await page.locator('.calibration summary').click();
+  await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
+  const res = await page.evaluate(async () => {
+    const r = await window.axe.run(document, { resultTypes: ['violations'] });
+    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
+      .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+  });
+  assert(res.length === 0, `Live page:\n      ${res.join('\n      ')}`);
+  // Reachable by keyboard: the tab bar moves with the arrow keys, Connect takes focus.
+  await page.getByRole('tab', { name: 'Live' }).focus();
+  await page.keyboard.press('ArrowLeft');
+  assert(await page.evaluate(() => document.activeElement?.id) === 'tab-workbench', 'ArrowLeft to the workbench tab');
+  await page.keyboard.press('ArrowRight');
+  assert(await page.evaluate(() => document.activeElement?.id) === 'tab-live', 'ArrowRight back to Live');
+});
+
+test('live: without Web Serial the page says so and file upload still works', async ({ page, url, context }) => {
+  await context.addInitScript(() => { Object.defineProperty(Navigator.prototype, 'serial', { configurable: true, get: () => undefined }); });
+  await openLive(page, url);
+  const note = await page.locator('.serial-note').textContent();
+  assert(/Web Serial is not available/.test(note ?? '') && /Add trials/.test(note ?? ''), `note ${note}`);
+  assert(await page.getByRole('button', { name: 'Connect' }).isDisabled(), 'Connect disabled for the serial source');
+  await page.setInputFiles('input[type=file]', [{ name: SOURCE_NAME, mimeType: 'text/plain', buffer: Buffer.from(SOURCE_TEXT) }]);
+  await page.waitForFunction((id) => window.__handseg.state().trials === 1 && window.__handseg.state().selectedId === id, SOURCE_NAME);
+});
