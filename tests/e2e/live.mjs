@@ -267,10 +267,12 @@ test('live: axe-core finds no serious or critical problem on the Live page', asy
   assert(res.length === 0, `Live page:\n      ${res.join('\n      ')}`);
   // Reachable by keyboard: the tab bar moves with the arrow keys, Connect takes focus.
   await page.getByRole('tab', { name: 'Live' }).focus();
-  await page.keyboard.press('ArrowLeft');
-  assert(await page.evaluate(() => document.activeElement?.id) === 'tab-workbench', 'ArrowLeft to the workbench tab');
-  await page.keyboard.press('ArrowRight');
-  assert(await page.evaluate(() => document.activeElement?.id) === 'tab-live', 'ArrowRight back to Live');
+  await page.keyboard.press('Home');
+  assert(await page.evaluate(() => document.activeElement?.id) === 'tab-workbench', 'Home to the workbench tab');
+  await page.keyboard.press('End');
+  assert(await page.evaluate(() => document.activeElement?.id) === 'tab-live', 'End back to Live (the last tab)');
+  await page.keyboard.press('Tab');
+  assert(await page.evaluate(() => document.activeElement?.closest('#page-live') !== null), 'Tab moves into the Live page');
 });
 
 test('live: without Web Serial the page says so and file upload still works', async ({ page, url, context }) => {

@@ -61,7 +61,8 @@ export class LivePage implements Page {
   readonly id = 'live';
   readonly label = 'Live';
   readonly root: HTMLElement;
-  private readonly live = new LiveClient();
+  private liveClient: LiveClient | null = null;
+  private protocolLoaded = false;
   private readonly serial: SerialLike | null = webSerial();
   private connection: GloveConnection | null = null;
   private simulated: SimulatedPort | null = null;
@@ -183,8 +184,6 @@ export class LivePage implements Page {
     this.connectButton.addEventListener('click', () => void (this.connection ? this.disconnect() : this.connect()));
     this.streamButton.addEventListener('click', () => void this.toggleStream());
     this.recordButton.addEventListener('click', () => void (this.recording ? this.stopRecording('stopped') : this.startRecording()));
-    this.live.onSnapshot = (s) => this.onSnapshot(s);
-    this.live.onError = (m) => this.host.notify(`live: ${m}`, 'warn');
     host.onLibraryChange(() => this.renderTrials());
     sync();
     this.updateSerialNote();
@@ -194,9 +193,20 @@ export class LivePage implements Page {
     this.ready = this.init();
   }
 
+  /** At start only the store is read: the live worker starts when the page is first shown or a recording must be recovered. */
   private async init(): Promise<void> {
-    await this.setProtocol(this.choice.id);
     await this.recover();
+  }
+
+  /** The live worker, started on first use. */
+  private get live(): LiveClient {
+    if (!this.liveClient) {
+      const c = new LiveClient();
+      c.onSnapshot = (s) => this.onSnapshot(s);
+      c.onError = (m) => this.host.notify(`live: ${m}`, 'warn');
+      this.liveClient = c;
+    }
+    return this.liveClient;
   }
 
   private updateSerialNote(): void {
@@ -223,6 +233,10 @@ export class LivePage implements Page {
 
   shown(): void {
     this.visible = true;
+    if (!this.protocolLoaded) {
+      this.protocolLoaded = true;
+      this.ready = this.ready.then(() => this.setProtocol(this.choice.id));
+    }
     this.renderTrials();
     if (!this.hand && webgl2Available()) {
       void this.host.client.request('hello', {}).then((hello) => {
