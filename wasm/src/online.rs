@@ -797,8 +797,8 @@ mod tests {
         for f in pts.chunks_exact(POINT_DIM).take(half) {
             o.push_point(f).unwrap();
         }
-        let sssm = Sssm::banded(pts.clone(), POINT_DIM, &crate::features::DEFAULT_OFFSETS, o.radius_mm);
-        let lead = *crate::features::DEFAULT_OFFSETS.iter().max().unwrap() as usize;
+        let sssm = Sssm::banded(pts.clone(), POINT_DIM, params.offsets(), o.radius_mm);
+        let lead = *params.offsets().iter().max().unwrap() as usize;
         let (mut populated, mut checked) = (0, 0);
         for i in (0..half).step_by(3) {
             for j in (0..half).step_by(5) {
