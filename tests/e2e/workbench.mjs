@@ -238,18 +238,19 @@ test('a crashed compute worker is replaced, the user is told, and the trial reop
   await page.locator('.notice.warn').waitFor();
   assert(/restarted/.test(await page.locator('.notice.warn').innerText()), 'the user is told');
   // The new worker holds the re-sent trial (a wrist-mode change needs it) and parses new files.
-  await page.evaluate(() => window.__handseg.seek(25)); // mid-trial the wrist is bent
-  const before = await page.evaluate(() => window.__handseg.sample().featurePixels);
-  // The app re-sends the trial to the new worker asynchronously; under load a first click can
-  // land before that, so toggle again once if the view did not change.
-  const changed = (t) => page.waitForFunction((b) => window.__handseg.sample().featurePixels !== b, before, { timeout: t })
-    .then(() => true, () => false);
-  await page.click('button:has-text("Fixed root")');
-  if (!(await changed(15_000))) {
-    await page.click('button:has-text("Full wrist")');
-    await page.click('button:has-text("Fixed root")');
-    assert(await changed(30_000), 'the new worker answers a wrist-mode change');
+  // The app re-opens the trial in the new worker asynchronously (and seeks to frame 0 when it
+  // has), so each attempt seeks mid-trial, where the wrist is bent, then toggles the mode.
+  let answered = false;
+  for (const mode of ['Fixed root', 'Full wrist', 'Fixed root']) {
+    await page.evaluate(() => window.__handseg.seek(25));
+    await page.waitForFunction(() => window.__handseg.state().frame === 25);
+    const before = await page.evaluate(() => window.__handseg.sample().featurePixels);
+    await page.click(`button:has-text("${mode}")`);
+    answered = await page.waitForFunction((b) => window.__handseg.state().frame === 25 && window.__handseg.sample().featurePixels !== b, before, { timeout: 15_000 })
+      .then(() => true, () => false);
+    if (answered) break;
   }
+  assert(answered, 'the new worker answers a wrist-mode change');
   assert(await page.locator('section.errors').isHidden(), 'no error after the restart');
   await page.setInputFiles('input[type=file]', [file('06_ex01-rad-002-grasp-su02.txt', trialText(20))]);
   await row(page, '06_ex01-rad-002-grasp-su02.txt').waitFor();

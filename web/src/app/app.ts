@@ -377,9 +377,12 @@ export class App {
     for (const l of this.selectListeners) l(id);
     void this.store.setSetting('selectedId', id);
     try {
-      const opened = await this.client.request('openTrial', { name: id, text: source.trialText, annotation: source.annotation, wrist: this.wrist });
+      const wrist = this.wrist;
+      const opened = await this.client.request('openTrial', { name: id, text: source.trialText, annotation: source.annotation, wrist });
       if (this.selectedId !== id) return; // another trial was chosen meanwhile
       this.opened = opened;
+      // The wrist mode changed while the trial was opening: its positions follow the buttons.
+      if (wrist !== this.wrist) void this.setWrist(this.wrist);
       this.playing = false;
       this.hand?.frameTrial(opened.positionsMm, opened.nJoints);
       this.timeline.setTrial(opened);
