@@ -1,12 +1,8 @@
 //! `handseg sweep` and `handseg convert-annotation` end to end on the demo database and
 //! the real annotated trial (skipped when absent).
+mod common;
+use common::handseg;
 use std::path::PathBuf;
-use std::process::Command;
-
-fn handseg(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_handseg")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
 
 fn demo() -> Option<PathBuf> {
     let d = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/demo");

@@ -2,13 +2,9 @@
 //! shape and errors. The input is a temporary directory (outside the repository) holding
 //! copies of real trials under controlled-transport names of two persons, so the truth is
 //! known: a copy must join its original. Skipped without `../shared`.
+mod common;
+use common::handseg;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn handseg(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_handseg")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
 
 /// A fresh temporary directory with the real ball trial (object 1) and crate trial
 /// (object 10) twice each for subjects 1 and 2, plus the ball trial's annotation for each.

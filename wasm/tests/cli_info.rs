@@ -1,12 +1,8 @@
 //! `handseg info` end to end: text and JSON output, errors reported per file with a
 //! non-zero exit while the other files are still processed.
+mod common;
+use common::handseg;
 use std::path::PathBuf;
-use std::process::Command;
-
-fn handseg(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_handseg")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
 
 fn fixture(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/broken").join(name).to_string_lossy().into_owned()

@@ -1,13 +1,9 @@
 //! `handseg features`, `predict`, `score` and `segment --method voegele|speed` end to end
 //! (issue 7), on a generated trial written to a temp dir and on the real annotated trial
 //! (skipped without `../shared`).
+mod common;
+use common::handseg;
 use std::path::PathBuf;
-use std::process::Command;
-
-fn handseg(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_handseg")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
 
 /// Two generated trials with annotations in a fresh temp dir.
 fn generated(tag: &str) -> (PathBuf, Vec<String>) {

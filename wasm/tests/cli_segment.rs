@@ -1,17 +1,7 @@
 //! `handseg segment`, `evaluate` and `bench` end to end: the JSON shapes of issue 3
 //! point 3 on the real annotated trial (skipped without `../shared`), and errors.
-use std::path::PathBuf;
-use std::process::Command;
-
-fn handseg(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_handseg")).args(args).output().unwrap();
-    (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
-}
-
-fn real(name: &str) -> Option<String> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/graspdb14");
-    dir.is_dir().then(|| dir.join(name).to_string_lossy().into_owned())
-}
+mod common;
+use common::{handseg, real};
 
 #[test]
 fn segment_json_on_the_annotated_trial() {
