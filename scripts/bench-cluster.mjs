@@ -98,7 +98,9 @@ async function row(spec) {
     return { w, ex };
   });
   const input = sets(spec.db, spec.input);
-  const job = { sets: input, segParamsJson: '{}', offsets: [-6, -1, 0, 1, 6], source: 'computed', paramsJson: JSON.stringify({ criterion: spec.criterion }) };
+  // Segmenting with the default (handseg) preset, clustering with its stacking offsets
+  // (`pipeline::HANDSEG_OFFSETS`), as `handseg bench-cluster` does.
+  const job = { sets: input, segParamsJson: '{}', offsets: [-8, -1, 0, 1, 8], source: 'computed', paramsJson: JSON.stringify({ criterion: spec.criterion }) };
   for (const { ex } of workers) await ex.call('heap', { reset: true });
   const cpu0 = process.cpuUsage();
   const run = await runClustering(workers.map((w) => w.ex), job);
