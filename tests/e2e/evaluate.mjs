@@ -172,6 +172,39 @@ test('compare page: a track per method and reference on the open trial; clicking
   await page.locator(`tr[data-id="${demoTrials[1]}"] button.open`).click();
   await tabTo(page, 'Compare');
   await page.waitForFunction((id) => document.querySelector('.compare h2')?.textContent?.includes(id.slice(0, 12)) && document.querySelector('.compare')?.getAttribute('data-status') === 'done', demoTrials[1], { timeout: 60000 });
+  // A second annotator's set, stored as the annotation editor stores it (every inner
+  // boundary 3 frames later): its own track, its agreement with the reference, a choice of
+  // the set to score against, and the evaluation against that set.
+  await page.evaluate(async (trialId) => {
+    const db = await new Promise((ok, no) => { const r = indexedDB.open('handseg'); r.onsuccess = () => ok(r.result); r.onerror = () => no(r.error); });
+    const tx = db.transaction('annotations', 'readwrite');
+    const st = tx.objectStore('annotations');
+    const sets = await new Promise((ok) => { const r = st.index('trialId').getAll(trialId); r.onsuccess = () => ok(r.result); });
+    const ref = sets.find((x) => x.name === 'reference');
+    const last = ref.intervals.length - 1;
+    const intervals = ref.intervals.map((x, i) => ({ ...x, startFrame: i === 0 ? 0 : x.startFrame + 3, endFrame: i === last ? x.endFrame : x.endFrame + 3 }));
+    st.put({ id: 'e2e-second', trialId, name: 'annotator-2', intervals, updatedAt: Date.now() });
+    await new Promise((ok) => { tx.oncomplete = ok; });
+    db.close();
+  }, demoTrials[1]);
+  await tabTo(page, 'Workbench');
+  await tabTo(page, 'Compare');
+  const second = page.locator('tr.reference[data-reference=annotator-2]');
+  await second.waitFor({ timeout: 60000 });
+  await page.waitForSelector('.compare[data-status=done]');
+  const agree = await second.locator('td.num').allTextContents();
+  assert(agree[2] === '3.00' && agree[3] === '4 / 4', `agreement ${agree}`);
+  assert(await page.locator('#compare-ref').isVisible(), 'set choice shown');
+  await page.selectOption('#compare-ref', { label: 'annotator-2' });
+  const back = await page.locator('tr.reference[data-reference=reference] td.num').allTextContents();
+  assert(back[2] === '3.00', `reference against annotator-2 ${back}`);
+  await tabTo(page, 'Evaluate');
+  await page.waitForFunction(() => [...document.querySelectorAll('#evaluate-set option')].some((o) => o.value === 'annotator-2'));
+  await page.selectOption('#evaluate-set', 'annotator-2');
+  await page.locator('.evaluate button.primary').click();
+  await page.waitForFunction(() => document.querySelector('.evaluate')?.getAttribute('data-status') === 'done'
+    && document.querySelector('.evaluate')?.getAttribute('data-trials') === '1', null, { timeout: 60000 });
+  await axe(page, 'compare and evaluate with two sets');
 }, { skip: NO_DEMO });
 
 test('sweep: heatmaps over R × B with and without reprojection; a cell click applies its parameters; Cancel', async ({ page, url }) => {

@@ -1,23 +1,21 @@
 // What the analysis pages (compare, evaluate, sweep) read from the library: the annotated
-// trials, their reference sets and texts, and a compute worker of their own (so cancelling
-// a long evaluation or sweep — which replaces the worker — leaves the workbench's worker,
-// its open trial and its SSSM cache untouched, and the two run on separate cores).
+// trials, their named annotation sets (the store's `annotationSets`; the paired `_annot.txt`
+// is the set `reference`) and texts, and a compute worker of their own (so cancelling a
+// long evaluation or sweep — which replaces the worker — leaves the workbench's worker, its
+// open trial and its SSSM cache untouched, and the two run on separate cores).
+import { REFERENCE_SET } from '../store/db';
 import type { TrialEntry } from '../model/library';
 import { ComputeClient } from '../worker/client';
 import type { AnalysisTrial, ReferenceSet } from '../worker/protocol';
 import type { PageHost } from './pages';
 
-/** The name of the single reference set taken from a trial's paired `_annot.txt`. */
-export const PAIRED_SET = 'reference';
+/** The name of the set made from a trial's paired `_annot.txt`. */
+export const PAIRED_SET = REFERENCE_SET;
 
-/** Entries that have a reference annotation, in the order given. */
-export function annotatedEntries(entries: readonly TrialEntry[]): TrialEntry[] {
-  return entries.filter((e) => e.annotation !== null && e.annotation.intervals.length > 0);
-}
-
-/** The reference sets of a trial (the paired annotation as the set {@link PAIRED_SET}). */
-export async function referenceSets(_host: PageHost, entry: TrialEntry): Promise<ReferenceSet[]> {
-  return entry.annotation ? [{ name: PAIRED_SET, intervals: entry.annotation.intervals }] : [];
+/** The reference sets of a trial (reference first, then by name), without empty ones. */
+export async function referenceSets(host: PageHost, entry: TrialEntry): Promise<ReferenceSet[]> {
+  const sets = await host.store.annotationSets(entry.id);
+  return sets.filter((s) => s.intervals.length > 0).map((s) => ({ name: s.name, intervals: s.intervals }));
 }
 
 /** A trial with its text and reference sets, or null when its source is gone. */
@@ -25,6 +23,29 @@ export async function analysisTrial(host: PageHost, entry: TrialEntry): Promise<
   const source = await host.store.source(entry.id);
   if (!source) return null;
   return { name: entry.id, text: source.trialText, references: await referenceSets(host, entry) };
+}
+
+/**
+ * The entries (sorted by name, as `handseg evaluate` gets them from a sorted listing) that
+ * have an annotation set named `setName`, each with that set.
+ */
+export async function withSet(host: PageHost, entries: readonly TrialEntry[], setName: string): Promise<{ entry: TrialEntry; set: ReferenceSet }[]> {
+  const byTrial = new Map<string, ReferenceSet>();
+  for (const s of await host.store.allAnnotationSets()) {
+    if (s.name === setName && s.intervals.length > 0) byTrial.set(s.trialId, { name: s.name, intervals: s.intervals });
+  }
+  return entries.flatMap((entry) => {
+    const set = byTrial.get(entry.id);
+    return set ? [{ entry, set }] : [];
+  }).sort((a, b) => (a.entry.id < b.entry.id ? -1 : a.entry.id > b.entry.id ? 1 : 0));
+}
+
+/** The set names in the library, the reference first, then by how many trials have them. */
+export async function setNames(host: PageHost): Promise<{ name: string; trials: number }[]> {
+  const count = new Map<string, number>();
+  for (const s of await host.store.allAnnotationSets()) if (s.intervals.length > 0) count.set(s.name, (count.get(s.name) ?? 0) + 1);
+  return [...count].map(([name, trials]) => ({ name, trials }))
+    .sort((a, b) => Number(b.name === PAIRED_SET) - Number(a.name === PAIRED_SET) || b.trials - a.trials || (a.name < b.name ? -1 : 1));
 }
 
 /** A compute worker made on first use; {@link AnalysisWorker.cancel} replaces it. */
@@ -40,10 +61,5 @@ export class AnalysisWorker {
   /** Stops whatever it computes (terminate + respawn); pending requests reject as cancelled. */
   cancel(): void {
     this.client?.cancel();
-  }
-
-  /** Times the worker was replaced to cancel. */
-  get cancels(): number {
-    return this.client?.cancels ?? 0;
   }
 }

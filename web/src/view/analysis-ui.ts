@@ -44,3 +44,10 @@ export function download(name: string, blob: Blob): void {
 export function pm(m: MeanStd, digits: number): string {
   return `${m.mean.toFixed(digits)} ± ${m.std.toFixed(digits)}`;
 }
+
+/** Fills a set choice with `names` (keeping the chosen one when it is still there). */
+export function fillSetChoice(select: HTMLSelectElement, names: readonly { name: string; trials: number }[]): void {
+  const keep = select.value;
+  select.replaceChildren(...names.map((n) => h('option', { value: n.name }, `${n.name} (${n.trials} trial${n.trials === 1 ? '' : 's'})`)));
+  if (names.some((n) => n.name === keep)) select.value = keep;
+}

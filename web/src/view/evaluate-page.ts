@@ -10,9 +10,9 @@ import {
 } from '../model/analysis';
 import { parsePeerScores, type PeerTable } from '../model/peer-scores';
 import { ComputeError } from '../worker/client';
-import { AnalysisWorker, analysisTrial, annotatedEntries } from '../app/analysis-source';
+import { AnalysisWorker, PAIRED_SET, setNames, withSet } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
-import { download, pm, ProgressLine } from './analysis-ui';
+import { download, fillSetChoice, pm, ProgressLine } from './analysis-ui';
 import { h } from './dom';
 
 /** Trials per worker request (progress is posted per trial × method within it). */
@@ -29,6 +29,8 @@ interface Gathered {
   elapsedMs: number;
   /** The parameters used, as text. */
   params: string;
+  /** The reference set's name. */
+  set: string;
 }
 
 /** `R 4.25 mm, B 4 frames, offsets −6,−1,0,1,6, full wrist, band` */
@@ -42,6 +44,7 @@ export class EvaluatePage implements Page {
   readonly root: HTMLElement;
   private readonly worker = new AnalysisWorker();
   private readonly scope: HTMLSelectElement;
+  private readonly setChoice: HTMLSelectElement;
   private readonly runButton: HTMLButtonElement;
   private readonly progress: ProgressLine;
   private readonly message: HTMLElement;
@@ -55,11 +58,13 @@ export class EvaluatePage implements Page {
   private readonly peerInput: HTMLInputElement;
   private readonly peerSection: HTMLElement;
   private rows: Table2Row[] = [];
+  private visible = false;
   private seq = 0;
 
   constructor(private readonly host: PageHost) {
     this.scope = h('select', { id: 'evaluate-scope', 'aria-label': 'Trials to evaluate' },
       h('option', { value: 'all' }, 'all annotated trials'), h('option', { value: 'filter' }, 'annotated trials the library filter shows'));
+    this.setChoice = h('select', { id: 'evaluate-set', 'aria-label': 'Reference annotation set' }, h('option', { value: PAIRED_SET }, PAIRED_SET));
     this.runButton = h('button', { type: 'button', class: 'primary' }, 'Evaluate');
     this.runButton.addEventListener('click', () => void this.run());
     this.progress = new ProgressLine('Evaluation', () => this.cancel());
@@ -94,15 +99,29 @@ export class EvaluatePage implements Page {
     this.peerSection = h('section', { class: 'peer-results', 'aria-label': 'Peer comparison table', hidden: true });
     this.root = h('div', { class: 'analysis evaluate', 'data-status': 'idle' },
       h('header', { class: 'page-head' }, h('h2', {}, 'Evaluate'),
-        h('div', { class: 'tools' }, this.scope, this.runButton, this.progress.root, peerButton, this.peerInput)),
+        h('div', { class: 'tools' }, this.scope, h('label', { class: 'field' }, 'against ', this.setChoice), this.runButton, this.progress.root, peerButton, this.peerInput)),
       h('p', { class: 'hint' }, 'Paper Table 2 and Fig. 6 over the annotated trials: every method of the core with the panel’s R, B, offsets and wrist (reprojection as each method’s preset), scored against each trial’s reference annotation.'),
       this.message, this.results, this.peerSection);
+    host.onLibraryChange(() => { if (this.visible) void this.refreshSets(); });
   }
 
-  /** The annotated entries in scope, sorted by name (as `handseg evaluate` gets them from a sorted listing). */
+  shown(): void {
+    this.visible = true;
+    void this.refreshSets();
+  }
+
+  hidden(): void {
+    this.visible = false;
+  }
+
+  private async refreshSets(): Promise<void> {
+    fillSetChoice(this.setChoice, await setNames(this.host));
+  }
+
+  /** The entries in scope that have the chosen set, sorted by name, with that set. */
   private scoped() {
     const base = this.scope.value === 'filter' ? this.host.filteredEntries() : this.host.entries();
-    return annotatedEntries(base).sort((a, b) => (a.id < b.id ? -1 : a.id > b.id ? 1 : 0));
+    return withSet(this.host, base, this.setChoice.value || PAIRED_SET);
   }
 
   private setStatus(status: 'idle' | 'running' | 'done' | 'error' | 'cancelled', text: string): void {
@@ -113,15 +132,16 @@ export class EvaluatePage implements Page {
   /** Evaluates the trials in scope, a batch per request. */
   private async run(): Promise<void> {
     const seq = ++this.seq;
-    const entries = this.scoped();
+    const entries = await this.scoped();
+    if (seq !== this.seq) return;
     if (entries.length === 0) {
-      this.setStatus('idle', 'No annotated trial to evaluate (add trials with their _annot.txt, or widen the filter).');
+      this.setStatus('idle', `No trial with the annotation set “${this.setChoice.value}” to evaluate (add trials with their _annot.txt, annotate, or widen the filter).`);
       return;
     }
     const params = this.host.segParams();
     const methods = [...ANALYSIS_METHODS];
     const paramsJson = Object.fromEntries(methods.map((m) => [m, methodParamsJson(m, params)]));
-    const g: Gathered = { trials: [], perMethod: new Map(methods.map((m) => [m, []])), failures: [], elapsedMs: 0, params: paramsText(params) };
+    const g: Gathered = { trials: [], perMethod: new Map(methods.map((m) => [m, []])), failures: [], elapsedMs: 0, params: paramsText(params), set: this.setChoice.value || PAIRED_SET };
     const total = entries.length * methods.length;
     this.setStatus('running', `Evaluating ${entries.length} trials × ${methods.length} methods…`);
     this.runButton.disabled = true;
@@ -130,9 +150,9 @@ export class EvaluatePage implements Page {
     try {
       for (let start = 0; start < entries.length; start += BATCH) {
         const batch = [];
-        for (const e of entries.slice(start, start + BATCH)) {
-          const t = await analysisTrial(this.host, e);
-          if (t) batch.push(t);
+        for (const { entry, set } of entries.slice(start, start + BATCH)) {
+          const source = await this.host.store.source(entry.id);
+          if (source) batch.push({ name: entry.id, text: source.trialText, references: [set] });
         }
         const res = await this.worker.get().request('analyseTrials', { trials: batch, methods, paramsJson }, (done) => {
           if (seq === this.seq) this.progress.set((start * methods.length + done) / total, `${Math.min(entries.length, start + Math.ceil(done / methods.length))} of ${entries.length} trials`);
@@ -170,7 +190,7 @@ export class EvaluatePage implements Page {
 
   private show(g: Gathered): void {
     this.rows = ANALYSIS_METHODS.map((m) => ({ ...table2Row(m, g.perMethod.get(m) ?? []) }));
-    this.caption.textContent = `${g.trials.length} annotated trials, ${g.params}; mean ± population std (overlap union and cut localisation pooled over the reference intervals and cuts, cuts over trials).`;
+    this.caption.textContent = `${g.trials.length} trials against the set “${g.set}”, ${g.params}; mean ± population std (overlap union and cut localisation pooled over the reference intervals and cuts, cuts over trials).`;
     this.tableBody.replaceChildren(...this.rows.map((r) => h('tr', { 'data-method': r.method },
       h('th', { scope: 'row' }, METHOD_LABEL[r.method as AnalysisMethod] ?? r.method), h('td', { class: 'num' }, String(r.trials)),
       h('td', { class: 'num' }, pm(r.overlapUnion, 3)), h('td', { class: 'num' }, pm(r.overlapUnionLiteral, 3)),

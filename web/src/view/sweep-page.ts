@@ -9,9 +9,9 @@ import {
 } from '../model/analysis';
 import { ComputeError } from '../worker/client';
 import type { SweepCellResult } from '../worker/protocol';
-import { AnalysisWorker, annotatedEntries } from '../app/analysis-source';
+import { AnalysisWorker, PAIRED_SET, setNames, withSet } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
-import { ProgressLine } from './analysis-ui';
+import { fillSetChoice, ProgressLine } from './analysis-ui';
 import { h } from './dom';
 
 /** Trials per worker request. */
@@ -35,6 +35,8 @@ export class SweepPage implements Page {
   private readonly message: HTMLElement;
   private readonly maps: HTMLElement;
   private readonly scope: HTMLSelectElement;
+  private readonly setChoice: HTMLSelectElement;
+  private visible = false;
   private seq = 0;
   private grid: SweepGridSpec = DEFAULT_SWEEP_GRID;
   private cells: SweepCellResult[] = [];
@@ -48,6 +50,7 @@ export class SweepPage implements Page {
     };
     this.scope = h('select', { id: 'sweep-scope', 'aria-label': 'Trials to sweep over' },
       h('option', { value: 'all' }, 'all annotated trials'), h('option', { value: 'filter' }, 'annotated trials the library filter shows'));
+    this.setChoice = h('select', { id: 'sweep-set', 'aria-label': 'Reference annotation set' }, h('option', { value: PAIRED_SET }, PAIRED_SET));
     this.runButton = h('button', { type: 'button', class: 'primary' }, 'Run sweep');
     this.runButton.addEventListener('click', () => void this.run());
     this.progress = new ProgressLine('Sweep', () => this.cancel());
@@ -58,9 +61,23 @@ export class SweepPage implements Page {
       h('header', { class: 'page-head' }, h('h2', {}, 'Sweep'),
         h('div', { class: 'tools' },
           h('span', { class: 'field' }, 'R ', i.r0, '…', i.r1, ' step ', i.rStep, ' mm'),
-          h('span', { class: 'field' }, 'B ', i.b0, '…', i.b1, ' frames'), this.scope, this.runButton, this.progress.root)),
+          h('span', { class: 'field' }, 'B ', i.b0, '…', i.b1, ' frames'), this.scope, h('label', { class: 'field' }, 'against ', this.setChoice), this.runButton, this.progress.root)),
       h('p', { class: 'hint' }, 'Means over the annotated trials of the panel’s method with each R (search radius r = R·√N) and ignoreband B, without (left) and with (right) the reprojection test. Colours: viridis, brighter is better, one scale per measure.'),
       this.message, this.maps);
+    host.onLibraryChange(() => { if (this.visible) void this.refreshSets(); });
+  }
+
+  shown(): void {
+    this.visible = true;
+    void this.refreshSets();
+  }
+
+  hidden(): void {
+    this.visible = false;
+  }
+
+  private async refreshSets(): Promise<void> {
+    fillSetChoice(this.setChoice, await setNames(this.host));
   }
 
   private setStatus(status: 'idle' | 'running' | 'done' | 'error' | 'cancelled', text: string): void {
@@ -86,12 +103,13 @@ export class SweepPage implements Page {
       return;
     }
     const base = this.scope.value === 'filter' ? this.host.filteredEntries() : this.host.entries();
-    const entries = annotatedEntries(base).sort((a, b) => (a.id < b.id ? -1 : a.id > b.id ? 1 : 0));
+    const seq = ++this.seq;
+    const entries = await withSet(this.host, base, this.setChoice.value || PAIRED_SET);
+    if (seq !== this.seq) return;
     if (entries.length === 0) {
-      this.setStatus('idle', 'No annotated trial to sweep over.');
+      this.setStatus('idle', `No trial with the annotation set “${this.setChoice.value}” to sweep over.`);
       return;
     }
-    const seq = ++this.seq;
     this.grid = grid;
     this.cells = [];
     const params = this.host.segParams();
@@ -105,9 +123,9 @@ export class SweepPage implements Page {
       const units = entries.length * grid.radiiMm.length;
       for (let start = 0; start < entries.length; start += BATCH) {
         const trials = [];
-        for (const e of entries.slice(start, start + BATCH)) {
-          const source = await this.host.store.source(e.id);
-          if (source && e.annotation) trials.push({ name: e.id, text: source.trialText, reference: e.annotation.intervals });
+        for (const { entry, set } of entries.slice(start, start + BATCH)) {
+          const source = await this.host.store.source(entry.id);
+          if (source) trials.push({ name: entry.id, text: source.trialText, reference: set.intervals });
         }
         const res = await client.request('sweepTrials', { trials }, (done) => {
           if (seq === this.seq) this.progress.set(done / units, `${Math.floor(done / grid.radiiMm.length)} of ${entries.length} trials`);
