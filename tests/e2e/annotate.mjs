@@ -208,3 +208,139 @@ test('axe-core finds no serious or critical problem in the annotation editor', a
   assert(/Annotating/.test(help ?? '') && /boundary at the playhead/.test(help ?? '') && /Ctrl\+Z/.test(help ?? ''), 'help lists the annotation keys');
   await check('help overlay');
 });
+
+/** The intervals of set `name` as [start, end, label] rows, in both tabs' terms. */
+const rowsOf = (a, name) => JSON.stringify(flat(a.sets, name));
+/** True when every set tiles [0, n) (no set corrupted). */
+const tiles = (a, n) => a.sets.every((s) => s.intervals.every((iv, i) => iv.startFrame === (i === 0 ? 0 : s.intervals[i - 1].endFrame) && iv.endFrame > iv.startFrame && iv.label)
+  && s.intervals[s.intervals.length - 1]?.endFrame === n);
+
+test('two tabs edit the same trial’s sets: live updates, a stale write re-applied on top, a clashing one kept as a copy', async ({ page, context, url }) => {
+  await openApp(page, url);
+  await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', [file(ID, graspTrialText(N)), file(ID.replace('.txt', '_annot.txt'), annotText(N))]);
+  await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
+  // The second tab can be made deaf to the first one's change notices (a tab that missed them: its next write is stale).
+  const other = await context.newPage();
+  const otherErrors = [];
+  other.on('pageerror', (e) => otherErrors.push(e.message));
+  other.on('console', (m) => { if (m.type() === 'error') otherErrors.push(m.text()); });
+  await other.addInitScript(() => {
+    window.__deaf = false;
+    const Native = window.BroadcastChannel;
+    window.BroadcastChannel = class extends Native {
+      set onmessage(fn) { super.onmessage = fn && ((ev) => { if (!window.__deaf) fn.call(this, ev); }); }
+      get onmessage() { return super.onmessage; }
+    };
+  });
+  await openApp(other, url);
+  await other.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
+  for (const p of [page, other]) await p.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());
+  const starts = (a) => a.sets.find((s) => s.name === 'reference')?.intervals.map((iv) => iv.startFrame).join();
+
+  // Live: a boundary in each tab shows up in the other without a reload.
+  await goTo(page, 20);
+  await page.keyboard.press('Enter');
+  await saved(page);
+  await other.waitForFunction(() => window.__handseg.annotations().sets[0].intervals.some((iv) => iv.startFrame === 20));
+  await goTo(other, 120);
+  await other.keyboard.press('Enter');
+  await saved(other);
+  await page.waitForFunction(() => window.__handseg.annotations().sets[0].intervals.some((iv) => iv.startFrame === 120));
+  assert(starts(await annot(page)) === '0,20,36,84,120,156,204', `live ${starts(await annot(page))}`);
+
+  // Stale, not touching: the deaf tab's boundary is re-applied on top of the other tab's.
+  await other.evaluate(() => { window.__deaf = true; });
+  await goTo(page, 60);
+  await page.keyboard.press('Enter');
+  await saved(page);
+  await goTo(other, 180);
+  await other.keyboard.press('Enter');
+  await saved(other);
+  let b = await annot(other);
+  assert(b.conflicts.merged === 1 && b.conflicts.copied === 0, `merged ${JSON.stringify(b.conflicts)}`);
+  assert(starts(b) === '0,20,36,60,84,120,156,180,204', `merged in the stale tab ${starts(b)}`);
+  await page.waitForFunction(() => window.__handseg.annotations().sets[0].intervals.some((iv) => iv.startFrame === 180));
+
+  // Stale and touching: both label the segment 60–84; the first write wins, the stale one becomes a copy.
+  await goTo(page, 70);
+  await page.keyboard.press('3');
+  await saved(page);
+  await goTo(other, 70);
+  await other.keyboard.press('4');
+  await saved(other);
+  b = await annot(other);
+  assert(b.conflicts.copied === 1, `copied ${JSON.stringify(b.conflicts)}`);
+  const copy = b.sets.find((s) => /^reference \(conflict \d\d:\d\d:\d\d\)$/.test(s.name));
+  assert(copy && copy.intervals.find((iv) => iv.startFrame === 60)?.label === 'retraction', `copy ${JSON.stringify(b.sets.map((s) => s.name))}`);
+  assert(b.sets.find((s) => s.name === 'reference').intervals.find((iv) => iv.startFrame === 60)?.label === '.grasp', 'the stale tab shows the stored version');
+  await page.waitForFunction(() => window.__handseg.annotations().sets.length === 2);
+
+  // Reload both: both tabs' edits are there, the same in each, and every set tiles the trial.
+  for (const p of [page, other]) {
+    await p.reload();
+    await p.waitForSelector('body[data-ready="true"]');
+    await p.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 2, ID);
+  }
+  const [x, y] = [await annot(page), await annot(other)];
+  assert(starts(x) === '0,20,36,60,84,120,156,180,204', `after reload ${starts(x)}`);
+  assert(JSON.stringify(x.sets) === JSON.stringify(y.sets), 'both tabs show the same sets');
+  assert(tiles(x, N) && tiles(y, N), 'no set corrupted');
+  assert(rowsOf(x, copy.name) === JSON.stringify(copy.intervals.map((iv) => [iv.startFrame, iv.endFrame, iv.label])), 'the copy is stored');
+  assert(otherErrors.length === 0, `second tab errors: ${otherErrors.join('; ')}`);
+  await other.close();
+});
+
+test('drag a boundary with the mouse: snaps to an automatic cut within 6 px and to whole frames; undo; persisted', async ({ page, url }) => {
+  await openApp(page, url);
+  await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', [file(ID, graspTrialText(N)), file(ID.replace('.txt', '_annot.txt'), annotText(N))]);
+  await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
+  await page.waitForFunction(() => window.__handseg.seg().status === 'done' && window.__handseg.seg().cuts.length > 0, null, { timeout: 60000 });
+  const cuts = (await page.evaluate(() => window.__handseg.seg())).cuts;
+  const lane = await page.locator('.annot-lane').boundingBox();
+  assert(lane && lane.width > 0, 'lane drawn');
+  const pxPerFrame = lane.width / N;
+  const xOf = (f) => lane.x + (f / N) * lane.width;
+  const y = lane.y + lane.height / 2;
+  const drag = async (fromFrame, toX) => {
+    await page.mouse.move(xOf(fromFrame), y);
+    await page.mouse.down();
+    await page.mouse.move((xOf(fromFrame) + toX) / 2, y, { steps: 3 });
+    await page.mouse.move(toX, y, { steps: 3 });
+    await page.mouse.up();
+    await saved(page);
+  };
+  const ref = async () => (await annot(page)).sets[0].intervals;
+  const before = await ref();
+
+  // 1. To 4 px right of a cut (more than half a frame, so rounding alone would miss it): lands on the cut.
+  const offsetPx = 4;
+  assert(offsetPx / pxPerFrame > 0.5, `4 px is over half a frame (${pxPerFrame.toFixed(2)} px/frame)`);
+  const k = before.findIndex((iv, i) => i > 0 && cuts.some((c) => c > before[i - 1].startFrame + 1 && c < iv.endFrame - 2 && c !== iv.startFrame));
+  assert(k > 0, `a boundary with a cut in its range (cuts ${cuts})`);
+  const cut = cuts.find((c) => c > before[k - 1].startFrame + 1 && c < before[k].endFrame - 2 && c !== before[k].startFrame);
+  await drag(before[k].startFrame, xOf(cut) + offsetPx);
+  let now = await ref();
+  assert(now[k].startFrame === cut && now[k - 1].endFrame === cut, `boundary ${k} snapped to the cut ${cut}: ${now[k].startFrame}`);
+
+  // 2. Another boundary to a point 0.3 frame past frame t, far from every cut: lands on frame t.
+  const j = now.findIndex((iv, i) => i > 0 && i !== k && iv.endFrame - now[i - 1].startFrame > 12);
+  const lo = now[j - 1].startFrame + 2, hi = now[j].endFrame - 2;
+  let t = -1;
+  for (let f = lo; f <= hi; f++) if (f !== now[j].startFrame && cuts.every((c) => Math.abs(c - (f + 0.3)) * pxPerFrame > 6)) { t = f; break; }
+  assert(t >= 0, 'a frame away from the cuts');
+  const was = now[j].startFrame;
+  await drag(was, xOf(t + 0.3));
+  now = await ref();
+  assert(now[j].startFrame === t && Number.isInteger(now[j].startFrame), `boundary ${j} on the whole frame ${t}: ${now[j].startFrame}`);
+
+  // 3. Undo brings the second drag back; reload keeps the first.
+  await page.keyboard.press('Control+z');
+  await saved(page);
+  now = await ref();
+  assert(now[j].startFrame === was && now[k].startFrame === cut, `undo: ${now[j].startFrame} (was ${was}), ${now[k].startFrame}`);
+  await page.reload();
+  await page.waitForSelector('body[data-ready="true"]');
+  await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
+  now = await ref();
+  assert(now[k].startFrame === cut && now[j].startFrame === was, `after reload ${JSON.stringify(now.map((iv) => iv.startFrame))}`);
+});

@@ -2,14 +2,20 @@
 // trial, one AnnotationEditor (with its own undo history) per set, every edit written to
 // IndexedDB at once, and import/export through the worker's `annotation_io`. The editing
 // rules live in model/annotation-edit.ts, the drawing in view/annotation-lane.ts.
+// Two tabs (issue 9 point 3): every set write is conditional on the version this tab last
+// read or wrote; a refused write re-reads the set and re-applies this tab's change on top
+// (model/annotation-merge.ts) or, when the changes touch, keeps this tab's version as the
+// set "<name> (conflict <time>)". Every write is broadcast, so the other tabs' lanes follow.
 import { AnnotationEditor, newPartition, NUMBER_LABELS, toPartition, type EditResult } from '../model/annotation-edit';
+import { mergePartitions } from '../model/annotation-merge';
 import {
   annotFileName, FILE_TYPE, formatOfFile, parseAnnotName, trialStem, zipStored, type AnnotationFormat, type TrialAnnotations,
 } from '../model/annotation-io';
 import type { TrialEntry } from '../model/library';
 import { displayLabel } from '../model/phases';
 import type { Interval, ReaderError } from '../model/trial';
-import { newSetId, REFERENCE_SET, type AnnotationSet, type LibraryStore } from '../store/db';
+import { ConflictError } from '../store/backup';
+import { newSetId, REFERENCE_SET, SetNameTaken, type AnnotationSet, type LibraryStore } from '../store/db';
 import { AnnotationLane, askText } from '../view/annotation-lane';
 import type { ComputeClient } from '../worker/client';
 import type { TextFile } from './ingest';
@@ -24,6 +30,8 @@ export interface AnnotationHost {
   seek(frame: number): void;
   notify(message: string, tone?: 'info' | 'warn', action?: { label: string; run: () => void }): void;
   errors(list: ReaderError[]): void;
+  /** Tells the other tabs that trial `trialId`'s annotation sets changed. */
+  changed(trialId: string): void;
 }
 
 /** What the end-to-end tests read (window.__handseg.annotations()). */
@@ -36,6 +44,8 @@ export interface AnnotationTestState {
   pendingWrites: number;
   imports: number;
   exports: number;
+  /** Writes refused because another tab had changed the set: re-applied on top, kept as a copy. */
+  conflicts: { merged: number; copied: number };
 }
 
 /** Default rate for files that carry none and match no trial, Hz (GraspDB14 records at ~60 Hz). */
@@ -51,6 +61,13 @@ export class Annotations {
   private seq = 0;
   private writes: Promise<void> = Promise.resolve();
   private pendingWrites = 0;
+  /** Per set id: the version this tab last read or wrote (what its next write expects to replace). */
+  private readonly known = new Map<string, AnnotationSet>();
+  /** Per set id: this tab's newest version not yet written (several edits coalesce into one write). */
+  private readonly latest = new Map<string, AnnotationSet>();
+  /** Per set id: writes queued or running. */
+  private readonly pending = new Map<string, number>();
+  private readonly conflicts = { merged: 0, copied: 0 };
   private imports = 0;
   private exports = 0;
 
@@ -90,10 +107,45 @@ export class Annotations {
     const remembered = await this.host.store.setting<string>(`annotationSet:${id}`);
     if (seq !== this.seq) return;
     this.trial = { id, nFrames };
-    this.sets = sets;
-    for (const s of sets) this.syncEditor(s);
-    this.activeId = sets.find((s) => s.id === remembered)?.id ?? sets[0]?.id ?? null;
+    this.sets = [];
+    this.adopt(sets);
+    this.activeId = this.sets.find((s) => s.id === remembered)?.id ?? this.sets[0]?.id ?? null;
     this.render();
+  }
+
+  /**
+   * Shows `stored` (the open trial's sets as the store holds them), except the sets with
+   * writes of this tab still pending (their next write checks the version; `force` is taken
+   * from the store anyway) and keeps sets of this tab not yet written.
+   */
+  private adopt(stored: readonly AnnotationSet[], force: string | null = null): void {
+    const busy = (id: string) => id !== force && (this.pending.get(id) ?? 0) > 0;
+    const local = new Map(this.sets.map((s) => [s.id, s]));
+    const next: AnnotationSet[] = [];
+    for (const s of stored) {
+      const mine = local.get(s.id);
+      if (mine && busy(s.id)) { next.push(mine); continue; }
+      this.known.set(s.id, s);
+      this.syncEditor(s);
+      next.push(s);
+    }
+    for (const s of this.sets) if (busy(s.id) && !stored.some((x) => x.id === s.id)) next.push(s);
+    this.sets = next;
+    if (!this.sets.some((s) => s.id === this.activeId)) this.activeId = this.sets[0]?.id ?? null;
+  }
+
+  /** Re-reads the open trial's sets after another tab changed those of `trialIds` (all: undefined). */
+  async externalChange(trialIds?: readonly string[]): Promise<void> {
+    const t = this.trial;
+    if (!t || (trialIds && !trialIds.includes(t.id))) return;
+    const seq = this.seq;
+    const stored = await this.host.store.annotationSets(t.id);
+    if (seq !== this.seq || this.trial?.id !== t.id) return;
+    const before = JSON.stringify(this.sets.map((s) => [s.id, s.name, s.intervals]));
+    this.adopt(stored);
+    if (JSON.stringify(this.sets.map((s) => [s.id, s.name, s.intervals])) === before) return;
+    this.render();
+    this.lane.announce('annotation sets updated from another tab');
   }
 
   /** The editor of `s`, made or brought up to date with what the store holds. */
@@ -208,10 +260,83 @@ export class Annotations {
   /** Writes `set` (in order with earlier writes) and keeps it as the current version. */
   private save(set: AnnotationSet): void {
     this.sets = this.sets.map((s) => (s.id === set.id ? set : s));
+    this.latest.set(set.id, set);
     this.pendingWrites++;
-    this.writes = this.writes.then(() => this.host.store.putAnnotationSet(set)).catch((err: unknown) => {
+    this.pending.set(set.id, (this.pending.get(set.id) ?? 0) + 1);
+    this.writes = this.writes.then(() => this.flush(set.id)).catch((err: unknown) => {
       this.host.notify(`Annotation not saved: ${err instanceof Error ? err.message : String(err)}`, 'warn');
-    }).finally(() => { this.pendingWrites--; });
+    }).finally(() => {
+      this.pendingWrites--;
+      const left = (this.pending.get(set.id) ?? 1) - 1;
+      if (left > 0) this.pending.set(set.id, left);
+      else this.pending.delete(set.id);
+    });
+  }
+
+  /** Writes this tab's newest version of set `id`, if the store still holds the version it was made on. */
+  private async flush(id: string): Promise<void> {
+    const mine = this.latest.get(id);
+    if (!mine) return; // an earlier write took it
+    this.latest.delete(id);
+    const base = this.known.get(id);
+    try {
+      const [written] = await this.host.store.putAnnotationSets([mine], new Map([[id, base?.updatedAt]]));
+      if (written) this.known.set(id, written);
+    } catch (e) {
+      if (!(e instanceof ConflictError || e instanceof SetNameTaken)) throw e;
+      await this.resolveConflict(mine, base);
+    }
+    this.host.changed(mine.trialId);
+  }
+
+  /**
+   * After a refused write of `mine` (made on `base`): re-reads the set; re-applies this
+   * tab's change on top of the stored version when the two do not touch, else keeps
+   * `mine` as a new set "<name> (conflict <time>)" and shows the stored version. Tells the user.
+   */
+  private async resolveConflict(mine: AnnotationSet, base: AnnotationSet | undefined): Promise<void> {
+    const store = this.host.store;
+    const theirs = await store.annotationSet(mine.id);
+    const merged = theirs && base ? mergePartitions(base.intervals, mine.intervals, theirs.intervals) : null;
+    if (theirs && base && merged) {
+      const name = mine.name !== base.name ? mine.name : theirs.name;
+      try {
+        const [written] = await store.putAnnotationSets([{ ...theirs, name, intervals: merged }], new Map([[theirs.id, theirs.updatedAt]]));
+        if (written) {
+          this.conflicts.merged++;
+          await this.reloadAfterConflict(mine.trialId, mine.id);
+          this.host.notify(`“${theirs.name}” was changed in another tab; that version was loaded and your edit re-applied on top of it.`, 'info');
+          return;
+        }
+      } catch (e) {
+        if (!(e instanceof ConflictError || e instanceof SetNameTaken)) throw e;
+      }
+    }
+    const when = new Date().toTimeString().slice(0, 8);
+    const names = new Set((await store.annotationSets(mine.trialId)).map((s) => s.name));
+    let name = `${mine.name} (conflict ${when})`;
+    for (let k = 2; names.has(name); k++) name = `${mine.name} (conflict ${when} ${k})`;
+    const copy: AnnotationSet = { ...mine, id: newSetId(), name };
+    const [written] = await store.putAnnotationSets([copy], new Map([[copy.id, undefined]]));
+    if (written) this.known.set(copy.id, written);
+    // The copy keeps this tab's undo history; the set itself starts afresh from the stored version.
+    const editor = this.editors.get(mine.id);
+    if (editor) { this.editors.set(copy.id, editor); this.editors.delete(mine.id); }
+    this.conflicts.copied++;
+    await this.reloadAfterConflict(mine.trialId, mine.id);
+    this.host.notify(theirs
+      ? `“${theirs.name}” was changed in another tab; that version was loaded, and yours is kept as the set “${name}”.`
+      : `“${mine.name}” could not be saved (${base ? 'deleted' : 'its name was taken'} in another tab); your version is kept as the set “${name}”.`, 'warn');
+  }
+
+  /** Shows the stored sets of the open trial (when it is `trialId`), taking set `id` from the store. */
+  private async reloadAfterConflict(trialId: string, id: string): Promise<void> {
+    if (this.trial?.id !== trialId) return;
+    const stored = await this.host.store.annotationSets(trialId);
+    if (this.trial?.id !== trialId) return;
+    this.latest.delete(id);
+    this.adopt(stored, id);
+    this.render();
   }
 
   private uniqueName(base: string): string {
@@ -277,12 +402,16 @@ export class Annotations {
     this.sets = this.sets.filter((s) => s.id !== set.id);
     this.setActive(this.sets[0]?.id ?? null);
     this.pendingWrites++;
-    this.writes = this.writes.then(async () => { await this.host.store.deleteAnnotationSet(set.id); }).finally(() => { this.pendingWrites--; });
+    this.writes = this.writes.then(async () => {
+      await this.host.store.deleteAnnotationSet(set.id);
+      this.known.delete(set.id);
+      this.host.changed(set.trialId);
+    }).finally(() => { this.pendingWrites--; });
     await this.writes;
     this.lane.announce(`deleted annotation set ${set.name}`);
     this.host.notify(`Deleted annotation set ${set.name}.`, 'info', {
       label: 'Undo',
-      run: () => void this.host.store.putAnnotationSet(set).then(() => this.reload(set.trialId, set.id)),
+      run: () => void this.host.store.putAnnotationSet(set).then(() => { this.host.changed(set.trialId); return this.reload(set.trialId, set.id); }),
     });
   }
 
@@ -373,6 +502,7 @@ export class Annotations {
     }
     this.imports++;
     const trials = new Set(sets.map((s) => s.trialId));
+    for (const t of trials) this.host.changed(t);
     const skip = skipped.size ? `; skipped ${skipped.size} trial${skipped.size === 1 ? '' : 's'} not in the library (${[...skipped].slice(0, 3).join(', ')}${skipped.size > 3 ? ', …' : ''})` : '';
     this.host.notify(`Imported ${sets.length} annotation set${sets.length === 1 ? '' : 's'} for ${trials.size} trial${trials.size === 1 ? '' : 's'}${skip}.`, skipped.size ? 'warn' : 'info');
     const mine = this.trial ? sets.find((s) => s.trialId === this.trial?.id) : undefined;
@@ -434,6 +564,7 @@ export class Annotations {
       trialId: this.trial?.id ?? null, activeId: this.activeId,
       sets: this.sets.map((s) => ({ id: s.id, name: s.name, intervals: s.intervals })),
       selection: e?.selection ?? null, pendingWrites: this.pendingWrites, imports: this.imports, exports: this.exports,
+      conflicts: { ...this.conflicts },
     };
   }
 }

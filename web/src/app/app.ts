@@ -1,7 +1,7 @@
 // The workbench: wires the library store, the compute worker and the views, owns the
 // playback state and the frame loop. Views render what they are given; the worker
 // computes; this file decides.
-import { LibraryChannel } from '../store/backup';
+import { LibraryChannel, type LibraryChange } from '../store/backup';
 import { libraryFileControls } from './library-file';
 import { demoFiles } from '../demo/demo';
 import { DEFAULT_QUERY, queryLibrary, type LibraryQuery, type TrialEntry } from '../model/library';
@@ -155,6 +155,7 @@ export class App {
       store: this.store, client: this.client, entries: () => this.entries, seek: (f) => this.seek(f),
       notify: (message, tone = 'info', action) => this.notices.notify(message, { tone, action, ms: action ? 10000 : undefined }),
       errors: (list) => this.errors.add(list),
+      changed: (trialId) => this.channel.changed(['annotations'], [trialId]),
     });
     this.fileInput = h('input', { type: 'file', multiple: true, accept: '.txt,text/plain,.json,.csv,.eaf', class: 'visually-hidden', 'aria-label': 'GraspDB14 files to add', tabindex: -1 });
     this.fileInput.addEventListener('change', () => {
@@ -224,7 +225,7 @@ export class App {
   /** Loads the core, the library and (on first start) the demo; then runs the frame loop. */
   async start(): Promise<void> {
     this.client.onRestart = (message) => void this.onWorkerRestart(message);
-    this.channel.onChange = () => void this.onOtherTab();
+    this.channel.onChange = (c) => void this.onOtherTab(c);
     const saved = await this.store.setting<SegParams>('segParams');
     if (saved && typeof saved === 'object' && Array.isArray(saved.offsets)) {
       this.segParams = { ...DEFAULT_PARAMS, ...saved };
@@ -454,7 +455,14 @@ export class App {
   }
 
   /** Another tab changed the library: re-read the list; reopen the open trial if it changed or went. */
-  private async onOtherTab(): Promise<void> {
+  private async onOtherTab(c: LibraryChange): Promise<void> {
+    if (c.trials && c.stores.every((s) => s === 'annotations')) {
+      // Annotation edits: the open trial's lane follows, quietly; the analysis pages re-read.
+      await this.annotations.externalChange(c.trials);
+      for (const l of this.libraryListeners) l();
+      return;
+    }
+    void this.annotations.externalChange();
     await this.refresh();
     if (this.selectedId && !this.entries.some((e) => e.id === this.selectedId)) this.close();
     this.notices.notify('The library was changed in another tab; this tab shows the new state.', { ms: 6000 });

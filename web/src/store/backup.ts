@@ -250,6 +250,8 @@ export interface LibraryChange {
   stores: string[];
   /** Random id of the tab that wrote (a tab ignores its own messages). */
   tab: string;
+  /** The trials whose annotation sets changed, when only those did (absent: anything may have). */
+  trials?: string[];
 }
 
 /**
@@ -272,9 +274,9 @@ export class LibraryChannel {
     }
   }
 
-  /** Tells the other tabs that `stores` changed. */
-  changed(stores: string[]): void {
-    this.channel?.postMessage({ stores, tab: this.tab } satisfies LibraryChange);
+  /** Tells the other tabs that `stores` changed (with `trials`: only those trials' records). */
+  changed(stores: string[], trials?: string[]): void {
+    this.channel?.postMessage({ stores, tab: this.tab, ...(trials ? { trials } : {}) } satisfies LibraryChange);
   }
 
   /** Stops listening. */

@@ -6,7 +6,7 @@ import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction, type St
 import { isPartition, toPartition } from '../model/annotation-edit';
 import type { TrialEntry } from '../model/library';
 import { unwrap } from 'idb';
-import { writeAll } from './backup';
+import { ConflictError, writeAll } from './backup';
 import type { Interval } from '../model/trial';
 
 /**
@@ -30,6 +30,14 @@ export interface AnnotationSet {
 
 /** The name of the set made from a trial's paired GraspDB14 `_annot.txt`. */
 export const REFERENCE_SET = 'reference';
+
+/** A set write refused because another set of its trial has its name (e.g. one made in another tab). */
+export class SetNameTaken extends Error {
+  constructor(readonly trialId: string, readonly setName: string) {
+    super(`${trialId} already has an annotation set named '${setName}'`);
+    this.name = 'SetNameTaken';
+  }
+}
 
 /** A new opaque set id. */
 export function newSetId(): string {
@@ -208,26 +216,42 @@ export class LibraryStore {
    * trial is not in the library, its intervals are not a partition of the trial's frames, or
    * another set of the trial has its name.
    */
-  putAnnotationSet(set: AnnotationSet): Promise<void> {
-    return this.putAnnotationSets([set]);
+  async putAnnotationSet(set: AnnotationSet): Promise<void> {
+    await this.putAnnotationSets([set]);
   }
 
-  /** Adds or replaces several sets in one transaction: all are written or none (see putAnnotationSet). */
-  async putAnnotationSets(sets: readonly AnnotationSet[]): Promise<void> {
+  /**
+   * Adds or replaces several sets in one transaction: all are written or none (see
+   * putAnnotationSet). With `expected` (set id → the `updatedAt` this tab last read or wrote
+   * of it; undefined for a set it made), a listed set is written only when the store still
+   * holds that version — else it rejects with a {@link ConflictError} (another tab changed or
+   * deleted it), writing nothing — and gets a fresh `updatedAt`, later than the one it
+   * replaces. A name taken by another set of the trial rejects with {@link SetNameTaken}.
+   * Resolves with the sets as written.
+   */
+  async putAnnotationSets(sets: readonly AnnotationSet[], expected?: ReadonlyMap<string, number | undefined>): Promise<AnnotationSet[]> {
     const tx = this.db.transaction(['trials', 'annotations'], 'readwrite');
     const done = tx.done;
     const annotations = tx.objectStore('annotations');
+    const written: AnnotationSet[] = [];
     try {
-      for (const set of sets) {
+      for (const given of sets) {
+        let set = given;
         const entry = await tx.objectStore('trials').get(set.trialId);
         if (!entry) throw new Error(`annotation set '${set.name}': trial ${set.trialId} is not in the library`);
         if (set.name.trim() === '') throw new Error(`annotation set of ${set.trialId}: the name is empty`);
         if (!isPartition(set.intervals, entry.summary.nFrames)) {
           throw new Error(`annotation set '${set.name}' of ${set.trialId}: the intervals do not tile its ${entry.summary.nFrames} frames`);
         }
+        if (expected?.has(set.id)) {
+          const current = await annotations.get(set.id);
+          if (current?.updatedAt !== expected.get(set.id)) throw new ConflictError(`The annotation set '${set.name}'`);
+          set = { ...set, updatedAt: Math.max(Date.now(), (current?.updatedAt ?? 0) + 1) };
+        }
         const clash = (await annotations.index('trialId').getAll(set.trialId)).find((s) => s.name === set.name && s.id !== set.id);
-        if (clash) throw new Error(`${set.trialId} already has an annotation set named '${set.name}'`);
+        if (clash) throw new SetNameTaken(set.trialId, set.name);
         await annotations.put(set);
+        written.push(set);
       }
     } catch (e) {
       tx.abort();
@@ -235,6 +259,12 @@ export class LibraryStore {
       throw e;
     }
     await done;
+    return written;
+  }
+
+  /** Set `id` as stored, or undefined. */
+  annotationSet(id: string): Promise<AnnotationSet | undefined> {
+    return this.db.get('annotations', id);
   }
 
   /** Removes set `id`; resolves with it (for undo), or null. */
