@@ -343,4 +343,15 @@ test('drag a boundary with the mouse: snaps to an automatic cut within 6 px and 
   await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
   now = await ref();
   assert(now[k].startFrame === cut && now[j].startFrame === was, `after reload ${JSON.stringify(now.map((iv) => iv.startFrame))}`);
+
+  // 4. The undo history survived the reload: redo re-applies the second drag; undo twice goes back to before both.
+  await page.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());
+  assert(await page.isEnabled('button[aria-label="Redo"]') && await page.isEnabled('button[aria-label="Undo"]'), 'undo and redo enabled after the reload');
+  await page.keyboard.press('Control+Shift+z');
+  now = await ref();
+  assert(now[j].startFrame === t, `redo after reload: ${now[j].startFrame}`);
+  await page.keyboard.press('Control+z');
+  await page.keyboard.press('Control+z');
+  await saved(page);
+  assert(JSON.stringify(await ref()) === JSON.stringify(before), `two undos after reload give the imported reference: ${JSON.stringify((await ref()).map((iv) => iv.startFrame))}`);
 });

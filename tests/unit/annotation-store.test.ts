@@ -4,7 +4,9 @@
 import 'fake-indexeddb/auto';
 import { openDB } from 'idb';
 import { describe, expect, it } from 'vitest';
-import { LibraryStore, REFERENCE_SET, type AnnotationSet } from '../../web/src/store/db';
+import { LibraryStore, REFERENCE_SET, SetNameTaken, type AnnotationSet } from '../../web/src/store/db';
+import { ConflictError } from '../../web/src/store/backup';
+import { AnnotationEditor, STORED_HISTORY_STEPS } from '../../web/src/model/annotation-edit';
 import type { TrialEntry } from '../../web/src/model/library';
 
 let dbCount = 0;
@@ -95,5 +97,64 @@ describe('annotation sets in IndexedDB', () => {
     const reopened = await LibraryStore.open(db);
     const back = await reopened.annotationSets('a.txt');
     expect(back.map((s) => [s.name, s.intervals[0]?.label])).toEqual([[REFERENCE_SET, 'mine'], ['anna', '.rest']]);
+  });
+
+  it('writes a set only over the version the tab read (two tabs): a stale write is refused and writes nothing', async () => {
+    const db = name();
+    const tabA = await LibraryStore.open(db), tabB = await LibraryStore.open(db);
+    await tabA.put(entry('a.txt', 10, false), source('a.txt', null));
+    const [v1] = await tabA.putAnnotationSets([set('a.txt', 'anna')], new Map([['a.txt/anna', undefined]]));
+    // Both tabs read v1; A writes v2; B's write made on v1 is refused, A's stays.
+    const [v2] = await tabA.putAnnotationSets([{ ...set('a.txt', 'anna'), intervals: [{ startFrame: 0, endFrame: 5, label: 'a' }, { startFrame: 5, endFrame: 10, label: 'b' }] }],
+      new Map([['a.txt/anna', v1?.updatedAt]]));
+    expect(v2 && v1 && v2.updatedAt > v1.updatedAt).toBe(true);
+    await expect(tabB.putAnnotationSets([{ ...set('a.txt', 'anna'), intervals: [{ startFrame: 0, endFrame: 10, label: 'b-tab' }] }],
+      new Map([['a.txt/anna', v1?.updatedAt]]))).rejects.toThrow(ConflictError);
+    expect((await tabB.annotationSet('a.txt/anna'))?.intervals.map((x) => x.label)).toEqual(['a', 'b']);
+    // A set deleted in one tab: the other's write on the old version is refused too; a new set's name taken in another tab is named.
+    await tabA.deleteAnnotationSet('a.txt/anna');
+    await expect(tabB.putAnnotationSets([set('a.txt', 'anna')], new Map([['a.txt/anna', v2?.updatedAt]]))).rejects.toThrow(ConflictError);
+    expect(await tabB.annotationSets('a.txt')).toEqual([]);
+    await tabA.putAnnotationSets([set('a.txt', 'zoe', undefined, 'id-a')], new Map([['id-a', undefined]]));
+    await expect(tabB.putAnnotationSets([set('a.txt', 'zoe', undefined, 'id-b')], new Map([['id-b', undefined]]))).rejects.toThrow(SetNameTaken);
+    tabA.close();
+    tabB.close();
+  });
+
+  it(`keeps each set's undo history (the last ${STORED_HISTORY_STEPS} steps each way) across a reopen, and removes it with the set`, async () => {
+    const db = name();
+    const store = await LibraryStore.open(db);
+    await store.put(entry('a.txt', 400, false), source('a.txt', null));
+    const e = new AnnotationEditor([{ startFrame: 0, endFrame: 400, label: '.rest' }], 400);
+    const states: string[] = [JSON.stringify(e.intervals)];
+    for (let f = 1; f <= 250; f++) { e.boundaryAt(f); states.push(JSON.stringify(e.intervals)); }
+    for (let k = 0; k < 20; k++) e.undo(); // 20 redo steps
+    const s = { ...set('a.txt', 'anna', e.intervals.slice()), updatedAt: 1 };
+    await store.putAnnotationSets([s], undefined, [{ id: s.id, trialId: 'a.txt', ...e.historyStacks() }]);
+    store.close();
+
+    const reopened = await LibraryStore.open(db);
+    const [stored] = await reopened.annotationSets('a.txt');
+    const [saved] = await reopened.annotationHistories('a.txt');
+    expect(saved?.past.length).toBe(STORED_HISTORY_STEPS);
+    expect(saved?.future.length).toBe(20);
+    const back = new AnnotationEditor(stored?.intervals ?? [], 400, saved);
+    expect(JSON.stringify(back.intervals)).toBe(states[230]);
+    // Redo walks forward through the 20 undone states, undo back through the stored 200 (and no further).
+    for (let k = 231; k <= 250; k++) { expect(back.redo()).toBe('redone'); expect(JSON.stringify(back.intervals)).toBe(states[k]); }
+    expect(back.redo()).toBeNull();
+    for (let k = 249; k >= 250 - STORED_HISTORY_STEPS - 20; k--) { expect(back.undo()).toBe('undone'); expect(JSON.stringify(back.intervals)).toBe(states[k]); }
+    expect(back.undo()).toBeNull();
+    // A stored state that does not fit the trial (its frame count changed) is dropped, not restored.
+    const bad = new AnnotationEditor([{ startFrame: 0, endFrame: 400, label: '.rest' }], 400,
+      { past: [{ intervals: [{ startFrame: 0, endFrame: 99, label: 'x' }], selection: null }], future: [] });
+    expect(bad.canUndo).toBe(false);
+    // Deleting the set (or its trial) removes its history.
+    await reopened.deleteAnnotationSet(s.id);
+    expect(await reopened.annotationHistories('a.txt')).toEqual([]);
+    await reopened.putAnnotationSets([s], undefined, [{ id: s.id, trialId: 'a.txt', past: [], future: [] }]);
+    await reopened.delete('a.txt');
+    expect(await reopened.annotationHistories('a.txt')).toEqual([]);
+    reopened.close();
   });
 });

@@ -6,7 +6,7 @@
 // read or wrote; a refused write re-reads the set and re-applies this tab's change on top
 // (model/annotation-merge.ts) or, when the changes touch, keeps this tab's version as the
 // set "<name> (conflict <time>)". Every write is broadcast, so the other tabs' lanes follow.
-import { AnnotationEditor, newPartition, NUMBER_LABELS, toPartition, type EditResult } from '../model/annotation-edit';
+import { AnnotationEditor, newPartition, NUMBER_LABELS, toPartition, type EditResult, type HistoryStacks } from '../model/annotation-edit';
 import { mergePartitions } from '../model/annotation-merge';
 import {
   annotFileName, FILE_TYPE, formatOfFile, parseAnnotName, trialStem, zipStored, type AnnotationFormat, type TrialAnnotations,
@@ -15,7 +15,7 @@ import type { TrialEntry } from '../model/library';
 import { displayLabel } from '../model/phases';
 import type { Interval, ReaderError } from '../model/trial';
 import { ConflictError } from '../store/backup';
-import { newSetId, REFERENCE_SET, SetNameTaken, type AnnotationSet, type LibraryStore } from '../store/db';
+import { newSetId, REFERENCE_SET, SetNameTaken, type AnnotationSet, type LibraryStore, type SetHistory } from '../store/db';
 import { AnnotationLane, askText } from '../view/annotation-lane';
 import type { ComputeClient } from '../worker/client';
 import type { TextFile } from './ingest';
@@ -104,11 +104,12 @@ export class Annotations {
       return;
     }
     const sets = await this.host.store.annotationSets(id);
+    const histories = await this.host.store.annotationHistories(id);
     const remembered = await this.host.store.setting<string>(`annotationSet:${id}`);
     if (seq !== this.seq) return;
     this.trial = { id, nFrames };
     this.sets = [];
-    this.adopt(sets);
+    this.adopt(sets, null, new Map(histories.map((x) => [x.id, x])));
     this.activeId = this.sets.find((s) => s.id === remembered)?.id ?? this.sets[0]?.id ?? null;
     this.render();
   }
@@ -118,7 +119,7 @@ export class Annotations {
    * writes of this tab still pending (their next write checks the version; `force` is taken
    * from the store anyway) and keeps sets of this tab not yet written.
    */
-  private adopt(stored: readonly AnnotationSet[], force: string | null = null): void {
+  private adopt(stored: readonly AnnotationSet[], force: string | null = null, histories?: ReadonlyMap<string, HistoryStacks>): void {
     const busy = (id: string) => id !== force && (this.pending.get(id) ?? 0) > 0;
     const local = new Map(this.sets.map((s) => [s.id, s]));
     const next: AnnotationSet[] = [];
@@ -126,7 +127,7 @@ export class Annotations {
       const mine = local.get(s.id);
       if (mine && busy(s.id)) { next.push(mine); continue; }
       this.known.set(s.id, s);
-      this.syncEditor(s);
+      this.syncEditor(s, histories?.get(s.id));
       next.push(s);
     }
     for (const s of this.sets) if (busy(s.id) && !stored.some((x) => x.id === s.id)) next.push(s);
@@ -148,12 +149,12 @@ export class Annotations {
     this.lane.announce('annotation sets updated from another tab');
   }
 
-  /** The editor of `s`, made or brought up to date with what the store holds. */
-  private syncEditor(s: AnnotationSet): AnnotationEditor {
+  /** The editor of `s`, made (continuing its stored `history`) or brought up to date with what the store holds. */
+  private syncEditor(s: AnnotationSet, history?: HistoryStacks): AnnotationEditor {
     const n = this.trial?.nFrames ?? 0;
     let e = this.editors.get(s.id);
     if (!e || e.nFrames !== n) {
-      e = new AnnotationEditor(s.intervals, n);
+      e = new AnnotationEditor(s.intervals, n, history);
       this.editors.set(s.id, e);
     } else if (JSON.stringify(e.intervals) !== JSON.stringify(s.intervals)) {
       e.replace(s.intervals, 'changed elsewhere');
@@ -280,7 +281,7 @@ export class Annotations {
     this.latest.delete(id);
     const base = this.known.get(id);
     try {
-      const [written] = await this.host.store.putAnnotationSets([mine], new Map([[id, base?.updatedAt]]));
+      const [written] = await this.host.store.putAnnotationSets([mine], new Map([[id, base?.updatedAt]]), this.historyOf(mine));
       if (written) this.known.set(id, written);
     } catch (e) {
       if (!(e instanceof ConflictError || e instanceof SetNameTaken)) throw e;
@@ -317,16 +318,23 @@ export class Annotations {
     let name = `${mine.name} (conflict ${when})`;
     for (let k = 2; names.has(name); k++) name = `${mine.name} (conflict ${when} ${k})`;
     const copy: AnnotationSet = { ...mine, id: newSetId(), name };
-    const [written] = await store.putAnnotationSets([copy], new Map([[copy.id, undefined]]));
+    const editor = this.editors.get(mine.id);
+    const stacks = editor ? [{ id: copy.id, trialId: copy.trialId, ...editor.historyStacks() }] : [];
+    const [written] = await store.putAnnotationSets([copy], new Map([[copy.id, undefined]]), stacks);
     if (written) this.known.set(copy.id, written);
     // The copy keeps this tab's undo history; the set itself starts afresh from the stored version.
-    const editor = this.editors.get(mine.id);
     if (editor) { this.editors.set(copy.id, editor); this.editors.delete(mine.id); }
     this.conflicts.copied++;
     await this.reloadAfterConflict(mine.trialId, mine.id);
     this.host.notify(theirs
       ? `“${theirs.name}” was changed in another tab; that version was loaded, and yours is kept as the set “${name}”.`
       : `“${mine.name}” could not be saved (${base ? 'deleted' : 'its name was taken'} in another tab); your version is kept as the set “${name}”.`, 'warn');
+  }
+
+  /** The undo/redo history of `set`'s editor, to store with it (none when it has no editor). */
+  private historyOf(set: AnnotationSet): SetHistory[] {
+    const e = this.editors.get(set.id);
+    return e ? [{ id: set.id, trialId: set.trialId, ...e.historyStacks() }] : [];
   }
 
   /** Shows the stored sets of the open trial (when it is `trialId`), taking set `id` from the store. */

@@ -194,12 +194,36 @@ export interface EditState {
   selection: Selection;
 }
 
+/**
+ * An undo/redo history as stored beside its set (IndexedDB `annotationHistory`): `past` the
+ * states undo returns to (the last is the next undo), `future` those redo returns to (the
+ * last is the next redo).
+ */
+export interface HistoryStacks {
+  past: EditState[];
+  future: EditState[];
+}
+
+/** Undo steps kept per set across reloads (each way). */
+export const STORED_HISTORY_STEPS = 200;
+
 /** Undo/redo of whole states (a set's partition is small); one history per annotation set. */
 export class History {
   private readonly past: EditState[] = [];
   private future: EditState[] = [];
 
-  constructor(private readonly limit = 500) {}
+  /** A history of at most `limit` undo steps, continuing `saved` (a stored one) when given. */
+  constructor(private readonly limit = 500, saved?: HistoryStacks) {
+    if (saved) {
+      this.past = saved.past.slice(-limit);
+      this.future = saved.future.slice(-limit);
+    }
+  }
+
+  /** The last `steps` undo and redo states, to store (copies of the arrays; states are never changed in place). */
+  stacks(steps = STORED_HISTORY_STEPS): HistoryStacks {
+    return { past: this.past.slice(-steps), future: this.future.slice(-steps) };
+  }
 
   /** Records `before` as the state to return to on undo; clears the redo stack. */
   push(before: EditState): void {
@@ -243,10 +267,21 @@ export type EditResult = string | null;
  */
 export class AnnotationEditor {
   private state: EditState;
-  private readonly history = new History();
+  private readonly history: History;
 
-  constructor(intervals: readonly Interval[], readonly nFrames: number) {
+  /**
+   * Edits `intervals` (a partition of `nFrames` frames), continuing the stored history
+   * `saved` (its states that are not partitions of `nFrames` frames are dropped).
+   */
+  constructor(intervals: readonly Interval[], readonly nFrames: number, saved?: HistoryStacks) {
     this.state = { intervals: isPartition(intervals, nFrames) ? intervals.slice() : toPartition(intervals, nFrames), selection: null };
+    const fits = (s: EditState) => isPartition(s.intervals, nFrames);
+    this.history = new History(500, saved && { past: saved.past.filter(fits), future: saved.future.filter(fits) });
+  }
+
+  /** The history to store with the set (the last {@link STORED_HISTORY_STEPS} steps each way). */
+  historyStacks(): HistoryStacks {
+    return this.history.stacks();
   }
 
   get intervals(): readonly Interval[] {

@@ -1,9 +1,10 @@
 // The trial library in IndexedDB. Two stores: `trials` holds what the list shows (small,
 // read at start), `sources` the raw file texts (the source of truth, read when a trial is
 // opened). Both are written in one transaction, so they never disagree. `annotations`
-// (version 2) holds the named annotation sets of each trial (issue 5; see AnnotationSet).
+// (version 2) holds the named annotation sets of each trial (issue 5; see AnnotationSet),
+// `annotationHistory` (version 4) each set's undo/redo history, so undo survives a reload.
 import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction, type StoreNames } from 'idb';
-import { isPartition, toPartition } from '../model/annotation-edit';
+import { isPartition, toPartition, type HistoryStacks } from '../model/annotation-edit';
 import type { TrialEntry } from '../model/library';
 import { unwrap } from 'idb';
 import { ConflictError, writeAll } from './backup';
@@ -26,6 +27,13 @@ export interface AnnotationSet {
   intervals: Interval[];
   /** Last change, ms since the epoch. */
   updatedAt: number;
+}
+
+/** The undo/redo history of one annotation set, stored beside it (written with it, removed with it). */
+export interface SetHistory extends HistoryStacks {
+  /** The set's id. */
+  id: string;
+  trialId: string;
 }
 
 /** The name of the set made from a trial's paired GraspDB14 `_annot.txt`. */
@@ -103,10 +111,11 @@ interface Schema extends DBSchema {
   liveRecordings: { key: string; value: LiveRecording };
   liveChunks: { key: [string, number]; value: LiveChunk };
   rawSidecars: { key: string; value: RawSidecar };
+  annotationHistory: { key: string; value: SetHistory; indexes: { trialId: string } };
 }
 
 /** Bump when the stores change shape (and migrate in `upgrade`). */
-const VERSION = 3;
+const VERSION = 4;
 
 /** Sets sorted for display: the reference first, then by name. */
 function sortSets(sets: AnnotationSet[]): AnnotationSet[] {
@@ -143,6 +152,10 @@ export class LibraryStore {
           db.createObjectStore('liveRecordings', { keyPath: 'id' });
           db.createObjectStore('liveChunks', { keyPath: ['recording', 'seq'] });
           db.createObjectStore('rawSidecars', { keyPath: 'id' });
+        }
+        if (oldVersion < 4) {
+          // Undo/redo histories of the annotation sets (created before the awaits of the v2 migration).
+          db.createObjectStore('annotationHistory', { keyPath: 'id' }).createIndex('trialId', 'trialId');
         }
         if (oldVersion < 2) {
           // Annotation sets; every stored paired annotation becomes its trial's reference set.
@@ -191,10 +204,12 @@ export class LibraryStore {
 
   /** Removes trial `id` and its annotation sets; resolves with what was removed (for undo), or null. */
   async delete(id: string): Promise<{ entry: TrialEntry; source: TrialSource; sets: AnnotationSet[] } | null> {
-    const tx = this.db.transaction(['trials', 'sources', 'annotations'], 'readwrite');
-    const annotations = tx.objectStore('annotations');
-    const [entry, source, sets] = await Promise.all([tx.objectStore('trials').get(id), tx.objectStore('sources').get(id), annotations.index('trialId').getAll(id)]);
-    await Promise.all([tx.objectStore('trials').delete(id), tx.objectStore('sources').delete(id), ...sets.map((s) => annotations.delete(s.id)), tx.done]);
+    const tx = this.db.transaction(['trials', 'sources', 'annotations', 'annotationHistory'], 'readwrite');
+    const annotations = tx.objectStore('annotations'), histories = tx.objectStore('annotationHistory');
+    const [entry, source, sets, stacks] = await Promise.all([tx.objectStore('trials').get(id), tx.objectStore('sources').get(id),
+      annotations.index('trialId').getAll(id), histories.index('trialId').getAllKeys(id)]);
+    await Promise.all([tx.objectStore('trials').delete(id), tx.objectStore('sources').delete(id), ...sets.map((s) => annotations.delete(s.id)),
+      ...stacks.map((k) => histories.delete(k)), tx.done]);
     return entry && source ? { entry, source, sets } : null;
   }
 
@@ -227,10 +242,12 @@ export class LibraryStore {
    * holds that version — else it rejects with a {@link ConflictError} (another tab changed or
    * deleted it), writing nothing — and gets a fresh `updatedAt`, later than the one it
    * replaces. A name taken by another set of the trial rejects with {@link SetNameTaken}.
+   * `histories` (undo/redo of some of the sets) are written in the same transaction.
    * Resolves with the sets as written.
    */
-  async putAnnotationSets(sets: readonly AnnotationSet[], expected?: ReadonlyMap<string, number | undefined>): Promise<AnnotationSet[]> {
-    const tx = this.db.transaction(['trials', 'annotations'], 'readwrite');
+  async putAnnotationSets(sets: readonly AnnotationSet[], expected?: ReadonlyMap<string, number | undefined>,
+    histories: readonly SetHistory[] = []): Promise<AnnotationSet[]> {
+    const tx = this.db.transaction(['trials', 'annotations', 'annotationHistory'], 'readwrite');
     const done = tx.done;
     const annotations = tx.objectStore('annotations');
     const written: AnnotationSet[] = [];
@@ -253,6 +270,7 @@ export class LibraryStore {
         await annotations.put(set);
         written.push(set);
       }
+      for (const h of histories) await tx.objectStore('annotationHistory').put(h);
     } catch (e) {
       tx.abort();
       await done.catch(() => {});
@@ -267,12 +285,17 @@ export class LibraryStore {
     return this.db.get('annotations', id);
   }
 
-  /** Removes set `id`; resolves with it (for undo), or null. */
+  /** Removes set `id` and its history; resolves with the set (for undo), or null. */
   async deleteAnnotationSet(id: string): Promise<AnnotationSet | null> {
-    const tx = this.db.transaction('annotations', 'readwrite');
-    const set = await tx.store.get(id);
-    await Promise.all([tx.store.delete(id), tx.done]);
+    const tx = this.db.transaction(['annotations', 'annotationHistory'], 'readwrite');
+    const set = await tx.objectStore('annotations').get(id);
+    await Promise.all([tx.objectStore('annotations').delete(id), tx.objectStore('annotationHistory').delete(id), tx.done]);
     return set ?? null;
+  }
+
+  /** The stored undo/redo histories of trial `trialId`'s sets. */
+  annotationHistories(trialId: string): Promise<SetHistory[]> {
+    return this.db.getAllFromIndex('annotationHistory', 'trialId', trialId);
   }
 
   /** A small setting, or undefined. */
