@@ -296,6 +296,7 @@ test('drag a boundary with the mouse: snaps to an automatic cut within 6 px and 
   await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
   await page.waitForFunction(() => window.__handseg.seg().status === 'done' && window.__handseg.seg().cuts.length > 0, null, { timeout: 60000 });
   const cuts = (await page.evaluate(() => window.__handseg.seg())).cuts;
+  await page.locator('.annot-lane').scrollIntoViewIfNeeded();
   const lane = await page.locator('.annot-lane').boundingBox();
   assert(lane && lane.width > 0, 'lane drawn');
   const pxPerFrame = lane.width / N;

@@ -121,7 +121,7 @@ export class Annotations {
    */
   private adopt(stored: readonly AnnotationSet[], force: string | null = null, histories?: ReadonlyMap<string, HistoryStacks>): void {
     const busy = (id: string) => id !== force && (this.pending.get(id) ?? 0) > 0;
-    const local = new Map(this.sets.map((s) => [s.id, s]));
+    const local = new Map([...this.sets, ...this.latest.values()].map((s) => [s.id, s]));
     const next: AnnotationSet[] = [];
     for (const s of stored) {
       const mine = local.get(s.id);
@@ -130,7 +130,7 @@ export class Annotations {
       this.syncEditor(s, histories?.get(s.id));
       next.push(s);
     }
-    for (const s of this.sets) if (busy(s.id) && !stored.some((x) => x.id === s.id)) next.push(s);
+    for (const s of local.values()) if (s.trialId === this.trial?.id && busy(s.id) && !stored.some((x) => x.id === s.id)) next.push(s);
     this.sets = next;
     if (!this.sets.some((s) => s.id === this.activeId)) this.activeId = this.sets[0]?.id ?? null;
   }
@@ -278,7 +278,6 @@ export class Annotations {
   private async flush(id: string): Promise<void> {
     const mine = this.latest.get(id);
     if (!mine) return; // an earlier write took it
-    this.latest.delete(id);
     const base = this.known.get(id);
     try {
       const [written] = await this.host.store.putAnnotationSets([mine], new Map([[id, base?.updatedAt]]), this.historyOf(mine));
@@ -286,6 +285,9 @@ export class Annotations {
     } catch (e) {
       if (!(e instanceof ConflictError || e instanceof SetNameTaken)) throw e;
       await this.resolveConflict(mine, base);
+    } finally {
+      // Kept until written (a re-read meanwhile shows it); a newer version waits for the next write.
+      if (this.latest.get(id) === mine) this.latest.delete(id);
     }
     this.host.changed(mine.trialId);
   }
