@@ -40,6 +40,23 @@ export async function withSet(host: PageHost, entries: readonly TrialEntry[], se
   }).sort((a, b) => (a.entry.id < b.entry.id ? -1 : a.entry.id > b.entry.id ? 1 : 0));
 }
 
+/**
+ * The trials of `entries` (from {@link withSet}) with their texts, `size` at a time (a
+ * worker request each), with the index of the batch's first entry; entries whose source is
+ * gone are left out.
+ */
+export async function* textBatches(host: PageHost, entries: readonly { entry: TrialEntry; set: ReferenceSet }[], size: number):
+  AsyncGenerator<{ start: number; trials: { name: string; text: string; set: ReferenceSet }[] }> {
+  for (let start = 0; start < entries.length; start += size) {
+    const trials = [];
+    for (const { entry, set } of entries.slice(start, start + size)) {
+      const source = await host.store.source(entry.id);
+      if (source) trials.push({ name: entry.id, text: source.trialText, set });
+    }
+    yield { start, trials };
+  }
+}
+
 /** The set names in the library, the reference first, then by how many trials have them. */
 export async function setNames(host: PageHost): Promise<{ name: string; trials: number }[]> {
   const count = new Map<string, number>();

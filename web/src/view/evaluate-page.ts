@@ -10,7 +10,7 @@ import {
 } from '../model/analysis';
 import { parsePeerScores, type PeerTable } from '../model/peer-scores';
 import { ComputeError } from '../worker/client';
-import { AnalysisWorker, PAIRED_SET, setNames, withSet } from '../app/analysis-source';
+import { AnalysisWorker, PAIRED_SET, setNames, textBatches, withSet } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
 import { download, fillSetChoice, pm, ProgressLine } from './analysis-ui';
 import { h } from './dom';
@@ -148,12 +148,8 @@ export class EvaluatePage implements Page {
     this.progress.set(0, `0 of ${entries.length} trials`);
     const t0 = performance.now();
     try {
-      for (let start = 0; start < entries.length; start += BATCH) {
-        const batch = [];
-        for (const { entry, set } of entries.slice(start, start + BATCH)) {
-          const source = await this.host.store.source(entry.id);
-          if (source) batch.push({ name: entry.id, text: source.trialText, references: [set] });
-        }
+      for await (const { start, trials } of textBatches(this.host, entries, BATCH)) {
+        const batch = trials.map((t) => ({ name: t.name, text: t.text, references: [t.set] }));
         const res = await this.worker.get().request('analyseTrials', { trials: batch, methods, paramsJson }, (done) => {
           if (seq === this.seq) this.progress.set((start * methods.length + done) / total, `${Math.min(entries.length, start + Math.ceil(done / methods.length))} of ${entries.length} trials`);
         });

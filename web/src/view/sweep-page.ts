@@ -9,7 +9,7 @@ import {
 } from '../model/analysis';
 import { ComputeError } from '../worker/client';
 import type { SweepCellResult } from '../worker/protocol';
-import { AnalysisWorker, PAIRED_SET, setNames, withSet } from '../app/analysis-source';
+import { AnalysisWorker, PAIRED_SET, setNames, textBatches, withSet } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
 import { fillSetChoice, ProgressLine } from './analysis-ui';
 import { h } from './dom';
@@ -121,12 +121,8 @@ export class SweepPage implements Page {
     try {
       await client.request('sweepStart', { paramsJson: methodParamsJson(params.method, params), ...grid });
       const units = entries.length * grid.radiiMm.length;
-      for (let start = 0; start < entries.length; start += BATCH) {
-        const trials = [];
-        for (const { entry, set } of entries.slice(start, start + BATCH)) {
-          const source = await this.host.store.source(entry.id);
-          if (source) trials.push({ name: entry.id, text: source.trialText, reference: set.intervals });
-        }
+      for await (const batch of textBatches(this.host, entries, BATCH)) {
+        const trials = batch.trials.map((t) => ({ name: t.name, text: t.text, reference: t.set.intervals }));
         const res = await client.request('sweepTrials', { trials }, (done) => {
           if (seq === this.seq) this.progress.set(done / units, `${Math.floor(done / grid.radiiMm.length)} of ${entries.length} trials`);
         });
