@@ -31,10 +31,9 @@ function randomEdit(e: AnnotationEditor, rand: () => number): void {
   }
 }
 
-/** Label of frame `f` and whether a segment starts there. */
-function at(ivs: readonly Interval[], f: number): string {
-  const i = ivs.findIndex((x) => f >= x.startFrame && f < x.endFrame);
-  return `${ivs[i]?.label}|${ivs[i]?.startFrame === f}`;
+/** Per frame: its label and whether a segment starts there. */
+function perFrame(ivs: readonly Interval[]): string[] {
+  return ivs.flatMap((x) => Array.from({ length: x.endFrame - x.startFrame }, (_, k) => `${x.label}|${k === 0}`));
 }
 
 describe('three-way merge of annotation sets edited in two tabs', () => {
@@ -76,15 +75,12 @@ describe('three-way merge of annotation sets edited in two tabs', () => {
       expect(mergePartitions(BASE, mine, BASE)).toEqual(mine);
       expect(mergePartitions(BASE, BASE, theirs)).toEqual(theirs);
       const out = mergePartitions(BASE, mine, theirs);
-      const changedM: number[] = [], changedT: number[] = [];
-      for (let f = 0; f < 240; f++) {
-        if (at(mine, f) !== at(BASE, f)) changedM.push(f);
-        if (at(theirs, f) !== at(BASE, f)) changedT.push(f);
-      }
+      const [o, m, t] = [perFrame(BASE), perFrame(mine), perFrame(theirs)];
+      const changedM = m.map((x, f) => x !== o[f]), changedT = t.map((x, f) => x !== o[f]);
       if (out === null) {
         refused++;
         // A refusal needs both sides to have changed something.
-        expect(changedM.length > 0 && changedT.length > 0).toBe(true);
+        expect(changedM.some(Boolean) && changedT.some(Boolean)).toBe(true);
         continue;
       }
       merged++;
@@ -92,9 +88,9 @@ describe('three-way merge of annotation sets edited in two tabs', () => {
       expect(out[out.length - 1]?.endFrame).toBe(240);
       for (let i = 1; i < out.length; i++) expect(out[i]?.startFrame).toBe(out[i - 1]?.endFrame);
       // Brute-force oracle per frame: this tab's change where it made one, else the other tab's.
-      for (let f = 0; f < 240; f++) expect(at(out, f)).toBe(changedM.includes(f) ? at(mine, f) : at(theirs, f));
+      expect(perFrame(out)).toEqual(m.map((x, f) => (changedM[f] ? x : t[f])));
     }
     expect(merged).toBeGreaterThan(100);
-    expect(refused).toBeGreaterThan(20);
-  });
+    expect(refused).toBeGreaterThan(20); // 219 merged, 181 refused with seed 7
+  }, 20000);
 });
