@@ -10,9 +10,9 @@ import {
 } from '../model/analysis';
 import { parsePeerScores, type PeerTable } from '../model/peer-scores';
 import { ComputeError } from '../worker/client';
-import { AnalysisWorker, PAIRED_SET, setNames, textBatches, withSet } from '../app/analysis-source';
+import { AnalysisWorker, textBatches, withSet } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
-import { download, fillSetChoice, pm, ProgressLine } from './analysis-ui';
+import { download, pm, ProgressLine, SetChoice } from './analysis-ui';
 import { h } from './dom';
 
 /** Trials per worker request (progress is posted per trial × method within it). */
@@ -44,7 +44,7 @@ export class EvaluatePage implements Page {
   readonly root: HTMLElement;
   private readonly worker = new AnalysisWorker();
   private readonly scope: HTMLSelectElement;
-  private readonly setChoice: HTMLSelectElement;
+  private readonly setChoice: SetChoice;
   private readonly runButton: HTMLButtonElement;
   private readonly progress: ProgressLine;
   private readonly message: HTMLElement;
@@ -58,13 +58,12 @@ export class EvaluatePage implements Page {
   private readonly peerInput: HTMLInputElement;
   private readonly peerSection: HTMLElement;
   private rows: Table2Row[] = [];
-  private visible = false;
   private seq = 0;
 
   constructor(private readonly host: PageHost) {
     this.scope = h('select', { id: 'evaluate-scope', 'aria-label': 'Trials to evaluate' },
       h('option', { value: 'all' }, 'all annotated trials'), h('option', { value: 'filter' }, 'annotated trials the library filter shows'));
-    this.setChoice = h('select', { id: 'evaluate-set', 'aria-label': 'Reference annotation set' }, h('option', { value: PAIRED_SET }, PAIRED_SET));
+    this.setChoice = new SetChoice(host, 'evaluate-set');
     this.runButton = h('button', { type: 'button', class: 'primary' }, 'Evaluate');
     this.runButton.addEventListener('click', () => void this.run());
     this.progress = new ProgressLine('Evaluation', () => this.cancel());
@@ -99,29 +98,23 @@ export class EvaluatePage implements Page {
     this.peerSection = h('section', { class: 'peer-results', 'aria-label': 'Peer comparison table', hidden: true });
     this.root = h('div', { class: 'analysis evaluate', 'data-status': 'idle' },
       h('header', { class: 'page-head' }, h('h2', {}, 'Evaluate'),
-        h('div', { class: 'tools' }, this.scope, h('label', { class: 'field' }, 'against ', this.setChoice), this.runButton, this.progress.root, peerButton, this.peerInput)),
+        h('div', { class: 'tools' }, this.scope, this.setChoice.root, this.runButton, this.progress.root, peerButton, this.peerInput)),
       h('p', { class: 'hint' }, 'Paper Table 2 and Fig. 6 over the annotated trials: every method of the core with the panel’s R, B, offsets and wrist (reprojection as each method’s preset), scored against each trial’s reference annotation.'),
       this.message, this.results, this.peerSection);
-    host.onLibraryChange(() => { if (this.visible) void this.refreshSets(); });
   }
 
   shown(): void {
-    this.visible = true;
-    void this.refreshSets();
+    this.setChoice.shown();
   }
 
   hidden(): void {
-    this.visible = false;
-  }
-
-  private async refreshSets(): Promise<void> {
-    fillSetChoice(this.setChoice, await setNames(this.host));
+    this.setChoice.hidden();
   }
 
   /** The entries in scope that have the chosen set, sorted by name, with that set. */
   private scoped() {
     const base = this.scope.value === 'filter' ? this.host.filteredEntries() : this.host.entries();
-    return withSet(this.host, base, this.setChoice.value || PAIRED_SET);
+    return withSet(this.host, base, this.setChoice.value);
   }
 
   private setStatus(status: 'idle' | 'running' | 'done' | 'error' | 'cancelled', text: string): void {
@@ -141,7 +134,7 @@ export class EvaluatePage implements Page {
     const params = this.host.segParams();
     const methods = [...ANALYSIS_METHODS];
     const paramsJson = Object.fromEntries(methods.map((m) => [m, methodParamsJson(m, params)]));
-    const g: Gathered = { trials: [], perMethod: new Map(methods.map((m) => [m, []])), failures: [], elapsedMs: 0, params: paramsText(params), set: this.setChoice.value || PAIRED_SET };
+    const g: Gathered = { trials: [], perMethod: new Map(methods.map((m) => [m, []])), failures: [], elapsedMs: 0, params: paramsText(params), set: this.setChoice.value };
     const total = entries.length * methods.length;
     this.setStatus('running', `Evaluating ${entries.length} trials × ${methods.length} methods…`);
     this.runButton.disabled = true;

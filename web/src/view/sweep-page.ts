@@ -9,9 +9,9 @@ import {
 } from '../model/analysis';
 import { ComputeError } from '../worker/client';
 import type { SweepCellResult } from '../worker/protocol';
-import { AnalysisWorker, PAIRED_SET, setNames, textBatches, withSet } from '../app/analysis-source';
+import { AnalysisWorker, textBatches, withSet } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
-import { fillSetChoice, ProgressLine } from './analysis-ui';
+import { ProgressLine, SetChoice } from './analysis-ui';
 import { h } from './dom';
 
 /** Trials per worker request. */
@@ -35,8 +35,7 @@ export class SweepPage implements Page {
   private readonly message: HTMLElement;
   private readonly maps: HTMLElement;
   private readonly scope: HTMLSelectElement;
-  private readonly setChoice: HTMLSelectElement;
-  private visible = false;
+  private readonly setChoice: SetChoice;
   private seq = 0;
   private grid: SweepGridSpec = DEFAULT_SWEEP_GRID;
   private cells: SweepCellResult[] = [];
@@ -50,7 +49,7 @@ export class SweepPage implements Page {
     };
     this.scope = h('select', { id: 'sweep-scope', 'aria-label': 'Trials to sweep over' },
       h('option', { value: 'all' }, 'all annotated trials'), h('option', { value: 'filter' }, 'annotated trials the library filter shows'));
-    this.setChoice = h('select', { id: 'sweep-set', 'aria-label': 'Reference annotation set' }, h('option', { value: PAIRED_SET }, PAIRED_SET));
+    this.setChoice = new SetChoice(host, 'sweep-set');
     this.runButton = h('button', { type: 'button', class: 'primary' }, 'Run sweep');
     this.runButton.addEventListener('click', () => void this.run());
     this.progress = new ProgressLine('Sweep', () => this.cancel());
@@ -61,23 +60,17 @@ export class SweepPage implements Page {
       h('header', { class: 'page-head' }, h('h2', {}, 'Sweep'),
         h('div', { class: 'tools' },
           h('span', { class: 'field' }, 'R ', i.r0, '…', i.r1, ' step ', i.rStep, ' mm'),
-          h('span', { class: 'field' }, 'B ', i.b0, '…', i.b1, ' frames'), this.scope, h('label', { class: 'field' }, 'against ', this.setChoice), this.runButton, this.progress.root)),
+          h('span', { class: 'field' }, 'B ', i.b0, '…', i.b1, ' frames'), this.scope, this.setChoice.root, this.runButton, this.progress.root)),
       h('p', { class: 'hint' }, 'Means over the annotated trials of the panel’s method with each R (search radius r = R·√N) and ignoreband B, without (left) and with (right) the reprojection test. Colours: viridis, brighter is better, one scale per measure.'),
       this.message, this.maps);
-    host.onLibraryChange(() => { if (this.visible) void this.refreshSets(); });
   }
 
   shown(): void {
-    this.visible = true;
-    void this.refreshSets();
+    this.setChoice.shown();
   }
 
   hidden(): void {
-    this.visible = false;
-  }
-
-  private async refreshSets(): Promise<void> {
-    fillSetChoice(this.setChoice, await setNames(this.host));
+    this.setChoice.hidden();
   }
 
   private setStatus(status: 'idle' | 'running' | 'done' | 'error' | 'cancelled', text: string): void {
@@ -104,7 +97,7 @@ export class SweepPage implements Page {
     }
     const base = this.scope.value === 'filter' ? this.host.filteredEntries() : this.host.entries();
     const seq = ++this.seq;
-    const entries = await withSet(this.host, base, this.setChoice.value || PAIRED_SET);
+    const entries = await withSet(this.host, base, this.setChoice.value);
     if (seq !== this.seq) return;
     if (entries.length === 0) {
       this.setStatus('idle', `No trial with the annotation set “${this.setChoice.value}” to sweep over.`);
