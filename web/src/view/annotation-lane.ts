@@ -9,7 +9,7 @@ import { FORMATS, type AnnotationFormat } from '../model/annotation-io';
 import { displayLabel, PHASE_COLOUR, phaseOf } from '../model/phases';
 import { xOfFrame, xOfFrameEdge } from '../model/timeline-math';
 import type { Interval } from '../model/trial';
-import { h } from './dom';
+import { h, trackContext } from './dom';
 
 /** What the editor asks the controller to do. */
 export interface LaneActions {
@@ -192,16 +192,8 @@ export class AnnotationLane {
   private draw(): void {
     const w = this.lane.clientWidth, hgt = LANE_PX;
     this.lane.setAttribute('aria-label', this.summary());
-    const dpr = Math.min(2, window.devicePixelRatio || 1);
-    this.canvas.width = Math.max(1, Math.round(w * dpr));
-    this.canvas.height = Math.round(hgt * dpr);
-    this.canvas.style.height = `${hgt}px`;
-    const ctx = this.canvas.getContext('2d');
+    const ctx = trackContext(this.canvas, w, hgt);
     if (!ctx) return;
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    ctx.clearRect(0, 0, w, hgt);
-    ctx.font = '11px system-ui, sans-serif';
-    ctx.textBaseline = 'middle';
     const { nFrames: n, selection } = this.state;
     const intervals = this.drag?.preview ?? this.state.intervals;
     ctx.fillStyle = '#eef1f4';

@@ -7,7 +7,7 @@ import {
   formatSeconds, frameAtX, xOfTime, playheadValueText, SPEEDS, timeTicks, xOfFrame, xOfFrameEdge, formatSpeed,
 } from '../model/timeline-math';
 import type { Interval } from '../model/trial';
-import { h } from './dom';
+import { h, trackContext } from './dom';
 import { icon, type IconName } from './icons';
 
 /** What the timeline asks the app to do. */
@@ -186,16 +186,8 @@ export class TimelineView {
   /** Redraws the ruler and the annotation lane (on resize and trial change). */
   private draw(): void {
     const w = this.track.clientWidth, hgt = TRACK_PX;
-    const dpr = Math.min(2, window.devicePixelRatio || 1);
-    this.canvas.width = Math.max(1, Math.round(w * dpr));
-    this.canvas.height = Math.round(hgt * dpr);
-    this.canvas.style.height = `${hgt}px`;
-    const ctx = this.canvas.getContext('2d');
+    const ctx = trackContext(this.canvas, w, hgt);
     if (!ctx) return;
-    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-    ctx.clearRect(0, 0, w, hgt);
-    ctx.font = '11px system-ui, sans-serif';
-    ctx.textBaseline = 'middle';
     const t = this.trial;
     if (!t || t.nFrames === 0) {
       ctx.fillStyle = '#8a94a0';
