@@ -34,7 +34,7 @@ async function bundle() {
   mkdirSync(bundleDir, { recursive: true });
   await esbuild.build({
     entryPoints: { pool: join(root, 'web/src/worker/cluster-pool.ts'), exec: join(root, 'web/src/worker/cluster-exec.ts'),
-      view: join(root, 'web/src/model/cluster-view.ts') },
+      view: join(root, 'web/src/model/cluster-view.ts'), seg: join(root, 'web/src/model/seg-params.ts') },
     bundle: true, format: 'esm', platform: 'node', outdir: bundleDir, logLevel: 'error',
   });
 }
@@ -74,6 +74,7 @@ function sets(db, input) {
 /** One WASM row in this process: `--row {"db","input","criterion","workers"}`. */
 async function row(spec) {
   const { runClustering, PortExecutor } = await import(pathToFileURL(join(bundleDir, 'pool.js')).href);
+  const { DEFAULT_PARAMS, coreParamsJson } = await import(pathToFileURL(join(bundleDir, 'seg.js')).href);
   const pkg = process.env.HANDSEG_PKG ?? join(root, 'web', 'src', 'wasm', 'pkg');
   const source = `
     import { parentPort } from 'node:worker_threads';
@@ -83,9 +84,16 @@ async function row(spec) {
     parentPort.on('message', async (req) => {
       try {
         let result;
-        if (req.kind === 'part') result = await x.runPart(req, (done, total) => parentPort.postMessage({ id: req.id, kind: 'progress', done, total }));
-        else result = x[req.kind](req);
-        parentPort.postMessage({ id: req.id, kind: 'result', result });
+        // As cluster.worker.ts: progress without yielding, results' arrays transferred.
+        let transfer = [];
+        if (req.kind === 'part') {
+          result = await x.runPart(req, (done, total) => parentPort.postMessage({ id: req.id, kind: 'progress', done, total }));
+          transfer = [result.edgePairs.buffer, result.edgeAreas.buffer, result.edgePaths.buffer];
+        } else {
+          result = x[req.kind](req);
+          if (req.kind === 'prepare') transfer = result.flatMap((t) => [t.pointsMm.buffer, t.segments.buffer]);
+        }
+        parentPort.postMessage({ id: req.id, kind: 'result', result }, transfer);
       } catch (e) {
         parentPort.postMessage({ id: req.id, kind: 'error', error: { file: 'bench worker', line: null, message: String(e?.message ?? e) } });
       }
@@ -98,9 +106,9 @@ async function row(spec) {
     return { w, ex };
   });
   const input = sets(spec.db, spec.input);
-  // Segmenting with the default (handseg) preset, clustering with its stacking offsets
-  // (`pipeline::HANDSEG_OFFSETS`), as `handseg bench-cluster` does.
-  const job = { sets: input, segParamsJson: '{}', offsets: [-8, -1, 0, 1, 8], source: 'computed', paramsJson: JSON.stringify({ criterion: spec.criterion }) };
+  // As the Clustering page with the default segmentation panel (handseg preset, ±8 stacking),
+  // which is also what the native `handseg bench-cluster` uses.
+  const job = { sets: input, segParamsJson: coreParamsJson(DEFAULT_PARAMS), offsets: [...DEFAULT_PARAMS.offsets], source: 'computed', paramsJson: JSON.stringify({ criterion: spec.criterion }) };
   for (const { ex } of workers) await ex.call('heap', { reset: true });
   const cpu0 = process.cpuUsage();
   const run = await runClustering(workers.map((w) => w.ex), job);
@@ -125,7 +133,9 @@ if (argv[0] === '--row') {
 const quick = argv.includes('--quick');
 const db = opt('--db', join(crate, 'target', 'bench-cluster-db'));
 const pool = Number(opt('--workers', String(cpus().length)));
-console.log(`machine: ${cpus().length} × ${cpus()[0]?.model ?? 'cpu'}, ${(totalmem() / 2 ** 30).toFixed(1)} GiB, load ${loadavg().map((l) => l.toFixed(1)).join(' ')} (shared)`);
+const load = () => loadavg().map((l) => l.toFixed(1)).join(' ');
+console.log(`machine: ${cpus().length} × ${cpus()[0]?.model ?? 'cpu'}, ${(totalmem() / 2 ** 30).toFixed(1)} GiB, load ${load()} at the start`);
+if (loadavg()[0] >= cpus().length) console.log(`warning: the machine is busy (load ${loadavg()[0].toFixed(1)} on ${cpus().length} cores): wall times and the pool's speed-up are pessimistic`);
 console.log(`WASM: Node ${process.version} (V8 ${process.versions.v8}) worker_threads, the browser's pool scheduler; native: handseg bench-cluster, release`);
 console.log('building: cargo build --release --bin handseg; node wasm/build-wasm.mjs; esbuild bundle of the pool');
 execFileSync('cargo', ['build', '--release', '--bin', 'handseg', '--quiet'], { cwd: crate, stdio: ['ignore', 'inherit', 'inherit'] });
@@ -153,9 +163,11 @@ for (const [flag, inputs] of [[['--excerpt'], ['person', 'excerpt']], [[], [null
 const rows = [];
 const inputs = quick ? ['person', 'excerpt'] : ['person', 'excerpt', 'all'];
 const names = { person: 'one person (excerpt)', excerpt: 'excerpt, 10 people', all: 'all controlled, 10 people' };
-console.log(`\nwall s: segmenting included (pairs + merge alone in brackets); CPU s: all threads of the process (native: clustering only)`);
-console.log(`\n| input | criterion | trials | segment pairs | native wall / CPU s | native MB (heap / VmHWM) | WASM 1 worker wall s (pairs) | CPU s | WASM ${pool} workers wall s (pairs) | CPU s | wall speed-up | WASM RSS MB (1 / ${pool}) | WASM heap MB per worker (1 / ${pool}) | F1 |`);
-console.log('|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+console.log(`\nwall s: segmenting included (pairs + merge alone in brackets); CPU s: all threads of the process (native: clustering only, the`);
+console.log(`trials segmented beforehand); WASM/native: WASM 1 worker's pairs + merge wall time over native wall time; speed-up: 1 worker's`);
+console.log(`wall time (segmenting included) over ${pool} workers'`);
+console.log(`\n| input | criterion | trials | segment pairs | native wall / CPU s | native MB (heap / VmHWM) | WASM 1 worker wall s (pairs) | CPU s | WASM ${pool} workers wall s (pairs) | CPU s | WASM / native | speed-up 1 → ${pool} | WASM RSS MB (1 / ${pool}) | WASM heap MB per worker (1 / ${pool}) | F1 |`);
+console.log('|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
 for (const input of inputs) {
   for (const criterion of ['area', 'path']) {
     const res = {};
@@ -170,7 +182,8 @@ for (const input of inputs) {
     if (one.summary.f1 !== many.summary.f1 || one.summary.unidentified !== many.summary.unidentified) throw new Error(`${input} ${criterion}: pool ≠ single`);
     rows.push({ input, criterion, one, many, n });
     console.log(`| ${names[input]} | ${criterion} | ${one.trials} | ${one.pairs.toLocaleString('en-US')} | ${n ? `${n.timeS.toFixed(2)} / ${n.cpuS.toFixed(2)}` : '–'} | ${n ? `${n.heapMb.toFixed(1)} / ${n.hwmMb.toFixed(0)}` : '–'} | ` +
-      `${one.totalS.toFixed(2)} (${one.clusterS.toFixed(2)}) | ${one.cpuS.toFixed(2)} | ${many.totalS.toFixed(2)} (${many.clusterS.toFixed(2)}) | ${many.cpuS.toFixed(2)} | ${(one.totalS / many.totalS).toFixed(2)}× | ` +
+      `${one.totalS.toFixed(2)} (${one.clusterS.toFixed(2)}) | ${one.cpuS.toFixed(2)} | ${many.totalS.toFixed(2)} (${many.clusterS.toFixed(2)}) | ${many.cpuS.toFixed(2)} | ` +
+      `${n ? `${(one.clusterS / n.timeS).toFixed(2)}×` : '–'} | ${(one.totalS / many.totalS).toFixed(2)}× | ` +
       `${one.maxRssMb.toFixed(0)} / ${many.maxRssMb.toFixed(0)} | ${one.heapPeakMb.toFixed(1)} / ${many.heapPeakMb.toFixed(1)} | ${one.summary.f1.toFixed(3)} |`);
   }
 }
@@ -186,8 +199,11 @@ for (const k of ['clusters', 'classes', 'purity', 'trials', 'found', 'correct', 
   const f = (v) => (v === undefined ? '–' : Number.isInteger(v) ? String(v) : v.toFixed(k === 'clusters' || k === 'classes' ? 1 : 3));
   console.log(`| ${k} | ${f(paper.area[k])} | ${f(ex('area')?.[k])} | ${f(paper.path[k])} | ${f(ex('path')?.[k])} |`);
 }
-const goal = rows.find((r) => r.input === 'person' && r.criterion === 'path');
-const big = rows.find((r) => r.input === (quick ? 'excerpt' : 'all') && r.criterion === 'path');
-console.log(`\ngoals: one set in about a second — path ${goal?.many.totalS.toFixed(2)} s on ${pool} workers; ` +
-  `whole controlled database under a minute — path ${big?.many.totalS.toFixed(1)} s (${names[big?.input]}) on ${pool} workers`);
+const wall = (input, c) => rows.find((r) => r.input === input && r.criterion === c)?.many.totalS;
+const big = quick ? 'excerpt' : 'all';
+console.log(`\nload at the end: ${load()}`);
+console.log(`goals (WASM, ${pool} workers, segmenting included): one set in about a second — area ${wall('person', 'area')?.toFixed(2)} s, ` +
+  `path ${wall('person', 'path')?.toFixed(2)} s; the whole controlled database under a minute — ` +
+  `excerpt (550) area ${wall('excerpt', 'area')?.toFixed(1)} s, path ${wall('excerpt', 'path')?.toFixed(1)} s` +
+  (quick ? '' : `; all 1 250 area ${wall(big, 'area')?.toFixed(1)} s, path ${wall(big, 'path')?.toFixed(1)} s`));
 writeFileSync(join(crate, 'target', 'bench-cluster.json'), JSON.stringify(rows, null, 1));

@@ -7,7 +7,7 @@ import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { CoreError, CoreTrial, loadCoreSync } from '../../web/src/wasm/core';
 import { localExecutor } from '../../web/src/worker/cluster-exec';
-import { autoParts, crossTrialPairs, runClustering, type ClusterJobSpec, type ClusterRun } from '../../web/src/worker/cluster-pool';
+import { autoParts, crossTrialFramePairs, crossTrialPairs, runClustering, type ClusterJobSpec, type ClusterRun } from '../../web/src/worker/cluster-pool';
 import { chooseSets, DEFAULT_CHOICE, type ClassKey } from '../../web/src/model/cluster-view';
 import { coreParamsJson, DEFAULT_PARAMS } from '../../web/src/model/seg-params';
 import type { TrialEntry } from '../../web/src/model/library';
@@ -70,6 +70,10 @@ describe('the pool scheduler', () => {
     expect(autoParts(3, 4)).toBe(3);
     expect(crossTrialPairs([3, 3, 2])).toBe(3 * 3 + 3 * 2 + 3 * 2);
     expect(crossTrialPairs([])).toBe(0);
+    // Frame pairs of segments of different trials: trial 0 has segments of 10 and 5 frames,
+    // trial 1 one of 7, trial 2 one of 2: 15·7 + 15·2 + 7·2.
+    const set = { pointsMm: new Float64Array(0), frames: new Uint32Array(3), segments: Uint32Array.from([0, 10, 20, 25, 3, 10, 0, 2]), segmentCounts: Uint32Array.from([2, 1, 1]) };
+    expect(crossTrialFramePairs(set)).toBe(15 * 7 + 15 * 2 + 7 * 2);
   });
 });
 

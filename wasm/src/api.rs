@@ -1111,12 +1111,6 @@ pub fn cluster_summary(scores_json: &str) -> Result<String, JsError> {
     serde_json::to_string(&summarise(&sets)).map_err(|e| JsError::new(&e.to_string()))
 }
 
-/// The default clustering parameters (JSON of `cluster::ClusterParams`), for the page's form.
-#[wasm_bindgen]
-pub fn cluster_defaults() -> String {
-    serde_json::to_string(&ClusterParams::default()).unwrap_or_else(|_| "{}".into())
-}
-
 // ---------------------------------------------------------------------------------------
 // Annotation sets: import and export of `_annot.txt`, JSON, CSV and `.eaf` (issue 5
 // point 2). Both directions cross as `handseg-annotations/1` JSON (frames 1-based

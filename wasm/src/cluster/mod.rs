@@ -19,7 +19,8 @@
 //!   the segmentation's radius `r = R·√N` (`R = 4.25` mm, mm units). Three exact searches
 //!   ([`CrossSearch`], equal bit for bit): `blocks` (default) works on the 15-D points, one
 //!   point distance serving every stacking slot along a diagonal, and skips pairs whose
-//!   bounding balls are more than `r` apart; `kd-tree` is the paper's (one kd-tree over
+//!   bounding balls are more than `r` apart and cells that the segments' centres, as
+//!   pivots of the triangle inequality, prove farther than `r`; `kd-tree` is the paper's (one kd-tree over
 //!   every segment frame of the set, the frames of each segment searched once among the
 //!   later trials' frames; [`PointIndex`] prunes on 15-D block means, as a kd-tree cannot
 //!   prune in 75 dimensions); `brute-force` is the oracle. On a 55-trial set `blocks` is
@@ -406,7 +407,7 @@ impl ClusterJob {
         };
         for b in first_partner..n_segments {
             let n_rows = self.segments[a].n_frames();
-            match (&lists, &self.index) {
+            let count = match (&lists, &self.index) {
                 (Some(lists), Some((_, starts))) => {
                     let (b0, b1) = (starts[b] as u32, starts[b + 1] as u32);
                     self.block.clear(n_rows);
@@ -417,13 +418,18 @@ impl ClusterJob {
                         self.block.dist_mm.extend_from_slice(&dist[lo..hi]);
                         self.block.row_start[i + 1] = self.block.cols.len();
                     }
+                    self.block.n_entries()
+                }
+                // Area coverage needs only the number of cells, not the cells.
+                _ if self.params.criterion == Criterion::Area => {
+                    blocks::count(&self.segments[a], &self.segments[b], &self.offsets, self.margin, r2, &mut self.scratch)
                 }
                 _ => {
                     blocks::block(&self.segments[a], &self.segments[b], &self.offsets, self.margin, r2, &mut self.scratch, &mut self.block);
+                    self.block.n_entries()
                 }
-            }
+            };
             self.pairs_done += 1;
-            let count = self.block.n_entries();
             self.neighbour_entries += count;
             if count == 0 {
                 continue;

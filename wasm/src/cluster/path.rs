@@ -68,63 +68,66 @@ impl PathMatch {
     }
 }
 
-#[derive(Clone, Copy)]
-struct Cell {
-    /// The row this cell was written for (`u32::MAX`: never written).
-    row: u32,
-    first_row: u32,
-    first_col: u32,
-    nodes: u32,
-    cost: f64,
-}
-
-const EMPTY: Cell = Cell { row: u32::MAX, first_row: 0, first_col: 0, nodes: 0, cost: 0.0 };
+/// Columns of padding left of each ring row: a step's source column `j − q` (q ≤ 4) is
+/// then never negative, and the padding, never written, costs +∞.
+const PAD: usize = 4;
 
 /// The best path (module docs) through the block whose row `i` lists the neighbours of
 /// row frame `i` among the column frames: `rows[i] = (cols, dist_mm)`, columns ascending
 /// and given as `col_start + local column`, local columns in `0..n_cols`, distances in mm.
 /// Columns outside the block are ignored. `None` when the block has no node.
 ///
-/// Runs in O(nodes · |STEPS|) time and O(n_cols) memory: only the last five rows are kept.
+/// Runs in O(nodes · |STEPS| + rows · n_cols) time and O(n_cols) memory: only the last
+/// five rows are kept, each as plain arrays (cost, and first node and node count per
+/// column; a column without a node costs +∞, which no step can improve on).
 pub fn best_path(rows: &[(&[u32], &[f32])], col_start: u32, n_cols: usize, outside_cost_mm: f64) -> Option<PathMatch> {
     let n_rows = rows.len();
     if n_rows >= u32::MAX as usize || n_cols >= u32::MAX as usize {
         return None;
     }
-    let mut ring = vec![EMPTY; RING * n_cols];
+    let stride = n_cols + PAD;
+    let mut cost = vec![f64::INFINITY; RING * stride];
+    // Per cell: first row, first column, nodes.
+    let mut meta = vec![[0u32; 3]; RING * stride];
     let mut best: Option<PathMatch> = None;
+    let mut best_cost = f64::INFINITY;
     for (i, (cols, dist)) in rows.iter().enumerate() {
-        // Where each step's source row lives in the ring, and its tag.
-        let sources = STEPS.map(|(p, q)| (i >= p).then(|| (((i - p) % RING) * n_cols, (i - p) as u32, p, q)));
-        let here = (i % RING) * n_cols;
+        // Each step from an existing row: where its source column j − q sits in the ring
+        // (less j), and its weight p + q.
+        let mut sources = [(0usize, 0.0f64); STEPS.len()];
+        let mut n_sources = 0;
+        for &(p, q) in &STEPS {
+            if i >= p {
+                sources[n_sources] = (((i - p) % RING) * stride + PAD - q, (p + q) as f64);
+                n_sources += 1;
+            }
+        }
+        let sources = &sources[..n_sources];
+        let here = (i % RING) * stride + PAD;
+        cost[here..here + n_cols].fill(f64::INFINITY);
         for (&c, &d) in cols.iter().zip(dist.iter()) {
             let Some(j) = c.checked_sub(col_start).map(|j| j as usize).filter(|&j| j < n_cols) else {
                 continue;
             };
             let d = f64::from(d);
-            let mut cell = Cell { row: i as u32, first_row: i as u32, first_col: j as u32, nodes: 1, cost: outside_cost_mm * (i + j) as f64 + 2.0 * d };
-            for &(base, tag, p, q) in sources.iter().flatten() {
-                if j < q {
-                    continue;
-                }
-                let prev = ring[base + j - q];
-                if prev.row != tag {
-                    continue;
-                }
-                let cost = prev.cost + (p + q) as f64 * d;
-                if cost < cell.cost {
-                    cell = Cell { row: i as u32, first_row: prev.first_row, first_col: prev.first_col, nodes: prev.nodes + 1, cost };
+            // Starting here, then arriving by the steps in order; ties keep the earlier.
+            let mut c_best = outside_cost_mm * (i + j) as f64 + 2.0 * d;
+            let mut from = usize::MAX;
+            for &(base, w) in sources {
+                let k = base + j;
+                let c = cost[k] + w * d;
+                if c < c_best {
+                    c_best = c;
+                    from = k;
                 }
             }
-            ring[here + j] = cell;
-            let total = cell.cost + outside_cost_mm * ((n_rows - 1 - i) + (n_cols - 1 - j)) as f64;
-            if best.is_none_or(|b| total < b.cost) {
-                best = Some(PathMatch {
-                    cost: total,
-                    first: (cell.first_row as usize, cell.first_col as usize),
-                    last: (i, j),
-                    nodes: cell.nodes as usize,
-                });
+            let m = if from == usize::MAX { [i as u32, j as u32, 1] } else { let p = meta[from]; [p[0], p[1], p[2] + 1] };
+            cost[here + j] = c_best;
+            meta[here + j] = m;
+            let total = c_best + outside_cost_mm * ((n_rows - 1 - i) + (n_cols - 1 - j)) as f64;
+            if best.is_none() || total < best_cost {
+                best_cost = total;
+                best = Some(PathMatch { cost: total, first: (m[0] as usize, m[1] as usize), last: (i, j), nodes: m[2] as usize });
             }
         }
     }
@@ -267,6 +270,79 @@ mod tests {
 
     fn transpose(grid: &Grid, m: usize) -> Grid {
         (0..m).map(|j| grid.iter().map(|row| row[j]).collect()).collect()
+    }
+
+    #[derive(Clone, Copy)]
+    struct Cell {
+        row: u32,
+        first_row: u32,
+        first_col: u32,
+        nodes: u32,
+        cost: f64,
+    }
+
+    /// The DP as first written (a ring of tagged cells): the oracle of [`best_path`]'s
+    /// arrays, which must give the same match bit for bit.
+    fn reference_best_path(rows: &[(&[u32], &[f32])], col_start: u32, n_cols: usize, outside_cost_mm: f64) -> Option<PathMatch> {
+        const EMPTY: Cell = Cell { row: u32::MAX, first_row: 0, first_col: 0, nodes: 0, cost: 0.0 };
+        let n_rows = rows.len();
+        let mut ring = vec![EMPTY; RING * n_cols];
+        let mut best: Option<PathMatch> = None;
+        for (i, (cols, dist)) in rows.iter().enumerate() {
+            let sources = STEPS.map(|(p, q)| (i >= p).then(|| (((i - p) % RING) * n_cols, (i - p) as u32, p, q)));
+            let here = (i % RING) * n_cols;
+            for (&c, &d) in cols.iter().zip(dist.iter()) {
+                let Some(j) = c.checked_sub(col_start).map(|j| j as usize).filter(|&j| j < n_cols) else {
+                    continue;
+                };
+                let d = f64::from(d);
+                let mut cell = Cell { row: i as u32, first_row: i as u32, first_col: j as u32, nodes: 1, cost: outside_cost_mm * (i + j) as f64 + 2.0 * d };
+                for &(base, tag, p, q) in sources.iter().flatten() {
+                    if j < q {
+                        continue;
+                    }
+                    let prev = ring[base + j - q];
+                    if prev.row != tag {
+                        continue;
+                    }
+                    let cost = prev.cost + (p + q) as f64 * d;
+                    if cost < cell.cost {
+                        cell = Cell { row: i as u32, first_row: prev.first_row, first_col: prev.first_col, nodes: prev.nodes + 1, cost };
+                    }
+                }
+                ring[here + j] = cell;
+                let total = cell.cost + outside_cost_mm * ((n_rows - 1 - i) + (n_cols - 1 - j)) as f64;
+                if best.is_none_or(|b| total < b.cost) {
+                    best = Some(PathMatch { cost: total, first: (cell.first_row as usize, cell.first_col as usize), last: (i, j), nodes: cell.nodes as usize });
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn equals_the_first_dp_bit_for_bit() {
+        // Random grids of every density, with equal distances (ties) in some, and with the
+        // columns shifted; the cost must be the same f64, not just close.
+        let mut rng = Rng(0xdeadbeefcafef00d);
+        let mut found = 0;
+        for case in 0..600 {
+            let n = 1 + (rng.next() * 60.0) as usize;
+            let m = 1 + (rng.next() * 60.0) as usize;
+            let density = [0.05, 0.3, 0.7, 1.0][case % 4];
+            let mut grid = random_grid(&mut rng, n, m, density);
+            if case % 3 == 0 {
+                grid.iter_mut().flatten().flatten().for_each(|d| *d = (*d / 10.0).round());
+            }
+            let e = [36.8, 5.0, 0.0, 100.0][case % 4];
+            let rows = csr(&grid, 7);
+            let view: Vec<(&[u32], &[f32])> = rows.iter().map(|(c, d)| (&c[..], &d[..])).collect();
+            let got = best_path(&view, 7, m, e);
+            let want = reference_best_path(&view, 7, m, e);
+            assert_eq!(got.map(|p| (p.cost.to_bits(), p.first, p.last, p.nodes)), want.map(|p| (p.cost.to_bits(), p.first, p.last, p.nodes)), "case {case}");
+            found += usize::from(got.is_some());
+        }
+        assert!(found > 500, "{found}");
     }
 
     #[test]

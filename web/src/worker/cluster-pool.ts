@@ -96,6 +96,22 @@ export function crossTrialPairs(segmentCounts: ArrayLike<number>): number {
   return (s * s - sq) / 2;
 }
 
+/**
+ * Work of a set's segment pairs, in frame pairs: Σ |I_a|·|I_b| over the segments of different
+ * trials, ((Σ_t F_t)² − Σ_t F_t²) / 2 with F_t a trial's segment frames (what the blocks cost
+ * before pruning; the pool hands out the dearest parts first).
+ */
+export function crossTrialFramePairs(set: FlatSet): number {
+  let s = 0, sq = 0, k = 0;
+  for (let t = 0; t < set.segmentCounts.length; t++) {
+    let f = 0;
+    for (let n = 0; n < (set.segmentCounts[t] ?? 0); n++, k += 2) f += (set.segments[k + 1] ?? 0) - (set.segments[k] ?? 0);
+    s += f;
+    sq += f * f;
+  }
+  return (s * s - sq) / 2;
+}
+
 /** The flat input of a set's prepared trials. */
 export function flatSet(trials: readonly PreparedTrial[]): FlatSet {
   const frames = Uint32Array.from(trials, (t) => t.pointsMm.length / 15);
@@ -158,16 +174,17 @@ export async function runClustering(executors: readonly ClusterExecutor[], spec:
   await drain(executors, prepareTasks);
   const t1 = performance.now();
 
-  // 2. The parts of every set, largest first.
+  // 2. The parts of every set, dearest first (by frame pairs, not segment pairs).
   const parts = spec.parts ?? autoParts(spec.sets.length, executors.length);
   const flats = prepared.map((p) => flatSet(p));
   const setPairs = flats.map((f) => crossTrialPairs(f.segmentCounts));
+  const setCost = flats.map((f) => crossTrialFramePairs(f));
   const totalPairs = setPairs.reduce((a, b) => a + b, 0);
   const partDone = new Map<string, number>();
   let doneSum = 0;
   const partResults: PartResult[][] = spec.sets.map(() => new Array<PartResult>(parts));
   const units = spec.sets.flatMap((_, si) => Array.from({ length: parts }, (_, part) => ({ si, part })))
-    .sort((a, b) => (setPairs[b.si] ?? 0) - (setPairs[a.si] ?? 0) || a.si - b.si || a.part - b.part);
+    .sort((a, b) => (setCost[b.si] ?? 0) - (setCost[a.si] ?? 0) || a.si - b.si || a.part - b.part);
   onProgress('clustering', 0, totalPairs);
   await drain(executors, units.map(({ si, part }) => async (ex: ClusterExecutor) => {
     const key = `${si}/${part}`;

@@ -9,9 +9,6 @@ declare const self: DedicatedWorkerGlobalScope;
 
 const ready = loadCore();
 
-/** Resolves on the next turn of the event loop. */
-const tick = () => new Promise<void>((resolve) => setTimeout(resolve, 0));
-
 function transferOf(r: PartResult): Transferable[] {
   return [r.edgePairs.buffer, r.edgeAreas.buffer, r.edgePaths.buffer];
 }
@@ -30,9 +27,11 @@ self.onmessage = async (ev: MessageEvent<ClusterRequest>) => {
         break;
       }
       case 'part': {
-        const out = await runPart(req, async (done, total) => {
+        // Progress is posted between steps without yielding: a message leaves a worker at
+        // once, the pool sends one request at a time, and Cancel terminates the worker, so
+        // a timer turn (clamped to 4 ms once nested) would only idle the core.
+        const out = await runPart(req, (done, total) => {
           self.postMessage({ id: req.id, kind: 'progress', done, total } satisfies ClusterResponse);
-          await tick();
         });
         result = out;
         transfer = transferOf(out);
