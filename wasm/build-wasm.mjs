@@ -5,6 +5,8 @@
 // HANDSEG_WASM_FAST=1 builds the `wasm-fast` profile (no LTO, parallel codegen: about 4×
 // quicker to build, somewhat slower to run) for iterating on the front end; tests, benches
 // and `npm start` use the release profile unless it is set.
+// cargo runs in wasm/, so wasm/.cargo/config.toml applies: WebAssembly SIMD (simd128) on
+// (same results bit for bit; see that file).
 import { execFileSync, spawnSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
@@ -35,8 +37,9 @@ function run(cmd, args) {
 }
 
 const glue = join(outDir, 'handseg_bg.wasm');
+const config = join(crate, '.cargo', 'config.toml');
 const sources = Math.max(newest(join(crate, 'src')), statSync(join(crate, 'Cargo.toml')).mtimeMs,
-  statSync(join(crate, 'Cargo.lock')).mtimeMs);
+  statSync(join(crate, 'Cargo.lock')).mtimeMs, existsSync(config) ? statSync(config).mtimeMs : 0);
 const sameProfile = existsSync(stamp) && readFileSync(stamp, 'utf8').trim() === profile;
 if (existsSync(glue) && sameProfile && statSync(glue).mtimeMs > sources && !process.argv.includes('--force')) {
   console.log(`[build-wasm] up to date (${profile})`);
