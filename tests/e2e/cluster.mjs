@@ -10,8 +10,31 @@ const DEMO_DIR = resolve('data', 'demo');
 const demoTrials = existsSync(DEMO_DIR) ? readdirSync(DEMO_DIR).filter((n) => n.endsWith('.txt') && !/_annot-?\.txt$/.test(n)) : [];
 /** The page starts on the controlled-transport trials (the paper's). */
 const controlled = demoTrials.filter((n) => /_ex03-/.test(n));
-/** web/src/model/cluster-view.ts SEGMENT_CLUSTER_COLOURS. */
-const CLUSTER_COLOURS = ['#0072B2', '#D55E00', '#009E73', '#CC79A7', '#6a3d9a', '#8c510a', '#117733', '#882255', '#332288', '#44546a', '#b15928', '#1f6f8b'];
+/** web/src/model/palette.ts: the segment-cluster colours of the paper and the colour-blind-safe palette. */
+const CLUSTER_COLOURS = ['#332288', '#88CCEE', '#44AA99', '#117733', '#999933', '#DDCC77', '#CC6677', '#882255', '#AA4499'];
+const SAFE_CLUSTER_COLOURS = ['#0072B2', '#E69F00', '#009E73', '#CC79A7', '#56B4E9', '#D55E00', '#F0E442', '#000000'];
+/** web/src/model/palette.ts: the safe palette's reference-phase colours. */
+const SAFE_PHASE_COLOURS = ['#56B4E9', '#E69F00', '#0072B2', '#F0E442'];
+const rgbList = (list) => list.map((c) => [1, 3, 5].map((i) => parseInt(c.slice(i, i + 2), 16)));
+
+/** Waits until a row of the timeline canvas (css px `yCss`) holds a pixel of one of `colours`. */
+async function timelineShows(page, yCss, colours, timeout = 60_000) {
+  await page.waitForFunction(([y0, palette]) => {
+    const c = document.querySelector('.track-canvas');
+    const ctx = c?.getContext('2d');
+    if (!c || !ctx) return false;
+    const y = Math.round(y0 * (c.height / 74));
+    const row = ctx.getImageData(0, y, c.width, 1).data;
+    for (let x = 0; x < c.width; x++) {
+      const [r, g, b] = [row[4 * x], row[4 * x + 1], row[4 * x + 2]];
+      if (palette.some(([pr, pg, pb]) => Math.abs(pr - r) + Math.abs(pg - g) + Math.abs(pb - b) < 6)) return true;
+    }
+    return false;
+  }, [yCss, rgbList(colours)], { timeout });
+}
+
+/** The segments lane's and the reference lane's middle rows (css px; timeline.ts RULER 18, LANE 30). */
+const SEG_LANE_Y = 18 + 30 + 2 + 8, REF_LANE_Y = 18 + 15;
 
 async function axeCheck(page, where) {
   if (!(await page.evaluate(() => 'axe' in window))) await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
@@ -77,18 +100,30 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     assert(s.selectedId === name, `opened ${s.selectedId}`);
 
     // The segments lane shows cluster colours once the segmentation is drawn.
-    const colours = CLUSTER_COLOURS.map((c) => [1, 3, 5].map((i) => parseInt(c.slice(i, i + 2), 16)));
-    await page.waitForFunction((palette) => {
-      const c = document.querySelector('.track-canvas');
-      const ctx = c?.getContext('2d');
-      if (!c || !ctx) return false;
-      const dpr = c.height / 74;
-      const y = Math.round((18 + 30 + 2 + 8) * dpr);
-      const row = ctx.getImageData(0, y, c.width, 1).data;
-      for (let x = 0; x < c.width; x++) {
-        const [r, g, b] = [row[4 * x], row[4 * x + 1], row[4 * x + 2]];
-        if (palette.some(([pr, pg, pb]) => Math.abs(pr - r) + Math.abs(pg - g) + Math.abs(pb - b) < 6)) return true;
-      }
-      return false;
-    }, colours, { timeout: 60_000 });
+    await timelineShows(page, SEG_LANE_Y, CLUSTER_COLOURS);
+
+    // The colour-blind-safe palette, chosen by keyboard in the header, applies at once to the
+    // timeline (clusters and phases) and the Fig. 7 matrix, and is remembered.
+    await page.locator('header button').first().focus();
+    let onSelect = false;
+    for (let k = 0; k < 20 && !onSelect; k++) {
+      await page.keyboard.press('Tab');
+      onSelect = await page.evaluate(() => document.activeElement?.matches('select[aria-label="Colour palette"]') ?? false);
+    }
+    assert(onSelect, 'the palette setting is reachable by Tab');
+    await page.keyboard.press('ArrowDown');
+    await page.waitForFunction(() => document.querySelector('select[aria-label="Colour palette"]')?.value === 'safe');
+    await timelineShows(page, SEG_LANE_Y, SAFE_CLUSTER_COLOURS, 10_000);
+    await timelineShows(page, REF_LANE_Y, SAFE_PHASE_COLOURS, 10_000);
+    await axeCheck(page, 'workbench, colour-blind-safe palette');
+    await page.getByRole('tab', { name: 'Clustering' }).click();
+    const safeBg = await cells.first().evaluate((b) => getComputedStyle(b).backgroundColor);
+    assert(safeBg !== bg && /^rgb\(/.test(safeBg), `the matrix cell changes colour: ${bg} → ${safeBg}`);
+    const legend = await page.locator('.cluster-legend').textContent();
+    assert(/dark blue/.test(legend ?? '') && !/green/.test(legend ?? ''), `legend: ${legend}`);
+    await axeCheck(page, 'clustering page, colour-blind-safe palette');
+    await page.reload();
+    await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
+    assert(await page.locator('select[aria-label="Colour palette"]').inputValue() === 'safe', 'the palette is remembered');
+    await timelineShows(page, REF_LANE_Y, SAFE_PHASE_COLOURS);
   });

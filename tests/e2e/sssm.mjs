@@ -100,7 +100,7 @@ test('zoom (wheel, keys, buttons) and pan (drag) re-render the window; reset zoo
   assert((await view()).scale > fit.scale, 'zoom button');
   // The colour-blind-safe palette re-renders with its own colours.
   const n0 = (await seg(page)).imagesDrawn;
-  await page.selectOption('select[aria-label="SSSM colours"]', 'safe');
+  await page.selectOption('select[aria-label="Colour palette"]', 'safe');
   await page.waitForFunction((d) => window.__handseg.seg().imagesDrawn > d, n0);
   await page.screenshot({ path: 'tests/e2e/artifacts/sssm-zoomed-safe.png' });
 });

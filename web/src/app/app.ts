@@ -15,6 +15,8 @@ import type { LibraryStore } from '../store/db';
 import { ComputeError, type ComputeClient } from '../worker/client';
 import type { OpenedTrial, Palette, SegResult, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
 import { HeatmapView } from '../view/heatmap';
+import { paletteSelect } from '../view/palette-select';
+import { isPalette, setPalette as applyPalette } from '../model/palette';
 import { SegPanel } from '../view/seg-panel';
 import { h } from '../view/dom';
 import { HandView, webgl2Available, type HandSample } from '../view/hand3d';
@@ -122,7 +124,12 @@ export class App {
   private progressEvents = 0;
   private computed = 0;
   private ghost: number | null = null;
-  private palette: Palette = 'paper';
+  /** Applies palette `p` to every view (live); with `save`, remembers it. */
+  private setPalette(p: Palette, save: boolean): void {
+    applyPalette(p);
+    if (save) void this.store.setSetting('palette', p);
+  }
+
   /** The tab bar over the centre column; the workbench page is the first. */
   readonly pages = new Pages();
   private readonly libraryListeners: (() => void)[] = [];
@@ -171,6 +178,7 @@ export class App {
     generateButton.addEventListener('click', () => this.generator.open());
     const helpButton = h('button', { type: 'button', class: 'icon', 'aria-label': 'Keyboard shortcuts (?)', title: 'Keyboard shortcuts (?)' }, '?');
     helpButton.addEventListener('click', () => this.help.toggle());
+    const colourSelect = paletteSelect((p) => this.setPalette(p, true));
     this.status = h('span', { class: 'status', 'aria-live': 'polite' }, 'starting…');
 
     const reset = h('button', { type: 'button', title: 'Reset the camera (R)', 'aria-keyshortcuts': 'R' }, 'Reset view');
@@ -186,7 +194,6 @@ export class App {
       image: (req, palette) => this.sssmImage(req, palette),
       cell: (i, j) => this.sssmCell(i, j),
       seek: (row, col) => { this.playing = false; this.seek(row); this.setGhost(col); },
-      palette: (p) => { this.palette = p; void this.store.setSetting('palette', p); },
     });
     this.panel = new SegPanel({
       change: (p) => void this.setSegParams(p),
@@ -205,7 +212,7 @@ export class App {
     this.root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
         h('div', { class: 'actions' }, addButton, this.fileInput, demoButton, generateButton,
-          ...libraryFileControls({ store, channel: this.channel, notify: (t, o) => this.notices.notify(t, o), refresh: () => this.refresh() }), helpButton), this.status),
+          ...libraryFileControls({ store, channel: this.channel, notify: (t, o) => this.notices.notify(t, o), refresh: () => this.refresh() }), colourSelect, helpButton), this.status),
       h('main', { class: 'layout' },
         h('aside', { class: 'side' }, this.library.root, this.panel.root, this.errors.root),
         h('div', { class: 'centre' }, this.pages.bar, this.pages.root)),
@@ -233,7 +240,7 @@ export class App {
       this.applyWrist(this.segParams.wrist);
     }
     const palette = await this.store.setting<Palette>('palette');
-    if (palette === 'paper' || palette === 'safe') { this.palette = palette; this.heatmap.setPalette(palette); }
+    if (isPalette(palette)) this.setPalette(palette, false);
     const hello = await this.client.request('hello', {});
     this.skeleton = hello.skeleton;
     this.status.textContent = `core ${hello.version}`;

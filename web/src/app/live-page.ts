@@ -8,6 +8,7 @@
 // (named as the database names its files) with its raw values beside it.
 import { ingestSummary } from './live-save';
 import type { Page, PageHost } from './pages';
+import { colours } from '../model/palette';
 import { coreParamsJson } from '../model/seg-params';
 import type { TrialEntry } from '../model/library';
 import type { LiveChunk, LiveRecording } from '../store/db';
@@ -622,7 +623,7 @@ export class LivePage implements Page {
     ctx.drawImage(off, 0, 0, W, W);
     const scale = W / Math.max(1, n);
     for (const s of this.snapshot?.segments ?? []) {
-      ctx.strokeStyle = '#D55E00';
+      ctx.strokeStyle = colours().series[1];
       ctx.lineWidth = 2;
       ctx.setLineDash(s.final ? [] : [4, 3]);
       ctx.strokeRect(s.startFrame * scale, s.startFrame * scale, (s.endFrame - s.startFrame) * scale, (s.endFrame - s.startFrame) * scale);

@@ -1,8 +1,11 @@
 import { describe, expect, it } from 'vitest';
 import {
-  bestMatch, csvField, csvText, cutsToIntervals, DEFAULT_SWEEP_GRID, hex, histogram, matchColour, meanStd, methodParamsJson,
-  NO_MATCH_COLOUR, overlapRatio, range, scaleColour, scalePosition, segmentsToCuts, table2Csv, table2Row, textOn,
+  bestMatch, csvField, csvText, cutsToIntervals, DEFAULT_SWEEP_GRID, histogram, matchColour, meanStd, methodParamsJson,
+  overlapRatio, range, scalePosition, segmentsToCuts, table2Csv, table2Row,
 } from './analysis';
+import { colours, hex, interpolate, textOn, VIRIDIS } from './palette';
+
+const scaleColour = (t: number) => interpolate(VIRIDIS, t);
 
 const iv = (startFrame: number, endFrame: number) => ({ startFrame, endFrame });
 
@@ -28,9 +31,9 @@ describe('cuts and intervals (metrics.rs semantics)', () => {
     expect(bestMatch([iv(0, 5)], [iv(5, 9)])).toEqual([-1]);
     // A tie goes to the earlier reference interval.
     expect(bestMatch([iv(0, 10), iv(10, 20)], [iv(5, 15)])).toEqual([0]);
-    expect(matchColour(-1)).toBe(NO_MATCH_COLOUR);
+    expect(matchColour(-1)).toBe(colours().noMatch);
     expect(matchColour(0)).not.toBe(matchColour(1));
-    expect(matchColour(7)).toBe(matchColour(0));
+    expect(matchColour(colours().matches.length)).toBe(matchColour(0));
   });
 });
 

@@ -4,6 +4,7 @@
 // summation so the numbers equal `handseg evaluate`), Fig. 6 histograms, the sweep's colour
 // scale and the CSV text. Tested in web/src/model/analysis.test.ts.
 import { DEFAULT_PARAMS, methodOffsets, type Method } from './seg-params';
+import { colours } from './palette';
 
 /** A half-open 0-based frame interval `[startFrame, endFrame)`. */
 export interface Span {
@@ -92,14 +93,10 @@ export function bestMatch(reference: readonly Span[], computed: readonly Span[])
   });
 }
 
-/** Okabe–Ito colours (colour-blind safe) for reference intervals by index; cycles. */
-export const MATCH_COLOURS = ['#E69F00', '#56B4E9', '#009E73', '#F0E442', '#0072B2', '#D55E00', '#CC79A7'] as const;
-/** Colour of a computed interval that matches no reference interval. */
-export const NO_MATCH_COLOUR = '#8a8a8a';
-
-/** The colour of reference interval `k` (or of a computed interval matched to it; −1: none). */
+/** The colour of reference interval `k` (or of a computed interval matched to it; −1: none), current palette. */
 export function matchColour(k: number): string {
-  return k < 0 ? NO_MATCH_COLOUR : MATCH_COLOURS[k % MATCH_COLOURS.length] ?? NO_MATCH_COLOUR;
+  const c = colours();
+  return k < 0 ? c.noMatch : c.matches[k % c.matches.length] ?? c.noMatch;
 }
 
 /** Mean and population std, summed in order (as the core's `MeanStd::of`); 0, 0 when empty. */
@@ -160,36 +157,6 @@ export function histogram(values: readonly number[], width: number, bins: number
     counts[k] = (counts[k] ?? 0) + 1;
   }
   return { width, counts, overflow };
-}
-
-/** The colour scale of the sweep heatmaps: viridis stops (perceptually uniform, colour-blind safe). */
-const VIRIDIS: readonly [number, number, number][] = [
-  [68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37],
-];
-
-/** RGB of the scale at `t` ∈ [0, 1] (clamped; NaN gives the lowest colour). */
-export function scaleColour(t: number): [number, number, number] {
-  const x = Number.isFinite(t) ? Math.min(1, Math.max(0, t)) : 0;
-  const f = x * (VIRIDIS.length - 1);
-  const i = Math.min(VIRIDIS.length - 2, Math.floor(f));
-  const u = f - i;
-  const a = VIRIDIS[i] ?? [0, 0, 0], b = VIRIDIS[i + 1] ?? [0, 0, 0];
-  return [0, 1, 2].map((c) => Math.round((a[c] ?? 0) + ((b[c] ?? 0) - (a[c] ?? 0)) * u)) as [number, number, number];
-}
-
-/** `#rrggbb` of an RGB triple. */
-export function hex([r, g, b]: readonly [number, number, number]): string {
-  return `#${[r, g, b].map((v) => v.toString(16).padStart(2, '0')).join('')}`;
-}
-
-/** Black or white, whichever contrasts more with `rgb` (WCAG relative luminance). */
-export function textOn(rgb: readonly [number, number, number]): '#000000' | '#ffffff' {
-  const lin = rgb.map((v) => {
-    const c = v / 255;
-    return c <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4;
-  });
-  const l = 0.2126 * (lin[0] ?? 0) + 0.7152 * (lin[1] ?? 0) + 0.0722 * (lin[2] ?? 0);
-  return (l + 0.05) / 0.05 >= 1.05 / (l + 0.05) ? '#000000' : '#ffffff';
 }
 
 /**

@@ -1,9 +1,9 @@
 import { describe, expect, it } from 'vitest';
 import {
-  agreement, agreementColour, ALONE_COLOUR, cellTrials, chooseSets, DEFAULT_CHOICE, LONE_SEGMENT_COLOUR, matchSegment,
-  matrixView, segmentClusterColour, segmentColouring, SEGMENT_CLUSTER_COLOURS,
+  agreement, cellTrials, chooseSets, DEFAULT_CHOICE, matchSegment, matrixView, segmentClusterColour, segmentColouring,
 } from './cluster-view';
 import type { TrialEntry } from './library';
+import { colours, PALETTES } from './palette';
 import type { ClassClusterMatrix, SetClustering } from '../worker/cluster-protocol';
 import type { Setup } from './trial';
 
@@ -50,10 +50,11 @@ describe('Fig. 7 matrix', () => {
     expect(agreement(3, 5, 3)).toBeCloseTo(0.6);
     expect(agreement(5, 5, 10)).toBe(0.5);
     expect(agreement(0, 5, 5)).toBe(0);
-    expect(agreementColour(1)).toBe('hsl(120, 75%, 72%)');
-    expect(agreementColour(0.5)).toBe('hsl(60, 75%, 72%)');
-    expect(agreementColour(0)).toBe('hsl(0, 75%, 72%)');
-    expect(agreementColour(7)).toBe(agreementColour(1));
+    const paper = PALETTES.paper.agreement;
+    expect(paper(1).fill).toBe('hsl(120, 75%, 72%)');
+    expect(paper(0.5).fill).toBe('hsl(60, 75%, 72%)');
+    expect(paper(0).fill).toBe('hsl(0, 75%, 72%)');
+    expect(paper(7)).toEqual(paper(1));
   });
 
   // Classes 1, 2, 3 (3, 2, 1 trials); cluster 0 = {1,1,2}, cluster 4 = {1, 2}... as the core orders them.
@@ -76,7 +77,8 @@ describe('Fig. 7 matrix', () => {
     expect(v.cells.map((c) => c.count)).toEqual([2, 1, 0, 1, 1, 0, 0, 0, 2]);
     expect(v.cells[0]?.agreement).toBeCloseTo(4 / 9);
     expect(v.cells[4]?.agreement).toBeCloseTo(1 / 4);
-    expect(v.cells[8]).toEqual({ count: 2, classTrials: 2, agreement: 0, colour: ALONE_COLOUR });
+    expect(v.cells[8]).toEqual({ count: 2, classTrials: 2, agreement: 0, colour: colours().alone });
+    expect(v.cells[0]?.colour).toEqual(colours().agreement(4 / 9));
     expect(v.cells[2]?.colour).toBeNull();
   });
 
@@ -91,18 +93,18 @@ describe('Fig. 7 matrix', () => {
 
 describe('segment colours', () => {
   it('colours clusters by id and lone segments grey', () => {
-    expect(segmentClusterColour(0, 3)).toBe(SEGMENT_CLUSTER_COLOURS[0]);
-    expect(segmentClusterColour(SEGMENT_CLUSTER_COLOURS.length + 1, 2)).toBe(SEGMENT_CLUSTER_COLOURS[1]);
-    expect(segmentClusterColour(5, 1)).toBe(LONE_SEGMENT_COLOUR);
+    const c = colours();
+    expect(segmentClusterColour(0, 3)).toBe(c.clusters[0]);
+    expect(segmentClusterColour(c.clusters.length + 1, 2)).toBe(c.clusters[1]);
+    expect(segmentClusterColour(5, 1)).toBe(c.loneSegment);
   });
 
-  it('maps each trial’s segments to its cluster colour', () => {
+  it('maps each trial’s segments to its cluster and the cluster’s size', () => {
     const result = { segment_cluster: [0, 1, 0, 0, 2, 0], trial_segment_start: [0, 3, 6] } as unknown as SetClustering;
     const map = segmentColouring([{ names: ['a', 'b'], segments: [Uint32Array.of(0, 10, 12, 30, 35, 50), Uint32Array.of(0, 8, 9, 20, 22, 40)], result }]);
     expect(map.get('a')?.segments.map((s) => [s.startFrame, s.endFrame, s.cluster])).toEqual([[0, 10, 0], [12, 30, 1], [35, 50, 0]]);
-    expect(map.get('a')?.segments[0]?.colour).toBe(SEGMENT_CLUSTER_COLOURS[0]);
-    expect(map.get('a')?.segments[1]?.colour).toBe(LONE_SEGMENT_COLOUR);
-    expect(map.get('b')?.segments[1]?.colour).toBe(LONE_SEGMENT_COLOUR);
+    expect(map.get('a')?.segments.map((s) => s.size)).toEqual([4, 1, 4]);
+    expect(map.get('b')?.segments.map((s) => s.size)).toEqual([4, 1, 4]);
   });
 
   it('matches a shown segment to the clustered one of largest overlap union ratio ≥ ½', () => {

@@ -4,6 +4,7 @@
 // Tested in web/src/model/cluster-view.test.ts.
 import type { ClassClusterMatrix, SetClustering } from '../worker/cluster-protocol';
 import { queryLibrary, type TrialEntry } from './library';
+import { colours, type Swatch } from './palette';
 import type { Setup } from './trial';
 
 /** What a trial's class is (paper §6.3: objects). */
@@ -93,15 +94,6 @@ export function agreement(n: number, classTrials: number, clusterTrials: number)
   return n > 0 && classTrials > 0 && clusterTrials > 0 ? (n * n) / (classTrials * clusterTrials) : 0;
 }
 
-/** Fig. 7's colour of an agreement in [0, 1]: red (0) over yellow (0.5) to green (1), light enough for dark text. */
-export function agreementColour(a: number): string {
-  const t = Math.max(0, Math.min(1, a));
-  return `hsl(${Math.round(120 * t)}, 75%, 72%)`;
-}
-
-/** Colour of the unidentified column's cells. */
-export const ALONE_COLOUR = '#d5d9de';
-
 /** One cell of the drawn matrix. */
 export interface MatrixCell {
   /** Trials of the row's class in the column. */
@@ -110,8 +102,8 @@ export interface MatrixCell {
   classTrials: number;
   /** Agreement (0 for empty and unidentified cells). */
   agreement: number;
-  /** Background colour, or null for an empty cell. */
-  colour: string | null;
+  /** Background and text colour in the current palette, or null for an empty cell. */
+  colour: Swatch | null;
 }
 
 /** The matrix as drawn: columns are the clusters of ≥ 2 trials, then one "unidentified" column. */
@@ -139,11 +131,11 @@ export function matrixView(m: ClassClusterMatrix): MatrixView {
     for (const k of grouped) {
       const count = m.counts[r * nc + k] ?? 0;
       const a = agreement(count, classTrials, m.cluster_trials[k] ?? 0);
-      cells.push({ count, classTrials, agreement: a, colour: count > 0 ? agreementColour(a) : null });
+      cells.push({ count, classTrials, agreement: a, colour: count > 0 ? colours().agreement(a) : null });
     }
     if (alone.length) {
       const count = alone.reduce((n, k) => n + (m.counts[r * nc + k] ?? 0), 0);
-      cells.push({ count, classTrials, agreement: 0, colour: count > 0 ? ALONE_COLOUR : null });
+      cells.push({ count, classTrials, agreement: 0, colour: count > 0 ? colours().alone : null });
     }
   });
   return { classes: m.classes, columns, cells };
@@ -159,27 +151,20 @@ export function cellTrials(r: SetClustering, classes: readonly number[], cls: nu
   return out;
 }
 
-/** Colours of segment clusters (Okabe–Ito and Tol's muted, dark enough for white labels). */
-export const SEGMENT_CLUSTER_COLOURS = [
-  '#0072B2', '#D55E00', '#009E73', '#CC79A7', '#6a3d9a', '#8c510a', '#117733', '#882255', '#332288', '#44546a', '#b15928', '#1f6f8b',
-] as const;
-
-/** Colour of segments alone in their cluster (similar to no other segment). */
-export const LONE_SEGMENT_COLOUR = '#7b838c';
-
-/** The colour of segment cluster `id` holding `size` segments. */
+/** The colour of segment cluster `id` holding `size` segments (current palette). */
 export function segmentClusterColour(id: number, size: number): string {
-  if (size < 2) return LONE_SEGMENT_COLOUR;
-  return SEGMENT_CLUSTER_COLOURS[id % SEGMENT_CLUSTER_COLOURS.length] ?? LONE_SEGMENT_COLOUR;
+  const c = colours();
+  if (size < 2) return c.loneSegment;
+  return c.clusters[id % c.clusters.length] ?? c.loneSegment;
 }
 
-/** A trial's clustered segments with their cluster colour. */
+/** A trial's clustered segments with their cluster and its size (colour: `segmentClusterColour`). */
 export interface ColouredSegments {
   /** Half-open 0-based. */
-  segments: { startFrame: number; endFrame: number; cluster: number; colour: string }[];
+  segments: { startFrame: number; endFrame: number; cluster: number; size: number }[];
 }
 
-/** Per trial name, its segments coloured by their cluster (every set of a run). */
+/** Per trial name, its segments with their cluster (every set of a run). */
 export function segmentColouring(sets: readonly { names: readonly string[]; segments: readonly Uint32Array[]; result: SetClustering }[]): Map<string, ColouredSegments> {
   const out = new Map<string, ColouredSegments>();
   for (const s of sets) {
@@ -191,7 +176,7 @@ export function segmentColouring(sets: readonly { names: readonly string[]; segm
       const segments = [];
       for (let k = 0; 2 * k + 1 < flat.length; k++) {
         const cluster = s.result.segment_cluster[base + k] ?? -1;
-        segments.push({ startFrame: flat[2 * k] ?? 0, endFrame: flat[2 * k + 1] ?? 0, cluster, colour: segmentClusterColour(cluster, size.get(cluster) ?? 0) });
+        segments.push({ startFrame: flat[2 * k] ?? 0, endFrame: flat[2 * k + 1] ?? 0, cluster, size: size.get(cluster) ?? 0 });
       }
       out.set(name, { segments });
     });

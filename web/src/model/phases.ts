@@ -1,20 +1,14 @@
 // The five phases of a grasp (rest, reaching, grasp, retraction, rest) and their colours.
+import { colours, swatchOf, type Swatch } from './palette';
 import type { Interval } from './trial';
 
 /** Phase classes an annotation label maps to. */
 export type Phase = 'rest' | 'reaching' | 'grasp' | 'retraction' | 'other';
 
-/**
- * Colours per phase (Okabe–Ito, colour-blind safe), each with the text colour that reads
- * on it.
- */
-export const PHASE_COLOUR: Readonly<Record<Phase, { fill: string; text: string }>> = {
-  rest: { fill: '#56B4E9', text: '#0b1f2a' },
-  reaching: { fill: '#E69F00', text: '#2a1d00' },
-  grasp: { fill: '#009E73', text: '#ffffff' },
-  retraction: { fill: '#CC79A7', text: '#2a0f1f' },
-  other: { fill: '#999999', text: '#111111' },
-};
+/** The colour of `phase` in the current palette, with the text colour that reads on it. */
+export function phaseColour(phase: Phase): Swatch {
+  return swatchOf(colours().phases[phase]);
+}
 
 /**
  * The phase of a GraspDB14 label: `.rest`, `reach-…`, `.grasp`, `retract-…`; labels

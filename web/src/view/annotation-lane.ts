@@ -6,7 +6,8 @@
 // given and reports what the user does; the controller (app/annotations.ts) decides.
 import { boundaries, moveBoundary, snapFrame, type Selection } from '../model/annotation-edit';
 import { FORMATS, type AnnotationFormat } from '../model/annotation-io';
-import { displayLabel, PHASE_COLOUR, phaseOf } from '../model/phases';
+import { displayLabel, phaseColour, phaseOf } from '../model/phases';
+import { onPaletteChange } from '../model/palette';
 import { xOfFrame, xOfFrameEdge } from '../model/timeline-math';
 import type { Interval } from '../model/trial';
 import { h, trackContext } from './dom';
@@ -128,6 +129,7 @@ export class AnnotationLane {
       }
     }, true);
     new ResizeObserver(() => this.draw()).observe(this.lane);
+    onPaletteChange(() => this.draw());
   }
 
   /** Shows `state` (sets, intervals, selection, history). */
@@ -206,7 +208,7 @@ export class AnnotationLane {
     const y0 = 6, y1 = hgt - 2;
     intervals.forEach((iv, i) => {
       const x0 = xOfFrameEdge(iv.startFrame, w, n), x1 = xOfFrameEdge(iv.endFrame, w, n);
-      const c = PHASE_COLOUR[phaseOf(iv.label)];
+      const c = phaseColour(phaseOf(iv.label));
       ctx.fillStyle = c.fill;
       ctx.fillRect(x0, y0, Math.max(1, x1 - x0), y1 - y0);
       if (x1 - x0 > 24) {

@@ -5,9 +5,10 @@
 // trials, each opens in the workbench), Table 3's measures per set and mean/total, and the
 // segment clusters as colours on the workbench's timeline and SSSM squares.
 import {
-  cellTrials, chooseSets, DEFAULT_CHOICE, matchSegment, matrixView, segmentColouring,
+  cellTrials, chooseSets, DEFAULT_CHOICE, matchSegment, matrixView, segmentClusterColour, segmentColouring,
   type ClassKey, type ColouredSegments, type TrialChoice,
 } from '../model/cluster-view';
+import { colours, onPaletteChange } from '../model/palette';
 import { coreParamsJson } from '../model/seg-params';
 import type { Setup } from '../model/trial';
 import type { TrialEntry } from '../model/library';
@@ -67,6 +68,7 @@ export class ClusterPage implements Page {
   private cancelled = false;
 
   constructor(private readonly host: PageHost) {
+    onPaletteChange(() => this.showSet());
     const field = (label: string, control: HTMLElement, title = '') =>
       h('label', { class: 'field', title: title || null }, h('span', { class: 'name' }, label), control);
     const select = (name: string, options: [string, string][]) =>
@@ -245,7 +247,8 @@ export class ClusterPage implements Page {
     const colours = this.colours;
     this.host.setSegmentColour((trialId, seg) => {
       const c = colours.get(trialId);
-      return c ? matchSegment(c.segments, seg)?.colour ?? null : null;
+      const m = c ? matchSegment(c.segments, seg) : null;
+      return m ? segmentClusterColour(m.cluster, m.size) : null;
     });
     this.setSelect.replaceChildren(...run.sets.map((s, i) => h('option', { value: String(i) }, `${s.label} (${s.names.length} trials)`)));
     this.results.hidden = false;
@@ -277,7 +280,7 @@ export class ClusterPage implements Page {
         const cell = v.cells[r * v.columns.length + k];
         if (!cell || cell.count === 0) return h('td', {});
         const b = h('button', {
-          type: 'button', class: 'cell', style: `background:${cell.colour ?? 'transparent'}`,
+          type: 'button', class: 'cell', style: cell.colour ? `background:${cell.colour.fill}; color:${cell.colour.text}` : '',
           'aria-label': `${cell.count}/${cell.classTrials} trials of ${this.className(cls)} ${col.alone ? 'alone' : `in cluster ${k + 1}`}`,
         }, `${cell.count}/${cell.classTrials}`);
         b.addEventListener('click', () => this.showCell(set, cls, col.clusters, col.alone ? 'alone' : `cluster ${k + 1}`));
@@ -289,8 +292,8 @@ export class ClusterPage implements Page {
         h('caption', {}, `${set.label}: ${s.clusters} clusters, ${s.classes} classes, ${s.unidentified} unidentified; ` +
           `${set.result.n_segment_clusters} segment clusters, ${set.result.n_edges.toLocaleString('en-US')} edges`),
         h('thead', {}, head), h('tbody', {}, ...rows)),
-      h('p', { class: 'cluster-legend' }, 'Cells: trials of the class in the cluster / trials of the class; green: the cluster is the class, ' +
-        'yellow to red: split or mixed (agreement n² / (class · cluster)).'));
+      h('p', { class: 'cluster-legend' }, `Cells: trials of the class in the cluster / trials of the class; ${colours().agreementLegend} ` +
+        '(agreement n² / (class · cluster)).'));
   }
 
   private showCell(set: ClusterRunSet, cls: number, clusters: number[], what: string): void {

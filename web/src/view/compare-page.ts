@@ -7,6 +7,7 @@ import {
   ANALYSIS_METHODS, bestMatch, cutsToIntervals, matchColour, meanStd, METHOD_LABEL, methodParamsJson, segmentsToCuts,
   type AnalysisMethod, type Span, type TrialMeasures,
 } from '../model/analysis';
+import { onPaletteChange } from '../model/palette';
 import { displayLabel } from '../model/phases';
 import type { Interval } from '../model/trial';
 import { ComputeError } from '../worker/client';
@@ -64,6 +65,7 @@ export class ComparePage implements Page {
     this.progress = new ProgressLine('Comparison', () => this.cancel());
     this.refChoice = h('select', { id: 'compare-ref', 'aria-label': 'Reference set to colour and score against' });
     this.refChoice.addEventListener('change', () => this.render());
+    onPaletteChange(() => this.render());
     this.refField = h('label', { class: 'field', hidden: true }, 'Score against ', this.refChoice);
     this.message = h('p', { class: 'muted', role: 'status' });
     this.body = h('tbody');

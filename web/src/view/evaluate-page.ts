@@ -9,6 +9,7 @@ import {
   type Table2Row, type TrialMeasures,
 } from '../model/analysis';
 import { parsePeerScores, type PeerTable } from '../model/peer-scores';
+import { colours, onPaletteChange } from '../model/palette';
 import { ComputeError } from '../worker/client';
 import { AnalysisWorker, textBatches, withSet } from '../app/analysis-source';
 import type { Page, PageHost } from '../app/pages';
@@ -52,6 +53,8 @@ export class EvaluatePage implements Page {
   private readonly tableBody: HTMLTableSectionElement;
   private readonly caption: HTMLElement;
   private readonly canvas: HTMLCanvasElement;
+  /** The histograms drawn (redrawn on a palette change). */
+  private fig6: { offsets: Histogram[]; cuts: Histogram[] } | null = null;
   private readonly figSummary: HTMLElement;
   private readonly csvButton: HTMLButtonElement;
   private readonly pngButton: HTMLButtonElement;
@@ -61,6 +64,7 @@ export class EvaluatePage implements Page {
   private seq = 0;
 
   constructor(private readonly host: PageHost) {
+    onPaletteChange(() => { if (this.fig6) this.drawFig6(this.fig6.offsets, this.fig6.cuts); });
     this.scope = h('select', { id: 'evaluate-scope', 'aria-label': 'Trials to evaluate' },
       h('option', { value: 'all' }, 'all annotated trials'), h('option', { value: 'filter' }, 'annotated trials the library filter shows'));
     this.setChoice = new SetChoice(host, 'evaluate-set');
@@ -203,6 +207,8 @@ export class EvaluatePage implements Page {
 
   /** Paper Fig. 6: one row per method, cut offsets (frames) left, number of cuts right. */
   private drawFig6(offsets: Histogram[], cuts: Histogram[]): void {
+    this.fig6 = { offsets, cuts };
+    const [offsetColour, cutsColour] = colours().series;
     const dpr = Math.min(2, window.devicePixelRatio || 1);
     const W = 860, rowH = 96, top = 28, H = top + rowH * ANALYSIS_METHODS.length + 24;
     this.canvas.width = W * dpr;
@@ -238,8 +244,8 @@ export class EvaluatePage implements Page {
         for (let i = 0; i < hist.counts.length; i += tickEvery) ctx.fillText(String(i * hist.width), x0 + i * bw + 1, y0 + ph + 12);
         ctx.fillText(`max ${max}`, x0 + w - 44, y0 + 12);
       };
-      panel(offsets[k], labelW, leftW, '#0072B2', 5);
-      panel(cuts[k], labelW + leftW + gap, rightW, '#D55E00', 2);
+      panel(offsets[k], labelW, leftW, offsetColour, 5);
+      panel(cuts[k], labelW + leftW + gap, rightW, cutsColour, 2);
     });
   }
 

@@ -7,6 +7,7 @@ import {
   cellAt, centreOn, contourRows, fitView, imageRequest, isFit, panBy, resizeView, xOfCol, yOfRow, zoomAt,
   type ImageRequest, type SssmView,
 } from '../model/sssm-view-math';
+import { colours, onPaletteChange, type Colours } from '../model/palette';
 import type { Palette, SssmImage } from '../worker/protocol';
 import { h } from './dom';
 
@@ -18,8 +19,6 @@ export interface HeatmapActions {
   cell(i: number, j: number): Promise<{ distanceMm: number; inRadius: boolean } | null>;
   /** Seek the playhead to frame `row`; show frame `col` as a ghost hand. */
   seek(row: number, col: number): void;
-  /** The palette was changed by the user. */
-  palette(p: Palette): void;
 }
 
 /** What the heatmap draws over the image. */
@@ -34,19 +33,7 @@ export interface HeatmapData {
   method: string;
 }
 
-/** Overlay colours per palette: contours, squares, crosshair. */
-export const OVERLAY: Readonly<Record<Palette, { upper: string; lower: string; lowerDash: number[]; square: string; cross: string }>> = {
-  // Paper Fig. 2: upper red, lower green.
-  paper: { upper: '#ff2a2a', lower: '#1fd15a', lowerDash: [], square: '#ffb000', cross: '#ffffff' },
-  // Okabe–Ito orange and sky blue, the lower one dashed too: told apart without hue.
-  safe: { upper: '#E69F00', lower: '#56B4E9', lowerDash: [5, 3], square: '#F0E442', cross: '#ffffff' },
-};
-
-/** Legend swatches of the matrix itself per palette (the core's colours, raster.rs / view.rs). */
-const MATRIX: Readonly<Record<Palette, { near: string; far: string; empty: string }>> = {
-  paper: { near: 'rgb(255,255,255)', far: 'rgb(60,60,60)', empty: 'rgb(35,60,150)' },
-  safe: { near: 'rgb(255,255,255)', far: 'rgb(120,120,120)', empty: 'rgb(10,30,70)' },
-};
+type Overlay = Colours['sssmOverlay'];
 
 const IMAGE_DEBOUNCE_MS = 120;
 const HINT = 'hover: read a cell · click: seek · wheel, ±: zoom · drag: pan · 0: reset';
@@ -58,13 +45,11 @@ export class HeatmapView {
   private readonly readout: HTMLOutputElement;
   private readonly overlay: HTMLElement;
   private readonly resetButton: HTMLButtonElement;
-  private readonly paletteSelect: HTMLSelectElement;
   private readonly legend: HTMLElement;
   private readonly imgCanvas = document.createElement('canvas');
   private data: HeatmapData | null = null;
   private view: SssmView = fitView(0, 1, 1);
   private image: SssmImage | null = null;
-  private palette: Palette = 'paper';
   private frame = 0;
   private ghost: number | null = null;
   private squareColour: ((seg: { startFrame: number; endFrame: number }) => string | null) | null = null;
@@ -84,17 +69,11 @@ export class HeatmapView {
       return b;
     };
     this.resetButton = button('Reset zoom (0)', 'Reset zoom', () => this.resetZoom(), { class: 'reset-zoom', 'aria-keyshortcuts': '0' });
-    this.paletteSelect = h('select', { 'aria-label': 'SSSM colours' },
-      h('option', { value: 'paper' }, 'Paper colours'), h('option', { value: 'safe' }, 'Colour-blind safe'));
-    this.paletteSelect.addEventListener('change', () => {
-      this.setPalette(this.paletteSelect.value as Palette);
-      this.actions.palette(this.palette);
-    });
     const tools = h('div', { class: 'sssm-tools' },
       h('h2', { title: 'Self-similarity matrix (paper Fig. 2)' }, 'SSSM'),
       button('Zoom out (−)', '−', () => this.zoomCentre(1 / 1.5), { class: 'icon' }),
       button('Zoom in (+)', '+', () => this.zoomCentre(1.5), { class: 'icon' }),
-      this.resetButton, this.paletteSelect);
+      this.resetButton);
     this.canvas = h('canvas', { class: 'sssm-canvas', tabindex: 0, role: 'img', 'aria-label': 'Self-similarity matrix (no trial)' });
     this.overlay = h('div', { class: 'sssm-overlay', hidden: true });
     this.wrap = h('div', { class: 'sssm-wrap' }, this.canvas, this.overlay);
@@ -103,6 +82,11 @@ export class HeatmapView {
     this.root = h('section', { class: 'sssm', 'aria-label': 'Self-similarity matrix' }, tools, this.wrap, this.readout, this.legend);
     this.renderLegend();
     this.installInput();
+    onPaletteChange(() => {
+      this.renderLegend();
+      this.requestImage(0);
+      this.schedule();
+    });
     new ResizeObserver(() => this.resize()).observe(this.wrap);
   }
 
@@ -144,15 +128,6 @@ export class HeatmapView {
   /** The column marked as the ghost frame, or none. */
   setGhost(col: number | null): void {
     this.ghost = col;
-    this.schedule();
-  }
-
-  setPalette(p: Palette): void {
-    if (p === this.palette) return;
-    this.palette = p;
-    this.paletteSelect.value = p;
-    this.renderLegend();
-    this.requestImage(0);
     this.schedule();
   }
 
@@ -207,9 +182,9 @@ export class HeatmapView {
     const req = data ? imageRequest(this.view, dpr) : null;
     if (!data || !req) return;
     const seq = ++this.imageSeq;
-    const palette = this.palette;
+    const palette = colours().sssm;
     const img = await this.actions.image(req, palette).catch(() => null);
-    if (!img || seq !== this.imageSeq || this.data?.key !== img.key || palette !== this.palette) return;
+    if (!img || seq !== this.imageSeq || this.data?.key !== img.key || palette !== colours().sssm) return;
     this.imgCanvas.width = img.width;
     this.imgCanvas.height = img.height;
     this.imgCanvas.getContext('2d')?.putImageData(new ImageData(img.rgba as Uint8ClampedArray<ArrayBuffer>, img.width, img.height), 0, 0);
@@ -242,7 +217,7 @@ export class HeatmapView {
       ctx.imageSmoothingEnabled = false;
       ctx.drawImage(this.imgCanvas, xOfCol(v, img.col0), yOfRow(v, img.row0), (img.col1 - img.col0) * v.scale, (img.row1 - img.row0) * v.scale);
     }
-    const o = OVERLAY[this.palette];
+    const o = colours().sssmOverlay;
     ctx.save();
     ctx.beginPath();
     ctx.rect(Math.max(0, x0), Math.max(0, y0), Math.min(v.width, side), Math.min(v.height, side));
@@ -253,7 +228,7 @@ export class HeatmapView {
     ctx.restore();
   }
 
-  private drawContours(ctx: CanvasRenderingContext2D, v: SssmView, d: HeatmapData, o: (typeof OVERLAY)[Palette]): void {
+  private drawContours(ctx: CanvasRenderingContext2D, v: SssmView, d: HeatmapData, o: Overlay): void {
     const rows = contourRows(v);
     if (rows.length === 0 || d.contours.length < 2 * d.nFrames) return;
     // Lower contour s_i at the left edge of its first cell, upper e_i at the right edge of
@@ -280,10 +255,10 @@ export class HeatmapView {
       ctx.setLineDash([]);
     };
     trace(1, o.upper, []);
-    trace(0, o.lower, o.lowerDash);
+    trace(0, o.lower, [...o.lowerDash]);
   }
 
-  private drawSquares(ctx: CanvasRenderingContext2D, v: SssmView, d: HeatmapData, o: (typeof OVERLAY)[Palette]): void {
+  private drawSquares(ctx: CanvasRenderingContext2D, v: SssmView, d: HeatmapData, o: Overlay): void {
     ctx.font = '600 11px system-ui, sans-serif';
     ctx.textBaseline = 'top';
     d.segments.forEach((s, k) => {
@@ -307,7 +282,7 @@ export class HeatmapView {
     });
   }
 
-  private drawCrosshair(ctx: CanvasRenderingContext2D, v: SssmView, d: HeatmapData, o: (typeof OVERLAY)[Palette]): void {
+  private drawCrosshair(ctx: CanvasRenderingContext2D, v: SssmView, d: HeatmapData, o: Overlay): void {
     const f = Math.min(this.frame, d.nFrames - 1);
     const x = xOfCol(v, f + 0.5), y = yOfRow(v, f + 0.5);
     const line = (ax: number, ay: number, bx: number, by: number) => {
@@ -345,7 +320,7 @@ export class HeatmapView {
   }
 
   private renderLegend(): void {
-    const m = MATRIX[this.palette], o = OVERLAY[this.palette];
+    const { sssmLegend: m, sssmOverlay: o } = colours();
     const swatch = (style: string, cls = 'sw') => h('span', { class: cls, style });
     this.legend.replaceChildren(
       h('span', {}, swatch(`background: linear-gradient(90deg, ${m.near}, ${m.far})`, 'sw wide'), 'd = 0 … r'),

@@ -5,8 +5,9 @@
 // reprojection), a few trials per request so the maps fill in as it runs. Clicking a cell
 // applies its parameters to the workbench's panel.
 import {
-  DEFAULT_SWEEP_GRID, hex, methodParamsJson, range, scaleColour, scalePosition, textOn, type SweepGridSpec,
+  DEFAULT_SWEEP_GRID, methodParamsJson, range, scalePosition, type SweepGridSpec,
 } from '../model/analysis';
+import { colours, hex, onPaletteChange, textOn } from '../model/palette';
 import { ComputeError } from '../worker/client';
 import type { SweepCellResult } from '../worker/protocol';
 import { AnalysisWorker, textBatches, withSet } from '../app/analysis-source';
@@ -39,8 +40,11 @@ export class SweepPage implements Page {
   private seq = 0;
   private grid: SweepGridSpec = DEFAULT_SWEEP_GRID;
   private cells: SweepCellResult[] = [];
+  /** Trials behind the drawn maps (null: none drawn). */
+  private drawnTrials: number | null = null;
 
   constructor(private readonly host: PageHost) {
+    onPaletteChange(() => { if (this.drawnTrials !== null && this.cells.length) this.render(this.drawnTrials); });
     const num = (id: string, label: string, value: number, step: number) =>
       h('input', { type: 'number', id, step, value, min: 0, 'aria-label': label, class: 'num-input' });
     this.inputs = {
@@ -61,7 +65,7 @@ export class SweepPage implements Page {
         h('div', { class: 'tools' },
           h('span', { class: 'field' }, 'R ', i.r0, '…', i.r1, ' step ', i.rStep, ' mm'),
           h('span', { class: 'field' }, 'B ', i.b0, '…', i.b1, ' frames'), this.scope, this.setChoice.root, this.runButton, this.progress.root)),
-      h('p', { class: 'hint' }, 'Means over the annotated trials of the panel’s method with each R (search radius r = R·√N) and ignoreband B, without (left) and with (right) the reprojection test. Colours: viridis, brighter is better, one scale per measure.'),
+      h('p', { class: 'hint' }, 'Means over the annotated trials of the panel’s method with each R (search radius r = R·√N) and ignoreband B, without (left) and with (right) the reprojection test. Brighter is better, one scale per measure (viridis; cividis in the colour-blind-safe palette).'),
       this.message, this.maps);
   }
 
@@ -148,6 +152,8 @@ export class SweepPage implements Page {
 
   /** Draws the four maps (two measures × reprojection off, on) from `this.cells`. */
   private render(trialsDone: number): void {
+    this.drawnTrials = trialsDone;
+    const scale = colours().sequential;
     const applied = this.host.segParams();
     const maps: HTMLElement[] = [];
     for (const m of MEASURES) {
@@ -160,7 +166,7 @@ export class SweepPage implements Page {
           ...this.grid.ignorebandsFrames.map((b) => {
             const c = this.cells.find((x) => x.radius === r && x.ignoreband === b && x.reproject === rp);
             if (!c) return h('td', {}, '');
-            const rgb = scaleColour(scalePosition(c[m.key], lo, hi, m.lowerIsBetter));
+            const rgb = scale(scalePosition(c[m.key], lo, hi, m.lowerIsBetter));
             const label = `R ${r}, B ${b}, reprojection ${rp ? 'on' : 'off'}: overlap union ${c.overlapUnion.toFixed(3)}, cut localisation ${c.cutLocalisation.toFixed(2)} frames, ${c.numberOfCuts.toFixed(2)} cuts`;
             const isApplied = applied.radiusConstMm === r && applied.ignorebandFrames === b && applied.reprojection === rp;
             const btn = h('button', {

@@ -2,7 +2,8 @@
 // with a time ruler, the reference annotation as coloured phases, the computed segments
 // (labelled with their method, numbered as the squares of the SSSM view), and the playhead,
 // which is an accessible slider. Pointer scrubbing is applied on requestAnimationFrame.
-import { displayLabel, intervalAt, PHASE_COLOUR, phaseOf } from '../model/phases';
+import { displayLabel, intervalAt, phaseColour, phaseOf } from '../model/phases';
+import { colours, onPaletteChange, swatchOf } from '../model/palette';
 import {
   formatSeconds, frameAtX, xOfTime, playheadValueText, SPEEDS, timeTicks, xOfFrame, xOfFrameEdge, formatSpeed,
 } from '../model/timeline-math';
@@ -47,9 +48,6 @@ export interface TimelineSegments {
 
 /** A computed segment's own fill (e.g. its cluster colour), or null for the default. */
 export type SegmentFill = (seg: { startFrame: number; endFrame: number }) => string | null;
-
-/** Fill colours of computed segments, alternating (slate: apart from every phase colour). */
-export const SEGMENT_FILL = ['#34495e', '#5f7287'] as const;
 
 export class TimelineView {
   readonly root: HTMLElement;
@@ -117,6 +115,7 @@ export class TimelineView {
     this.track.addEventListener('pointerup', end);
     this.track.addEventListener('pointercancel', end);
     new ResizeObserver(() => this.draw()).observe(this.track);
+    onPaletteChange(() => this.draw());
   }
 
   private scrubTo(clientX: number): void {
@@ -218,7 +217,7 @@ export class TimelineView {
     }
     for (const iv of t.intervals) {
       const x0 = xOfFrameEdge(iv.startFrame, w, t.nFrames), x1 = xOfFrameEdge(iv.endFrame, w, t.nFrames);
-      const c = PHASE_COLOUR[phaseOf(iv.label)];
+      const c = phaseColour(phaseOf(iv.label));
       ctx.fillStyle = c.fill;
       ctx.fillRect(x0, RULER_PX + 2, Math.max(1, x1 - x0 - 1), LANE_PX - 4);
       const label = displayLabel(iv.label);
@@ -248,12 +247,14 @@ export class TimelineView {
     }
     ctx.save();
     if (s.stale) ctx.globalAlpha = 0.45;
+    const fills = colours().segmentFill;
     s.segments.forEach((iv, k) => {
       const x0 = xOfFrameEdge(iv.startFrame, w, nFrames), x1 = xOfFrameEdge(iv.endFrame, w, nFrames);
-      ctx.fillStyle = this.segFill?.(iv) ?? SEGMENT_FILL[k % 2] ?? '#34495e';
+      const fill = swatchOf(this.segFill?.(iv) ?? fills[k % 2] ?? fills[0]);
+      ctx.fillStyle = fill.fill;
       ctx.fillRect(x0, y, Math.max(1, x1 - x0 - 1), hgt);
       if (x1 - x0 > 16) {
-        ctx.fillStyle = '#ffffff';
+        ctx.fillStyle = fill.text;
         ctx.fillText(String(k + 1), x0 + 5, y + hgt / 2);
       }
     });
