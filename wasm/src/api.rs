@@ -436,6 +436,22 @@ pub fn heap_reset_peak() {
     HEAP_PEAK.store(HEAP_LIVE.load(Ordering::Relaxed), Ordering::Relaxed);
 }
 
+/// Test hook for the out-of-memory handling (issue 9 point 4): reserves `chunk_mib` MiB
+/// blocks, at most `max_chunks`, without touching them (so no RAM is used). When the linear
+/// memory cannot grow any more the allocator fails and the instance aborts (`unreachable`),
+/// exactly as a real out-of-memory would; when the cap comes first the blocks are freed and
+/// the MiB reserved returned. `chunk_mib` is capped at 1024 (one allocation ≤ `isize::MAX`).
+#[wasm_bindgen]
+pub fn debug_exhaust_memory(chunk_mib: u32, max_chunks: u32) -> u32 {
+    let chunk_mib = chunk_mib.clamp(1, 1024);
+    let mut held: Vec<Vec<u8>> = Vec::new();
+    for _ in 0..max_chunks {
+        held.push(Vec::with_capacity(chunk_mib as usize * 1024 * 1024 - 1));
+        std::hint::black_box(&held);
+    }
+    held.len() as u32 * chunk_mib
+}
+
 /// A long trial for the benchmark: the given GraspDB14 trial texts concatenated in turn to
 /// `n_frames` frames (`bench::long_trial_angles`).
 #[wasm_bindgen]

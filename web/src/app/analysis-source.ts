@@ -5,7 +5,7 @@
 // open trial and its SSSM cache untouched, and the two run on separate cores).
 import { REFERENCE_SET } from '../store/db';
 import type { TrialEntry } from '../model/library';
-import { ComputeClient } from '../worker/client';
+import { ComputeClient, restartNotice } from '../worker/client';
 import type { AnalysisTrial, ReferenceSet } from '../worker/protocol';
 import type { PageHost } from './pages';
 
@@ -69,10 +69,22 @@ export async function setNames(host: PageHost): Promise<{ name: string; trials: 
 export class AnalysisWorker {
   private client: ComputeClient | null = null;
 
+  /** `page` names the worker in the message `notify` shows when it crashed and was replaced. */
+  constructor(private readonly page: string, private readonly notify: PageHost['notify']) {}
+
   /** The worker (started now if not yet). */
   get(): ComputeClient {
-    this.client ??= new ComputeClient();
+    if (!this.client) {
+      const c = new ComputeClient();
+      c.onRestart = (message, lost) => this.notify(restartNotice(`${this.page} page's worker`, message, lost), 'warn');
+      this.client = c;
+    }
     return this.client;
+  }
+
+  /** Times the worker was replaced after a crash. */
+  get restarts(): number {
+    return this.client?.restarts ?? 0;
   }
 
   /** Stops whatever it computes (terminate + respawn); pending requests reject as cancelled. */

@@ -12,7 +12,7 @@ import {
 } from '../model/seg-params';
 import type { ImageRequest } from '../model/sssm-view-math';
 import type { LibraryStore } from '../store/db';
-import { ComputeError, type ComputeClient } from '../worker/client';
+import { ComputeError, restartNotice, type ComputeClient } from '../worker/client';
 import type { OpenedTrial, Palette, SegResult, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
 import { HeatmapView } from '../view/heatmap';
 import { paletteSelect } from '../view/palette-select';
@@ -231,7 +231,7 @@ export class App {
 
   /** Loads the core, the library and (on first start) the demo; then runs the frame loop. */
   async start(): Promise<void> {
-    this.client.onRestart = (message) => void this.onWorkerRestart(message);
+    this.client.onRestart = (message, lost) => void this.onWorkerRestart(message, lost);
     this.channel.onChange = (c) => void this.onOtherTab(c);
     const saved = await this.store.setting<SegParams>('segParams');
     if (saved && typeof saved === 'object' && Array.isArray(saved.offsets)) {
@@ -475,8 +475,8 @@ export class App {
     this.notices.notify('The library was changed in another tab; this tab shows the new state.', { ms: 6000 });
   }
 
-  private async onWorkerRestart(message: string): Promise<void> {
-    this.notices.notify(`The compute worker stopped (${message}) and was restarted.`, { tone: 'warn', ms: 0 });
+  private async onWorkerRestart(message: string, lost: string[]): Promise<void> {
+    this.notices.notify(restartNotice('compute worker', message, lost, this.selectedId), { tone: 'warn', ms: 0 });
     if (this.selectedId) await this.select(this.selectedId);
   }
 

@@ -9,6 +9,7 @@
 import { ingestSummary } from './live-save';
 import type { Page, PageHost } from './pages';
 import { colours } from '../model/palette';
+import { restartNotice } from '../worker/client';
 import { coreParamsJson } from '../model/seg-params';
 import type { TrialEntry } from '../model/library';
 import type { LiveChunk, LiveRecording } from '../store/db';
@@ -205,9 +206,29 @@ export class LivePage implements Page {
       const c = new LiveClient();
       c.onSnapshot = (s) => this.onSnapshot(s);
       c.onError = (m) => this.host.notify(`live: ${m}`, 'warn');
+      c.onCrash = (m, session) => void this.onLiveCrash(m, session);
       this.liveClient = c;
     }
     return this.liveClient;
+  }
+
+  /**
+   * The live worker died and was replaced: says which session was lost; a recording stops and
+   * is saved from its stored chunks (as after a reload); a connected preview starts again.
+   */
+  private async onLiveCrash(message: string, session: number): Promise<void> {
+    const rec = this.recording;
+    const lost = rec ? `the live segmentation of recording ${rec.name}` : session >= 0 ? 'the live preview' : null;
+    this.host.notify(`${restartNotice('live worker', message, lost ? [lost] : [])}${rec ? ' The recording stops and is saved from the data stored so far.' : ''}`, 'warn');
+    if (rec) {
+      this.recording = null;
+      if (this.flushTimer !== null) { clearTimeout(this.flushTimer); this.flushTimer = null; }
+      await this.flush();
+      this.syncButtons();
+      await this.recover();
+      this.statusLine.textContent = `live worker restarted; recording ${rec.name} saved from its stored data`;
+    }
+    this.restartPreview();
   }
 
   private updateSerialNote(): void {

@@ -13,7 +13,7 @@ export interface FinishedSession {
 }
 
 export class LiveClient {
-  private readonly worker: Worker;
+  private worker: Worker;
   private nextId = 1;
   private nextSession = 1;
   private current = -1;
@@ -22,16 +22,42 @@ export class LiveClient {
   onSnapshot: (s: LiveSnapshot) => void = () => {};
   /** Called with an error of a session (bad calibration, a core error while feeding). */
   onError: (message: string) => void = () => {};
+  /**
+   * Called after the worker died (an error event, a trap or out of memory in its core) and a
+   * fresh one replaced it, with the reason and the session that was lost (-1: none).
+   */
+  onCrash: (message: string, session: number) => void = () => {};
+  /** Times the worker was replaced after a crash. */
+  restarts = 0;
 
-  constructor(factory: () => Worker = () => new Worker(new URL('./live.worker.ts', import.meta.url), { type: 'module', name: 'handseg-live' })) {
-    this.worker = factory();
-    this.worker.onmessage = (ev: MessageEvent<LiveResponse>) => this.receive(ev.data);
-    this.worker.onerror = (ev) => { ev.preventDefault(); this.onError(ev.message || 'the live worker stopped'); };
+  constructor(private readonly factory: () => Worker = () => new Worker(new URL('./live.worker.ts', import.meta.url), { type: 'module', name: 'handseg-live' })) {
+    this.worker = this.spawn();
+  }
+
+  private spawn(): Worker {
+    const w = this.factory();
+    w.onmessage = (ev: MessageEvent<LiveResponse>) => this.receive(ev.data);
+    w.onerror = (ev) => { ev.preventDefault(); this.crash(ev.message || 'the live worker stopped'); };
+    return w;
+  }
+
+  /** Replaces the dead worker; what was asked of it rejects, the session is gone. */
+  private crash(message: string): void {
+    this.worker.terminate();
+    this.restarts++;
+    this.worker = this.spawn();
+    const waiting = [...this.waiting.values()];
+    this.waiting.clear();
+    const lost = this.current;
+    this.current = -1;
+    for (const w of waiting) w.reject(new Error(`the live worker stopped (${message})`));
+    this.onCrash(message, lost);
   }
 
   private receive(msg: LiveResponse): void {
     switch (msg.kind) {
       case 'ready': return;
+      case 'fatal': this.crash(msg.message); return;
       case 'snapshot': if (msg.snapshot.session === this.current) this.onSnapshot(msg.snapshot); return;
       case 'rawMeans': this.waiting.get(msg.id)?.resolve(msg.means); this.waiting.delete(msg.id); return;
       case 'finished': this.waiting.get(msg.id)?.resolve({ trialText: msg.trialText, rawCsv: msg.rawCsv, snapshot: msg.snapshot }); this.waiting.delete(msg.id); return;

@@ -70,4 +70,6 @@ export type LiveResponse =
   | { kind: 'finished'; id: number; session: number; trialText: string; rawCsv: string; snapshot: LiveSnapshot }
   | { kind: 'simulated'; id: number; bytes: Uint8Array; recordEnds: Uint32Array; rateHz: number }
   | { kind: 'calibration'; id: number; result: CalibrationResult }
-  | { kind: 'error'; session: number; id: number | null; message: string };
+  | { kind: 'error'; session: number; id: number | null; message: string }
+  /** The WASM instance trapped or ran out of memory: the worker must be replaced. */
+  | { kind: 'fatal'; message: string };

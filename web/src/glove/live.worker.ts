@@ -2,9 +2,10 @@
 // calibrated angles → joint positions → online segmentation). Chunks are fed as they come;
 // a snapshot (hand, counters, segments) goes back at most every SNAPSHOT_MS, the SSSM picture
 // when asked, so the page draws at its own pace and never blocks on the core.
-import init, {
+import {
   GloveBytes, LiveSession, calibration_with_table, check_calibration_json, default_calibration_json, fit_two_pose_json, glove_protocol_info,
 } from '../wasm/pkg/handseg.js';
+import { debugHook, fatalError, loadCore } from '../wasm/core';
 import type { CalibrationOp, CalibrationResult, LiveRequest, LiveResponse, LiveSegment, LiveSnapshot } from './live-protocol';
 
 const SNAPSHOT_MS = 50;
@@ -17,7 +18,7 @@ let busyMs = 0;
 let fedFrames = 0;
 let lastSnapshot = 0;
 let pendingSnapshot: ReturnType<typeof setTimeout> | null = null;
-const ready = init().then(() => post({ kind: 'ready' }));
+const ready = loadCore().then(() => post({ kind: 'ready' }));
 
 function pairs(flat: Uint32Array, final: boolean): LiveSegment[] {
   const out: LiveSegment[] = [];
@@ -83,6 +84,7 @@ self.onmessage = async (ev: MessageEvent<LiveRequest>) => {
   await ready;
   const msg = ev.data;
   try {
+    debugHook();
     if (msg.kind === 'start') {
       session?.free();
       session = null;
@@ -125,6 +127,11 @@ self.onmessage = async (ev: MessageEvent<LiveRequest>) => {
       }
     }
   } catch (e) {
+    const fatal = fatalError(e);
+    if (fatal) {
+      post({ kind: 'fatal', message: fatal });
+      return;
+    }
     const id = 'id' in msg && typeof msg.id === 'number' ? msg.id : null;
     post({ kind: 'error', session: msg.session, id, message: e instanceof Error ? e.message : String(e) });
   }

@@ -15,6 +15,7 @@ import type { TrialEntry } from '../model/library';
 import type { ClusterSummary, SegmentSource, SetScores } from '../worker/cluster-protocol';
 import { ClusterError, ClusterPool, defaultWorkers, type ClusterRun, type ClusterRunSet } from '../worker/cluster-pool';
 import type { Page, PageHost } from '../app/pages';
+import { restartNotice } from '../worker/client';
 import { h } from './dom';
 
 /** Table 3's rows: label, field, digits (null: a count). */
@@ -234,6 +235,10 @@ export class ClusterPage implements Page {
     } catch (e) {
       this.progress.value = 0;
       this.status.textContent = e instanceof ClusterError && e.cancelled ? 'cancelled' : `failed: ${e instanceof Error ? e.message : String(e)}`;
+      if (e instanceof ClusterError && e.crashed) {
+        const n = sets.reduce((k, s) => k + s.ids.length, 0);
+        this.host.notify(restartNotice('clustering worker', e.error.message, [`clustering ${n} trials in ${sets.length} set${sets.length === 1 ? '' : 's'}`]), 'warn');
+      }
     } finally {
       this.running = false;
       this.cancelButton.disabled = true;

@@ -38,7 +38,7 @@ export class ComparePage implements Page {
   readonly id = 'compare';
   readonly label = 'Compare';
   readonly root: HTMLElement;
-  private readonly worker = new AnalysisWorker();
+  private readonly worker: AnalysisWorker;
   private readonly title: HTMLElement;
   private readonly message: HTMLElement;
   private readonly progress: ProgressLine;
@@ -59,6 +59,7 @@ export class ComparePage implements Page {
   private lastCursor = -1;
 
   constructor(private readonly host: PageHost) {
+    this.worker = new AnalysisWorker('Compare', (m, tone) => host.notify(m, tone));
     this.title = h('h2', {}, 'Compare');
     this.recompute = h('button', { type: 'button' }, 'Recompute');
     this.recompute.addEventListener('click', () => { this.shownKey = null; this.cache.clear(); void this.ensure(); });

@@ -43,7 +43,7 @@ export class EvaluatePage implements Page {
   readonly id = 'evaluate';
   readonly label = 'Evaluate';
   readonly root: HTMLElement;
-  private readonly worker = new AnalysisWorker();
+  private readonly worker: AnalysisWorker;
   private readonly scope: HTMLSelectElement;
   private readonly setChoice: SetChoice;
   private readonly runButton: HTMLButtonElement;
@@ -64,6 +64,7 @@ export class EvaluatePage implements Page {
   private seq = 0;
 
   constructor(private readonly host: PageHost) {
+    this.worker = new AnalysisWorker('Evaluate', (m, tone) => host.notify(m, tone));
     onPaletteChange(() => { if (this.fig6) this.drawFig6(this.fig6.offsets, this.fig6.cuts); });
     this.scope = h('select', { id: 'evaluate-scope', 'aria-label': 'Trials to evaluate' },
       h('option', { value: 'all' }, 'all annotated trials'), h('option', { value: 'filter' }, 'annotated trials the library filter shows'));

@@ -29,7 +29,7 @@ export class SweepPage implements Page {
   readonly id = 'sweep';
   readonly label = 'Sweep';
   readonly root: HTMLElement;
-  private readonly worker = new AnalysisWorker();
+  private readonly worker: AnalysisWorker;
   private readonly inputs: Record<GridInput, HTMLInputElement>;
   private readonly runButton: HTMLButtonElement;
   private readonly progress: ProgressLine;
@@ -44,6 +44,7 @@ export class SweepPage implements Page {
   private drawnTrials: number | null = null;
 
   constructor(private readonly host: PageHost) {
+    this.worker = new AnalysisWorker('Sweep', (m, tone) => host.notify(m, tone));
     onPaletteChange(() => { if (this.drawnTrials !== null && this.cells.length) this.render(this.drawnTrials); });
     const num = (id: string, label: string, value: number, step: number) =>
       h('input', { type: 'number', id, step, value, min: 0, 'aria-label': label, class: 'num-input' });

@@ -2,7 +2,7 @@
 // worker and in Node tests. It turns the binding's flat arrays and `file:line: message`
 // errors into the app's types; it computes nothing itself.
 import init, {
-  AnnotationIntervals, ClusterPartJob, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, export_annotations,
+  AnnotationIntervals, ClusterPartJob, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, debug_exhaust_memory, export_annotations,
   feature_joints, cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, import_annotations, initSync, joint_names, parse_annotation,
   score_segments_json, skeleton_parents, version,
 } from './pkg/handseg.js';
@@ -34,6 +34,37 @@ export function coreVersion(): string {
 /** The skeleton the core computes positions for. */
 export function coreSkeleton(): Skeleton {
   return { jointNames: joint_names(), parents: skeleton_parents(), featureJoints: feature_joints() };
+}
+
+/**
+ * Why a worker must be replaced after `e`, or null for an ordinary error: a trap of the WASM
+ * instance (`RuntimeError`: `unreachable` after a failed allocation or an abort — its state
+ * is lost) or a failed memory allocation (`RangeError` from growing memory or a buffer).
+ */
+export function fatalError(e: unknown): string | null {
+  const mib = Math.round((memory?.buffer.byteLength ?? 0) / 2 ** 20);
+  const oom = mib >= 2048 ? `, out of memory: ${mib.toLocaleString('en-US')} MiB in use` : '';
+  if (e instanceof WebAssembly.RuntimeError) return `the WASM core stopped (${e.message}${oom})`;
+  if (e instanceof RangeError && /memory|allocat/i.test(e.message)) return `out of memory (${e.message})`;
+  return null;
+}
+
+/** The test hook the end-to-end tests set in a worker's global scope (`worker.evaluate`). */
+interface DebugScope {
+  /** Before the next request, reserve memory until the WASM instance fails (see `debug_exhaust_memory`). */
+  __handsegExhaustMemory?: { chunkMib: number; maxChunks: number };
+}
+
+/**
+ * Runs the out-of-memory test hook when a test armed it (once): the request about to run is
+ * then lost to a real failed allocation inside the core.
+ */
+export function debugHook(): void {
+  const scope = globalThis as DebugScope;
+  const d = scope.__handsegExhaustMemory;
+  if (!d) return;
+  delete scope.__handsegExhaustMemory;
+  debug_exhaust_memory(d.chunkMib, d.maxChunks);
 }
 
 /** A core error carrying the reader's message split into file, line and problem. */

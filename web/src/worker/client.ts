@@ -19,6 +19,33 @@ interface Pending {
   resolve: (v: unknown) => void;
   reject: (e: ComputeError) => void;
   onProgress?: OnProgress;
+  /** What the request does, for the user when it is lost (see {@link jobLabel}). */
+  job: string;
+}
+
+/** What a request does, in words (kinds not listed read as their name). */
+const JOB: { [K in Kind]?: (req: Api[K]['req']) => string } = {
+  summarizeTrial: (r) => `reading ${r.name}`,
+  parseAnnotation: (r) => `reading ${r.name}`,
+  openTrial: (r) => `opening ${r.name}`,
+  generateTrials: (r) => `generating trials ${r.start + 1}–${r.start + r.count}`,
+  setWristMode: () => 'changing the wrist mode',
+  segment: () => 'segmenting the open trial',
+  countPopulated: () => 'counting the populated SSSM cells',
+  sssmImage: () => 'drawing the SSSM',
+  sssmCell: () => 'reading an SSSM cell',
+  analyseTrials: (r) => `analysing ${r.trials.length === 1 ? r.trials[0]?.name ?? '1 trial' : `${r.trials.length} trials`}`,
+  scoreAgainst: () => 'scoring one reference set against another',
+  sweepStart: () => 'starting the parameter sweep',
+  sweepTrials: (r) => `the parameter sweep (${r.trials.length} trials)`,
+  importAnnotations: (r) => `importing ${r.name}`,
+  exportAnnotations: () => 'exporting annotations',
+};
+
+/** What request `kind` with `req` does, in words. */
+export function jobLabel<K extends Kind>(kind: K, req: Api[K]['req']): string {
+  const f = JOB[kind] as ((r: Api[K]['req']) => string) | undefined;
+  return f ? f(req) : kind;
 }
 
 /** Makes a module worker; injectable so tests can pass a fake. */
@@ -32,8 +59,8 @@ export class ComputeClient {
   private worker: Worker;
   private nextId = 1;
   private readonly pending = new Map<number, Pending>();
-  /** Called after a crashed worker was replaced, with the crash message. */
-  onRestart: (message: string) => void = () => {};
+  /** Called after a crashed worker was replaced, with the crash message and the jobs it lost (in words, in order sent). */
+  onRestart: (message: string, lost: string[]) => void = () => {};
   /** Called after the worker was replaced on purpose by {@link ComputeClient.cancel}. */
   onCancelled: () => void = () => {};
   /** How many times the worker was replaced after a crash. */
@@ -80,7 +107,7 @@ export class ComputeClient {
     this.restarts++;
     this.worker = this.spawn();
     for (const p of pending) p.reject(new ComputeError({ file: 'compute worker', line: null, message }, true));
-    this.onRestart(message);
+    this.onRestart(message, [...new Set(pending.map((p) => p.job))]);
   }
 
   /**
@@ -108,7 +135,7 @@ export class ComputeClient {
     transfer: Transferable[] = []): Promise<Api[K]['res']> {
     const id = this.nextId++;
     return new Promise((resolve, reject) => {
-      this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject, onProgress });
+      this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject, onProgress, job: jobLabel(kind, payload) });
       this.worker.postMessage({ ...payload, id, kind } as Request, transfer);
     });
   }
@@ -118,4 +145,13 @@ export class ComputeClient {
     this.worker.terminate();
     this.pending.clear();
   }
+}
+
+/**
+ * The user's message after `worker` was replaced: why, and which jobs were lost (with the
+ * trial open at the time, when there is one).
+ */
+export function restartNotice(worker: string, message: string, lost: readonly string[], openTrial: string | null = null): string {
+  const jobs = lost.length ? `Lost: ${lost.join('; ')}${openTrial ? ` (open trial ${openTrial})` : ''}.` : 'No job was running.';
+  return `The ${worker} stopped (${message}) and was restarted. ${jobs}`;
 }

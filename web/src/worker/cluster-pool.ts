@@ -20,7 +20,7 @@ export interface ClusterExecutor {
 
 /** A failed pool request. */
 export class ClusterError extends Error {
-  constructor(readonly error: ReaderError, readonly cancelled = false) {
+  constructor(readonly error: ReaderError, readonly cancelled = false, readonly crashed = false) {
     super(error.line === null ? `${error.file}: ${error.message}` : `${error.file}:${error.line}: ${error.message}`);
     this.name = 'ClusterError';
   }
@@ -245,6 +245,10 @@ export class PortExecutor implements ClusterExecutor {
   }
 
   receive(msg: ClusterResponse): void {
+    if (msg.kind === 'fatal') {
+      this.fail(msg.message);
+      return;
+    }
     const p = this.pending.get(msg.id);
     if (!p) return;
     if (msg.kind === 'progress') {
@@ -260,7 +264,7 @@ export class PortExecutor implements ClusterExecutor {
   fail(message: string, cancelled = false): void {
     const pending = [...this.pending.values()];
     this.pending.clear();
-    for (const p of pending) p.reject(new ClusterError({ file: 'clustering worker', line: null, message }, cancelled));
+    for (const p of pending) p.reject(new ClusterError({ file: 'clustering worker', line: null, message }, cancelled, !cancelled));
   }
 }
 
@@ -287,7 +291,10 @@ export class ClusterPool {
     while (this.workers.length < n) {
       const worker = this.factory();
       const ex = new PortExecutor((msg, transfer) => worker.postMessage(msg, transfer));
-      worker.onmessage = (ev: MessageEvent<ClusterResponse>) => ex.receive(ev.data);
+      worker.onmessage = (ev: MessageEvent<ClusterResponse>) => {
+        if (ev.data.kind === 'fatal') this.drop(worker, ev.data.message, false);
+        else ex.receive(ev.data);
+      };
       worker.onerror = (ev: ErrorEvent) => {
         ev.preventDefault();
         this.drop(worker, ev.message || 'a clustering worker stopped', false);
@@ -303,6 +310,8 @@ export class ClusterPool {
     const [w] = this.workers.splice(i, 1);
     w?.worker.terminate();
     w?.ex.fail(message, cancelled);
+    // A crashed worker is replaced at once (a cancelled pool is restarted by the next run).
+    if (!cancelled) this.ensure(this.workers.length + 1);
   }
 
   /** Runs `spec` on `workers` workers. */

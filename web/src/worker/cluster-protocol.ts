@@ -118,4 +118,6 @@ export type ClusterRequest = { [K in ClusterKind]: { id: number; kind: K } & Clu
 export type ClusterResponse =
   | { id: number; kind: 'result'; result: ClusterApi[ClusterKind]['res'] }
   | { id: number; kind: 'error'; error: ReaderError }
-  | { id: number; kind: 'progress'; done: number; total: number };
+  | { id: number; kind: 'progress'; done: number; total: number }
+  /** The WASM instance trapped or ran out of memory: the worker must be replaced. */
+  | { kind: 'fatal'; message: string };

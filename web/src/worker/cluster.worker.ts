@@ -1,7 +1,7 @@
 /// <reference lib="webworker" />
 // A clustering pool worker (issue 6): its own WASM core, answering the requests of
 // cluster-protocol.ts one at a time. Cancel terminates it (the pool starts fresh ones).
-import { CoreError, loadCore } from '../wasm/core';
+import { CoreError, debugHook, fatalError, loadCore } from '../wasm/core';
 import { heap, merge, prepare, runPart, summary } from './cluster-exec';
 import type { ClusterRequest, ClusterResponse, PartResult } from './cluster-protocol';
 
@@ -17,6 +17,7 @@ self.onmessage = async (ev: MessageEvent<ClusterRequest>) => {
   const req = ev.data;
   try {
     await ready;
+    debugHook();
     let result: unknown;
     let transfer: Transferable[] = [];
     switch (req.kind) {
@@ -43,6 +44,11 @@ self.onmessage = async (ev: MessageEvent<ClusterRequest>) => {
     }
     self.postMessage({ id: req.id, kind: 'result', result } as ClusterResponse, transfer);
   } catch (e) {
+    const fatal = fatalError(e);
+    if (fatal) {
+      self.postMessage({ kind: 'fatal', message: fatal } satisfies ClusterResponse);
+      return;
+    }
     const error = e instanceof CoreError ? e.error : { file: 'clustering worker', line: null, message: e instanceof Error ? e.message : String(e) };
     self.postMessage({ id: req.id, kind: 'error', error } satisfies ClusterResponse);
   }

@@ -10,7 +10,7 @@
 // this worker (a chunk cannot be interrupted) and starts a fresh one.
 import {
   CoreError, CoreSegmentation, CoreSweep, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, exportAnnotations, importAnnotations, loadCore,
-  parseAnnotation, scoreSegments,
+  debugHook, fatalError, parseAnnotation, scoreSegments,
 } from '../wasm/core';
 import { segmentsToCuts } from '../model/analysis';
 import type { Api, Kind, MethodRun, Request, Response, SegResult, TrialAnalysis } from './protocol';
@@ -267,12 +267,14 @@ self.onmessage = async (ev: MessageEvent<Request>) => {
   const req = ev.data;
   try {
     await ready;
+    debugHook();
     const handler = handlers[req.kind] as (r: Request) => Out<Kind> | Promise<Out<Kind>>;
     const { result, transfer } = await handler(req);
     self.postMessage({ id: req.id, kind: 'result', result } satisfies Response, transfer);
   } catch (e) {
-    if (e instanceof WebAssembly.RuntimeError) {
-      self.postMessage({ kind: 'fatal', message: `the WASM core stopped: ${e.message}` } satisfies Response);
+    const fatal = fatalError(e);
+    if (fatal) {
+      self.postMessage({ kind: 'fatal', message: fatal } satisfies Response);
       return;
     }
     const error = e instanceof CoreError ? e.error : { file: 'compute worker', line: null, message: e instanceof Error ? e.message : String(e) };
