@@ -11,6 +11,8 @@
 // Records are serialised one at a time into Blob parts, so a library of long trials never
 // becomes one giant string while exporting.
 
+import { migrateBackup, newSetId, type MigrationContext } from './migrate';
+
 /** The format tag of a library file. */
 export const BACKUP_FORMAT = 'handseg-library/1';
 
@@ -218,11 +220,20 @@ function parseBackup(file: string, text: string, dbVersion: number): BackupFile 
 /**
  * Replaces the whole library with a `handseg-library/1` file: every store is cleared and
  * refilled in ONE transaction, so a bad record or a full disk leaves the library exactly as
- * it was. A file from an older schema version restores into the stores it has (stores
- * added later start empty); one from a newer version is refused.
+ * it was. A file from an older schema version is migrated first (migrate.ts: e.g. a v1
+ * file's paired annotations become reference sets; stores added later start empty), or
+ * refused with its version named when it cannot be; one from a newer version is refused.
  */
-export async function restoreLibrary(db: IDBDatabase, file: string, text: string): Promise<RestoreSummary> {
+export async function restoreLibrary(db: IDBDatabase, file: string, text: string,
+  ctx: MigrationContext = { newId: newSetId, now: Date.now() }): Promise<RestoreSummary> {
   const b = parseBackup(file, text, db.version);
+  if (b.schemaVersion < db.version) {
+    try {
+      migrateBackup(b.stores, b.schemaVersion, db.version, ctx);
+    } catch (e) {
+      throw new RestoreError(file, `written by library schema ${b.schemaVersion} and not restored, the library is unchanged: ${e instanceof Error ? e.message : String(e)}`);
+    }
+  }
   const names = [...db.objectStoreNames];
   const skipped = Object.keys(b.stores).filter((n) => !names.includes(n)).sort();
   const counts: Record<string, number> = {};

@@ -4,10 +4,11 @@
 // (version 2) holds the named annotation sets of each trial (issue 5; see AnnotationSet),
 // `annotationHistory` (version 4) each set's undo/redo history, so undo survives a reload.
 import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction, type StoreNames } from 'idb';
-import { isPartition, toPartition, type HistoryStacks } from '../model/annotation-edit';
+import { isPartition, type HistoryStacks } from '../model/annotation-edit';
 import type { TrialEntry } from '../model/library';
 import { unwrap } from 'idb';
 import { ConflictError, writeAll } from './backup';
+import { newSetId, REFERENCE_NAME, referenceSetOf } from './migrate';
 import type { Interval } from '../model/trial';
 
 /**
@@ -37,7 +38,7 @@ export interface SetHistory extends HistoryStacks {
 }
 
 /** The name of the set made from a trial's paired GraspDB14 `_annot.txt`. */
-export const REFERENCE_SET = 'reference';
+export const REFERENCE_SET = REFERENCE_NAME;
 
 /** A set write refused because another set of its trial has its name (e.g. one made in another tab). */
 export class SetNameTaken extends Error {
@@ -47,10 +48,7 @@ export class SetNameTaken extends Error {
   }
 }
 
-/** A new opaque set id. */
-export function newSetId(): string {
-  return globalThis.crypto?.randomUUID?.() ?? `set-${Date.now().toString(36)}-${Math.random().toString(36).slice(2)}`;
-}
+export { newSetId };
 
 /** The raw texts of a trial and of its annotation, exactly as the files held them. */
 export interface TrialSource {
@@ -114,7 +112,7 @@ interface Schema extends DBSchema {
   annotationHistory: { key: string; value: SetHistory; indexes: { trialId: string } };
 }
 
-/** Bump when the stores change shape (and migrate in `upgrade`). */
+/** Bump when the stores change shape (and migrate in `upgrade`, and backups in migrate.ts' `BACKUP_STEPS`). */
 const VERSION = 4;
 
 /** Sets sorted for display: the reference first, then by name. */
@@ -128,10 +126,7 @@ type AnyTx = IDBPTransaction<Schema, StoreNames<Schema>[], 'readwrite' | 'versio
 async function referenceFrom(tx: AnyTx, entry: TrialEntry, now: number): Promise<AnnotationSet | null> {
   if (!entry.annotation) return null;
   const old = (await tx.objectStore('annotations').index('trialId').getAll(entry.id)).find((s) => s.name === REFERENCE_SET);
-  return {
-    id: old?.id ?? newSetId(), trialId: entry.id, name: REFERENCE_SET,
-    intervals: toPartition(entry.annotation.intervals, entry.summary.nFrames), updatedAt: now,
-  };
+  return referenceSetOf(entry, old?.id ?? newSetId(), now);
 }
 
 export class LibraryStore {
