@@ -2,16 +2,14 @@
 // keyboard-only workflow: add a trial through the button's file chooser, play, wait for
 // the segmentation, switch pages by the tab bar, export the library.
 import { readFileSync } from 'node:fs';
-import { resolve } from 'node:path';
-import { assert, test } from './harness.mjs';
+import { assert, injectAxe, test } from './harness.mjs';
 import { annotText, graspTrialText, openApp } from './fixtures.mjs';
 
-const AXE = readFileSync(resolve('node_modules', 'axe-core', 'axe.min.js'), 'utf8');
 const file = (name, text) => ({ name, mimeType: 'text/plain', buffer: Buffer.from(text) });
 
 /** Serious and critical axe findings of the current document. */
 async function axeFindings(page) {
-  await page.evaluate(AXE); // evaluated, not a <script>: works under the build's CSP
+  await injectAxe(page);
   return page.evaluate(async () => {
     const r = await window.axe.run(document, { resultTypes: ['violations'] });
     return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')

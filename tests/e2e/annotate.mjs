@@ -3,8 +3,8 @@
 // re-import each and find the same annotation; a malformed import shows its file:line and
 // changes nothing; axe-core on the editor.
 import { readFileSync } from 'node:fs';
-import { join, resolve } from 'node:path';
-import { ARTIFACTS, assert, test } from './harness.mjs';
+import { join } from 'node:path';
+import { ARTIFACTS, assert, injectAxe, test } from './harness.mjs';
 import { annotText, graspTrialText, openApp } from './fixtures.mjs';
 
 const ID = '03_ex01-rad-001-grasp-su02.txt';
@@ -188,7 +188,7 @@ test('axe-core finds no serious or critical problem in the annotation editor', a
   await page.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());
   await page.keyboard.press('n');
   await page.click('details.annot-details summary');
-  await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
+  await injectAxe(page);
   const check = async (where) => {
     const res = await page.evaluate(async () => {
       const r = await window.axe.run(document, { resultTypes: ['violations'] });

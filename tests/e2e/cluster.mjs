@@ -3,7 +3,7 @@
 // workbench by keyboard alone, and the timeline's segments lane shows the cluster colours.
 import { existsSync, readdirSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { assert, test } from './harness.mjs';
+import { assert, injectAxe, test } from './harness.mjs';
 import { openApp, state } from './fixtures.mjs';
 
 const DEMO_DIR = resolve('data', 'demo');
@@ -37,7 +37,7 @@ async function timelineShows(page, yCss, colours, timeout = 60_000) {
 const SEG_LANE_Y = 18 + 30 + 2 + 8, REF_LANE_Y = 18 + 15;
 
 async function axeCheck(page, where) {
-  if (!(await page.evaluate(() => 'axe' in window))) await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
+  await injectAxe(page);
   const res = await page.evaluate(async () => {
     const r = await window.axe.run(document, { resultTypes: ['violations'] });
     return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')

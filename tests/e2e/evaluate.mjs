@@ -5,7 +5,7 @@
 import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { assert, test } from './harness.mjs';
+import { assert, injectAxe, test } from './harness.mjs';
 import { openApp, state } from './fixtures.mjs';
 
 const DEMO = resolve('data', 'demo');
@@ -28,7 +28,7 @@ async function openDemo(page, url) {
 
 /** Fails on serious or critical axe-core violations. */
 async function axe(page, where) {
-  if (!(await page.evaluate(() => 'axe' in window))) await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
+  await injectAxe(page);
   const res = await page.evaluate(async () => {
     const r = await window.axe.run(document, { resultTypes: ['violations'] });
     return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')

@@ -1,8 +1,12 @@
 // A small end-to-end harness over playwright-core and Debian's chromium (nothing downloads a
 // browser). Each test gets a fresh browser context (its own IndexedDB) and a page whose
-// console errors and page errors fail the test. Ends with `N passed, N failed, N skipped`.
+// console errors, page errors and Content-Security-Policy violations fail the test: the app
+// is served with the build's own CSP (its meta tag, and the same policy as a header so the
+// workers run under it too) and no context bypasses it; axe-core is evaluated through the
+// DevTools protocol (`injectAxe`), which the policy does not govern. Ends with
+// `N passed, N failed, N skipped`.
 import { createServer } from 'node:http';
-import { createReadStream, existsSync, statSync, mkdirSync } from 'node:fs';
+import { createReadStream, existsSync, statSync, mkdirSync, readFileSync } from 'node:fs';
 import { extname, join, normalize, resolve } from 'node:path';
 import { chromium } from 'playwright-core';
 
@@ -12,16 +16,25 @@ const MIME = {
   '.txt': 'text/plain; charset=utf-8', '.svg': 'image/svg+xml', '.png': 'image/png',
 };
 
-/** Serves `dir` on 127.0.0.1 at a free port; resolves with { url, close }. */
+/** The Content-Security-Policy of the built `index.html` in `dir` (its meta tag), or null. */
+export function buildCsp(dir) {
+  const index = join(resolve(dir), 'index.html');
+  if (!existsSync(index)) return null;
+  const m = /<meta http-equiv="Content-Security-Policy" content="([^"]+)"/.exec(readFileSync(index, 'utf8'));
+  return m ? m[1].replace(/&#39;/g, "'").replace(/&quot;/g, '"') : null;
+}
+
+/** Serves `dir` on 127.0.0.1 at a free port, every response under the build's CSP; resolves with { url, close }. */
 export function serve(dir) {
   const base = resolve(dir);
+  const policy = buildCsp(dir);
   const server = createServer((req, res) => {
     const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
     let file = normalize(join(base, path));
     if (!file.startsWith(base)) { res.writeHead(403).end(); return; }
     if (existsSync(file) && statSync(file).isDirectory()) file = join(file, 'index.html');
     if (!existsSync(file)) { res.writeHead(404).end('not found'); return; }
-    res.writeHead(200, { 'content-type': MIME[extname(file)] ?? 'application/octet-stream' });
+    res.writeHead(200, { 'content-type': MIME[extname(file)] ?? 'application/octet-stream', ...(policy ? { 'content-security-policy': policy } : {}) });
     createReadStream(file).pipe(res);
   });
   return new Promise((ok) => server.listen(0, '127.0.0.1', () => {
@@ -57,9 +70,8 @@ export async function runAll({ dist = 'dist' } = {}) {
   let passed = 0, failed = 0, skipped = 0;
   for (const t of tests) {
     if (t.skip) { skipped++; console.log(`  - ${t.name} (skipped: ${t.skip})`); continue; }
-    // bypassCSP: tests inject axe-core with addScriptTag (an inline script); the build's
-    // CSP itself is tested in strict contexts of their own (security.mjs, strictPage).
-    const context = await browser.newContext({ acceptDownloads: true, bypassCSP: true });
+    const context = await browser.newContext({ acceptDownloads: true });
+    const csp = await reportCsp(context);
     const page = await context.newPage();
     const errors = [];
     const logs = [];
@@ -71,6 +83,7 @@ export async function runAll({ dist = 'dist' } = {}) {
     const t0 = Date.now();
     try {
       await t.fn({ page, context, url, browser, errors });
+      if (csp.length) throw new Error(`Content-Security-Policy violations:\n    ${csp.join('\n    ')}`);
       if (errors.length) throw new Error(`console errors:\n    ${errors.join('\n    ')}`);
       passed++;
       console.log(`  ✓ ${t.name} (${Date.now() - t0} ms)`);
@@ -103,6 +116,35 @@ export async function strictPage(browser) {
     document.addEventListener('securitypolicyviolation', (e) => window.__csp.push(`${e.violatedDirective} ${e.blockedURI}`));
   });
   return { page, context, errors, close: () => context.close() };
+}
+
+/**
+ * Collects the CSP violations of every page of `context` (document `securitypolicyviolation`
+ * events, and the browser's "Refused to …" reports of the pages and their workers).
+ */
+async function reportCsp(context) {
+  const found = [];
+  await context.exposeBinding('__e2eCspViolation', (_source, text) => { found.push(text); });
+  await context.addInitScript(() => {
+    document.addEventListener('securitypolicyviolation', (e) => {
+      window.__e2eCspViolation(`${e.violatedDirective} blocked ${e.blockedURI || '(inline)'} at ${e.sourceFile}:${e.lineNumber}`);
+    });
+  });
+  context.on('console', (m) => {
+    if (/Content Security Policy/i.test(m.text())) found.push(m.text());
+  });
+  return found;
+}
+
+const AXE = resolve('node_modules', 'axe-core', 'axe.min.js');
+
+/**
+ * Makes axe-core available in `page` (once per document): evaluated over the DevTools
+ * protocol, so the page's CSP stays in force and is not loosened for the check.
+ */
+export async function injectAxe(page) {
+  if (await page.evaluate(() => 'axe' in window)) return;
+  await page.evaluate(readFileSync(AXE, 'utf8'));
 }
 
 /** Throws with `message` unless `cond`. */

@@ -9,7 +9,7 @@
 // Serial the page says so.
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { assert, test } from './harness.mjs';
+import { assert, injectAxe, test } from './harness.mjs';
 import { openApp } from './fixtures.mjs';
 import { default_calibration_json, GloveBytes, initSync, SynthPlan } from '../../web/src/wasm/pkg/handseg.js';
 
@@ -258,7 +258,7 @@ test('live: axe-core finds no serious or critical problem on the Live page', asy
   await context.addInitScript(fakeSerial, fake());
   await openLive(page, url);
   await page.locator('.calibration summary').click();
-  await page.addScriptTag({ path: resolve('node_modules', 'axe-core', 'axe.min.js') });
+  await injectAxe(page);
   const res = await page.evaluate(async () => {
     const r = await window.axe.run(document, { resultTypes: ['violations'] });
     return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
