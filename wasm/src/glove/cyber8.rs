@@ -19,7 +19,7 @@
 //! no sequence number, so `dropped` stays 0. A status byte of 0 cannot be sent (it would
 //! end the record); the encoder refuses it.
 use super::layout::{cyber_columns, CYBER18_COLUMNS, CYBER22_COLUMNS};
-use super::{Counters, Decoder, GloveError, GloveRecord};
+use super::{Counters, Decoder, GloveError, GloveRecord, Piece};
 use crate::graspdb14::N_SENSORS;
 
 /// Smallest valid sensor byte.
@@ -33,12 +33,8 @@ pub const RECORD_START: u8 = b'S';
 pub struct Cyber8Decoder {
     columns: &'static [usize],
     status_byte: bool,
-    /// Bytes of the current piece, kept up to one record length.
-    piece: Vec<u8>,
-    /// True length of the current piece.
-    piece_len: usize,
-    /// A NUL has been seen.
-    synced: bool,
+    /// The current piece, kept up to one record length.
+    piece: Piece,
     counters: Counters,
 }
 
@@ -46,61 +42,36 @@ impl Cyber8Decoder {
     /// A decoder for 22 (`wide`) or 18 sensors, with or without the status byte.
     pub fn new(wide: bool, status_byte: bool) -> Cyber8Decoder {
         let columns: &'static [usize] = if wide { &CYBER22_COLUMNS } else { &CYBER18_COLUMNS };
-        Cyber8Decoder { columns, status_byte, piece: Vec::with_capacity(24), piece_len: 0, synced: false, counters: Counters::default() }
+        // A record before its NUL: `S`, the sensor bytes, the status byte when enabled.
+        let record_len = 1 + columns.len() + usize::from(status_byte);
+        Cyber8Decoder { columns, status_byte, piece: Piece::new(record_len), counters: Counters::default() }
     }
+}
 
-    /// Bytes of a record before its NUL.
-    fn record_len(&self) -> usize {
-        1 + self.columns.len() + usize::from(self.status_byte)
-    }
-
-    fn end_piece(&mut self, out: &mut Vec<GloveRecord>) {
-        let n = self.columns.len();
-        let valid = self.piece_len == self.record_len()
-            && self.piece.first() == Some(&RECORD_START)
-            && self.piece[1..1 + n].iter().all(|&b| b <= MAX_VALUE);
-        if valid {
-            let raw: Vec<f64> = self.piece[1..1 + n].iter().map(|&b| f64::from(b)).collect();
-            let columns = cyber_columns(&raw, self.columns);
-            let status = self.status_byte.then(|| self.piece[1 + n]);
+/// Decodes a finished piece into `out`, or counts it (module docs).
+fn end_piece(p: &Piece, columns: &'static [usize], status_byte: bool, counters: &mut Counters, out: &mut Vec<GloveRecord>) {
+    let n = columns.len();
+    let sensors = p.bytes.get(1..1 + n).filter(|_| p.len == 1 + n + usize::from(status_byte) && p.bytes.first() == Some(&RECORD_START));
+    match sensors {
+        Some(s) if s.iter().all(|&b| b <= MAX_VALUE) => {
+            let raw: Vec<f64> = s.iter().map(|&b| f64::from(b)).collect();
+            let columns = cyber_columns(&raw, columns);
+            let status = if status_byte { p.bytes.get(1 + n).copied() } else { None };
             out.push(GloveRecord { device_time_s: None, status, raw, columns });
-            self.counters.good += 1;
-        } else {
-            self.counters.discarded_bytes += self.piece_len as u64 + 1;
-            if self.synced && self.piece_len > 0 {
-                self.counters.bad += 1;
-            }
+            counters.good += 1;
         }
-        self.synced = true;
-        self.piece.clear();
-        self.piece_len = 0;
+        _ => p.reject(counters, p.len > 0),
     }
 }
 
 impl Decoder for Cyber8Decoder {
     fn feed(&mut self, bytes: &[u8], out: &mut Vec<GloveRecord>) {
-        let keep = self.record_len();
-        for &b in bytes {
-            if b == 0 {
-                self.end_piece(out);
-            } else {
-                if self.piece.len() < keep {
-                    self.piece.push(b);
-                }
-                self.piece_len += 1;
-            }
-        }
+        let (columns, status_byte, counters) = (self.columns, self.status_byte, &mut self.counters);
+        self.piece.feed(bytes, 0, |p| end_piece(p, columns, status_byte, counters, out));
     }
 
     fn finish(&mut self) {
-        if self.piece_len > 0 {
-            self.counters.discarded_bytes += self.piece_len as u64;
-            if self.synced {
-                self.counters.bad += 1;
-            }
-        }
-        self.piece.clear();
-        self.piece_len = 0;
+        self.piece.finish(&mut self.counters);
     }
 
     fn counters(&self) -> Counters {

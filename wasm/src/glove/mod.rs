@@ -63,6 +63,66 @@ pub struct Counters {
     pub discarded_bytes: u64,
 }
 
+/// One delimiter-terminated piece of a byte stream, as the delimited framings read it
+/// (CyberGlove 8-bit: NUL, OpenGloves: `\n`): its first `keep` bytes, its true length, and
+/// whether a delimiter has been seen (the piece before the first one may be the tail of a
+/// record the port opened into: never counted bad). The counting both framings share is in
+/// [`Piece::reject`] and [`Piece::finish`].
+pub(crate) struct Piece {
+    /// The first bytes of the piece, at most `keep`.
+    pub(crate) bytes: Vec<u8>,
+    /// True length of the piece (delimiter excluded).
+    pub(crate) len: usize,
+    keep: usize,
+    synced: bool,
+}
+
+impl Piece {
+    /// An empty piece keeping at most `keep` bytes.
+    pub(crate) fn new(keep: usize) -> Piece {
+        Piece { bytes: Vec::with_capacity(keep), len: 0, keep, synced: false }
+    }
+
+    /// Feeds `bytes`; at every `delimiter` calls `end` with the finished piece, then starts
+    /// the next one.
+    pub(crate) fn feed(&mut self, bytes: &[u8], delimiter: u8, mut end: impl FnMut(&Piece)) {
+        for &b in bytes {
+            if b == delimiter {
+                end(self);
+                self.synced = true;
+                self.bytes.clear();
+                self.len = 0;
+            } else {
+                if self.bytes.len() < self.keep {
+                    self.bytes.push(b);
+                }
+                self.len += 1;
+            }
+        }
+    }
+
+    /// Counts a finished piece that is no record: its bytes and delimiter are discarded, and
+    /// it is one bad record when `counted` (it held something) and a delimiter came before it.
+    pub(crate) fn reject(&self, counters: &mut Counters, counted: bool) {
+        counters.discarded_bytes += self.len as u64 + 1;
+        if self.synced && counted {
+            counters.bad += 1;
+        }
+    }
+
+    /// Ends the stream: unterminated bytes are discarded, one bad record after a delimiter.
+    pub(crate) fn finish(&mut self, counters: &mut Counters) {
+        if self.len > 0 {
+            counters.discarded_bytes += self.len as u64;
+            if self.synced {
+                counters.bad += 1;
+            }
+        }
+        self.bytes.clear();
+        self.len = 0;
+    }
+}
+
 /// A byte-level state machine for one protocol (module docs).
 pub trait Decoder {
     /// Takes the next chunk of the byte stream (any length, cut anywhere) and appends the

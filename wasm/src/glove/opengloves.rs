@@ -17,7 +17,7 @@
 //! - empty lines only discard their bytes; at [`Decoder::finish`] an unterminated line is one
 //!   bad record. `dropped` stays 0 (no sequence number).
 use super::layout::{opengloves_columns, N_OPENGLOVES_CHANNELS, OPENGLOVES_JOINT0};
-use super::{Counters, Decoder, GloveError, GloveRecord};
+use super::{Counters, Decoder, GloveError, GloveRecord, Piece};
 use crate::graspdb14::N_SENSORS;
 
 /// Longest line accepted, in bytes.
@@ -102,66 +102,40 @@ fn parse_line(line: &[u8], analog_max: u16) -> Option<([f64; N_OPENGLOVES_CHANNE
 /// The OpenGloves line decoder (module docs).
 pub struct OpenGlovesDecoder {
     analog_max: u16,
-    line: Vec<u8>,
-    line_len: usize,
-    synced: bool,
+    /// The current line, kept up to one byte over [`MAX_LINE`].
+    line: Piece,
     counters: Counters,
 }
 
 impl OpenGlovesDecoder {
     /// A decoder for values 0…`analog_max`.
     pub fn new(analog_max: u16) -> OpenGlovesDecoder {
-        OpenGlovesDecoder { analog_max, line: Vec::with_capacity(160), line_len: 0, synced: false, counters: Counters::default() }
+        OpenGlovesDecoder { analog_max, line: Piece::new(MAX_LINE + 1), counters: Counters::default() }
     }
+}
 
-    fn end_line(&mut self, out: &mut Vec<GloveRecord>) {
-        let mut body: &[u8] = &self.line;
-        if body.last() == Some(&b'\r') {
-            body = &body[..body.len() - 1];
+/// Decodes a finished line into `out`, or counts it (module docs).
+fn end_line(line: &Piece, analog_max: u16, counters: &mut Counters, out: &mut Vec<GloveRecord>) {
+    let body = line.bytes.strip_suffix(b"\r").unwrap_or(&line.bytes);
+    let parsed = if line.len > MAX_LINE { None } else { parse_line(body, analog_max) };
+    match parsed {
+        Some((raw, buttons)) => {
+            let columns = opengloves_columns(&raw);
+            out.push(GloveRecord { device_time_s: None, status: Some(buttons), raw: raw.to_vec(), columns });
+            counters.good += 1;
         }
-        let parsed = if self.line_len > MAX_LINE { None } else { parse_line(body, self.analog_max) };
-        match parsed {
-            Some((raw, buttons)) => {
-                let columns = opengloves_columns(&raw);
-                out.push(GloveRecord { device_time_s: None, status: Some(buttons), raw: raw.to_vec(), columns });
-                self.counters.good += 1;
-            }
-            None => {
-                self.counters.discarded_bytes += self.line_len as u64 + 1;
-                if self.synced && !body.is_empty() {
-                    self.counters.bad += 1;
-                }
-            }
-        }
-        self.synced = true;
-        self.line.clear();
-        self.line_len = 0;
+        None => line.reject(counters, !body.is_empty()),
     }
 }
 
 impl Decoder for OpenGlovesDecoder {
     fn feed(&mut self, bytes: &[u8], out: &mut Vec<GloveRecord>) {
-        for &b in bytes {
-            if b == b'\n' {
-                self.end_line(out);
-            } else {
-                if self.line.len() <= MAX_LINE {
-                    self.line.push(b);
-                }
-                self.line_len += 1;
-            }
-        }
+        let (analog_max, counters) = (self.analog_max, &mut self.counters);
+        self.line.feed(bytes, b'\n', |l| end_line(l, analog_max, counters, out));
     }
 
     fn finish(&mut self) {
-        if self.line_len > 0 {
-            self.counters.discarded_bytes += self.line_len as u64;
-            if self.synced {
-                self.counters.bad += 1;
-            }
-        }
-        self.line.clear();
-        self.line_len = 0;
+        self.line.finish(&mut self.counters);
     }
 
     fn counters(&self) -> Counters {
