@@ -10,6 +10,7 @@ import './robustness.mjs';
 import './accessibility.mjs';
 import './annotate.mjs';
 import './live.mjs';
+import './faults.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

@@ -65,6 +65,8 @@ export class ClusterPage implements Page {
   private run: ClusterRun | null = null;
   private colours: Map<string, ColouredSegments> | null = null;
   private running = false;
+  /** Number of the latest run: progress of an earlier one (its last tasks finish after a failure) is ignored. */
+  private runSeq = 0;
   /** Cancel was pressed during this run (also while the trials were still being read). */
   private cancelled = false;
 
@@ -200,6 +202,7 @@ export class ClusterPage implements Page {
     const { sets } = chooseSets(this.poolEntries(), choice);
     const workers = Math.max(1, Math.min(16, Math.floor(Number(this.workers.value)) || defaultWorkers()));
     this.running = true;
+    const seq = ++this.runSeq;
     this.cancelled = false;
     this.runButton.disabled = true;
     this.cancelButton.disabled = false;
@@ -221,6 +224,7 @@ export class ClusterPage implements Page {
         sets: specSets, segParamsJson: coreParamsJson(seg), offsets: seg.offsets,
         source: this.source.value as SegmentSource, paramsJson: params.json,
       }, workers, (stage, done, total) => {
+        if (seq !== this.runSeq || !this.running) return;
         const share = { segmenting: [0, 0.1], clustering: [0.1, 0.97], merging: [0.97, 1] }[stage];
         this.progress.value = (share[0] ?? 0) + ((share[1] ?? 1) - (share[0] ?? 0)) * (total > 0 ? done / total : 1);
         this.status.textContent = stage === 'clustering'
