@@ -38,7 +38,11 @@ export default defineConfig({
   publicDir: resolve(repo, 'public'),
   base: './',
   // three.js alone is ~600 kB minified; one chunk for it is fine for a local workbench.
-  build: { outDir: resolve(repo, 'dist'), emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 1000 },
+  // Demo texts stay files (never inlined as data: URLs, which the CSP's connect-src 'self' refuses to fetch).
+  build: {
+    outDir: resolve(repo, 'dist'), emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 1000,
+    assetsInlineLimit: (file: string) => (file.endsWith('.txt') ? false : undefined),
+  },
   worker: { format: 'es' },
   server: { fs: { allow: [repo] } },
   test: {
