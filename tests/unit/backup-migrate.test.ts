@@ -67,7 +67,7 @@ describe('restoring old backups', () => {
     expect(sets[0]?.intervals.slice(0, 2).map((iv) => iv.label)).toEqual(['.rest', '.grasp']);
     expect(await s.annotationSets('b.txt')).toEqual([]);
     expect(out.counts.annotations).toBe(1);
-    for (const name of ['calibrations', 'liveRecordings', 'liveChunks', 'rawSidecars']) expect(await count(s, name)).toBe(0);
+    for (const name of ['calibrations', 'liveRecordings', 'liveChunks', 'rawSidecars', 'annotationHistory']) expect(await count(s, name)).toBe(0);
     s.close();
   });
 
