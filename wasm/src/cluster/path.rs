@@ -86,23 +86,17 @@ pub fn best_path(rows: &[(&[u32], &[f32])], col_start: u32, n_cols: usize, outsi
         return None;
     }
     let stride = n_cols + PAD;
-    let mut cost = vec![f64::INFINITY; RING * stride];
+    // RING row slots, and one more never written (+∞ throughout): the source of the steps
+    // that would start before the first row.
+    let mut cost = vec![f64::INFINITY; (RING + 1) * stride];
     // Per cell: first row, first column, nodes.
-    let mut meta = vec![[0u32; 3]; RING * stride];
+    let mut meta = vec![[0u32; 3]; (RING + 1) * stride];
     let mut best: Option<PathMatch> = None;
     let mut best_cost = f64::INFINITY;
     for (i, (cols, dist)) in rows.iter().enumerate() {
-        // Each step from an existing row: where its source column j − q sits in the ring
-        // (less j), and its weight p + q.
-        let mut sources = [(0usize, 0.0f64); STEPS.len()];
-        let mut n_sources = 0;
-        for &(p, q) in &STEPS {
-            if i >= p {
-                sources[n_sources] = (((i - p) % RING) * stride + PAD - q, (p + q) as f64);
-                n_sources += 1;
-            }
-        }
-        let sources = &sources[..n_sources];
+        // Each step: where its source column j − q sits in the ring (less j), and its
+        // weight p + q; a step from before the first row reads the +∞ slot.
+        let sources = STEPS.map(|(p, q)| (if i >= p { (i - p) % RING } else { RING } * stride + PAD - q, (p + q) as f64));
         let here = (i % RING) * stride + PAD;
         cost[here..here + n_cols].fill(f64::INFINITY);
         for (&c, &d) in cols.iter().zip(dist.iter()) {
@@ -113,7 +107,7 @@ pub fn best_path(rows: &[(&[u32], &[f32])], col_start: u32, n_cols: usize, outsi
             // Starting here, then arriving by the steps in order; ties keep the earlier.
             let mut c_best = outside_cost_mm * (i + j) as f64 + 2.0 * d;
             let mut from = usize::MAX;
-            for &(base, w) in sources {
+            for &(base, w) in &sources {
                 let k = base + j;
                 let c = cost[k] + w * d;
                 if c < c_best {
