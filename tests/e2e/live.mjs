@@ -214,6 +214,37 @@ test('live: a disconnect mid-stream keeps every sample received', async ({ page,
   compareSamples(text, K);
 });
 
+test('live: the live worker runs out of memory mid-recording: replaced, the user told, the recording saved from its stored chunks', async ({ page, url, context }) => {
+  await context.addInitScript(fakeSerial, fake({ rateHz: 60 }));
+  await openLive(page, url);
+  await connectAndRecord(page);
+  await page.waitForFunction(() => window.__handsegLive.state().nFrames > 60 && window.__handsegLive.state().storedChunks > 0, null, { timeout: 30000 });
+  const worker = page.workers().find((w) => /live\.worker/.test(w.url()));
+  assert(worker, 'the live worker runs');
+  // Its next message (a chunk) reserves memory until the core's allocator fails (faults.mjs).
+  await worker.evaluate((a) => { self.__handsegExhaustMemory = a; }, { chunkMib: 1024, maxChunks: 8 });
+  await page.waitForFunction(() => [...document.querySelectorAll('.notice')].some((n) => /live worker stopped/.test(n.textContent ?? '')), null, { timeout: 30000 });
+  const notice = await page.evaluate(() => [...document.querySelectorAll('.notice')].map((n) => n.textContent ?? '').find((t) => /live worker stopped/.test(t)));
+  console.log(`    notice: ${notice}`);
+  assert(/out of memory/.test(notice) && /Lost: the live segmentation of recording 05_11_ex03-rad-001-grasp-su03\.txt/.test(notice), `names the lost job: ${notice}`);
+  await page.waitForFunction(() => window.__handsegLive.state().recovered.length === 1, null, { timeout: 30000 });
+  const s = await liveState(page);
+  assert(s.recording === null && s.connected, `recording stopped, still connected: ${JSON.stringify({ r: s.recording, c: s.connected })}`);
+  const { text } = await stored(page, s.recovered[0]);
+  const n = rows(text ?? '').length;
+  assert(n > 60, `${n} frames saved from the stored chunks`);
+  compareSamples(text, n);
+  console.log(`    saved ${n} frames (of the source's ${ENDS.length}) from the chunks stored before the crash`);
+  // The new worker records again (the stream goes on).
+  await page.getByRole('button', { name: 'Record' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().recording !== null);
+  await page.waitForFunction(() => window.__handsegLive.state().nFrames > 10, null, { timeout: 30000 });
+  await page.getByRole('button', { name: 'Stop recording' }).click();
+  await page.waitForFunction((k) => window.__handsegLive.state().saved.length === k + 1, s.saved.length, { timeout: 30000 });
+  const again = await liveState(page);
+  assert(again.last && again.last.nFrames > 10 && again.last.name !== s.recovered[0], `a new recording after the restart: ${JSON.stringify(again.last)}`);
+});
+
 test('live: a reload during a recording recovers what was stored', async ({ page, url, context }) => {
   await context.addInitScript(fakeSerial, fake({ rateHz: 60 }));
   await openLive(page, url);
