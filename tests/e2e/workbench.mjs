@@ -242,8 +242,11 @@ test('a crashed compute worker is replaced, the user is told, and the trial reop
   // has), so each attempt seeks mid-trial, where the wrist is bent, then toggles the mode.
   let answered = false;
   for (const mode of ['Fixed root', 'Full wrist', 'Fixed root']) {
-    await page.evaluate(() => window.__handseg.seek(25));
-    await page.waitForFunction(() => window.__handseg.state().frame === 25);
+    // Seek again while the reopened trial is not there yet (a seek then clamps to frame 0).
+    await page.waitForFunction(() => {
+      if (window.__handseg.state().frame !== 25) window.__handseg.seek(25);
+      return window.__handseg.state().frame === 25;
+    }, null, { timeout: 30_000 });
     const before = await page.evaluate(() => window.__handseg.sample().featurePixels);
     await page.click(`button:has-text("${mode}")`);
     answered = await page.waitForFunction((b) => window.__handseg.state().frame === 25 && window.__handseg.sample().featurePixels !== b, before, { timeout: 15_000 })
