@@ -13,7 +13,8 @@
 //
 //   npm run bench:cluster [-- --quick] [-- --db DIR] [-- --workers N]
 import { execFileSync, spawnSync } from 'node:child_process';
-import { existsSync, mkdirSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { createHash } from 'node:crypto';
+import { existsSync, mkdirSync, readdirSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { cpus, loadavg, totalmem } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -142,9 +143,27 @@ execFileSync('cargo', ['build', '--release', '--bin', 'handseg', '--quiet'], { c
 execFileSync('node', [join(crate, 'build-wasm.mjs')], { stdio: ['ignore', 'ignore', 'inherit'] });
 await bundle();
 const bin = join(crate, 'target', 'release', 'handseg');
-if (!existsSync(join(db, '01_11_ex03-rad-001-grasp-su01.txt')) && !(existsSync(db) && readdirSync(db).length > 2000)) {
-  console.log(`generating the controlled database into ${db} (seed 1) …`);
-  execFileSync(bin, ['generate', '--out', db, '--setup', 'controlled', '--seed', '1'], { stdio: ['ignore', 'ignore', 'inherit'] });
+// The default database is regenerated whenever the generator's source changed since it was
+// made (a stamp of wasm/src/synth beside the trials), so the figures always come from the
+// generator on this commit; a database given with --db is only generated when absent.
+const GENERATE = ['generate', '--out', db, '--setup', 'controlled', '--seed', '1'];
+const stamp = (() => {
+  const h = createHash('sha256').update(GENERATE.slice(3).join(' '));
+  const walk = (dir) => readdirSync(dir, { withFileTypes: true }).sort((a, b) => (a.name < b.name ? -1 : 1)).forEach((e) => {
+    const f = join(dir, e.name);
+    if (e.isDirectory()) walk(f);
+    else h.update(e.name).update(readFileSync(f));
+  });
+  walk(join(crate, 'src', 'synth'));
+  return h.digest('hex');
+})();
+const stampFile = join(db, '.generator-stamp');
+const ownDb = !argv.includes('--db');
+if (ownDb ? !existsSync(stampFile) || readFileSync(stampFile, 'utf8') !== stamp : !existsSync(db)) {
+  console.log(`generating the controlled database into ${db} (seed 1; none there, or made by another generator) …`);
+  if (ownDb) rmSync(db, { recursive: true, force: true });
+  execFileSync(bin, GENERATE, { stdio: ['ignore', 'ignore', 'inherit'] });
+  writeFileSync(stampFile, stamp);
 }
 
 // Native rows: `bench-cluster --excerpt` gives one person and the excerpt; without it, all trials.
