@@ -174,7 +174,7 @@ test('live: a fake glove streams a generated trial; the recording equals the sou
   assert(streamed.rateHz > 100, `rate ${streamed.rateHz}`);
   assert(streamed.storedChunks > 0, 'chunks stored while recording');
   await page.getByRole('button', { name: 'Stop recording' }).click();
-  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1);
+  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1 && window.__handsegLive.state().last !== null);
   const s0 = await liveState(page);
   const name = s0.saved[0];
   const s = s0.last;
@@ -205,7 +205,7 @@ test('live: a disconnect mid-stream keeps every sample received', async ({ page,
   await context.addInitScript(fakeSerial, fake({ disconnectAfter: K }));
   await openLive(page, url);
   await connectAndRecord(page);
-  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1, null, { timeout: 60000 });
+  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1 && window.__handsegLive.state().last !== null, null, { timeout: 60000 });
   const s = await liveState(page);
   assert(s.last?.nFrames === K, `last recording ${s.last?.nFrames} frames`);
   assert(!s.connected && s.recording === null, `after the disconnect ${JSON.stringify({ c: s.connected, r: s.recording })}`);
@@ -240,7 +240,8 @@ test('live: the live worker runs out of memory mid-recording: replaced, the user
   await page.waitForFunction(() => window.__handsegLive.state().recording !== null);
   await page.waitForFunction(() => window.__handsegLive.state().nFrames > 10, null, { timeout: 30000 });
   await page.getByRole('button', { name: 'Stop recording' }).click();
-  await page.waitForFunction((k) => window.__handsegLive.state().saved.length === k + 1, s.saved.length, { timeout: 30000 });
+  // (`last` is set after the save's library refresh: wait for both.)
+  await page.waitForFunction((k) => window.__handsegLive.state().saved.length === k + 1 && window.__handsegLive.state().last?.name !== undefined && window.__handsegLive.state().last.nFrames > 10, s.saved.length, { timeout: 30000 });
   const again = await liveState(page);
   assert(again.last && again.last.nFrames > 10 && again.last.name !== s.recovered[0], `a new recording after the restart: ${JSON.stringify(again.last)}`);
 });
@@ -278,7 +279,7 @@ test('live: the simulated glove streams a library trial (CyberGlove III 16-bit) 
   await page.getByRole('button', { name: 'Record' }).click();
   await page.getByRole('button', { name: 'Start stream' }).click();
   // The simulated trial ends the stream: the recording is saved with every frame.
-  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1, null, { timeout: 60000 });
+  await page.waitForFunction(() => window.__handsegLive.state().saved.length === 1 && window.__handsegLive.state().last !== null, null, { timeout: 60000 });
   const s = await liveState(page);
   assert(s.last?.nFrames === SOURCE.length && s.bad === 0 && s.dropped === 0, `frames ${s.last?.nFrames} of ${SOURCE.length}, bad ${s.bad}, dropped ${s.dropped}`);
   const { text } = await stored(page, s.saved[0]);
