@@ -281,20 +281,7 @@ fn sweep(a: &SegmentPoints, b: &SegmentPoints, offsets: &[i32], margin: usize, r
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Deterministic pseudo-random numbers in [0, 1) (xorshift).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-        fn range(&mut self, lo: usize, hi: usize) -> usize {
-            lo + (self.next() * (hi - lo) as f64) as usize
-        }
-    }
+    use crate::cluster::tests::Rng;
 
     /// The block as first written (every 15-D distance of the widened block, every cell
     /// summed): the oracle of the pruned, lane-wise [`block`].

@@ -147,17 +147,7 @@ pub fn extent_bound(rows: &[(&[u32], &[f32])]) -> (usize, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Deterministic pseudo-random numbers in [0, 1) (xorshift).
-    struct Rng(u64);
-    impl Rng {
-        fn next(&mut self) -> f64 {
-            self.0 ^= self.0 << 13;
-            self.0 ^= self.0 >> 7;
-            self.0 ^= self.0 << 17;
-            (self.0 >> 11) as f64 / (1u64 << 53) as f64
-        }
-    }
+    use crate::cluster::tests::Rng;
 
     /// A dense grid: `Some(d)` for a node, `None` for a cell outside the neighbour sets.
     type Grid = Vec<Vec<Option<f32>>>;

@@ -7,16 +7,16 @@ const DIM: usize = 15;
 /// The paper's stacking: the hand-made 15-D points are stacked to 75-D by the job.
 const OFFSETS: [i32; 5] = DEFAULT_OFFSETS;
 
-/// Deterministic pseudo-random numbers in [0, 1) (xorshift).
-struct Rng(u64);
+/// Deterministic pseudo-random numbers in [0, 1) (xorshift); the clustering modules' tests share it.
+pub(super) struct Rng(pub(super) u64);
 impl Rng {
-    fn next(&mut self) -> f64 {
+    pub(super) fn next(&mut self) -> f64 {
         self.0 ^= self.0 << 13;
         self.0 ^= self.0 >> 7;
         self.0 ^= self.0 << 17;
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
-    fn range(&mut self, lo: usize, hi: usize) -> usize {
+    pub(super) fn range(&mut self, lo: usize, hi: usize) -> usize {
         lo + (self.next() * (hi - lo) as f64) as usize
     }
 }
