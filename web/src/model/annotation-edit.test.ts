@@ -3,23 +3,12 @@ import {
   AnnotationEditor, boundaries, deleteSegment, GAP_LABEL, History, insertBoundary, isPartition, mergeSegment, moveBoundary,
   newPartition, NUMBER_LABELS, relabel, removeBoundary, segmentAt, snapFrame, splitSegment, stepSelection, toPartition,
 } from './annotation-edit';
+import { rng } from './test-rng';
 import type { Interval } from './trial';
 
 const iv = (startFrame: number, endFrame: number, label: string): Interval => ({ startFrame, endFrame, label });
 /** The real GraspDB14 reference of 01_11_ex03-rad-004-grasp-su04 (1–24, 25–81, 82–164, 165–233, 234–282). */
 const REAL: Interval[] = [iv(0, 24, '.rest'), iv(24, 81, 'reach-overopen-closing'), iv(81, 164, '.grasp'), iv(164, 233, 'retract-opening'), iv(233, 282, '.rest')];
-
-/** A small deterministic PRNG (mulberry32). */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 describe('partition operations', () => {
   it('recognises partitions', () => {

@@ -1,22 +1,11 @@
 import { describe, expect, it } from 'vitest';
 import { AnnotationEditor, NUMBER_LABELS } from './annotation-edit';
 import { mergePartitions } from './annotation-merge';
+import { rng } from './test-rng';
 import type { Interval } from './trial';
 
 const iv = (startFrame: number, endFrame: number, label: string): Interval => ({ startFrame, endFrame, label });
 const BASE: Interval[] = [iv(0, 36, '.rest'), iv(36, 84, 'reaching'), iv(84, 156, '.grasp'), iv(156, 204, 'retraction'), iv(204, 240, '.rest')];
-
-/** mulberry32. */
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 /** One random editor command on `e` (frames of a 240-frame trial). */
 function randomEdit(e: AnnotationEditor, rand: () => number): void {
