@@ -20,14 +20,10 @@ import { existsSync, mkdirSync, mkdtempSync, readdirSync, readFileSync, rmSync, 
 import { cpus, loadavg, tmpdir, totalmem } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { argv, opt } from '../scripts/cli-args.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const bench = join(root, 'bench');
-const argv = process.argv.slice(2);
-const opt = (name, fallback) => {
-  const k = argv.indexOf(name);
-  return k < 0 ? fallback : argv[k + 1];
-};
 const smoke = argv.includes('--smoke');
 const outDir = opt('--out', smoke ? null : join(bench, 'results'));
 const keep = argv.includes('--keep');

@@ -15,13 +15,9 @@ import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
 import { serve } from '../tests/e2e/harness.mjs';
+import { opt } from './cli-args.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const argv = process.argv.slice(2);
-const opt = (name, fallback) => {
-  const k = argv.indexOf(name);
-  return k < 0 ? fallback : argv[k + 1];
-};
 const db = opt('--db', join(root, 'wasm', 'target', 'bench-cluster-db'));
 const dist = opt('--dist', join(root, 'dist'));
 const inputs = opt('--inputs', 'person,excerpt,all').split(',');

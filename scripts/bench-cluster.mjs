@@ -19,14 +19,10 @@ import { cpus, loadavg, totalmem } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { Worker } from 'node:worker_threads';
+import { argv, opt } from './cli-args.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const crate = join(root, 'wasm');
-const argv = process.argv.slice(2);
-const opt = (name, fallback) => {
-  const k = argv.indexOf(name);
-  return k < 0 ? fallback : argv[k + 1];
-};
 const bundleDir = join(crate, 'target', 'bench-cluster-bundle');
 
 /** Bundles the pool scheduler and the worker's functions (the browser's code) for Node. */

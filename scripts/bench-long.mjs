@@ -12,11 +12,10 @@ import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { performance } from 'node:perf_hooks';
 import { loadavg, cpus } from 'node:os';
+import { opt } from './cli-args.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const pkg = process.env.HANDSEG_PKG ?? join(root, 'web', 'src', 'wasm', 'pkg');
-const argv = process.argv.slice(2);
-const opt = (name, fallback) => { const k = argv.indexOf(name); return k < 0 ? fallback : argv[k + 1]; };
 const minutesList = opt('--minutes', '30').split(',').map(Number);
 const RATE_HZ = 60;
 /** The reader's limit (graspdb14::MAX_TEXT_BYTES) and the app's (app.ts MAX_FILE_BYTES). */

@@ -11,13 +11,9 @@ import { existsSync, readFileSync } from 'node:fs';
 import { cpus, loadavg } from 'node:os';
 import { basename, dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { argv, opt } from './cli-args.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
-const argv = process.argv.slice(2);
-const opt = (name, fallback) => {
-  const k = argv.indexOf(name);
-  return k < 0 ? fallback : argv[k + 1];
-};
 const MINUTES = Number(opt('--minutes', '30'));
 const METHODS = opt('--method', 'handseg,paper').split(',');
 const RATE = 60;

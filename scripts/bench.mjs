@@ -14,14 +14,10 @@ import { existsSync, readFileSync } from 'node:fs';
 import { cpus, loadavg, totalmem } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { argv, opt } from './cli-args.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const crate = join(root, 'wasm');
-const argv = process.argv.slice(2);
-const opt = (name, fallback) => {
-  const k = argv.indexOf(name);
-  return k < 0 ? fallback : argv[k + 1];
-};
 const quick = argv.includes('--quick');
 const FRAMES = opt('--frames', quick ? '300,1000,10000' : '300,1000,2000,10000,20000,50000,100000').split(',').map(Number);
 const SEARCHES = opt('--search', 'band,kd-tree,brute-force').split(',');

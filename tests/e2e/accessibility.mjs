@@ -2,20 +2,10 @@
 // keyboard-only workflow: add a trial through the button's file chooser, play, wait for
 // the segmentation, switch pages by the tab bar, export the library.
 import { readFileSync } from 'node:fs';
-import { assert, injectAxe, test } from './harness.mjs';
+import { assert, axeFindings, test } from './harness.mjs';
 import { annotText, graspTrialText, openApp } from './fixtures.mjs';
 
 const file = (name, text) => ({ name, mimeType: 'text/plain', buffer: Buffer.from(text) });
-
-/** Serious and critical axe findings of the current document. */
-async function axeFindings(page) {
-  await injectAxe(page);
-  return page.evaluate(async () => {
-    const r = await window.axe.run(document, { resultTypes: ['violations'] });
-    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
-      .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
-  });
-}
 
 /** Presses Tab until the focused element matches `pred` (at most `max` presses). */
 async function tabTo(page, pred, what, max = 60) {

@@ -4,7 +4,7 @@
 // changes nothing; axe-core on the editor.
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { ARTIFACTS, assert, injectAxe, test } from './harness.mjs';
+import { ARTIFACTS, assert, assertAxeClean, test } from './harness.mjs';
 import { annotText, graspTrialText, openApp } from './fixtures.mjs';
 
 const ID = '03_ex01-rad-001-grasp-su02.txt';
@@ -188,15 +188,7 @@ test('axe-core finds no serious or critical problem in the annotation editor', a
   await page.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());
   await page.keyboard.press('n');
   await page.click('details.annot-details summary');
-  await injectAxe(page);
-  const check = async (where) => {
-    const res = await page.evaluate(async () => {
-      const r = await window.axe.run(document, { resultTypes: ['violations'] });
-      return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
-        .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
-    });
-    assert(res.length === 0, `${where}:\n      ${res.join('\n      ')}`);
-  };
+  const check = (where) => assertAxeClean(page, where);
   await check('editor');
   await page.keyboard.press('l');
   await page.locator('dialog.ask').waitFor();

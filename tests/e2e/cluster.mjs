@@ -3,7 +3,7 @@
 // workbench by keyboard alone, and the timeline's segments lane shows the cluster colours.
 import { existsSync, readdirSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { assert, injectAxe, test } from './harness.mjs';
+import { assert, assertAxeClean, test } from './harness.mjs';
 import { openApp, state } from './fixtures.mjs';
 
 const DEMO_DIR = resolve('data', 'demo');
@@ -36,16 +36,6 @@ async function timelineShows(page, yCss, colours, timeout = 60_000) {
 /** The segments lane's and the reference lane's middle rows (css px; timeline.ts RULER 18, LANE 30). */
 const SEG_LANE_Y = 18 + 30 + 2 + 8, REF_LANE_Y = 18 + 15;
 
-async function axeCheck(page, where) {
-  await injectAxe(page);
-  const res = await page.evaluate(async () => {
-    const r = await window.axe.run(document, { resultTypes: ['violations'] });
-    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
-      .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
-  });
-  assert(res.length === 0, `${where}:\n      ${res.join('\n      ')}`);
-}
-
 test('clustering page: the demo database clusters on the pool; matrix, measures, a cell opens a trial, cluster colours on the timeline',
   async ({ page, url }) => {
     await openApp(page, url, { demo: true });
@@ -53,7 +43,7 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     await page.getByRole('tab', { name: 'Clustering' }).click();
     const chosen = await page.locator('.cluster-chosen').textContent();
     assert(new RegExp(`^${controlled.length} trials in 2 sets`).test(chosen ?? ''), `chosen: ${chosen}`);
-    await axeCheck(page, 'clustering page before a run');
+    await assertAxeClean(page, 'clustering page before a run');
 
     // Cancel stops a run; a second run completes.
     await page.getByRole('button', { name: 'Cluster', exact: true }).click();
@@ -74,7 +64,7 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     assert(trialsRow.trim().endsWith(String(controlled.length)), `# trials row: ${trialsRow}`);
     const bg = await cells.first().evaluate((b) => getComputedStyle(b).backgroundColor);
     assert(/^rgb/.test(bg) && bg !== 'rgba(0, 0, 0, 0)', `cell colour ${bg}`);
-    await axeCheck(page, 'clustering page with results');
+    await assertAxeClean(page, 'clustering page with results');
 
     // Keyboard only: Tab to the first matrix cell, Enter lists its trials, Enter opens the first.
     await page.getByRole('tab', { name: 'Clustering' }).focus();
@@ -115,13 +105,13 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     await page.waitForFunction(() => document.querySelector('select[aria-label="Colour palette"]')?.value === 'safe');
     await timelineShows(page, SEG_LANE_Y, SAFE_CLUSTER_COLOURS, 10_000);
     await timelineShows(page, REF_LANE_Y, SAFE_PHASE_COLOURS, 10_000);
-    await axeCheck(page, 'workbench, colour-blind-safe palette');
+    await assertAxeClean(page, 'workbench, colour-blind-safe palette');
     await page.getByRole('tab', { name: 'Clustering' }).click();
     const safeBg = await cells.first().evaluate((b) => getComputedStyle(b).backgroundColor);
     assert(safeBg !== bg && /^rgb\(/.test(safeBg), `the matrix cell changes colour: ${bg} → ${safeBg}`);
     const legend = await page.locator('.cluster-legend').textContent();
     assert(/dark blue/.test(legend ?? '') && !/green/.test(legend ?? ''), `legend: ${legend}`);
-    await axeCheck(page, 'clustering page, colour-blind-safe palette');
+    await assertAxeClean(page, 'clustering page, colour-blind-safe palette');
     await page.reload();
     await page.waitForSelector('body[data-ready="true"]', { timeout: 20000 });
     assert(await page.locator('select[aria-label="Colour palette"]').inputValue() === 'safe', 'the palette is remembered');

@@ -5,7 +5,7 @@
 import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { join, resolve } from 'node:path';
-import { assert, injectAxe, test } from './harness.mjs';
+import { assert, assertAxeClean, test } from './harness.mjs';
 import { openApp, state } from './fixtures.mjs';
 
 const DEMO = resolve('data', 'demo');
@@ -24,17 +24,6 @@ function nativeCli() {
 async function openDemo(page, url) {
   await openApp(page, url, { demo: true });
   await page.waitForFunction((n) => window.__handseg.state().trials === n, demoTrials.length, { timeout: 60000 });
-}
-
-/** Fails on serious or critical axe-core violations. */
-async function axe(page, where) {
-  await injectAxe(page);
-  const res = await page.evaluate(async () => {
-    const r = await window.axe.run(document, { resultTypes: ['violations'] });
-    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
-      .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
-  });
-  assert(res.length === 0, `${where}:\n      ${res.join('\n      ')}`);
 }
 
 /** Moves to page tab `label` by keyboard alone (arrow keys in the tab bar). */
@@ -118,7 +107,7 @@ test('evaluation view: Table 2 of the demo database equals the CLI; CSV, PNG and
     await page.waitForSelector(`table.peers[data-set="${sets[0].set}"]`);
     for (const s of sets) assert(await page.locator(`table.peers[data-set="${s.set}"] tbody tr`).count() === s.methods.length, `peer set ${s.set}`);
   }
-  await axe(page, 'evaluate page');
+  await assertAxeClean(page, 'evaluate page');
   // Only the trials the library filter shows.
   const su01 = demoTrials.filter((n) => n.includes('-su01')).length;
   await page.fill('input[type=search]', 'su01');
@@ -167,7 +156,7 @@ test('compare page: a track per method and reference on the open trial; clicking
   const refStart = Number(await ref.getAttribute('data-start'));
   await ref.click();
   await page.waitForFunction((f) => window.__handseg.state().frame === f, refStart);
-  await axe(page, 'compare page');
+  await assertAxeClean(page, 'compare page');
   // Another trial opened in the workbench is compared in turn.
   await page.locator(`tr[data-id="${demoTrials[1]}"] button.open`).click();
   await tabTo(page, 'Compare');
@@ -204,7 +193,7 @@ test('compare page: a track per method and reference on the open trial; clicking
   await page.locator('.evaluate button.primary').click();
   await page.waitForFunction(() => document.querySelector('.evaluate')?.getAttribute('data-status') === 'done'
     && document.querySelector('.evaluate')?.getAttribute('data-trials') === '1', null, { timeout: 60000 });
-  await axe(page, 'compare and evaluate with two sets');
+  await assertAxeClean(page, 'compare and evaluate with two sets');
 }, { skip: NO_DEMO });
 
 test('sweep: heatmaps over R × B with and without reprojection; a cell click applies its parameters; Cancel', async ({ page, url }) => {
@@ -226,7 +215,7 @@ test('sweep: heatmaps over R × B with and without reprojection; a cell click ap
       assert(Math.abs(ou - c.overlap_union) < 1e-9 && Math.abs(cl - c.cut_localisation) < 1e-9, `cell ${JSON.stringify(c)} vs ${ou}, ${cl}`);
     }
   }
-  await axe(page, 'sweep page');
+  await assertAxeClean(page, 'sweep page');
   // Keyboard: Tab to a cell (R 4.5, B 3, reprojection off) and press Enter.
   const cell = 'figure.sweep-map[data-measure=cutLocalisation] button.cell[data-radius="4.5"][data-ignoreband="3"][data-reproject=off]';
   await page.locator('figure.sweep-map button.cell').first().focus();

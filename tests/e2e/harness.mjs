@@ -147,6 +147,22 @@ export async function injectAxe(page) {
   await page.evaluate(readFileSync(AXE, 'utf8'));
 }
 
+/** The current document's serious and critical axe-core findings, one line each. */
+export async function axeFindings(page) {
+  await injectAxe(page);
+  return page.evaluate(async () => {
+    const r = await window.axe.run(document, { resultTypes: ['violations'] });
+    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
+      .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
+  });
+}
+
+/** Fails, naming `where`, on any serious or critical axe-core finding in the current document. */
+export async function assertAxeClean(page, where) {
+  const res = await axeFindings(page);
+  assert(res.length === 0, `${where}:\n      ${res.join('\n      ')}`);
+}
+
 /** Throws with `message` unless `cond`. */
 export function assert(cond, message) {
   if (!cond) throw new Error(`assertion failed: ${message}`);

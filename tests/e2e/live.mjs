@@ -9,7 +9,7 @@
 // Serial the page says so.
 import { readFileSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { assert, injectAxe, test } from './harness.mjs';
+import { assert, assertAxeClean, test } from './harness.mjs';
 import { openApp } from './fixtures.mjs';
 import { default_calibration_json, GloveBytes, initSync, SynthPlan } from '../../web/src/wasm/pkg/handseg.js';
 
@@ -290,13 +290,7 @@ test('live: axe-core finds no serious or critical problem on the Live page', asy
   await context.addInitScript(fakeSerial, fake());
   await openLive(page, url);
   await page.locator('.calibration summary').click();
-  await injectAxe(page);
-  const res = await page.evaluate(async () => {
-    const r = await window.axe.run(document, { resultTypes: ['violations'] });
-    return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
-      .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
-  });
-  assert(res.length === 0, `Live page:\n      ${res.join('\n      ')}`);
+  await assertAxeClean(page, 'Live page');
   // Reachable by keyboard: the tab bar moves with the arrow keys, Connect takes focus.
   await page.getByRole('tab', { name: 'Live' }).focus();
   await page.keyboard.press('Home');

@@ -1,7 +1,7 @@
 // End-to-end tests of the workbench: library, 3D hand, timeline, demo, errors.
 import { readFileSync, readdirSync, existsSync } from 'node:fs';
 import { resolve } from 'node:path';
-import { assert, injectAxe, test } from './harness.mjs';
+import { assert, assertAxeClean, test } from './harness.mjs';
 import { annotText, NO_REAL, openApp, REAL_ANNOT, REAL_TRIAL, row, state, trialText } from './fixtures.mjs';
 
 const REAL_ID = '01_11_ex03-rad-004-grasp-su04.txt';
@@ -269,15 +269,7 @@ test('axe-core finds no serious or critical accessibility problem', async ({ pag
   await page.setInputFiles('input[type=file]', [file('03_ex01-rad-001-grasp-su02.txt', trialText(60)),
     file('03_ex01-rad-001-grasp-su02_annot.txt', annotText(60)), file('09_ex01-rad-001-grasp-su02.txt', trialText(5, { broken: 2 }))]);
   await page.locator('section.errors li').first().waitFor();
-  await injectAxe(page);
-  const check = async (where) => {
-    const res = await page.evaluate(async () => {
-      const r = await window.axe.run(document, { resultTypes: ['violations'] });
-      return r.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical')
-        .map((v) => `${v.impact} ${v.id}: ${v.nodes.slice(0, 3).map((n) => n.target.join(' ')).join(', ')}`);
-    });
-    assert(res.length === 0, `${where}:\n      ${res.join('\n      ')}`);
-  };
+  const check = (where) => assertAxeClean(page, where);
   await check('main screen');
   await page.keyboard.press('?');
   await page.locator('dialog.help').waitFor();
