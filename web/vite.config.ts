@@ -6,7 +6,7 @@ const web = dirname(fileURLToPath(import.meta.url));
 const repo = resolve(web, '..');
 
 /**
- * The Content-Security-Policy of the built app (issue 9): scripts, styles, workers, WASM,
+ * The Content-Security-Policy of the built app: scripts, styles, workers, WASM,
  * data and images only from the app's own origin; WASM compiled with 'wasm-unsafe-eval'
  * (no JS eval); nothing inline, no plugins, no base or form targets. A meta tag added at
  * build time only: Vite's dev server injects inline styles for hot reload.
@@ -47,7 +47,8 @@ export default defineConfig({
   server: { fs: { allow: [repo] } },
   test: {
     dir: repo,
-    include: ['tests/unit/**/*.test.ts', 'web/src/**/*.test.ts'],
+    // Tests live beside the code they test (`web/src/<layer>/<module>.test.ts`).
+    include: ['web/src/**/*.test.ts'],
     environment: 'node',
   },
 });

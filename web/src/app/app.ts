@@ -2,8 +2,8 @@
 // playback state and the frame loop. Views render what they are given; the worker
 // computes; this file decides.
 import { LibraryChannel, type LibraryChange } from '../store/backup';
-import { libraryFileControls } from './library-file';
-import { demoFiles } from '../demo/demo';
+import { libraryFileControls } from '../pages/workbench/library-file';
+import { demoFiles } from '../pages/workbench/demo';
 import { DEFAULT_QUERY, queryLibrary, type LibraryQuery, type TrialEntry } from '../model/library';
 import { displayLabel, intervalAt } from '../model/phases';
 import { clampFrame, frameAtTime, nextSpeed } from '../model/timeline-math';
@@ -13,7 +13,10 @@ import {
 import type { ImageRequest } from '../model/sssm-view-math';
 import type { LibraryStore } from '../store/db';
 import { ComputeError, restartNotice, type ComputeClient } from '../worker/client';
-import type { OpenedTrial, Palette, SegResult, Skeleton, SynthPlanConfig, WristMode } from '../worker/protocol';
+import type { Palette } from '../model/palette';
+import type { SegResult } from '../model/segmentation';
+import type { SynthPlanConfig } from '../model/synth';
+import type { OpenedTrial, Skeleton, WristMode } from '../model/trial';
 import { HeatmapView } from '../view/heatmap';
 import { paletteSelect } from '../view/palette-select';
 import { isPalette, setPalette as applyPalette } from '../model/palette';
@@ -25,16 +28,17 @@ import { HelpOverlay } from '../view/help';
 import { LibraryView, shortName } from '../view/library-view';
 import { ErrorList, Notices } from '../view/messages';
 import { TimelineView } from '../view/timeline';
-import { ComparePage } from '../view/compare-page';
-import { EvaluatePage } from '../view/evaluate-page';
-import { SweepPage } from '../view/sweep-page';
-import { ClusterPage } from '../view/cluster-page';
-import { ingest, toReaderError, type Readers, type TextFile } from './ingest';
-import { actionFor, isActivatable, isTypingTarget, type Action } from './keymap';
-import { Annotations, type AnnotationTestState } from './annotations';
+import { ComparePage } from '../pages/compare';
+import { EvaluatePage } from '../pages/evaluate';
+import { SweepPage } from '../pages/sweep';
+import { ClusterPage } from '../pages/cluster';
+import { ingest, toReaderError, type Readers, type TextFile } from '../store/ingest';
+import { actionFor, isActivatable, isTypingTarget, type Action } from '../model/keymap';
+import { Annotations, type AnnotationTestState } from '../pages/workbench/annotations';
 import { isSetFile } from '../model/annotation-io';
-import { Pages, type PageHost } from './pages';
-import { LivePage } from './live-page';
+import { Pages } from './router';
+import type { PageHost } from '../pages/page';
+import { LivePage } from '../pages/live';
 
 /** Files larger than this are refused before reading (the core's reader limit is 64 MiB). */
 export const MAX_FILE_BYTES = 64 * 1024 * 1024;

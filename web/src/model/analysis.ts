@@ -5,6 +5,7 @@
 // scale and the CSV text. Tested in web/src/model/analysis.test.ts.
 import { DEFAULT_PARAMS, methodOffsets, type Method } from './seg-params';
 import { colours } from './palette';
+import type { Interval } from './trial';
 
 /** A half-open 0-based frame interval `[startFrame, endFrame)`. */
 export interface Span {
@@ -240,4 +241,50 @@ export function range(from: number, to: number, step: number): number[] {
   const n = Math.floor((to - from) / step + 1e-9);
   if (n > 1000) return [];
   return Array.from({ length: n + 1 }, (_, k) => Math.round((from + k * step) * 1e9) / 1e9);
+}
+
+/** A named reference annotation of a trial (paper §6.2), as the analysis views compare with it. */
+export interface ReferenceSet {
+  name: string;
+  /** Half-open 0-based intervals with their labels (`.rest`, `reach-…`, …; `.`-labels are segments). */
+  intervals: Interval[];
+}
+
+/** A trial to analyse: its GraspDB14 text and its reference sets. */
+export interface AnalysisTrial {
+  name: string;
+  text: string;
+  references: ReferenceSet[];
+}
+
+/** One method on one trial: segments, cuts and the measures against each reference set. */
+export interface MethodRun {
+  method: string;
+  /** Segments (rests, grasps), half-open 0-based, sorted. */
+  segments: Span[];
+  /** Cut positions (paper §6.2). */
+  cuts: number[];
+  /** Worker time of the segmentation, ms. */
+  elapsedMs: number;
+  /** Why the method failed on this trial, or null. */
+  error: string | null;
+  /** Per reference set (same order as the request's), the paper §6.2 measures. */
+  measures: { reference: string; measures: TrialMeasures }[];
+}
+
+/** Every method on one trial. */
+export interface TrialAnalysis {
+  name: string;
+  nFrames: number;
+  runs: MethodRun[];
+}
+
+/** One cell of the sweep (`sweep::SweepCell`): means over the trials done. */
+export interface SweepCellResult {
+  radius: number;
+  ignoreband: number;
+  reproject: boolean;
+  overlapUnion: number;
+  cutLocalisation: number;
+  numberOfCuts: number;
 }

@@ -4,7 +4,7 @@ import {
 } from './cluster-view';
 import type { TrialEntry } from './library';
 import { colours, PALETTES } from './palette';
-import type { ClassClusterMatrix, SetClustering } from '../worker/cluster-protocol';
+import type { ClassClusterMatrix, SetClustering } from './cluster';
 import type { Setup } from './trial';
 
 function entry(id: string, subject: number | null, objectId: number | null, graspId: number | null, setup: Setup = 'controlled'): TrialEntry {

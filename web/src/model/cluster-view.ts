@@ -2,7 +2,7 @@
 // one set per person), the Fig. 7 matrix as the page draws it (colour by agreement), the
 // trials of a cell, and the colour of each segment's cluster on the workbench.
 // Tested in web/src/model/cluster-view.test.ts.
-import type { ClassClusterMatrix, SetClustering } from '../worker/cluster-protocol';
+import type { ClassClusterMatrix, SetClustering } from './cluster';
 import { queryLibrary, type TrialEntry } from './library';
 import { colours, type Swatch } from './palette';
 import type { Setup } from './trial';

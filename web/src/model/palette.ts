@@ -4,10 +4,10 @@
 // comes from the current palette. Two palettes: `paper` (the default: the paper's red/green
 // in Fig. 2 and Fig. 7) and `safe` (Okabe–Ito categories, cividis scales, nothing told apart
 // by red against green). Views read `colours()` when they draw and redraw on `onPaletteChange`.
-import type { Palette } from '../worker/protocol';
 import type { Phase } from './phases';
 
-export type { Palette };
+/** Colours of the SSSM image: paper Fig. 2, or colour-blind and greyscale safe. */
+export type Palette = 'paper' | 'safe';
 
 /** An sRGB colour, 0–255 per channel. */
 export type Rgb = [number, number, number];

@@ -1,7 +1,7 @@
 // Segmentation parameters as the panel edits them: defaults, validation of what the user
 // typed (with messages that say what is wrong and what is allowed), the JSON the core's
 // `pipeline::Params` reads, and the cache key. Pure; tested in web/src/model/seg-params.test.ts.
-import type { WristMode } from '../worker/protocol';
+import type { WristMode } from './trial';
 
 /** Method presets of the core (`pipeline::Method`). */
 export type Method = 'paper' | 'paper-nr' | 'handseg';

@@ -60,3 +60,31 @@ export interface ReaderError {
 export function formatReaderError(e: ReaderError): string {
   return e.line === null ? `${e.file}: ${e.message}` : `${e.file}:${e.line}: ${e.message}`;
 }
+
+/** The skeleton as the core defines it (GraspDB14 `default.xmlskel`, the hand model of paper Fig. 4, docs/method.md). */
+export interface Skeleton {
+  /** Joint names in skeleton order (`root`, `th-tmc`, …, `lf-tip`). */
+  jointNames: string[];
+  /** Parent joint index per joint, −1 for the root; length = number of joints. */
+  parents: Int32Array;
+  /** The five feature joints (th-tip, if-dip, mf-dip, rf-dip, lf-dip), joint indices. */
+  featureJoints: Uint32Array;
+}
+
+/** `full` applies the wrist rotations, `fixed-root` skips them (the hand model, docs/method.md). */
+export type WristMode = 'full' | 'fixed-root';
+
+/** A trial opened for viewing: what the 3D hand and the timeline draw. */
+export interface OpenedTrial {
+  name: string;
+  nFrames: number;
+  nJoints: number;
+  /** Seconds since the first frame, one per frame. */
+  timeS: Float64Array;
+  /** Joint positions, frame-major `[frame][joint][xyz]`, `nFrames * nJoints * 3`, mm, wrist frame. */
+  positionsMm: Float32Array;
+  /** The paired reference annotation (half-open, 0-based), empty when none. */
+  intervals: Interval[];
+  /** Content key of trial and annotation (name, lengths, hashes): segmentations are cached under it. */
+  trialKey: string;
+}

@@ -1,6 +1,6 @@
 // The "Generate database" dialog (issue 4, point 5): people, set-ups and seed of a
 // synthetic GraspDB14 database, a progress bar while the app generates it, and Stop.
-import type { SynthPlanConfig } from '../worker/protocol';
+import type { SynthPlanConfig } from '../model/synth';
 import { h } from './dom';
 
 /** What the dialog asks of the app. */

@@ -6,7 +6,7 @@ import {
   Matrix4, MeshStandardMaterial, PerspectiveCamera, Quaternion, Scene, SphereGeometry, Vector3, WebGLRenderer,
 } from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { Skeleton } from '../worker/protocol';
+import type { Skeleton } from '../model/trial';
 
 /** Scene units per millimetre: 1 unit = 100 mm. */
 export const UNITS_PER_MM = 0.01;

@@ -8,7 +8,8 @@ import {
   type ImageRequest, type SssmView,
 } from '../model/sssm-view-math';
 import { colours, onPaletteChange, type Colours } from '../model/palette';
-import type { Palette, SssmImage } from '../worker/protocol';
+import type { Palette } from '../model/palette';
+import type { SssmImage } from '../model/segmentation';
 import { h } from './dom';
 
 /** What the heatmap asks the app for and tells it. */

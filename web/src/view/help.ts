@@ -1,5 +1,5 @@
 // The shortcut overlay (`?`): lists the one key table.
-import { HELP_ROWS, type Binding } from '../app/keymap';
+import { HELP_ROWS, type Binding } from '../model/keymap';
 import { h } from './dom';
 
 /** Bindings by their group, in table order. */

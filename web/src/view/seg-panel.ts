@@ -7,7 +7,8 @@ import {
   formatOffsets, formOf, METHODS, methodOffsets, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
   type FieldError, type Method, type ParamForm, type Search, type SegParams,
 } from '../model/seg-params';
-import type { SegResult, WristMode } from '../worker/protocol';
+import type { SegResult } from '../model/segmentation';
+import type { WristMode } from '../model/trial';
 import { h } from './dom';
 
 export interface SegPanelActions {

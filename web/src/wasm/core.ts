@@ -6,12 +6,14 @@ import init, {
   feature_joints, cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, import_annotations, initSync, joint_names, parse_annotation,
   score_segments_json, skeleton_parents, version,
 } from './pkg/handseg.js';
-import type { Span, SweepGridSpec, TrialMeasures } from '../model/analysis';
+import type { Span, SweepCellResult, SweepGridSpec, TrialMeasures } from '../model/analysis';
 import { fromHandsegJson, toHandsegJson, type AnnotationFormat, type TrialAnnotations } from '../model/annotation-io';
-import type { Interval, ReaderError, Setup, TrialSummary } from '../model/trial';
+import type { Interval, ReaderError, Setup, Skeleton, TrialSummary, WristMode } from '../model/trial';
 import type { SegStage } from '../model/seg-params';
-import type { Palette, SegResult, SegScores, Skeleton, SweepCellResult, SynthPlanConfig, WristMode } from '../worker/protocol';
-import type { ClusterSummary, FlatSet, MergeRequest, PartResult, SegmentSource, SetClustering, SetScores } from '../worker/cluster-protocol';
+import type { Palette } from '../model/palette';
+import type { SegResult, SegScores } from '../model/segmentation';
+import type { SynthPlanConfig } from '../model/synth';
+import type { ClusterSummary, FlatSet, MergeRequest, PartResult, SegmentSource, SetClustering, SetScores } from '../model/cluster';
 
 /** The instance's linear memory (for the benchmark's memory figures). */
 let memory: WebAssembly.Memory | null = null;

@@ -2,7 +2,8 @@
 // functions run in the browser's pool workers (cluster.worker.ts), in-process in the unit
 // tests and in the Node benchmark's worker threads. The core must be loaded first.
 import { CoreClusterPart, CoreTrial, clusterMerge, clusterSummary, coreHeap } from '../wasm/core';
-import type { ClusterApi, PartResult, PreparedTrial } from './cluster-protocol';
+import type { ClusterApi } from './cluster-protocol';
+import type { PartResult, PreparedTrial } from '../model/cluster';
 
 export { loadCoreSync } from '../wasm/core';
 

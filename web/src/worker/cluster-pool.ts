@@ -8,10 +8,8 @@
 // The scheduler is written against `ClusterExecutor` so the same code drives the browser's
 // workers, an in-process core (unit tests) and Node worker threads (the benchmark).
 import type { ReaderError } from '../model/trial';
-import type {
-  ClusterApi, ClusterKind, ClusterRequest, ClusterResponse, ClusterSummary, ClusterTrialFile, FlatSet, PartResult,
-  PreparedTrial, SegmentSource, SetClustering,
-} from './cluster-protocol';
+import type { ClusterApi, ClusterKind, ClusterRequest, ClusterResponse } from './cluster-protocol';
+import type { ClusterSummary, ClusterTrialFile, FlatSet, PartResult, PreparedTrial, SegmentSource, SetClustering } from '../model/cluster';
 
 /** Runs pool requests somewhere (a worker, a thread, this thread), one at a time. */
 export interface ClusterExecutor {

@@ -3,7 +3,8 @@
 // cluster-protocol.ts one at a time. Cancel terminates it (the pool starts fresh ones).
 import { CoreError, debugHook, fatalError, loadCore } from '../wasm/core';
 import { heap, merge, prepare, runPart, summary } from './cluster-exec';
-import type { ClusterRequest, ClusterResponse, PartResult } from './cluster-protocol';
+import type { ClusterRequest, ClusterResponse } from './cluster-protocol';
+import type { PartResult } from '../model/cluster';
 
 declare const self: DedicatedWorkerGlobalScope;
 

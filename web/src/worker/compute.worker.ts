@@ -13,7 +13,9 @@ import {
   debugHook, fatalError, parseAnnotation, scoreSegments,
 } from '../wasm/core';
 import { segmentsToCuts } from '../model/analysis';
-import type { Api, Kind, MethodRun, Request, Response, SegResult, TrialAnalysis } from './protocol';
+import type { Api, Kind, Request, Response } from './protocol';
+import type { MethodRun, TrialAnalysis } from '../model/analysis';
+import type { SegResult } from '../model/segmentation';
 
 declare const self: DedicatedWorkerGlobalScope;
 
