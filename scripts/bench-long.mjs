@@ -18,7 +18,7 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const pkg = process.env.HANDSEG_PKG ?? join(root, 'web', 'src', 'wasm', 'pkg');
 const minutesList = opt('--minutes', '30').split(',').map(Number);
 const RATE_HZ = 60;
-/** The reader's limit (graspdb14::MAX_TEXT_BYTES) and the app's (app.ts MAX_FILE_BYTES). */
+/** The reader's limit (graspdb14::MAX_TEXT_BYTES) and the app's (MAX_FILE_BYTES in web/src/pages/workbench/file-input.ts). */
 const MAX_TEXT_BYTES = 64 * 1024 * 1024;
 const COUNT_MAX_FRAMES = 12000;
 

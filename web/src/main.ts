@@ -1,6 +1,7 @@
 // Entry point: opens the library, starts the compute worker and the app.
 import './styles.css';
-import { App, type TestHooks } from './app/app';
+import { App } from './app/app';
+import type { TestHooks } from './pages/workbench/test-hooks';
 import { LibraryStore } from './store/db';
 import { ComputeClient } from './worker/client';
 

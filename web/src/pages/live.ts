@@ -1,6 +1,6 @@
 // The Live page (issue 8 point 3): a data glove over Web Serial, or the simulated glove
 // streaming a library trial as bytes of a chosen protocol. The page owns the port and the
-// storage; the live worker (`glove/live.worker.ts`) owns framing, calibration, forward
+// storage; the live worker (`worker/live.worker.ts`) owns framing, calibration, forward
 // kinematics and the online segmentation, so the page never waits on them. Recording:
 // every received chunk is stored in IndexedDB as it arrives (batched every FLUSH_MS), so a
 // disconnect or a reload keeps what was received; an interrupted recording is replayed and

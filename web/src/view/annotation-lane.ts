@@ -3,7 +3,7 @@
 // an editable lane drawing the active set's partition with the automatic cuts and the
 // playhead (boundaries drag with snapping; the keys are in the one KEYMAP), and a table
 // mirror of the intervals for screen readers and keyboard users. It draws what it is
-// given and reports what the user does; the controller (app/annotations.ts) decides.
+// given and reports what the user does; the controller (pages/workbench/annotations.ts) decides.
 import { boundaries, moveBoundary, snapFrame, type Selection } from '../model/annotation-edit';
 import { FORMATS, type AnnotationFormat } from '../model/annotation-io';
 import { displayLabel, phaseColour, phaseOf } from '../model/phases';

@@ -3,7 +3,7 @@
 // parts of every set's segment pairs (`cluster::Partition`: part k of n takes the segments
 // a ≡ k mod n), and the merges. The merge sorts the edges, so the result does not depend on
 // the number of workers or parts nor on the order they finish: it equals one worker's and
-// the command line's (tests/unit/cluster-wasm.test.ts).
+// the command line's (worker/cluster-wasm.test.ts).
 //
 // The scheduler is written against `ClusterExecutor` so the same code drives the browser's
 // workers, an in-process core (unit tests) and Node worker threads (the benchmark).

@@ -1,0 +1,108 @@
+// The workbench's two views side by side: the 3D hand (with its readout, camera reset and
+// wrist buttons) and the SSSM heatmap (paper Fig. 2). The hand draws the joint positions the
+// worker computed with the same forward kinematics as the features (docs/method.md), the
+// frame at the playhead and, while an SSSM cell is chosen, its column's frame as a ghost.
+import { displayLabel, intervalAt } from '../../model/phases';
+import type { Palette } from '../../model/palette';
+import type { SssmImage } from '../../model/segmentation';
+import type { ImageRequest } from '../../model/sssm-view-math';
+import type { OpenedTrial, Skeleton, WristMode } from '../../model/trial';
+import { h } from '../../view/dom';
+import { HandView, webgl2Available } from '../../view/hand3d';
+import { HeatmapView } from '../../view/heatmap';
+import { shortName } from '../../view/library-view';
+
+/** What the views ask of the workbench. */
+export interface ViewsActions {
+  /** The SSSM image of a window of the segmentation shown (null: not available). */
+  image(req: ImageRequest, palette: Palette): Promise<SssmImage | null>;
+  /** The readout of SSSM cell (i, j). */
+  cell(i: number, j: number): Promise<{ distanceMm: number; inRadius: boolean } | null>;
+  /** An SSSM cell was chosen: the playhead goes to `row`, frame `col` becomes the ghost. */
+  seekCell(row: number, col: number): void;
+  /** A wrist button was pressed. */
+  setWrist(mode: WristMode): void;
+}
+
+const WRIST_BUTTONS = [
+  ['full', 'Full wrist', 'apply wrist flexion and abduction'],
+  ['fixed-root', 'Fixed root', 'skip the wrist rotations'],
+] as const;
+
+export class WorkbenchViews {
+  /** Both views (the SSSM panel's width is set on it). */
+  readonly root: HTMLElement;
+  readonly heatmap: HeatmapView;
+  /** The 3D hand; null until the skeleton is known or without WebGL2. */
+  hand: HandView | null = null;
+  /** The frame shown as a ghost hand (an SSSM column), or null. */
+  ghost: number | null = null;
+  private readonly viewport: HTMLElement;
+  private readonly hud: HTMLElement;
+  private readonly wristButtons = new Map<WristMode, HTMLButtonElement>();
+
+  constructor(actions: ViewsActions, wrist: WristMode) {
+    const reset = h('button', { type: 'button', title: 'Reset the camera (R)', 'aria-keyshortcuts': 'R' }, 'Reset view');
+    reset.addEventListener('click', () => this.hand?.resetCamera());
+    const wristGroup = h('div', { class: 'segmented', role: 'group', 'aria-label': 'Wrist rotations' });
+    for (const [mode, label, title] of WRIST_BUTTONS) {
+      const b = h('button', { type: 'button', 'aria-pressed': mode === wrist ? 'true' : 'false', title }, label);
+      b.addEventListener('click', () => actions.setWrist(mode));
+      this.wristButtons.set(mode, b);
+      wristGroup.append(b);
+    }
+    this.heatmap = new HeatmapView({
+      image: (req, palette) => actions.image(req, palette),
+      cell: (i, j) => actions.cell(i, j),
+      seek: (row, col) => actions.seekCell(row, col),
+    });
+    this.hud = h('div', { class: 'hud', 'aria-hidden': 'true' });
+    this.viewport = h('section', { class: 'viewport', 'aria-label': '3D hand view' },
+      this.hud,
+      h('div', { class: 'view-tools' }, reset, wristGroup),
+      h('div', { class: 'legend', 'aria-hidden': 'true' }, h('span', { class: 'dot feature' }), 'feature points (th-tip, DIPs)'));
+    this.root = h('div', { class: 'views' }, this.viewport, this.heatmap.root);
+    new ResizeObserver(() => this.size()).observe(this.root);
+  }
+
+  /** Creates the 3D hand for `skeleton`, or says why there is none. */
+  createHand(skeleton: Skeleton): void {
+    if (!webgl2Available()) {
+      this.viewport.append(h('p', { class: 'no-webgl', role: 'note' },
+        '3D view unavailable: this browser could not create a WebGL2 context. The library and the timeline still work.'));
+      return;
+    }
+    try {
+      this.hand = new HandView(this.viewport, skeleton);
+    } catch (e) {
+      this.viewport.append(h('p', { class: 'no-webgl', role: 'note' }, `3D view unavailable: ${e instanceof Error ? e.message : String(e)}`));
+    }
+  }
+
+  /** Marks the wrist button of `mode` as pressed. */
+  showWrist(mode: WristMode): void {
+    for (const [m, b] of this.wristButtons) b.setAttribute('aria-pressed', m === mode ? 'true' : 'false');
+  }
+
+  /** Draws frame `frame` of `o` in the hand and names it (trial, frame, reference phase) in the readout. */
+  drawFrame(o: OpenedTrial | null, frame: number): void {
+    this.hand?.setFrame(o ? o.positionsMm : null, o?.nJoints ?? 0, frame);
+    const iv = o ? intervalAt(o.intervals, frame) : null;
+    this.hud.textContent = o ? `${shortName(o.name)} · frame ${frame + 1}${iv ? ` · ${displayLabel(iv.label)}` : ''}` : '';
+  }
+
+  /** Shows frame `col` of `o` as the ghost hand and the SSSM's ghost column (null: none). */
+  setGhost(o: OpenedTrial | null, col: number | null): void {
+    this.ghost = col;
+    this.heatmap.setGhost(col);
+    this.hand?.setGhost(o && col !== null ? o.positionsMm : null, o?.nJoints ?? 0, col);
+  }
+
+  /** Sizes the SSSM panel so its matrix area is square and leaves the hand room. */
+  private size(): void {
+    const w = this.root.clientWidth, hgt = this.root.clientHeight;
+    const chrome = 96; // tools, readout and legend rows
+    const side = Math.max(200, Math.min(hgt - chrome, Math.round(w * 0.58)));
+    this.root.style.setProperty('--sssm-w', `${side}px`);
+  }
+}
