@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:peers` (issue 7): handseg's methods, the baselines and the Python peers on
+// `npm run bench:peers` (docs/benchmarks.md): handseg's methods, the baselines and the Python peers on
 // the same trials and the same features, scored by the one scorer (`handseg score`).
 //
 //   npm run bench:peers                 the full run; writes bench/results/

@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:cluster:browser` (issue 6 point 5, in a real browser): the Clustering page
+// `npm run bench:cluster:browser` (in a real browser): the Clustering page
 // itself under headless chromium (playwright-core, Debian's chromium, as the e2e tests) on
 // the generated controlled database — the trials added through the page's file input, then
 // the page's *Cluster* button for one person's excerpt (55 trials), the excerpt of all people

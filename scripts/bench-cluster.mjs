@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:cluster` (issue 6 point 5): clustering timed in WASM under Node through the
+// `npm run bench:cluster`: clustering timed in WASM under Node through the
 // browser's own pool scheduler (web/src/worker/cluster-pool.ts, bundled with esbuild) on
 // worker_threads, each with its own WASM core — one worker against a pool of one worker per
 // core — next to the native `handseg bench-cluster` (release). Inputs from the generated

@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:long` (issue 9 point 2): a 30-minute recording (108 000 frames at 60 Hz)
+// `npm run bench:long`: a 30-minute recording (108 000 frames at 60 Hz)
 // made by the synthetic generator (its trials back to back, one continuous clock), run
 // through the built WASM core under Node as the browser's worker runs it: parse, joint
 // positions, segmentation in row chunks (band search), one SSSM overview image; the

@@ -1,10 +1,10 @@
 #!/usr/bin/env node
-// `npm run bench` (issue 3 point 6): the segmentation pipeline timed stage by stage, natively
+// `npm run bench`: the segmentation pipeline timed stage by stage, natively
 // (`handseg bench --json`, release build) and in WASM under Node (the same `bench::bench_run`
 // through api.rs `BenchTrial.run`, with `performance.now()` as its clock; one fresh Node
 // process per row, scripts/bench-wasm.mjs). Long trials are the real GraspDB14 trials in
 // ../shared concatenated (`bench::long_trial_angles`). Prints the machine, one table and the
-// issue's goals with what was reached.
+// performance goals with what was reached.
 //
 //   npm run bench [-- --quick] [-- --frames 300,1000 --search band]
 // Each row is the fastest of K runs (K falls with the trial length) after a warm-up: V8
@@ -106,7 +106,7 @@ console.log('N = native, W = WASM under Node. ×/doubling: (t / t_prev)^(1 / log
 console.log('length of the same search. Peak = heap high-water mark during the run above what was live before');
 console.log('(counting allocator, natively and in WASM); WASM linear memory after the run in the notes below.');
 
-// --- goals (issue 3 point 6) ---------------------------------------------------------------
+// --- goals --------------------------------------------------------------------------------
 const band = rows.filter((r) => r.search === 'band');
 const at = (n) => band.find((r) => r.frames === n);
 const notes = [];

@@ -1,4 +1,4 @@
-// Issue 9 point 6: axe-core on every page tab (no serious or critical findings) and a
+// Accessibility: axe-core on every page tab (no serious or critical findings) and a
 // keyboard-only workflow: add a trial through the button's file chooser, play, wait for
 // the segmentation, switch pages by the tab bar, export the library.
 import { readFileSync } from 'node:fs';

@@ -1,4 +1,4 @@
-// End-to-end tests of the annotation editor (issue 5 points 1, 2 and 6): annotate a trial
+// End-to-end tests of the annotation editor: annotate a trial
 // by keyboard alone, reload and find it, export `.eaf` and `_annot.txt`, delete the set,
 // re-import each and find the same annotation; a malformed import shows its file:line and
 // changes nothing; axe-core on the editor.

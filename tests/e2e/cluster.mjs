@@ -1,4 +1,4 @@
-// End-to-end: the clustering page (issue 6) clusters the demo database on the worker pool,
+// End-to-end: the clustering page clusters the demo database on the worker pool,
 // shows the Fig. 7 matrix and Table 3's measures, a cell lists its trials, one opens in the
 // workbench by keyboard alone, and the timeline's segments lane shows the cluster colours.
 import { existsSync, readdirSync } from 'node:fs';

@@ -1,4 +1,4 @@
-// End-to-end: workers that run out of memory inside the WASM core (issue 9 point 4). A test
+// End-to-end: workers that run out of memory inside the WASM core. A test
 // arms the hook `__handsegExhaustMemory` in a worker's global scope; the worker's next
 // request then reserves 1 GiB blocks until the core's linear memory cannot grow (4 GiB),
 // the allocator fails and the instance aborts (`unreachable`) — a real failed allocation,

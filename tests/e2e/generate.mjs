@@ -1,5 +1,5 @@
 // End-to-end: the library's "Generate…" action builds a synthetic database in the worker
-// with progress (issue 4, point 5), and its trials equal the command line's bytes.
+// with progress, and its trials equal the command line's bytes.
 import { assert, test } from './harness.mjs';
 import { openApp } from './fixtures.mjs';
 

@@ -1,4 +1,4 @@
-// End-to-end: the Live page (issue 8 points 3–5) with a fake `navigator.serial` injected by
+// End-to-end: the Live page with a fake `navigator.serial` injected by
 // `page.addInitScript`. The fake port streams the bytes a CyberGlove (8-bit, 22 sensors,
 // status byte) would send for a generated GraspDB14 trial — encoded in Node by the same WASM
 // core — once it receives the start command `S`, in chunks cut at random byte offsets. The

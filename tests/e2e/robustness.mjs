@@ -1,4 +1,4 @@
-// End-to-end tests of issue 9 points 2 and 3: a long generated recording loads, plays,
+// End-to-end tests of robustness: a long generated recording loads, plays,
 // shows its SSSM and segments while the page stays responsive; two tabs of the app keep
 // each other's library up to date.
 import { assert, test } from './harness.mjs';

@@ -1,4 +1,4 @@
-// End-to-end tests of issue 9 points 4 and 5: the Content-Security-Policy of the build holds
+// End-to-end tests of the app's confinement: the Content-Security-Policy of the build holds
 // (no violation while a trial is read, shown and segmented in its worker's WASM), no
 // eval in the bundle, no request leaves the app's origin, file names and labels from files
 // are shown as text, and a blocked .wasm gives a readable message.

@@ -1,5 +1,5 @@
-// File names of live recordings, following the database's naming (method.md §1, graspdb14.rs
-// `parse_file_name`): `<obj>_<feix>_ex03-rad-<trial>-grasp-su<NN>.txt` (controlled),
+// File names of live recordings, following the database's naming (docs/formats.md; the core's
+// reader, `parse_file_name`): `<obj>_<feix>_ex03-rad-<trial>-grasp-su<NN>.txt` (controlled),
 // `<obj>_ex01-rad-<trial>-grasp-su<NN>.txt` (uncontrolled),
 // `<obj>_<o|i|s|f>_<l|r>_ex02-rad-<trial>-grasp-su<NN>.txt` (single action),
 // `00_calib-rad-su<NN>.txt` (calibration; a second one gets `-<trial>` before `.txt`).

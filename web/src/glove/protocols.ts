@@ -1,6 +1,6 @@
 // The glove protocols the live page offers, as the core's `glove::Protocol` JSON (serde:
 // `{"kind":"cyber8","sensors":18,"status_byte":true}`), with the USB filters offered in the
-// port chooser and the default link settings (glove.md §1.1, §2.1).
+// port chooser and the default link settings (docs/gloves.md).
 import type { SerialPortFilterLike } from './serial';
 
 /** The core's `glove::Protocol` (the wire format a glove sends). */

@@ -1,4 +1,4 @@
-// Web Serial plumbing (issue 8 point 1): the typed subset of the API the live page uses, so a
+// Web Serial plumbing (docs/gloves.md): the typed subset of the API the live page uses, so a
 // fake port can be injected (tests, the simulated glove), and a connection that opens a
 // port, runs the read loop, writes command bytes and reports the end of the stream. The
 // bytes themselves go to the live worker; nothing here parses them.

@@ -1,4 +1,4 @@
-// The simulated glove as a serial port (issue 8 point 4): it holds the bytes a glove would
+// The simulated glove as a serial port (docs/gloves.md): it holds the bytes a glove would
 // send for a library trial (encoded by the core, `GloveBytes`) and, once it receives the
 // protocol's start command (at once for protocols without one), sends them record by record
 // at the trial's rate, in the chunks a timer tick gathers — so the live path is exactly the

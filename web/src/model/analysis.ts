@@ -1,4 +1,4 @@
-// Pure maths of the analysis views (issue 5 points 3–5): the methods compared, cuts and the
+// Pure maths of the analysis views (Compare, Evaluate, Sweep): the methods compared, cuts and the
 // intervals between them (paper §6.2, as `metrics.rs` defines them), best-matched reference
 // colouring (paper Fig. 5), Table 2 pooling (mean ± population std, the core's order of
 // summation so the numbers equal `handseg evaluate`), Fig. 6 histograms, the sweep's colour

@@ -1,4 +1,4 @@
-// The pure editing model of an annotation set (issue 5 point 1): an ordered partition of
+// The pure editing model of an annotation set: an ordered partition of
 // the trial's frames [0, n) into labelled half-open intervals, a selection (a segment or a
 // boundary between two segments) and an undo/redo history. Every operation returns a new
 // partition (the input is never changed) and keeps it a partition of [0, n); operations

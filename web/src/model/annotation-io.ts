@@ -1,4 +1,4 @@
-// Pure helpers of annotation import/export (issue 5 point 2): the annotation data as it
+// Pure helpers of annotation import/export (docs/formats.md): the annotation data as it
 // crosses the worker, its `handseg-annotations/1` JSON bridge to the core's
 // `annotation_io`, file names of exported files, and a stored (uncompressed) ZIP for
 // exports of many files. The formats themselves are read and written in Rust.

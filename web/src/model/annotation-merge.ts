@@ -1,4 +1,4 @@
-// Three-way merge of an annotation set edited in two tabs at once (issue 9 point 3): this
+// Three-way merge of an annotation set edited in two tabs at once: this
 // tab's edit (`mine`, made on `base`) re-applied on top of the version another tab stored
 // meanwhile (`theirs`, also made on `base`). Each side's change is the frames whose label or
 // whose "a segment starts here" differs from the base; the merge takes this tab's frames

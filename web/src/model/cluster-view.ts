@@ -1,4 +1,4 @@
-// Pure logic of the clustering page (issue 6): which trials form which sets (paper §6.3:
+// Pure logic of the clustering page (paper §5): which trials form which sets (paper §6.3:
 // one set per person), the Fig. 7 matrix as the page draws it (colour by agreement), the
 // trials of a cell, and the colour of each segment's cluster on the workbench.
 // Tested in web/src/model/cluster-view.test.ts.

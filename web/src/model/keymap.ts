@@ -13,7 +13,7 @@ export type Action =
   | { type: 'reset-camera' }
   | { type: 'help' }
   | { type: 'escape' }
-  // The annotation editor (issue 5): the active set of the open trial.
+  // The annotation editor: the active set of the open trial.
   | { type: 'boundary' }
   | { type: 'label'; label: string }
   | { type: 'free-label' }

@@ -1,4 +1,4 @@
-// The app's colours, in one place (issue 9 point 6): every categorical and sequential colour
+// The app's colours, in one place: every categorical and sequential colour
 // the views draw — reference phases, computed and matched intervals, segment clusters, the
 // Fig. 7 agreement matrix, the sweep heatmaps and histograms, the SSSM image and overlays —
 // comes from the current palette. Two palettes: `paper` (the default: the paper's red/green

@@ -1,4 +1,4 @@
-// The peer comparison table (issue 7 point 4): reads the scorer's JSON (`handseg score
+// The peer comparison table (docs/benchmarks.md): reads the scorer's JSON (`handseg score
 // --json`, shape `scoreboard::Scores`, format `handseg-peer-scores/1`; the peer harness
 // writes `bench/results/scores.json`) into rows the evaluation view lists beside its own
 // Table 2. Checks the shape and says what is wrong; never trusts the file.

@@ -12,7 +12,7 @@ export function phaseColour(phase: Phase): Swatch {
 
 /**
  * The phase of a GraspDB14 label: `.rest`, `reach-…`, `.grasp`, `retract-…`; labels
- * starting with `.` are segments, the others transitions (method.md §1).
+ * starting with `.` are segments, the others transitions (docs/formats.md).
  */
 export function phaseOf(label: string): Phase {
   const l = label.toLowerCase().replace(/^\./, '');

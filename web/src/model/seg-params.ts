@@ -73,7 +73,7 @@ export function stackedDim(offsets: readonly number[]): number {
   return POINT_DIM * offsets.length;
 }
 
-/** The search radius r = R·√N in mm (paper §4.2, method.md §3). */
+/** The search radius r = R·√N in mm (paper §4.2; R and r in mm, docs/method.md). */
 export function searchRadiusMm(radiusConstMm: number, offsets: readonly number[]): number {
   return radiusConstMm * Math.sqrt(stackedDim(offsets));
 }

@@ -1,4 +1,4 @@
-// The clustering page (issue 6; paper §5, §6.3): choose trials (by person as the paper's
+// The clustering page (paper §5, §6.3): choose trials (by person as the paper's
 // sets, by set-up and object, or the library's text filter), the similarity criterion and
 // its parameters; run on a pool of workers (one WASM core each) with progress and Cancel;
 // then Fig. 7's classes × clusters matrix of a set (coloured by agreement; a cell lists its

@@ -1,4 +1,4 @@
-// The comparison page (issue 5 point 3, paper Fig. 5): for the trial open in the workbench,
+// The comparison page (paper Fig. 5): for the trial open in the workbench,
 // one track per reference set (at the bottom) and one per automatic method above, each
 // showing the intervals between its cuts coloured by the best-matched interval of the
 // chosen reference, with the paper §6.2 measures beside it. Clicking an interval seeks the

@@ -1,9 +1,9 @@
-// The evaluation page (issue 5 point 4, issue 7 point 4): over the annotated trials of the
+// The evaluation page: over the annotated trials of the
 // library (or of the library filter's view), paper Table 2 (mean ± std of each measure per
 // method) and Fig. 6 (histograms of cut offsets and of the number of cuts per method),
 // computed in the analysis worker a few trials per request with progress and Cancel;
-// exported as CSV and PNG. A peer comparison table (`handseg score --json`) can be loaded
-// and is listed beside ours.
+// exported as CSV and PNG. A peer comparison table (`handseg score --json`,
+// docs/benchmarks.md) can be loaded and is listed beside ours.
 import {
   ANALYSIS_METHODS, histogram, METHOD_LABEL, methodParamsJson, table2Csv, table2Row, type AnalysisMethod, type Histogram,
   type Table2Row, type TrialMeasures,

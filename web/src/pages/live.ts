@@ -1,4 +1,4 @@
-// The Live page (issue 8 point 3): a data glove over Web Serial, or the simulated glove
+// The Live page (docs/gloves.md): a data glove over Web Serial, or the simulated glove
 // streaming a library trial as bytes of a chosen protocol. The page owns the port and the
 // storage; the live worker (`worker/live.worker.ts`) owns framing, calibration, forward
 // kinematics and the online segmentation, so the page never waits on them. Recording:

@@ -1,4 +1,4 @@
-// The parameter sweep page (issue 5 point 5, paper §6.1 / Fig. 3): heatmaps of the mean
+// The parameter sweep page (paper §6.1 / Fig. 3): heatmaps of the mean
 // overlap union ratio and cut localisation over radius constant R × ignoreband B, without
 // and with reprojection, over the annotated trials; computed in the analysis worker
 // (`sweep::SweepJob`: one trial × one R per step, the contours of one R shared across B and

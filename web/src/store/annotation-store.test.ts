@@ -1,4 +1,4 @@
-// The annotation-set store (issue 5 point 1) over fake-indexeddb: the version-2 upgrade
+// The annotation-set store over fake-indexeddb: the version-2 upgrade
 // of a version-1 library, the reference set from a paired `_annot.txt`, and the checks of
 // putAnnotationSet.
 import 'fake-indexeddb/auto';

@@ -1,4 +1,4 @@
-// Issue 9 point 3: a library backup written by an older schema version (db v1, v2) is
+// A library backup written by an older schema version (db v1, v2) is
 // migrated on restore (hand-written old-format files), or refused with the version named.
 import 'fake-indexeddb/auto';
 import { describe, expect, it } from 'vitest';

@@ -1,4 +1,4 @@
-// Issue 9 point 3: whole-library export and restore over every object store, no partial
+// Whole-library export and restore over every object store, no partial
 // writes on a full disk or a bad file, tab-to-tab notices, conflict checks, and schema
 // migration from version 1 (fake-indexeddb).
 import 'fake-indexeddb/auto';

@@ -1,7 +1,7 @@
-// Whole-library backup and restore, storage errors, and tab-to-tab change notices (issue 9
-// point 3). Works on the raw IndexedDB connection and enumerates its object stores, so
-// every store a later schema version adds (annotation sets, calibrations, recordings, …)
-// is exported and restored without changes here.
+// Whole-library backup and restore, storage errors, and tab-to-tab change notices.
+// Works on the raw IndexedDB connection and enumerates its object stores, so every store a
+// later schema version adds (annotation sets, calibrations, recordings, …) is exported and
+// restored without changes here.
 //
 // File format `handseg-library/1`: one JSON document
 //   { "format": "handseg-library/1", "schemaVersion": <db version>, "exportedAt": ISO time,

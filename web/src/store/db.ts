@@ -1,7 +1,7 @@
 // The trial library in IndexedDB. Two stores: `trials` holds what the list shows (small,
 // read at start), `sources` the raw file texts (the source of truth, read when a trial is
 // opened). Both are written in one transaction, so they never disagree. `annotations`
-// (version 2) holds the named annotation sets of each trial (issue 5; see AnnotationSet),
+// (version 2) holds the named annotation sets of each trial (see AnnotationSet),
 // `annotationHistory` (version 4) each set's undo/redo history, so undo survives a reload.
 import { openDB, type DBSchema, type IDBPDatabase, type IDBPTransaction, type StoreNames } from 'idb';
 import { isPartition, type HistoryStacks } from '../model/annotation-edit';
@@ -57,7 +57,7 @@ export interface TrialSource {
   annotation: { name: string; text: string } | null;
 }
 
-/** A glove calibration saved per glove and person (issue 8; the core's `Calibration` JSON). */
+/** A glove calibration saved per glove and person (the core's `Calibration` JSON, docs/gloves.md). */
 export interface SavedCalibration {
   /** `<protocol id>|<glove>|<person>`. */
   key: string;
@@ -142,7 +142,7 @@ export class LibraryStore {
           db.createObjectStore('settings');
         }
         if (oldVersion < 3) {
-          // Live capture (issue 8; created before the awaits of the v2 migration): calibrations, recordings in progress and their chunks, raw sidecars.
+          // Live capture (created before the awaits of the v2 migration): calibrations, recordings in progress and their chunks, raw sidecars.
           db.createObjectStore('calibrations', { keyPath: 'key' });
           db.createObjectStore('liveRecordings', { keyPath: 'id' });
           db.createObjectStore('liveChunks', { keyPath: ['recording', 'seq'] });
@@ -208,7 +208,7 @@ export class LibraryStore {
     return entry && source ? { entry, source, sets } : null;
   }
 
-  // --- annotation sets (issue 5) ------------------------------------------------------
+  // --- annotation sets ---------------------------------------------------------------
 
   /** The annotation sets of trial `trialId`: the reference first, then by name. */
   async annotationSets(trialId: string): Promise<AnnotationSet[]> {

@@ -1,4 +1,4 @@
-// Migration of library backups written by an older schema version (issue 9 point 3). The
+// Migration of library backups written by an older schema version. The
 // database migrates itself in `db.ts`' upgrade; a backup file is restored into the current
 // stores, so what an upgrade derives from old records must be derived here too, one schema
 // step at a time. A step this file does not know is refused with the versions named.

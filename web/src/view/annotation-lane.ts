@@ -1,4 +1,4 @@
-// The annotation editor under the timeline (issue 5 point 1): a tool row (set chooser with
+// The annotation editor under the timeline: a tool row (set chooser with
 // new / rename / duplicate / delete, undo / redo, boundary at the playhead, import, export),
 // an editable lane drawing the active set's partition with the automatic cuts and the
 // playhead (boundaries drag with snapping; the keys are in the one KEYMAP), and a table

@@ -1,11 +1,11 @@
-// Calibration of the live glove (issue 8 point 2): per-sensor gain and offset
+// Calibration of the live glove (docs/gloves.md): per-sensor gain and offset
 // (angle = gain·raw + offset, rad, flexion negative as in GraspDB14), the two-pose wizard
 // (flat hand on the table, then a fist; one second of raw values each), import of a
 // two-point table (`sensor,raw_a,angle_a_rad,raw_b,angle_b_rad`), saved per glove and person.
 // The numbers come from and go to the core's `Calibration` JSON; this view only edits them.
 import { h } from './dom';
 
-/** The 23 GraspDB14 sensor names in column order (method.md §1). */
+/** The 23 GraspDB14 sensor names in column order (docs/formats.md). */
 export const SENSOR_NAMES: readonly string[] = [
   'T-TMCJ', 'T-MCPJ', 'T-IPJ', 'TI-AA', 'I-MCPJ', 'I-PIPJ', 'I-DIPJ', 'I-AA', 'M-MCPJ', 'M-PIPJ', 'M-DIPJ', 'MI-AA',
   'R-MCPJ', 'R-PIPJ', 'R-DIPJ', 'RM-AA', 'L-MCPJ', 'L-PIPJ', 'L-DIPJ', 'LR-AA', 'P-Arch', 'W-FE', 'W-AA',

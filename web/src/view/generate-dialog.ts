@@ -1,4 +1,4 @@
-// The "Generate database" dialog (issue 4, point 5): people, set-ups and seed of a
+// The "Generate database" dialog: people, set-ups and seed of a
 // synthetic GraspDB14 database, a progress bar while the app generates it, and Stop.
 import type { SynthPlanConfig } from '../model/synth';
 import { h } from './dom';

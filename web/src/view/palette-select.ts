@@ -1,4 +1,4 @@
-// The app-wide colour setting (issue 9 point 6): a native select in the header, so it is
+// The app-wide colour setting: a native select in the header, so it is
 // reached by Tab and changed with the arrow keys; it follows changes made elsewhere.
 import { onPaletteChange, PALETTE_NAMES, PALETTES, paletteName, type Palette } from '../model/palette';
 import { h } from './dom';

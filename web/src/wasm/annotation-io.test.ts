@@ -1,5 +1,5 @@
 // Annotation import/export through the WASM facade under Node, as the compute worker runs
-// it (issue 5 point 2): every format round-trips the sets exactly, the real GraspDB14
+// it (docs/formats.md): every format round-trips the sets exactly, the real GraspDB14
 // reference reads as its five phases, malformed files name file:line, and the helpers
 // (file names, ZIP) hold.
 import { execFileSync } from 'node:child_process';

@@ -46,7 +46,7 @@ describe('CoreTrial', () => {
       const nJ = coreSkeleton().parents.length;
       const p = t.jointPositionsMm('full');
       expect(p).toHaveLength(5 * nJ * 3);
-      // All-zero angles: the rest skeleton (middle fingertip at (0, −200, 0) mm, method.md §2).
+      // All-zero angles: the rest skeleton (middle fingertip at (0, −200, 0) mm; the hand model, docs/method.md).
       const mfTip = coreSkeleton().jointNames.indexOf('mf-tip');
       expect([p[mfTip * 3], p[mfTip * 3 + 1], p[mfTip * 3 + 2]].map((v) => Math.round(v ?? NaN))).toEqual([0, -200, 0]);
       // Frame 1 flexes the index MCP: its tip moves to the palmar side (−z), the middle tip does not.

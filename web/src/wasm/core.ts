@@ -172,7 +172,7 @@ export class CoreTrial {
   }
 
   /**
-   * The clustering input of this trial (issue 6): feature points and segments, computed with
+   * The clustering input of this trial (paper §5): feature points and segments, computed with
    * `paramsJson` (`pipeline::Params`) or the attached annotation's `.` segments.
    */
   clusterInput(paramsJson: string, source: SegmentSource): { pointsMm: Float64Array; segments: Uint32Array } {
@@ -315,7 +315,7 @@ export function parseAnnotation(name: string, text: string, nFrames: number): In
   return annotationCall(name, () => parse_annotation(name, text, nFrames));
 }
 
-/** A planned synthetic database (issue 4); generates its trials one at a time. */
+/** A planned synthetic database (`handseg generate`, docs/cli.md); generates its trials one at a time. */
 export class CoreSynthPlan {
   private readonly plan: SynthPlan;
 

@@ -1,5 +1,5 @@
 // The generator in WASM (the browser's "Generate…") gives the same bytes as the native
-// command line `handseg generate` (issue 4, point 1: same seed, same bytes).
+// command line `handseg generate` (same seed, same bytes; docs/cli.md).
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';

@@ -1,4 +1,4 @@
-// What a clustering pool worker computes (issue 6), over the WASM facade: the same
+// What a clustering pool worker computes (paper §5), over the WASM facade: the same
 // functions run in the browser's pool workers (cluster.worker.ts), in-process in the unit
 // tests and in the Node benchmark's worker threads. The core must be loaded first.
 import { CoreClusterPart, CoreTrial, clusterMerge, clusterSummary, coreHeap } from '../wasm/core';

@@ -1,4 +1,4 @@
-// The clustering pool (issue 6): a few dedicated workers, each with its own WASM core,
+// The clustering pool (paper §5): a few dedicated workers, each with its own WASM core,
 // share the independent work of a clustering run: segmenting the trials (in chunks), the
 // parts of every set's segment pairs (`cluster::Partition`: part k of n takes the segments
 // a ≡ k mod n), and the merges. The merge sorts the edges, so the result does not depend on

@@ -1,4 +1,4 @@
-// Clustering through the WASM facade and the pool scheduler under Node (issue 6): the demo
+// Clustering through the WASM facade and the pool scheduler under Node: the demo
 // database clustered on one executor in one part, on three executors in three parts and in
 // the automatic split gives the same result, and it equals `handseg cluster --json`.
 import { execFileSync } from 'node:child_process';

@@ -1,5 +1,5 @@
 /// <reference lib="webworker" />
-// A clustering pool worker (issue 6): its own WASM core, answering the requests of
+// A clustering pool worker (paper §5): its own WASM core, answering the requests of
 // cluster-protocol.ts one at a time. Cancel terminates it (the pool starts fresh ones).
 import { CoreError, debugHook, fatalError, loadCore } from '../wasm/core';
 import { heap, merge, prepare, runPart, summary } from './cluster-exec';

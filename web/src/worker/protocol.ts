@@ -24,7 +24,7 @@ export interface Api {
   };
   /**
    * Generates trials `[start, start + count)` of the synthetic database planned by
-   * `plan` (issue 4, the same bytes as `handseg generate`); answers the plan's size and the
+   * `plan` (the same bytes as `handseg generate`, docs/cli.md); answers the plan's size and the
    * files (trial and `_annot.txt`, GraspDB14 text).
    */
   generateTrials: { req: { plan: SynthPlanConfig; start: number; count: number }; res: { total: number; files: { name: string; text: string }[] } };
@@ -67,7 +67,7 @@ export interface Api {
   sweepTrials: { req: { trials: { name: string; text: string; reference: Interval[] }[] }; res: { trialsDone: number; cells: SweepCellResult[] } };
   /**
    * Reads an annotation file (`_annot.txt`, JSON, CSV, `.eaf`; `format` null: by its name)
-   * into annotation sets per trial (issue 5); `nFrames` (0 = unknown) checks a GraspDB14 file.
+   * into annotation sets per trial (docs/formats.md); `nFrames` (0 = unknown) checks a GraspDB14 file.
    */
   importAnnotations: {
     req: { name: string; text: string; format: AnnotationFormat | null; defaultRateHz: number; nFrames: number };

@@ -1,4 +1,4 @@
-// Issue 9 point 4: a worker that dies — an error event, or a trap / failed allocation in its
+// A worker that dies — an error event, or a trap / failed allocation in its
 // WASM core reported as `fatal` — is replaced, what was asked of it rejects as crashed, and
 // the user is told which jobs were lost. Fake workers for the three clients; the real core
 // for the out-of-memory path (its own file: the trapped instance is not used again).

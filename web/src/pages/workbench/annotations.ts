@@ -1,8 +1,8 @@
-// The annotation editor's controller (issue 5 points 1–2): the named sets of the open
+// The annotation editor's controller: the named sets of the open
 // trial, one AnnotationEditor (with its own undo history) per set, every edit written to
 // IndexedDB at once, and import/export through the worker's `annotation_io`. The editing
 // rules live in model/annotation-edit.ts, the drawing in view/annotation-lane.ts.
-// Two tabs (issue 9 point 3): every set write is conditional on the version this tab last
+// Two tabs: every set write is conditional on the version this tab last
 // read or wrote; a refused write re-reads the set and re-applies this tab's change on top
 // (model/annotation-merge.ts) or, when the changes touch, keeps this tab's version as the
 // set "<name> (conflict <time>)". Every write is broadcast, so the other tabs' lanes follow.

@@ -1,4 +1,4 @@
-// The library as one file (issue 9 point 3): "Export library" saves every object store to a
+// The library as one file: "Export library" saves every object store to a
 // `handseg-library/1` JSON file; "Restore library…" replaces the library with one (in one
 // transaction: a bad file or a full disk changes nothing). After a restore the other open
 // tabs are told over the library channel and re-read the list.
