@@ -38,7 +38,7 @@ export interface SegParams {
 }
 
 /** The time-stacking default of each method (the core's presets, `Params::offsets`): the
- * paper's −6,−1,0,1,6 (§6.2), and −8,−1,0,1,8 for `handseg` (README "Beyond the paper"). */
+ * paper's −6,−1,0,1,6 (§6.2), and −8,−1,0,1,8 for `handseg` (beyond the paper, docs/method.md). */
 export function methodOffsets(method: Method): number[] {
   return method === 'handseg' ? [-8, -1, 0, 1, 8] : [-6, -1, 0, 1, 6];
 }
@@ -52,8 +52,8 @@ export const DEFAULT_PARAMS: Readonly<SegParams> = Object.freeze({
   method: 'handseg',
   radiusConstMm: 4.25,
   ignorebandFrames: 4,
-  offsets: [-8, -1, 0, 1, 8],
-  reprojection: true,
+  offsets: methodOffsets('handseg'),
+  reprojection: methodReprojection('handseg'),
   reprojectionThreshold: 0.95,
   wrist: 'full',
   search: 'band',
