@@ -20,7 +20,7 @@ export interface Page {
   hidden?(): void;
 }
 
-/** What a page may use of the app: the store, the compute worker, the library, the open trial. */
+/** What a page may use of the workbench: the store, the compute worker, the library, the open trial. */
 export interface PageHost {
   readonly store: LibraryStore;
   readonly client: ComputeClient;

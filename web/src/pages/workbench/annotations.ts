@@ -22,7 +22,7 @@ import type { TextFile } from '../../store/ingest';
 import { toReaderError } from '../../store/ingest';
 import type { Action } from '../../model/keymap';
 
-/** What the controller needs from the app. */
+/** What the controller needs from the workbench. */
 export interface AnnotationHost {
   store: LibraryStore;
   client: ComputeClient;

@@ -6,7 +6,7 @@ import { exportLibrary, restoreLibrary, type LibraryChannel } from '../../store/
 import type { LibraryStore } from '../../store/db';
 import { h } from '../../view/dom';
 
-/** What the two buttons need from the app. */
+/** What the two buttons need from the workbench. */
 export interface LibraryFileDeps {
   store: LibraryStore;
   channel: LibraryChannel;
