@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:long` (issue 9 point 2): a 30-minute recording (108 000 frames at 60 Hz)
+// `npm run bench:long`: a 30-minute recording (108 000 frames at 60 Hz)
 // made by the synthetic generator (its trials back to back, one continuous clock), run
 // through the built WASM core under Node as the browser's worker runs it: parse, joint
 // positions, segmentation in row chunks (band search), one SSSM overview image; the
@@ -18,7 +18,7 @@ const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const pkg = process.env.HANDSEG_PKG ?? join(root, 'web', 'src', 'wasm', 'pkg');
 const minutesList = opt('--minutes', '30').split(',').map(Number);
 const RATE_HZ = 60;
-/** The reader's limit (graspdb14::MAX_TEXT_BYTES) and the app's (app.ts MAX_FILE_BYTES). */
+/** The reader's limit (graspdb14::MAX_TEXT_BYTES) and the app's (MAX_FILE_BYTES in web/src/pages/workbench/file-input.ts). */
 const MAX_TEXT_BYTES = 64 * 1024 * 1024;
 const COUNT_MAX_FRAMES = 12000;
 

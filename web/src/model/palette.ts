@@ -1,13 +1,13 @@
-// The app's colours, in one place (issue 9 point 6): every categorical and sequential colour
+// The app's colours, in one place: every categorical and sequential colour
 // the views draw — reference phases, computed and matched intervals, segment clusters, the
 // Fig. 7 agreement matrix, the sweep heatmaps and histograms, the SSSM image and overlays —
 // comes from the current palette. Two palettes: `paper` (the default: the paper's red/green
 // in Fig. 2 and Fig. 7) and `safe` (Okabe–Ito categories, cividis scales, nothing told apart
 // by red against green). Views read `colours()` when they draw and redraw on `onPaletteChange`.
-import type { Palette } from '../worker/protocol';
 import type { Phase } from './phases';
 
-export type { Palette };
+/** Colours of the SSSM image: paper Fig. 2, or colour-blind and greyscale safe. */
+export type Palette = 'paper' | 'safe';
 
 /** An sRGB colour, 0–255 per channel. */
 export type Rgb = [number, number, number];

@@ -1,7 +1,7 @@
 // Segmentation parameters as the panel edits them: defaults, validation of what the user
 // typed (with messages that say what is wrong and what is allowed), the JSON the core's
 // `pipeline::Params` reads, and the cache key. Pure; tested in web/src/model/seg-params.test.ts.
-import type { WristMode } from '../worker/protocol';
+import type { WristMode } from './trial';
 
 /** Method presets of the core (`pipeline::Method`). */
 export type Method = 'paper' | 'paper-nr' | 'handseg';
@@ -38,7 +38,7 @@ export interface SegParams {
 }
 
 /** The time-stacking default of each method (the core's presets, `Params::offsets`): the
- * paper's −6,−1,0,1,6 (§6.2), and −8,−1,0,1,8 for `handseg` (README "Beyond the paper"). */
+ * paper's −6,−1,0,1,6 (§6.2), and −8,−1,0,1,8 for `handseg` (beyond the paper, docs/method.md). */
 export function methodOffsets(method: Method): number[] {
   return method === 'handseg' ? [-8, -1, 0, 1, 8] : [-6, -1, 0, 1, 6];
 }
@@ -52,8 +52,8 @@ export const DEFAULT_PARAMS: Readonly<SegParams> = Object.freeze({
   method: 'handseg',
   radiusConstMm: 4.25,
   ignorebandFrames: 4,
-  offsets: [-8, -1, 0, 1, 8],
-  reprojection: true,
+  offsets: methodOffsets('handseg'),
+  reprojection: methodReprojection('handseg'),
   reprojectionThreshold: 0.95,
   wrist: 'full',
   search: 'band',
@@ -73,7 +73,7 @@ export function stackedDim(offsets: readonly number[]): number {
   return POINT_DIM * offsets.length;
 }
 
-/** The search radius r = R·√N in mm (paper §4.2, method.md §3). */
+/** The search radius r = R·√N in mm (paper §4.2; R and r in mm, docs/method.md). */
 export function searchRadiusMm(radiusConstMm: number, offsets: readonly number[]): number {
   return radiusConstMm * Math.sqrt(stackedDim(offsets));
 }

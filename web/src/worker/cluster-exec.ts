@@ -1,8 +1,9 @@
-// What a clustering pool worker computes (issue 6), over the WASM facade: the same
+// What a clustering pool worker computes (paper §5), over the WASM facade: the same
 // functions run in the browser's pool workers (cluster.worker.ts), in-process in the unit
 // tests and in the Node benchmark's worker threads. The core must be loaded first.
 import { CoreClusterPart, CoreTrial, clusterMerge, clusterSummary, coreHeap } from '../wasm/core';
-import type { ClusterApi, PartResult, PreparedTrial } from './cluster-protocol';
+import type { ClusterApi } from './cluster-protocol';
+import type { PartResult, PreparedTrial } from '../model/cluster';
 
 export { loadCoreSync } from '../wasm/core';
 

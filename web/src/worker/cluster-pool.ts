@@ -1,17 +1,15 @@
-// The clustering pool (issue 6): a few dedicated workers, each with its own WASM core,
+// The clustering pool (paper §5): a few dedicated workers, each with its own WASM core,
 // share the independent work of a clustering run: segmenting the trials (in chunks), the
 // parts of every set's segment pairs (`cluster::Partition`: part k of n takes the segments
 // a ≡ k mod n), and the merges. The merge sorts the edges, so the result does not depend on
 // the number of workers or parts nor on the order they finish: it equals one worker's and
-// the command line's (tests/unit/cluster-wasm.test.ts).
+// the command line's (worker/cluster-wasm.test.ts).
 //
 // The scheduler is written against `ClusterExecutor` so the same code drives the browser's
 // workers, an in-process core (unit tests) and Node worker threads (the benchmark).
 import type { ReaderError } from '../model/trial';
-import type {
-  ClusterApi, ClusterKind, ClusterRequest, ClusterResponse, ClusterSummary, ClusterTrialFile, FlatSet, PartResult,
-  PreparedTrial, SegmentSource, SetClustering,
-} from './cluster-protocol';
+import type { ClusterApi, ClusterKind, ClusterRequest, ClusterResponse } from './cluster-protocol';
+import type { ClusterSummary, ClusterTrialFile, FlatSet, PartResult, PreparedTrial, SegmentSource, SetClustering } from '../model/cluster';
 
 /** Runs pool requests somewhere (a worker, a thread, this thread), one at a time. */
 export interface ClusterExecutor {

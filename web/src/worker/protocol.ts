@@ -2,145 +2,12 @@
 // Every request carries an id; the worker answers it with exactly one `result` or `error`
 // (and any number of `progress` messages before). `fatal` means the WASM instance is
 // unusable (a Rust panic or trap): the client replaces the worker.
-import type { Interval, ReaderError, TrialSummary } from '../model/trial';
-import type { Span, TrialMeasures } from '../model/analysis';
+import type { AnalysisTrial, Span, SweepCellResult, TrialAnalysis, TrialMeasures } from '../model/analysis';
 import type { AnnotationFormat, TrialAnnotations } from '../model/annotation-io';
-
-/** The skeleton as the core defines it (GraspDB14 `default.xmlskel`, method.md §2). */
-export interface Skeleton {
-  /** Joint names in skeleton order (`root`, `th-tmc`, …, `lf-tip`). */
-  jointNames: string[];
-  /** Parent joint index per joint, −1 for the root; length = number of joints. */
-  parents: Int32Array;
-  /** The five feature joints (th-tip, if-dip, mf-dip, rf-dip, lf-dip), joint indices. */
-  featureJoints: Uint32Array;
-}
-
-/** A synthetic database to generate: people 1…`subjects`, which set-ups, the seed. */
-export interface SynthPlanConfig {
-  subjects: number;
-  setup: 'controlled' | 'uncontrolled' | 'both';
-  seed: number;
-}
-
-/** `full` applies the wrist rotations, `fixed-root` skips them (method.md §2). */
-export type WristMode = 'full' | 'fixed-root';
-
-/** A trial opened for viewing: what the 3D hand and the timeline draw. */
-export interface OpenedTrial {
-  name: string;
-  nFrames: number;
-  nJoints: number;
-  /** Seconds since the first frame, one per frame. */
-  timeS: Float64Array;
-  /** Joint positions, frame-major `[frame][joint][xyz]`, `nFrames * nJoints * 3`, mm, wrist frame. */
-  positionsMm: Float32Array;
-  /** The paired reference annotation (half-open, 0-based), empty when none. */
-  intervals: Interval[];
-  /** Content key of trial and annotation (name, lengths, hashes): segmentations are cached under it. */
-  trialKey: string;
-}
-
-/** The paper §6.2 measures of a segmentation against the reference annotation. */
-export interface SegScores {
-  /** Overlap union ratio per reference interval (best IoU). */
-  overlapUnion: number[];
-  overlapUnionMean: number;
-  overlapUnionStd: number;
-  /** Distance of each reference cut to the closest computed cut, frames. */
-  cutLocalisationFrames: number[];
-  cutLocalisationMean: number;
-  cutLocalisationStd: number;
-  numberOfCuts: number;
-  referenceNumberOfCuts: number;
-}
-
-/** A finished segmentation as the main thread keeps it (the worker keeps the SSSM). */
-export interface SegResult {
-  /** Cache key (trial key and parameters). */
-  key: string;
-  nFrames: number;
-  method: string;
-  search: string;
-  /** Stacked dimension N. */
-  dim: number;
-  radiusConstMm: number;
-  /** r = R·√N, mm. */
-  radiusMm: number;
-  /** Segments, half-open 0-based. */
-  segments: { startFrame: number; endFrame: number }[];
-  /** Cut positions (a cut at p lies between frames p − 1 and p). */
-  cuts: number[];
-  /** Populated fraction of the whole SSSM; null until counted (band: `countPopulated`). */
-  populatedFraction: number | null;
-  /** Measures against the reference; null without a reference annotation. */
-  scores: SegScores | null;
-  /** Contours, flat `[s_0, e_0, s_1, e_1, …]`, 0-based inclusive columns per row. */
-  contours: Uint32Array;
-  /** Wall time of the job in the worker, ms. */
-  elapsedMs: number;
-}
-
-/** The SSSM image of a window: RGBA8 row-major `height × width × 4`. */
-export interface SssmImage {
-  key: string;
-  row0: number;
-  row1: number;
-  col0: number;
-  col1: number;
-  width: number;
-  height: number;
-  rgba: Uint8ClampedArray;
-}
-
-/** Colours of the SSSM image: paper Fig. 2, or colour-blind and greyscale safe. */
-export type Palette = 'paper' | 'safe';
-
-/** A named reference annotation of a trial (paper §6.2), as the analysis views compare with it. */
-export interface ReferenceSet {
-  name: string;
-  /** Half-open 0-based intervals with their labels (`.rest`, `reach-…`, …; `.`-labels are segments). */
-  intervals: Interval[];
-}
-
-/** A trial to analyse: its GraspDB14 text and its reference sets. */
-export interface AnalysisTrial {
-  name: string;
-  text: string;
-  references: ReferenceSet[];
-}
-
-/** One method on one trial: segments, cuts and the measures against each reference set. */
-export interface MethodRun {
-  method: string;
-  /** Segments (rests, grasps), half-open 0-based, sorted. */
-  segments: Span[];
-  /** Cut positions (paper §6.2). */
-  cuts: number[];
-  /** Worker time of the segmentation, ms. */
-  elapsedMs: number;
-  /** Why the method failed on this trial, or null. */
-  error: string | null;
-  /** Per reference set (same order as the request's), the paper §6.2 measures. */
-  measures: { reference: string; measures: TrialMeasures }[];
-}
-
-/** Every method on one trial. */
-export interface TrialAnalysis {
-  name: string;
-  nFrames: number;
-  runs: MethodRun[];
-}
-
-/** One cell of the sweep (`sweep::SweepCell`): means over the trials done. */
-export interface SweepCellResult {
-  radius: number;
-  ignoreband: number;
-  reproject: boolean;
-  overlapUnion: number;
-  cutLocalisation: number;
-  numberOfCuts: number;
-}
+import type { Palette } from '../model/palette';
+import type { SegResult, SssmImage } from '../model/segmentation';
+import type { SynthPlanConfig } from '../model/synth';
+import type { Interval, OpenedTrial, ReaderError, Skeleton, TrialSummary, WristMode } from '../model/trial';
 
 /** Every request kind with its payload (`req`) and the payload of its result (`res`). */
 export interface Api {
@@ -157,7 +24,7 @@ export interface Api {
   };
   /**
    * Generates trials `[start, start + count)` of the synthetic database planned by
-   * `plan` (issue 4, the same bytes as `handseg generate`); answers the plan's size and the
+   * `plan` (the same bytes as `handseg generate`, docs/cli.md); answers the plan's size and the
    * files (trial and `_annot.txt`, GraspDB14 text).
    */
   generateTrials: { req: { plan: SynthPlanConfig; start: number; count: number }; res: { total: number; files: { name: string; text: string }[] } };
@@ -200,7 +67,7 @@ export interface Api {
   sweepTrials: { req: { trials: { name: string; text: string; reference: Interval[] }[] }; res: { trialsDone: number; cells: SweepCellResult[] } };
   /**
    * Reads an annotation file (`_annot.txt`, JSON, CSV, `.eaf`; `format` null: by its name)
-   * into annotation sets per trial (issue 5); `nFrames` (0 = unknown) checks a GraspDB14 file.
+   * into annotation sets per trial (docs/formats.md); `nFrames` (0 = unknown) checks a GraspDB14 file.
    */
   importAnnotations: {
     req: { name: string; text: string; format: AnnotationFormat | null; defaultRateHz: number; nFrames: number };
