@@ -1,0 +1,120 @@
+"""Per-trial measures (paper §6.2 as method.md §5 and wasm/src/metrics.rs define them, plus
+the rest measures the NinaPro README asks for), computed here from `handseg evaluate
+--json`'s segments and cuts; `accuracy.py` checks the §6.2 ones against evaluate's own
+per-trial numbers on every run.
+
+Conventions: a cut `p` is a boundary position in (0, n) — the 1-based number of the last
+frame before it (evaluate's `cuts`, the annotation's `end` column). Reference cuts are the
+boundaries of the annotation's segments (labels starting with '.') inside (0, n).
+
+- overlap union: the partitions of [0, n) by the reference and by the computed cuts; per
+  reference interval the best IoU over the computed intervals (0 if none overlaps); the trial's
+  value is the mean over its reference intervals.
+- cut localisation: per reference cut the distance in frames to the closest computed cut, the
+  borders 0 and n counting as cuts; the trial's value is the mean (also in ms at the trial's
+  nominal rate).
+- number of cuts, and |cuts − reference cuts|.
+- rests (every labelled `.rest`): found = some computed *segment* (a square the method
+  reported, not a transition) has IoU ≥ 0.5 with it; best IoU over computed segments; each
+  rest boundary inside (0, n) is within tolerance when a computed cut lies within
+  `tol_s` seconds (0.3, 0.4 — the primary — and 0.5 s). Edge rests (a rest starting at
+  frame 0 or ending at n) are also reported apart.
+"""
+import numpy as np
+
+FOUND_IOU = 0.5
+TOLERANCES_S = (0.3, 0.4, 0.5)
+PRIMARY_TOL_S = 0.4
+
+
+def partition(cuts, n):
+    b = [0] + [c for c in cuts if 0 < c < n] + [n]
+    return [(b[k], b[k + 1]) for k in range(len(b) - 1) if b[k + 1] > b[k]]
+
+
+def iou(a, b):
+    inter = min(a[1], b[1]) - max(a[0], b[0])
+    if inter <= 0:
+        return 0.0
+    return inter / ((a[1] - a[0]) + (b[1] - b[0]) - inter)
+
+
+def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
+    """`annotation`: [(start0, end0_excl, label)]; `seg_1based`: [[a, b]] inclusive;
+    `cuts`: computed cut positions; `rate_hz`: the trial's nominal rate."""
+    ref_segments = [(a, b) for a, b, lab in annotation if lab.startswith('.')]
+    ref_cuts = sorted({p for a, b in ref_segments for p in (a, b) if 0 < p < n})
+    cuts = sorted(set(cuts))
+    ref_iv = partition(ref_cuts, n)
+    comp_iv = partition(cuts, n)
+    ou = [max([iou(r, c) for c in comp_iv] + [0.0]) for r in ref_iv]
+    cl = [min(abs(r - c) for c in cuts + [0, n]) for r in ref_cuts]
+    segs = [(a - 1, b) for a, b in seg_1based]
+    out = {
+        'frames': n,
+        'rate_hz': rate_hz,
+        'overlap_union': float(np.mean(ou)) if ou else 0.0,
+        'cut_loc_frames': float(np.mean(cl)) if cl else 0.0,
+        'cut_loc_ms': (float(np.mean(cl)) / rate_hz * 1000.0) if cl else 0.0,
+        'cuts': len(cuts),
+        'ref_cuts': len(ref_cuts),
+        'cuts_abs_err': abs(len(cuts) - len(ref_cuts)),
+    }
+    rests = [(a, b) for a, b, lab in annotation if lab == '.rest']
+    if rests:
+        best = [max([iou(r, s) for s in segs] + [0.0]) for r in rests]
+        out['rests'] = len(rests)
+        out['rest_best_iou'] = float(np.mean(best))
+        out['rests_found'] = float(np.mean([b >= FOUND_IOU for b in best]))
+        bounds = [p for a, b in rests for p in (a, b) if 0 < p < n]
+        for tol in TOLERANCES_S:
+            key = f'rest_bound_within_{tol:g}s'
+            if bounds:
+                out[key] = float(np.mean([min(abs(p - c) for c in cuts + [-10 ** 9]) <= tol * rate_hz for p in bounds]))
+        if bounds:
+            err = [min(abs(p - c) for c in cuts + [0, n]) / rate_hz for p in bounds]
+            out['rest_bound_err_s'] = float(np.mean(err))
+        edge = [(k, r) for k, r in enumerate(rests) if r[0] == 0 or r[1] == n]
+        if edge:
+            out['edge_rests_found'] = float(np.mean([best[k] >= FOUND_IOU for k, _ in edge]))
+            out['edge_rest_best_iou'] = float(np.mean([best[k] for k, _ in edge]))
+        inner = [k for k, r in enumerate(rests) if not (r[0] == 0 or r[1] == n)]
+        if inner:
+            out['inner_rests_found'] = float(np.mean([best[k] >= FOUND_IOU for k in inner]))
+    return out
+
+
+# The selection score of the leave-one-person-out mode (README): overlap union minus 0.5 per
+# second of mean cut localisation minus 0.05 per cut too many or too few. Seconds, not
+# frames, so one candidate scores the same trial alike at any rate.
+SCORE_CL_PER_S = 0.5
+SCORE_CUT = 0.05
+
+
+def selection_score(m):
+    return m['overlap_union'] - SCORE_CL_PER_S * m['cut_loc_ms'] / 1000.0 - SCORE_CUT * m['cuts_abs_err']
+
+
+# Summaries: for each measure the mean over trials and the "worst decile": the mean of the
+# worst tenth of the trials (at least one) — the lowest values for higher-is-better measures,
+# the highest for lower-is-better ones.
+HIGHER_BETTER = {'overlap_union', 'rest_best_iou', 'rests_found', 'edge_rests_found', 'inner_rests_found',
+                 'edge_rest_best_iou', 'score', *(f'rest_bound_within_{t:g}s' for t in TOLERANCES_S)}
+
+
+def worst_decile(values, higher_better):
+    v = np.sort(np.asarray(values, dtype=float))
+    if not len(v):
+        return None
+    k = max(1, int(np.ceil(len(v) / 10)))
+    return float(v[:k].mean() if higher_better else v[-k:].mean())
+
+
+def summarise(rows, keys):
+    out = {'trials': len(rows)}
+    for key in keys:
+        vals = [r[key] for r in rows if r.get(key) is not None]
+        if not vals:
+            continue
+        out[key] = {'mean': float(np.mean(vals)), 'worst_decile': worst_decile(vals, key in HIGHER_BETTER), 'n': len(vals)}
+    return out
