@@ -9,9 +9,9 @@ list of `Source(set, trial, person, path-or-Trial)`; nothing here writes into th
   1 s of rest before the first and after the last), converted with the same calibration as
   the shipped trials (`calibrate`) and resampled 100 → 60 Hz by linear interpolation.
 - `ninapro-concat`: per subject of `ninapro-trials` (10 subjects, including the 7 without
-  raw sessions here) its 4 trials concatenated in name order; at each junction the two 1 s
-  rests become one 2 s rest, the 0.5 s around the junction replaced by a linear blend so the
-  join is not a jump.
+  raw sessions here) its 4 trials concatenated in name order; at each junction the 0.5 s
+  around it is replaced by a linear blend labelled as a transition (`join-blend`), so the
+  join is not a jump and each trial keeps its own (0.75 s) rests.
 - `generated`: `handseg generate --subjects P --setup both --seed S` for several seeds; a
   person is (seed, suNN); every k-th trial of each person in name order.
 """
@@ -145,8 +145,9 @@ def check_calibration():
 DEFAULT_SEQ = [(1, 1), (1, 7), (2, 3), (2, 9), (3, 5), (3, 11)]
 
 
-def ninapro_seq(pairs=None):
-    """Sequences for the (subject, movement) `pairs` (default `DEFAULT_SEQ`; 'all': 36)."""
+def ninapro_seq(pairs=None, reps=None):
+    """Sequences for the (subject, movement) `pairs` (default `DEFAULT_SEQ`; 'all': 36);
+    `reps`: only the first that many repetitions (the smoke run's short sequences)."""
     if pairs == 'all':
         pairs = [(s, m) for s in raw_subjects() for m in range(1, 13)]
     pairs = pairs or DEFAULT_SEQ
@@ -159,9 +160,12 @@ def ninapro_seq(pairs=None):
         idx = np.flatnonzero(stim == m)
         if not len(idx):
             continue
-        n0 = max(0, idx.min() - int(NATIVE_HZ))
-        n1 = min(len(stim), idx.max() + 1 + int(NATIVE_HZ))
-        name = f'npdb1seq_s{s:02d}_e1_m{m:02d}_r01-10.txt'
+        runs = [r for r in _runs((stim == m).astype(int)) if r[2] == 1]
+        if reps:
+            runs = runs[:reps]
+        n0 = max(0, runs[0][0] - int(NATIVE_HZ))
+        n1 = min(len(stim), runs[-1][1] + int(NATIVE_HZ))
+        name = f'npdb1seq_s{s:02d}_e1_m{m:02d}_r01-{len(runs):02d}.txt'
         t = _native_window(rad, stim, n0, n1, name, lambda v: MOVEMENTS[v - 1])
         out.append(Source('ninapro-seq', name, f'ninapro-s{s:02d}', built=t))
     return out
@@ -171,25 +175,30 @@ JOIN_BLEND_S = 0.5
 
 
 def _concat(trials, name):
+    """The trials one after the other; at each junction the last w frames of one and the first
+    w of the next (w = JOIN_BLEND_S / 2) become a linear blend labelled `join-blend` (a
+    transition: the two trials' rest poses differ by up to 0.5 rad, so the join is a real
+    change of pose, not part of a rest)."""
     angles, ann = [], []
     pos = 0
     w = int(round(JOIN_BLEND_S * RATE_HZ / 2))
     for k, t in enumerate(trials):
         a = t.angles.copy()
+        tann = list(t.annotation)
         if k > 0:
             prev = angles[-1]
-            # blend the last w frames of the previous trial and the first w of this one
             left, right = prev[-w - 1], a[w]
             ramp = np.linspace(0, 1, 2 * w + 2)[1:-1, None]
             blend = left[None, :] * (1 - ramp) + right[None, :] * ramp
             prev[-w:] = blend[:w]
             a[:w] = blend[w:]
+            s0, e0, lab0 = ann[-1]
+            ann[-1] = (s0, e0 - w, lab0)
+            ann.append((e0 - w, pos + w, 'join-blend'))
+            s1, e1, lab1 = tann[0]
+            tann[0] = (w, e1, lab1)
         angles.append(a)
-        for s, e, lab in t.annotation:
-            if ann and ann[-1][2] == lab and ann[-1][1] == pos + s:
-                ann[-1] = (ann[-1][0], pos + e, lab)
-            else:
-                ann.append((pos + s, pos + e, lab))
+        ann += [(pos + s, pos + e, lab) for s, e, lab in tann]
         pos += t.n
     angles = np.concatenate(angles)
     n = len(angles)

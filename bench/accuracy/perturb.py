@@ -13,6 +13,8 @@
 All changes are deterministic given the generator; the annotation stays a tiling of the
 trial in 0-based half-open intervals.
 """
+import zlib
+
 import numpy as np
 
 KINDS = ['none', 'timewarp', 'crop-edge', 'rate-30', 'rate-100', 'rate-120', 'drift', 'drop']
@@ -163,7 +165,7 @@ def drop(tr, rng, variant=0):
 
 def apply(tr, kind, seed, variant=0):
     """(perturbed trial, info) for `kind` with a generator seeded from (seed, variant)."""
-    rng = np.random.default_rng([seed, variant, KINDS.index(kind)])
+    rng = np.random.default_rng([seed, variant, zlib.crc32(kind.encode())])
     if kind == 'none':
         return tr, {}
     if kind == 'timewarp':
@@ -176,4 +178,8 @@ def apply(tr, kind, seed, variant=0):
         return drift(tr, rng, variant)
     if kind == 'drop':
         return drop(tr, rng, variant)
+    if kind.startswith('crop-first-'):  # the failure-class sweep: first rest cut to that many s
+        return crop_to(tr, first_s=float(kind[len('crop-first-'):])), {'first_s': float(kind[len('crop-first-'):])}
+    if kind.startswith('crop-last-'):
+        return crop_to(tr, last_s=float(kind[len('crop-last-'):])), {'last_s': float(kind[len('crop-last-'):])}
     raise ValueError(f'unknown perturbation {kind}')
