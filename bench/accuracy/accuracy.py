@@ -8,6 +8,7 @@ the venv and finds the binary) or directly:
         [--candidates FILE.json] [--sets a,b] [--kinds a,b] [--lopo] [--all-seq]
 """
 import argparse
+import gzip
 import json
 import os
 import platform
@@ -497,7 +498,7 @@ def main():
     with open(os.path.join(out_dir, f'{stem}.json'), 'w') as fh:
         json.dump(doc, fh, indent=1)
     if not a.no_per_trial:
-        with open(os.path.join(out_dir, f'{stem}-per-trial.jsonl'), 'w') as fh:
+        with gzip.open(os.path.join(out_dir, f'{stem}-per-trial.jsonl.gz'), 'wt', compresslevel=9) as fh:
             for r in rows:
                 fh.write(json.dumps({k: (round(v, 5) if isinstance(v, float) else v) for k, v in r.items()},
                                     separators=(',', ':')) + '\n')
