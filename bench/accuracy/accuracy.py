@@ -168,7 +168,7 @@ def score_items(items, candidates, ev, checks):
                 continue
             ann = [tuple(x) for x in meta['annotation']]
             m = measures.trial_measures(ann, r['frames'], r['segments'], r['cuts'], meta['rate_hz'])
-            m['score'] = measures.selection_score(m)
+            m['score'] = measures.selection_score(m, it['set'])
             # the check: our §6.2 numbers against handseg evaluate's own
             d = max(abs(m['overlap_union'] - r['overlap_union']), abs(m['cut_loc_frames'] - r['cut_localisation']),
                     abs(m['cuts'] - r['number_of_cuts']))
@@ -303,16 +303,32 @@ def failure_classes(rows, sweep_rows):
             d[r['kind']].append(r['edge_rests_found'])
     out['edge_rests_found'] = {s: {m: {k: round(100 * sum(v) / len(v), 1) if v else None for k, v in d.items()} for m, d in ms.items()}
                                for s, ms in crop.items()}
-    # 2. after time-warping, a transition merges into a neighbour: fewer cuts than the reference
+    # 2. after time-warping, a transition merges into a neighbour: fewer cuts than the reference.
+    # Each such trial is put in one of two classes: an edge rest lost (the first or last labelled
+    # rest has no computed segment with IoU ≥ 0.5 — failure class 1 again, the warp having made
+    # it short) or an interior merge (both edge rests found, an inner cut missing).
     tw = {}
     for r in rows:
         if r['kind'] in ('timewarp', 'none') and 'error' not in r and r['set'] in ('graspdb14', 'generated'):
-            d = tw.setdefault(r['set'], {}).setdefault(r['method'], {}).setdefault(r['kind'], {'n': 0, 'fewer': 0, 'cuts': 0.0})
+            d = tw.setdefault(r['set'], {}).setdefault(r['method'], {}).setdefault(
+                r['kind'], {'n': 0, 'fewer': 0, 'cuts': 0.0, 'edge_rest_lost': 0, 'interior_merge': 0, 'missed_cut': {}})
             d['n'] += 1
-            d['fewer'] += r['cuts'] < r['ref_cuts']
             d['cuts'] += r['cuts']
+            if r['cuts'] < r['ref_cuts']:
+                d['fewer'] += 1
+                flags = r.get('rest_found_flags') or []
+                if flags and (not flags[0] or not flags[-1]):
+                    d['edge_rest_lost'] += 1
+                else:
+                    d['interior_merge'] += 1
+                cl = r.get('cut_loc_per_ref_cut') or []
+                if cl:
+                    k = str(1 + max(range(len(cl)), key=lambda i: cl[i]))
+                    d['missed_cut'][k] = d['missed_cut'].get(k, 0) + 1
     out['fewer_cuts_than_reference'] = {
-        s: {m: {k: {'trials': d['n'], 'fewer_cuts_pct': round(100 * d['fewer'] / d['n'], 1), 'mean_cuts': round(d['cuts'] / d['n'], 3)}
+        s: {m: {k: {'trials': d['n'], 'fewer_cuts_pct': round(100 * d['fewer'] / d['n'], 1), 'mean_cuts': round(d['cuts'] / d['n'], 3),
+                    'fewer_with_edge_rest_lost': d['edge_rest_lost'], 'fewer_interior_merge': d['interior_merge'],
+                    'worst_ref_cut_of_fewer (1-based)': d['missed_cut']}
                 for k, d in ks.items()} for m, ks in ms.items()} for s, ms in tw.items()}
     return out
 
@@ -415,6 +431,7 @@ def main():
     ap.add_argument('--lopo-sets', default='generated', help='sets whose people the selection pools (default generated)')
     ap.add_argument('--default', default='handseg', help='the candidate the selection is compared with')
     ap.add_argument('--all-seq', action='store_true', help='all 36 raw NinaPro sequences instead of six')
+    ap.add_argument('--stem', help='output file names (default accuracy, or lopo with --lopo)')
     ap.add_argument('--no-per-trial', action='store_true', help='leave per-trial rows out of the JSON')
     a = ap.parse_args()
 
@@ -481,7 +498,8 @@ def main():
         'machine': machine(), 'loadavg_start': [round(x, 2) for x in load0], 'elapsed_s': round(elapsed, 1),
         'evaluate_calls': ev.calls, 'cached_results_used': ev.cached_hits, 'perturb_version': perturb.VERSION,
         'plan': plan, 'kinds': kinds, 'sets': set_order, 'ninapro_calibration_max_abs_diff_rad': calib,
-        'selection_score': {'formula': 'overlap_union - 0.5 * cut_loc_s - 0.05 * |cuts - ref_cuts|',
+        'selection_score': {'formula': 'overlap_union - 0.5 * cut_loc_s - 0.05 * |cuts - ref_cuts|; '
+                                       'NinaPro sets: rest_best_iou - 0.5 * rest_bound_err_s',
                             'cut_loc_per_s': measures.SCORE_CL_PER_S, 'per_cut': measures.SCORE_CUT},
         'worst_decile': 'mean of the worst ceil(10 %) of the trials',
     }
@@ -494,7 +512,7 @@ def main():
         'lopo': lopo_res,
         'crop_sweep_rows': sw,
     }
-    stem = 'lopo' if a.lopo else 'accuracy'
+    stem = a.stem or ('lopo' if a.lopo else 'accuracy')
     with open(os.path.join(out_dir, f'{stem}.json'), 'w') as fh:
         json.dump(doc, fh, indent=1)
     if not a.no_per_trial:
@@ -544,8 +562,12 @@ def failure_markdown(fc, names):
                 d = ms.get(m, {})
                 a0, a1 = d.get('none'), d.get('timewarp')
                 cells.append(f'{f(a0 and a0["fewer_cuts_pct"], 0)} % ({f(a0 and a0["mean_cuts"], 2)}) → '
-                             f'{f(a1 and a1["fewer_cuts_pct"], 0)} % ({f(a1 and a1["mean_cuts"], 2)})')
+                             f'{f(a1 and a1["fewer_cuts_pct"], 0)} % ({f(a1 and a1["mean_cuts"], 2)})'
+                             + (f' [{a1["fewer_with_edge_rest_lost"]} edge rest lost, {a1["fewer_interior_merge"]} interior]' if a1 else ''))
             lines.append(f'| {s} | ' + ' | '.join(cells) + ' |')
+        lines.append('')
+        lines.append('(in brackets: of the time-warped trials with fewer cuts, how many lost an edge rest — the first or last '
+                     'labelled rest has no computed segment with IoU ≥ 0.5 — and how many merged an inner transition)')
         lines.append('')
     return '\n'.join(lines)
 
@@ -553,7 +575,9 @@ def failure_markdown(fc, names):
 def lopo_markdown(res, summ, set_order, names):
     lines = [f'Pool: {", ".join(res["pool_sets"])} ({len(res["people"])} people, all perturbations pooled). '
              f'Score per trial: {measures.SCORE_CL_PER_S} per second of cut localisation and {measures.SCORE_CUT} per '
-             'wrong cut subtracted from the overlap union; a candidate\'s score on a set of people is the mean over their trials.', '',
+             'wrong cut subtracted from the overlap union (NinaPro sets: the rests\' mean best IoU minus '
+             f'{measures.SCORE_CL_PER_S} per second of rest-boundary error); a candidate\'s score on a set of people is the '
+             'mean over their trials.', '',
              f'**Held-out** (each person scored by the candidate chosen on the others): mean {res["lopo_held_out_mean"]:.4f}; '
              f'the default `{res["default"]}` fixed: {res["default_held_out_mean"]:.4f} '
              f'(Δ {res["lopo_held_out_mean"] - res["default_held_out_mean"]:+.4f}). Chosen: '

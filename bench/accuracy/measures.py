@@ -59,6 +59,7 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
         'cuts': len(cuts),
         'ref_cuts': len(ref_cuts),
         'cuts_abs_err': abs(len(cuts) - len(ref_cuts)),
+        'cut_loc_per_ref_cut': [int(x) for x in cl],
     }
     rests = [(a, b) for a, b, lab in annotation if lab == '.rest']
     if rests:
@@ -74,6 +75,7 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
         if bounds:
             err = [min(abs(p - c) for c in cuts + [0, n]) / rate_hz for p in bounds]
             out['rest_bound_err_s'] = float(np.mean(err))
+        out['rest_found_flags'] = [int(b >= FOUND_IOU) for b in best]
         edge = [(k, r) for k, r in enumerate(rests) if r[0] == 0 or r[1] == n]
         if edge:
             out['edge_rests_found'] = float(np.mean([best[k] >= FOUND_IOU for k, _ in edge]))
@@ -86,12 +88,17 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
 
 # The selection score of the leave-one-person-out mode (README): overlap union minus 0.5 per
 # second of mean cut localisation minus 0.05 per cut too many or too few. Seconds, not
-# frames, so one candidate scores the same trial alike at any rate.
+# frames, so one candidate scores the same trial alike at any rate. On the NinaPro sets, whose
+# labels do not split a movement into go / hold / return (a correct segmentation has about
+# twice the reference's cuts), the score is the rests': mean best IoU of the labelled rests
+# minus 0.5 per second of mean rest-boundary error.
 SCORE_CL_PER_S = 0.5
 SCORE_CUT = 0.05
 
 
-def selection_score(m):
+def selection_score(m, set_name=''):
+    if set_name.startswith('ninapro') and 'rest_best_iou' in m:
+        return m['rest_best_iou'] - SCORE_CL_PER_S * m.get('rest_bound_err_s', 0.0)
     return m['overlap_union'] - SCORE_CL_PER_S * m['cut_loc_ms'] / 1000.0 - SCORE_CUT * m['cuts_abs_err']
 
 
