@@ -390,6 +390,18 @@ def lopo(rows, candidates, pool_sets, default_name):
                       'default_held_out_score': round(mean.get((p, default_name), float('nan')), 4),
                       'held_out_trials': count[(p, best)]})
     fixed = {c: round(sum(mean[(p, c)] for p in people) / len(people), 4) for c in names}
+    # the held-out figures per perturbation: each person scored by its fold's choice, kind by kind
+    pk = {}
+    for r in pool:
+        d = pk.setdefault((r['person'], r['method'], r['kind']), [0.0, 0])
+        d[0] += r.get('score', -1.0)
+        d[1] += 1
+    by_kind = {}
+    for kind in sorted({r['kind'] for r in pool}, key=lambda k: perturb.KINDS.index(k) if k in perturb.KINDS else 99):
+        lo = [pk[(fo['held_out'], fo['chosen'], kind)] for fo in folds if (fo['held_out'], fo['chosen'], kind) in pk]
+        de = [pk[(fo['held_out'], default_name, kind)] for fo in folds if (fo['held_out'], default_name, kind) in pk]
+        if lo and de:
+            by_kind[kind] = {'lopo': round(sum(a / n for a, n in lo) / len(lo), 4), 'default': round(sum(a / n for a, n in de) / len(de), 4)}
     chosen = {}
     for fo in folds:
         chosen[fo['chosen']] = chosen.get(fo['chosen'], 0) + 1
@@ -399,6 +411,7 @@ def lopo(rows, candidates, pool_sets, default_name):
         'default': default_name,
         'default_held_out_mean': fixed.get(default_name),
         'chosen_counts': chosen,
+        'held_out_by_kind': by_kind,
         'per_candidate_mean_over_people': fixed,  # in-sample: every person, no selection
     }
 
@@ -586,6 +599,11 @@ def lopo_markdown(res, summ, set_order, names):
     for fo in res['folds']:
         lines.append(f'| {fo["held_out"]} | {fo["chosen"]} | {fo["selection_score"]:.4f} | {fo["held_out_score"]:.4f} | '
                      f'{fo["default_held_out_score"]:.4f} |')
+    if res.get('held_out_by_kind'):
+        lines += ['', 'Held-out score by perturbation (mean over held-out people; chosen → default, Δ):', '',
+                  '| perturbation | held-out (chosen) | default | Δ |', '|---|---|---|---|']
+        for k, v in res['held_out_by_kind'].items():
+            lines.append(f'| {k} | {v["lopo"]:.4f} | {v["default"]:.4f} | {v["lopo"] - v["default"]:+.4f} |')
     lines += ['', '**Selection figures** (in-sample: each candidate\'s mean score over all people of the pool, no selection), '
               'with the candidates\' figures on the sets outside the pool (never used to select; mean score, and '
               'rests found % for NinaPro, over all perturbations):', '']
@@ -605,6 +623,25 @@ def lopo_markdown(res, summ, set_order, names):
             rfm = sum(x['mean'] * x['n'] for x in rf) / max(1, sum(x['n'] for x in rf))
             cells.append(f'{sc:.3f}' + (f' / {100 * rfm:.0f} %' if s.startswith('ninapro') else ''))
         lines.append(f'| {c} | {res["per_candidate_mean_over_people"][c]:.4f} | ' + ' | '.join(cells) + ' |')
+    win = max(res['chosen_counts'].items(), key=lambda kv: kv[1])[0]
+    dflt = res['default']
+    if win != dflt:
+        lines += ['', f'**`{win}` (chosen most often) against `{dflt}`**, per set × perturbation (all trials, in-sample for the '
+                  'pool sets): mean score, overlap union, cut localisation (ms), cuts, rests found % — default → chosen:', '',
+                  '| set × perturbation | score | overlap union | cut loc. ms | cuts | rests found % |', '|---|---|---|---|---|---|']
+        kinds = sorted({k[1] for k in summ}, key=lambda k: perturb.KINDS.index(k) if k in perturb.KINDS else 99)
+        for st in set_order:
+            for k in kinds:
+                a, b = summ.get((st, k, dflt)), summ.get((st, k, win))
+                if not a or not b:
+                    continue
+                def pair(key, digits, scale=1.0):
+                    if key not in a or key not in b:
+                        return '–'
+                    x, y = a[key]['mean'] * scale, b[key]['mean'] * scale
+                    return f'{x:.{digits}f} → {y:.{digits}f}'
+                lines.append(f'| {st} × {k} | {pair("score", 3)} | {pair("overlap_union", 3)} | {pair("cut_loc_ms", 0)} | '
+                             f'{pair("cuts", 2)} | {pair("rests_found", 0, 100)} |')
     return '\n'.join(lines)
 
 
