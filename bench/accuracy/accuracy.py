@@ -368,6 +368,9 @@ def lopo(rows, candidates, pool_sets, default_name):
     names = [c['name'] for c in candidates]
     pool = [r for r in rows if r['set'] in pool_sets]
     people = sorted({r['person'] for r in pool})
+    if len(people) < 2:
+        log(f'LOPO: only {len(people)} person in {pool_sets}: nothing to hold out against (the smoke run has one '
+            'generated person); the choice below is the first candidate')
     # mean score per (person, candidate); a failed trial scores 0 − penalties as if nothing was cut
     per = {}
     for r in pool:
