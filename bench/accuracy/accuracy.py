@@ -532,10 +532,11 @@ def main():
     with open(os.path.join(out_dir, f'{stem}.json'), 'w') as fh:
         json.dump(doc, fh, indent=1)
     if not a.no_per_trial:
-        with gzip.open(os.path.join(out_dir, f'{stem}-per-trial.jsonl.gz'), 'wt', compresslevel=9) as fh:
-            for r in rows:
-                fh.write(json.dumps({k: (round(v, 5) if isinstance(v, float) else v) for k, v in r.items()},
-                                    separators=(',', ':')) + '\n')
+        text = ''.join(json.dumps({k: (round(v, 5) if isinstance(v, float) else v) for k, v in r.items()},
+                                  separators=(',', ':')) + '\n' for r in rows)
+        with open(os.path.join(out_dir, f'{stem}-per-trial.jsonl.gz'), 'wb') as raw:
+            with gzip.GzipFile(fileobj=raw, mode='wb', compresslevel=9, mtime=0) as fh:  # mtime 0: same rows, same bytes
+                fh.write(text.encode())
     with open(os.path.join(out_dir, f'{stem}.md'), 'w') as fh:
         fh.write('\n'.join(md))
     print('\n'.join(md[:12]))
