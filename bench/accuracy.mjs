@@ -1,5 +1,5 @@
 #!/usr/bin/env node
-// `npm run bench:accuracy` (issue 15): the accuracy suite, bench/accuracy/README.md.
+// `npm run bench:accuracy`: the accuracy suite, bench/accuracy/README.md.
 //
 //   npm run bench:accuracy                          full run → bench/results/accuracy/
 //   npm run bench:accuracy -- --smoke               a few trials of everything, < 2 min

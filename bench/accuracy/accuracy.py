@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The accuracy suite (issue 15): handseg's methods on real and generated data, unperturbed
+"""The accuracy suite: handseg's methods on real and generated data, unperturbed
 and perturbed, scored per trial; one table per data set × perturbation. See
 bench/accuracy/README.md. Run through `npm run bench:accuracy` (bench/accuracy.mjs makes
 the venv and finds the binary) or directly:

@@ -1,4 +1,4 @@
-"""Perturbations of an annotated trial (issue 15 point 1). Each takes a `graspio.Trial` and a
+"""Perturbations of an annotated trial. Each takes a `graspio.Trial` and a
 `numpy.random.Generator` and returns a new trial with its annotation adjusted.
 
 | kind | what |
