@@ -6,7 +6,7 @@ from real recordings?
     bench/.venv/bin/python bench/realism.py --smoke    # < 1 min: fewer trials/trees/bootstraps
     npm run bench:realism[:smoke]                      # the same through npm
 
-What it does (bench/README-realism.md has the full description):
+What it does (bench/REALISM.md has the full description):
   real sets    GraspDB14's real trials (../shared/data/graspdb14, `*_annot.txt` skipped, the
                calibration stream `00_calib-*` left out unless --include-calib) and the West &
                Hogan reach-to-grasp recordings (../shared/data/west-r2g/raw, each take resampled
@@ -102,22 +102,24 @@ def read_graspdb14(path: Path) -> np.ndarray:
     return np.asarray(rows, dtype=float)
 
 
-def graspdb14_files(d: Path, include_calib: bool) -> list[Path]:
+def graspdb14_files(d: Path, include_calib: bool, exclude=()) -> list[Path]:
     out = []
     for p in sorted(d.glob("*.txt")):
         if p.name.endswith("_annot.txt"):
             continue
         if "calib" in p.name and not include_calib:
             continue
+        if any(x in p.name for x in exclude):
+            continue
         out.append(p)
     return out
 
 
-def load_graspdb14_real(d: Path, include_calib: bool) -> list[Recording]:
+def load_graspdb14_real(d: Path, include_calib: bool, exclude=()) -> list[Recording]:
     # Frames are taken as 60 Hz samples: the stamps come from a coarse 15.625 ms clock
     # (steps of 15/16/31/32 ms) while the glove samples at 60 Hz, so resampling on the stamps
     # would only add interpolation artefacts. The generator writes the same clock.
-    return [Recording(p.name, p.name, [read_graspdb14(p)], {"file": p.name}) for p in graspdb14_files(d, include_calib)]
+    return [Recording(p.name, p.name, [read_graspdb14(p)], {"file": p.name}) for p in graspdb14_files(d, include_calib, exclude)]
 
 
 def subject_of(name: str) -> str:
@@ -343,7 +345,7 @@ def univariate_auc(x_real, x_gen) -> float:
     return float(u / (len(x_real) * len(x_gen)))
 
 
-def run_test(name: str, Xr, gr, Xg, gg, gen_fold, real_groups, feat_names, args, log):
+def run_test(name: str, Xr, gr, Xg, gg, gen_fold, real_groups, feat_names, args, log, labels=("real", "gen")):
     """Leave-one-real-group-out random forest; returns the result dict."""
     from sklearn.ensemble import RandomForestClassifier
 
@@ -413,7 +415,7 @@ def run_test(name: str, Xr, gr, Xg, gg, gen_fold, real_groups, feat_names, args,
             "gen_p10_p90": [float(v) for v in np.percentile(Xg[:, j], [10, 90])],
         })
     log(f"  {name}: AUC {pooled:.3f} [{lo:.3f}, {hi:.3f}]  ({len(Xr)} real / {len(Xg)} gen windows, {k} folds)")
-    return {"auc": pooled, "ci95": [lo, hi], "real_windows": int(len(Xr)), "gen_windows": int(len(Xg)),
+    return {"positive": labels[0], "negative": labels[1], "auc": pooled, "ci95": [lo, hi], "real_windows": int(len(Xr)), "gen_windows": int(len(Xg)),
             "folds": per_fold, "top_features": top, "by_sensor": by_sensor[: args.top], "n_features": int(X.shape[1])}
 
 
@@ -498,7 +500,7 @@ def generated_dir(args, log) -> Path:
 
 
 def fmt_table(results: dict) -> str:
-    lines = ["| real set | features | AUC [95 % CI] | real / gen windows | folds | per-fold AUC |", "|---|---|---|---|---|---|"]
+    lines = ["| real set (positive) | features | AUC [95 % CI] | positive / negative windows | folds | per-fold AUC |", "|---|---|---|---|---|---|"]
     for rs, byf in results.items():
         for fs, r in byf.items():
             pf = " ".join(f"{x['auc']:.2f}" for x in r["folds"])
@@ -507,11 +509,12 @@ def fmt_table(results: dict) -> str:
 
 
 def fmt_top(rs: str, fs: str, r: dict) -> str:
-    lines = [f"top separating features — {rs}, {fs} (impurity importance; AUC lost when permuted; feature AUC, >0.5 = real larger; medians)"]
+    pos, neg = r.get("positive", "real"), r.get("negative", "gen")
+    lines = [f"top separating features — {rs}, {fs} (impurity importance; AUC lost when permuted; feature AUC, >0.5 = {pos} larger; medians {pos} / {neg})"]
     for i, t in enumerate(r["top_features"], 1):
         pd = t["permutation_auc_drop"]
         lines.append(f"  {i:2d}. {t['feature']:<40s} imp {t['impurity_importance']:.3f}  ΔAUC {(pd if pd is not None else float('nan')):+.3f}"
-                     f"  fAUC {t['feature_auc_real_gt_gen']:.2f}  real {t['real_median']:.4g}  gen {t['gen_median']:.4g}")
+                     f"  fAUC {t['feature_auc_real_gt_gen']:.2f}  {pos} {t['real_median']:.4g}  {neg} {t['gen_median']:.4g}")
     if r.get("by_sensor"):
         lines.append("  by sensor (all its features permuted together): " + ", ".join(
             f"{g['group']} {g['permutation_auc_drop']:+.3f}" for g in r["by_sensor"][:6]))
@@ -544,6 +547,7 @@ def main(argv=None) -> int:
     ap.add_argument("--sets", default="graspdb14,west", help="real sets to test: graspdb14,west")
     ap.add_argument("--features", default="dynamics,postures,both")
     ap.add_argument("--include-calib", action="store_true", help="also use GraspDB14's calibration stream 00_calib-* as a real recording")
+    ap.add_argument("--graspdb-exclude", default="", help="comma-separated name parts of GraspDB14 trials to leave out (e.g. ex02)")
     ap.add_argument("--west-resample", choices=["linear", "previous"], default="linear")
     ap.add_argument("--west-group", choices=["subject", "recording"], default="subject",
                     help="unit held out and resampled for West (default: subject, 7 folds)")
@@ -590,10 +594,11 @@ def main(argv=None) -> int:
             if not d.is_dir():
                 log(f"GraspDB14 not found at {d}: skipped")
                 continue
-            files = graspdb14_files(d, args.include_calib)
+            excl = [x for x in args.graspdb_exclude.split(",") if x]
+            files = graspdb14_files(d, args.include_calib, excl)
             real_sets["graspdb14"] = cached_features(
-                "graspdb14", [str(p) for p in files], {**wparams, "calib": args.include_calib},
-                lambda: load_graspdb14_real(d, args.include_calib), length, hop, args.rate, not args.no_cache)
+                "graspdb14", [str(p) for p in files], {**wparams, "calib": args.include_calib, "exclude": excl},
+                lambda: load_graspdb14_real(d, args.include_calib, excl), length, hop, args.rate, not args.no_cache)
         elif s == "west":
             d = Path(args.west)
             if not (d / "X_R2G_SUBJECTbyOBJECT_raw.mat").exists():
@@ -646,8 +651,20 @@ def main(argv=None) -> int:
         for fs in [x.strip() for x in args.features.split(",") if x.strip()]:
             Xr = {"dynamics": wdyn, "postures": wpos, "both": np.hstack([wdyn, wpos])}[fs]
             Xg = {"dynamics": gdyn, "postures": gpos, "both": np.hstack([gdyn, gpos])}[fs]
-            results[key][fs] = run_test(f"{key} × {fs}", Xr, wgr, Xg, grec, gfold, wgroups, names[fs], args, log)
+            results[key][fs] = run_test(f"{key} × {fs}", Xr, wgr, Xg, grec, gfold, wgroups, names[fs], args, log,
+                                        labels=(wn, "graspdb14"))
     return finish(args, results, real_sets, gen_recs, gdir, t0, load_avg_start, log)
+
+
+def rounded(x, sig: int = 5):
+    """Floats to `sig` significant digits (keeps the results file small and diffable)."""
+    if isinstance(x, float):
+        return float(f"{x:.{sig}g}") if np.isfinite(x) else None
+    if isinstance(x, dict):
+        return {k: rounded(v, sig) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [rounded(v, sig) for v in x]
+    return x
 
 
 def finish(args, results, real_sets, gen_recs, gdir, t0, load_avg_start, log) -> int:
@@ -693,7 +710,7 @@ def finish(args, results, real_sets, gen_recs, gdir, t0, load_avg_start, log) ->
             "classifier": {"kind": "RandomForestClassifier", "n_estimators": args.trees, "n_jobs": 1, "class_weight": "balanced",
                            "min_samples_leaf": 2},
             "bootstrap": {"reps": args.boot, "unit": "real group (GraspDB14 recording / West subject or recording) and generated trial, per class"},
-            "graspdb14": {"dir": args.graspdb, "calibration_included": args.include_calib},
+            "graspdb14": {"dir": args.graspdb, "calibration_included": args.include_calib, "excluded": args.graspdb_exclude},
             "west": {"dir": args.west, "resample": args.west_resample, "group": args.west_group},
             "generated": {"dir": str(gdir), "subjects": args.subjects, "setup": args.setup, "seed": args.gen_seed,
                           "every": args.gen_every, "trials": len(gen_recs)},
@@ -705,7 +722,7 @@ def finish(args, results, real_sets, gen_recs, gdir, t0, load_avg_start, log) ->
     }
     out = Path(args.out) if args.out else (CACHE / "smoke.json" if args.smoke else BENCH / "results" / "realism" / f"{_dt.date.today().isoformat()}.json")
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(doc, indent=1, default=float) + "\n")
+    out.write_text(json.dumps(rounded(doc), indent=1, default=float) + "\n")
     log(f"wrote {out}")
     return 0
 
