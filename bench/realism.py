@@ -414,7 +414,7 @@ def run_test(name: str, Xr, gr, Xg, gg, gen_fold, real_groups, feat_names, args,
             "real_p10_p90": [float(v) for v in np.percentile(Xr[:, j], [10, 90])],
             "gen_p10_p90": [float(v) for v in np.percentile(Xg[:, j], [10, 90])],
         })
-    log(f"  {name}: AUC {pooled:.3f} [{lo:.3f}, {hi:.3f}]  ({len(Xr)} real / {len(Xg)} gen windows, {k} folds)")
+    log(f"  {name}: AUC {pooled:.3f} [{lo:.3f}, {hi:.3f}]  ({len(Xr)} {labels[0]} / {len(Xg)} {labels[1]} windows, {k} folds)")
     return {"positive": labels[0], "negative": labels[1], "auc": pooled, "ci95": [lo, hi], "real_windows": int(len(Xr)), "gen_windows": int(len(Xg)),
             "folds": per_fold, "top_features": top, "by_sensor": by_sensor[: args.top], "n_features": int(X.shape[1])}
 
