@@ -486,6 +486,14 @@ def find_handseg(explicit: str | None) -> Path:
     return ROOT / "wasm" / "target" / "release" / "handseg"
 
 
+def ensure_cache() -> None:
+    """bench/.cache is ours and untracked: it ignores itself (the root .gitignore is not ours)."""
+    CACHE.mkdir(parents=True, exist_ok=True)
+    gi = CACHE.parent / ".gitignore"
+    if not gi.exists():
+        gi.write_text("*\n")
+
+
 def generated_dir(args, log) -> Path:
     if args.gen:
         return Path(args.gen)
@@ -579,6 +587,7 @@ def main(argv=None) -> int:
     wparams = {"rate": args.rate, "length": length, "hop": hop}
     load_avg_start = os.getloadavg()
 
+    ensure_cache()
     gdir = generated_dir(args, log)
     gen_files = [p for p in sorted(gdir.glob("*.txt")) if not p.name.endswith("_annot.txt")][:: args.gen_every]
     gen_recs, gen_dyn, gen_pos, gen_rec = cached_features(
