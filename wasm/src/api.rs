@@ -4,17 +4,17 @@
 //! is the reader's own `file:line: message`.
 use wasm_bindgen::prelude::*;
 
-use crate::graspdb14::{self, Annotation, AngleUnits, Setup, Trial};
-use crate::hand_model::{self, HandModel, WristMode as CoreWristMode, FEATURE_JOINTS, JOINT_NAMES};
-use crate::bench::{bench_run, long_trial_angles};
+use crate::io::graspdb14::{self, Annotation, AngleUnits, Setup, Trial};
+use crate::kinematics::hand_model::{self, HandModel, WristMode as CoreWristMode, FEATURE_JOINTS, JOINT_NAMES};
+use crate::tools::bench::{bench_run, long_trial_angles};
 use crate::glove::calibration::{fit_two_pose, Calibration, PoseTargets};
 use crate::glove::live::LiveCapture;
 use crate::glove::simulate::trial_records;
 use crate::glove::{commands, layout, Protocol};
-use crate::graspdb14::N_SENSORS;
-use crate::online_bench::bench_online;
+use crate::io::graspdb14::N_SENSORS;
+use crate::tools::online_bench::bench_online;
 use crate::pipeline::{Params, Search};
-use crate::view::{Palette, ViewJob, ViewResult};
+use crate::evaluation::view::{Palette, ViewJob, ViewResult};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -768,7 +768,7 @@ impl TrialHandle {
 }
 
 /// Half-open intervals from flat `[start, end, …]` pairs, checked against `n_frames`.
-fn intervals_from_flat(what: &str, flat: &[u32], n_frames: usize) -> Result<Vec<crate::interval::Interval>, JsError> {
+fn intervals_from_flat(what: &str, flat: &[u32], n_frames: usize) -> Result<Vec<crate::base::interval::Interval>, JsError> {
     if flat.len() % 2 != 0 {
         return Err(JsError::new(&format!("{what}: {} values are not whole [start, end) pairs", flat.len())));
     }
@@ -776,7 +776,7 @@ fn intervals_from_flat(what: &str, flat: &[u32], n_frames: usize) -> Result<Vec<
         .map(|p| {
             let (s, e) = (p[0] as usize, p[1] as usize);
             if s < e && e <= n_frames {
-                Ok(crate::interval::Interval::new(s, e))
+                Ok(crate::base::interval::Interval::new(s, e))
             } else {
                 Err(JsError::new(&format!("{what}: interval [{s}, {e}) is empty or outside the {n_frames} frames")))
             }
@@ -794,7 +794,7 @@ fn intervals_from_flat(what: &str, flat: &[u32], n_frames: usize) -> Result<Vec<
 /// `reference_number_of_cuts`).
 #[wasm_bindgen]
 pub fn score_segments_json(reference_frames: Vec<u32>, reference_labels: Vec<String>, computed_frames: Vec<u32>, n_frames: u32) -> Result<String, JsError> {
-    use crate::metrics::{score_trial, OverlapReading};
+    use crate::evaluation::measures::{score_trial, OverlapReading};
     let n = n_frames as usize;
     let all = intervals_from_flat("reference", &reference_frames, n)?;
     if all.len() != reference_labels.len() {
@@ -813,7 +813,7 @@ pub fn score_segments_json(reference_frames: Vec<u32>, reference_labels: Vec<Str
 /// annotated trials, step until done (one trial at one radius per step), read the cells.
 #[wasm_bindgen]
 pub struct SweepRun {
-    job: crate::sweep::SweepJob,
+    job: crate::evaluation::sweep::SweepJob,
 }
 
 #[wasm_bindgen]
@@ -824,12 +824,12 @@ impl SweepRun {
     #[wasm_bindgen(constructor)]
     pub fn new(params_json: &str, radii_mm: Vec<f64>, ignorebands_frames: Vec<u32>, reproject: Vec<u8>) -> Result<SweepRun, JsError> {
         let base = params_from_json(params_json)?;
-        let grid = crate::sweep::SweepGrid {
+        let grid = crate::evaluation::sweep::SweepGrid {
             radii_mm,
             ignorebands_frames: ignorebands_frames.into_iter().map(|b| b as usize).collect(),
             reproject: reproject.into_iter().map(|r| r != 0).collect(),
         };
-        crate::sweep::SweepJob::new(&base, grid).map(|job| SweepRun { job }).map_err(|e| JsError::new(&format!("sweep: {e}")))
+        crate::evaluation::sweep::SweepJob::new(&base, grid).map(|job| SweepRun { job }).map_err(|e| JsError::new(&format!("sweep: {e}")))
     }
 
     /// Queues an annotated trial: GraspDB14 trial text and its reference annotation as
@@ -886,7 +886,7 @@ use crate::cluster::input::{prepare_trial, PreparedTrial, SegmentSource};
 use crate::cluster::measures::{class_cluster_matrix, score_set, summarise, SetScores};
 use crate::cluster::path::PathMatch;
 use crate::cluster::{merge_parts, ClusterJob, ClusterParams, ClusterPart, Partition, SegmentEdge, SegmentedTrial};
-use crate::interval::Interval;
+use crate::base::interval::Interval;
 
 /// Parses the clustering parameters (JSON of `cluster::ClusterParams`, every field optional).
 fn cluster_params_from_json(json: &str) -> Result<ClusterParams, JsError> {
@@ -933,7 +933,7 @@ impl ClusterInput {
 /// Splits a set's flat clustering input: `frames[t]` frames of points per trial in
 /// `points_mm` (`15` values each), `segment_counts[t]` half-open pairs per trial in `segments`.
 fn split_set(points_mm: &[f64], frames: &[u32], segments: &[u32], segment_counts: &[u32]) -> Result<Vec<PreparedTrial>, JsError> {
-    use crate::features::POINT_DIM;
+    use crate::kinematics::features::POINT_DIM;
     if frames.len() != segment_counts.len() {
         return Err(JsError::new(&format!("{} frame counts for {} segment counts", frames.len(), segment_counts.len())));
     }
@@ -1132,8 +1132,8 @@ pub fn cluster_summary(scores_json: &str) -> Result<String, JsError> {
 // point 2). Both directions cross as `handseg-annotations/1` JSON (frames 1-based
 // inclusive, `annotation_io::write_json`), so the browser reads one shape for every format.
 
-fn annotation_format(name: &str, format: &str) -> Result<crate::annotation_io::Format, JsError> {
-    use crate::annotation_io::Format;
+fn annotation_format(name: &str, format: &str) -> Result<crate::io::annotation_io::Format, JsError> {
+    use crate::io::annotation_io::Format;
     let f = if format.is_empty() { Format::from_file_name(name) } else { Format::parse(format) };
     f.ok_or_else(|| JsError::new(&format!("{name}: unknown annotation format '{format}' (graspdb14, json, csv or eaf; or name the file .txt, .json, .csv, .eaf)")))
 }
@@ -1144,7 +1144,7 @@ fn annotation_format(name: &str, format: &str) -> Result<crate::annotation_io::F
 /// a GraspDB14 file's intervals against its trial's length. Errors are `file:line: message`.
 #[wasm_bindgen]
 pub fn import_annotations(name: &str, text: &str, format: &str, default_rate_hz: f64, n_frames: u32) -> Result<String, JsError> {
-    use crate::annotation_io::{import, write_json, Format};
+    use crate::io::annotation_io::{import, write_json, Format};
     let format = annotation_format(name, format)?;
     if format == Format::GraspDb14 && n_frames > 0 {
         graspdb14::parse_annotation(name, text, Some(n_frames as usize)).map_err(|e| JsError::new(&e.to_string()))?;
@@ -1157,7 +1157,7 @@ pub fn import_annotations(name: &str, text: &str, format: &str, default_rate_hz:
 /// (`graspdb14`: one trial with one set; `eaf`: one trial; `json`, `csv`: any number).
 #[wasm_bindgen]
 pub fn export_annotations(json: &str, format: &str) -> Result<String, JsError> {
-    use crate::annotation_io::{export, read_json};
+    use crate::io::annotation_io::{export, read_json};
     let format = annotation_format("export", format)?;
     let trials = read_json("export", json).map_err(|e| JsError::new(&e.to_string()))?;
     export(&trials, format).map_err(|e| JsError::new(&e))

@@ -1,11 +1,11 @@
 //! The baselines (issue 7: `voegele`, `speed`) on the real annotated trial, read from
 //! `../shared/data/graspdb14/` (absent in a user's clone: the tests print `skipped:`),
 //! and on generated trials with known phases.
-use handseg::graspdb14::{parse_annotation, parse_trial, Annotation, Trial};
-use handseg::hand_model::HandModel;
-use handseg::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
+use handseg::io::graspdb14::{parse_annotation, parse_trial, Annotation, Trial};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
 use handseg::pipeline::{evaluate_trial, segment_trial, summarise, trial_points_mm, BaselineTrace, Method, Params, Search, Wrist};
-use handseg::voegele::{self, Growth, VoegeleParams};
+use handseg::baselines::voegele::{self, Growth, VoegeleParams};
 use std::path::PathBuf;
 
 const ANNOTATED: &str = "01_11_ex03-rad-004-grasp-su04.txt";
@@ -55,7 +55,7 @@ fn voegele_on_the_real_annotated_trial() {
     assert_eq!(segment_trial(&trial, &model, &brute).unwrap().cuts(), vec![76, 164, 225]);
     // The very same neighbour sets as our method: lists built by hand agree.
     let points = trial_points_mm(&trial, &model, Wrist::Full).unwrap();
-    let stacked = handseg::features::stack(&points, 15, &handseg::features::DEFAULT_OFFSETS).unwrap();
+    let stacked = handseg::kinematics::features::stack(&points, 15, &handseg::kinematics::features::DEFAULT_OFFSETS).unwrap();
     let lists = neighbour_lists(&stacked, 75, search_radius_mm(4.25, 75), SearchMethod::KdTree).unwrap();
     assert_eq!(voegele::segment(&lists, &VoegeleParams::default().resolved()).activity_cuts, vec![76, 164, 225]);
 }
@@ -67,7 +67,7 @@ fn speed_on_the_real_annotated_trial() {
     // The same numbers as the synth helper's `segment_by_speed` (tests/synth_realism.rs).
     let seg = segment_trial(&trial, &model, &Params::for_method(Method::Speed)).unwrap();
     assert_eq!(seg.cuts(), vec![14, 83, 159, 244]);
-    let direct = handseg::speed_baseline::segment_by_speed(&model, &trial.angles_rad, trial.rate_hz, &Default::default());
+    let direct = handseg::baselines::speed::segment_by_speed(&model, &trial.angles_rad, trial.rate_hz, &Default::default());
     assert_eq!(seg.segments(), direct.as_slice());
     let s = summarise(&[evaluate_trial(&trial, &annotation, &model, &Params::for_method(Method::Speed)).unwrap()]);
     assert!((s.overlap_union.mean - 0.782).abs() < 0.001 && s.cut_localisation.mean == 7.0, "{s:?}");

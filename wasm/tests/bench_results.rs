@@ -3,7 +3,7 @@
 //! `table.md` exactly and the same summaries as `scores.json`. Rerun the scorer alone with
 //! `handseg score bench/results/predictions.jsonl --json bench/results/scores.json
 //! --markdown bench/results/table.md` after a change to the scorer.
-use handseg::scoreboard::{markdown, score_jsonl, Scores};
+use handseg::evaluation::scoreboard::{markdown, score_jsonl, Scores};
 use std::path::PathBuf;
 
 #[test]

@@ -65,7 +65,7 @@ fn convert_annotation_round_trip_through_files() {
     }
     let (ok, stdout, stderr) = handseg(&["convert-annotation", &input, "--to", "graspdb14"]);
     assert!(ok, "{stderr}");
-    let parse = |t: &str| handseg::graspdb14::parse_annotation("x", t, None).unwrap();
+    let parse = |t: &str| handseg::io::graspdb14::parse_annotation("x", t, None).unwrap();
     assert_eq!(parse(&stdout), parse(&original));
     let bad = tmp.join("bad.eaf");
     std::fs::write(&bad, "<ANNOTATION_DOCUMENT>\n<TIER>").unwrap();

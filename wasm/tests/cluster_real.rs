@@ -8,10 +8,10 @@
 use handseg::cluster::input::{prepare_trial, ClassKey, SegmentSource};
 use handseg::cluster::measures::score_set;
 use handseg::cluster::{cluster_set, ClusterParams, Criterion, SegmentedTrial};
-use handseg::features::{DEFAULT_OFFSETS, POINT_DIM};
-use handseg::graspdb14::{parse_annotation, parse_trial, Trial};
-use handseg::hand_model::HandModel;
-use handseg::interval::Interval;
+use handseg::kinematics::features::{DEFAULT_OFFSETS, POINT_DIM};
+use handseg::io::graspdb14::{parse_annotation, parse_trial, Trial};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::base::interval::Interval;
 use handseg::pipeline::{trial_points_mm, Params, Wrist};
 use std::path::PathBuf;
 

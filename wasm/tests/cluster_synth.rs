@@ -4,7 +4,7 @@
 use handseg::cluster::input::{prepare_trial, ClassKey, PreparedTrial, SegmentSource};
 use handseg::cluster::measures::{class_cluster_matrix, score_set};
 use handseg::cluster::{cluster_set, ClusterParams, CrossSearch, Criterion, SegmentedTrial};
-use handseg::hand_model::HandModel;
+use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::Params;
 use handseg::synth::{generate_trial, plan_database, SetupChoice, SynthConfig};
 use std::collections::BTreeMap;

@@ -1,4 +1,4 @@
-//! Fuzzing of every parser and importer (issue 9, `handseg::fuzz`): the built-in seeds,
+//! Fuzzing of every parser and importer (issue 9, `handseg::tools::fuzz`): the built-in seeds,
 //! the demo trials in `data/demo/`, the real recordings in `../shared` when present and
 //! every file of the regression corpus `tests/fuzz-corpus/<target>/` are run unchanged,
 //! then a short seeded campaign of mutations. No input may panic, break a property or
@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use handseg::fuzz::{builtin_seeds, campaign, Report, Seed, Target, TARGETS};
+use handseg::tools::fuzz::{builtin_seeds, campaign, Report, Seed, Target, TARGETS};
 
 fn manifest() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

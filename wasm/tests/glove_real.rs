@@ -5,12 +5,12 @@ use handseg::glove::calibration::{Calibration, PoseTargets};
 use handseg::glove::live::LiveCapture;
 use handseg::glove::simulate::{records_to_trial, trial_bytes};
 use handseg::glove::{decode_all, Counters, Protocol};
-use handseg::graspdb14::{parse_trial, Trial, N_SENSORS};
-use handseg::hand_model::HandModel;
-use handseg::online::OnlineSegmenter;
+use handseg::io::graspdb14::{parse_trial, Trial, N_SENSORS};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::pipeline::online::OnlineSegmenter;
 use handseg::pipeline::{segment_points, segment_trial, trial_points_mm, Method, Params, Wrist};
-use handseg::segment::OverlapRule;
-use handseg::sssm::Monotone;
+use handseg::segmentation::segment::OverlapRule;
+use handseg::segmentation::sssm::Monotone;
 use handseg::synth::postures::col;
 use std::path::PathBuf;
 

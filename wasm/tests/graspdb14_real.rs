@@ -1,6 +1,6 @@
 //! The GraspDB14 reader on the database's real recordings (read from `../shared`, never
 //! copied into the repository) and on the hand-made broken fixtures in `tests/fixtures/broken/`.
-use handseg::graspdb14::{
+use handseg::io::graspdb14::{
     annotation_file_name, parse_annotation, parse_trial, write_annotation, write_trial, AngleUnits,
     Setup,
 };

@@ -1,7 +1,7 @@
 //! The hand model against the database's own skeleton file and over every real trial
 //! (read from `../shared`, never copied into the repository).
-use handseg::graspdb14::parse_trial;
-use handseg::hand_model::{
+use handseg::io::graspdb14::parse_trial;
+use handseg::kinematics::hand_model::{
     trial_joint_positions_mm, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, PARENTS, ROOT,
 };
 use std::path::PathBuf;

@@ -1,16 +1,16 @@
 //! The segmentation (paper §4) and its measures (§6.2) on the database's real recordings,
 //! read from `../shared/data/graspdb14/` (never copied into the repository; absent in a
 //! user's clone, where these tests print `skipped:` and return).
-use handseg::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
-use handseg::graspdb14::{parse_annotation, parse_trial, Trial};
-use handseg::hand_model::HandModel;
-use handseg::interval::Interval;
-use handseg::metrics::overlap_union_ratio;
-use handseg::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
+use handseg::kinematics::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
+use handseg::io::graspdb14::{parse_annotation, parse_trial, Trial};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::base::interval::Interval;
+use handseg::evaluation::measures::overlap_union_ratio;
+use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
 use handseg::pipeline::{
     evaluate_trial, reference_segments, segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist, HANDSEG_OFFSETS,
 };
-use handseg::sssm::{Monotone, Sssm};
+use handseg::segmentation::sssm::{Monotone, Sssm};
 use std::path::PathBuf;
 
 const ANNOTATED: &str = "01_11_ex03-rad-004-grasp-su04.txt";

@@ -1,6 +1,6 @@
 //! `handseg`: the command-line face of the core. One function per subcommand, dispatched
 //! by a `match` on the first argument; [`Args`] is the shared argument helper.
-use handseg::graspdb14::{
+use handseg::io::graspdb14::{
     annotation_file_name, parse_annotation, parse_trial, AngleUnits, Annotation, Ex02Action, Hand, ParseError, Setup,
     Trial,
     MAX_TEXT_BYTES,

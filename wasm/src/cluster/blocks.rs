@@ -22,8 +22,8 @@
 //! The 15-D distances of one row of the widened block are computed eight columns at a
 //! time from `b`'s points stored coordinate-major, each cell's sum still in coordinate
 //! order (the compiler can use vector lanes without changing a bit).
-use crate::interval::Interval;
-use crate::neighbours::{squared_distance, MEAN_DIM};
+use crate::base::interval::Interval;
+use crate::segmentation::neighbours::{squared_distance, MEAN_DIM};
 
 /// One segment's points with the stacking margin: what [`block`] needs.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,10 +1,10 @@
 //! From GraspDB14 trials to a clustering input (paper §6.3): each trial's stacked features
 //! and segments through [`crate::pipeline`], its class from the file name, and the sets
 //! (one per person).
-use crate::graspdb14::{Annotation, TrialMeta};
-use crate::graspdb14::Trial;
-use crate::hand_model::HandModel;
-use crate::interval::Interval;
+use crate::io::graspdb14::{Annotation, TrialMeta};
+use crate::io::graspdb14::Trial;
+use crate::kinematics::hand_model::HandModel;
+use crate::base::interval::Interval;
 use crate::pipeline::{reference_segments, segment_points, trial_points_mm, Params, PipelineError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -92,7 +92,7 @@ pub fn sets_by_subject(metas: &[&TrialMeta]) -> BTreeMap<u32, Vec<usize>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::graspdb14::parse_file_name;
+    use crate::io::graspdb14::parse_file_name;
 
     #[test]
     fn classes_and_sets_from_file_names() {

@@ -1,7 +1,7 @@
 //! Clustering on hand-made feature sequences with known structure.
 use super::measures::score_set;
 use super::*;
-use crate::features::DEFAULT_OFFSETS;
+use crate::kinematics::features::DEFAULT_OFFSETS;
 
 const DIM: usize = 15;
 /// The paper's stacking: the hand-made 15-D points are stacked to 75-D by the job.

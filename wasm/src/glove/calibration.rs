@@ -45,7 +45,7 @@
 //! number; `#` comments and a header line allowed), one line per sensor to set; the rest
 //! keep their values. Saved per glove and person as JSON ([`Calibration::to_json`]).
 use super::{GloveError, Protocol};
-use crate::graspdb14::{ParseError, N_SENSORS, SENSOR_NAMES};
+use crate::io::graspdb14::{ParseError, N_SENSORS, SENSOR_NAMES};
 use crate::synth::postures::{col, dip_from_pip, index_abduction};
 use crate::synth::sensor::{round5, ABDUCTION_DIFF_STEP_RAD, GRID_STEP_RAD};
 use serde::{Deserialize, Serialize};

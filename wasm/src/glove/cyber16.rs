@@ -23,7 +23,7 @@
 //! clock, midnight), not as drops.
 use super::layout::{cyber_columns, CYBER22_COLUMNS};
 use super::{Counters, Decoder, GloveError, GloveRecord};
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// Bytes per record.
 pub const RECORD_LEN: usize = 61;

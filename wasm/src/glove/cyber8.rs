@@ -20,7 +20,7 @@
 //! end the record); the encoder refuses it.
 use super::layout::{cyber_columns, CYBER18_COLUMNS, CYBER22_COLUMNS};
 use super::{Counters, Decoder, GloveError, GloveRecord, Piece};
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// Smallest valid sensor byte.
 pub const MIN_VALUE: u8 = 1;

@@ -14,7 +14,7 @@
 //!   middle finger never abducts). A joint absent from a line takes the value of the joint
 //!   before it, joint 0 the finger's curl — Monado's rule (`alpha_encoding.cpp`), without
 //!   its memory of earlier lines. No OpenGloves column for I-AA, P-Arch, W-FE, W-AA.
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// GraspDB14 column of each byte of an 18-sensor CyberGlove record.
 pub const CYBER18_COLUMNS: [usize; 18] = [0, 1, 2, 3, 4, 5, 8, 9, 11, 12, 13, 15, 16, 17, 19, 20, 21, 22];
@@ -44,7 +44,7 @@ pub const OPENGLOVES_COLUMNS: [Option<usize>; N_OPENGLOVES_CHANNELS] = [
 
 /// Channel names of a device's raw values, in its order.
 pub fn channel_names(protocol: &super::Protocol) -> Vec<String> {
-    use crate::graspdb14::SENSOR_NAMES;
+    use crate::io::graspdb14::SENSOR_NAMES;
     match protocol {
         super::Protocol::Cyber8 { sensors: 18, .. } => CYBER18_COLUMNS.iter().map(|&c| SENSOR_NAMES[c].to_string()).collect(),
         super::Protocol::Cyber8 { .. } | super::Protocol::Cyber16 { .. } => {

@@ -19,7 +19,7 @@
 //! Every record keeps the raw values in the device's order and maps them into the 23
 //! GraspDB14 columns ([`layout`]; NaN where the device has no sensor), so calibration,
 //! files and the generator share one column order.
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 

@@ -18,7 +18,7 @@
 //!   bad record. `dropped` stays 0 (no sequence number).
 use super::layout::{opengloves_columns, N_OPENGLOVES_CHANNELS, OPENGLOVES_JOINT0};
 use super::{Counters, Decoder, GloveError, GloveRecord, Piece};
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// Longest line accepted, in bytes.
 pub const MAX_LINE: usize = 512;

@@ -7,7 +7,7 @@
 //! NUL). Decoding sets the switch column from bit 1 of the status byte, or to 1 without one.
 use super::calibration::Calibration;
 use super::{layout, GloveError, GloveRecord, Protocol};
-use crate::graspdb14::{parse_trial, write_trial, AngleUnits, ParseError, Trial, TrialMeta, N_SENSORS};
+use crate::io::graspdb14::{parse_trial, write_trial, AngleUnits, ParseError, Trial, TrialMeta, N_SENSORS};
 
 /// The byte stream a glove with `calibration` would send while the hand moves as `trial`
 /// (frames in order, one record each).

@@ -22,7 +22,7 @@
 use super::motion::{MotionPlan, Phase, Submovement};
 use super::postures::col;
 use super::rng::Rng;
-use crate::graspdb14::{AnnotatedInterval, Annotation, N_SENSORS};
+use crate::io::graspdb14::{AnnotatedInterval, Annotation, N_SENSORS};
 
 /// How much a column's motion catches the eye (weights of the visible displacement).
 fn visibility(c: usize) -> f64 {

@@ -8,7 +8,7 @@
 //! (hand shapes per Feix grasp type, learned rest) → [`motion`] (rest, reach with
 //! pre-shaping, held grasp, retract, relaxation) → [`sensor`] (grid, dead band, derived
 //! columns, coarse clock) → [`annotation`] (reference annotation) → GraspDB14 text via
-//! [`crate::graspdb14::write_trial`] / [`crate::graspdb14::write_annotation`].
+//! [`crate::io::graspdb14::write_trial`] / [`crate::io::graspdb14::write_annotation`].
 //!
 //! Deterministic: every trial draws from its own stream derived from the seed and the
 //! trial's key ([`rng`]), using no transcendental functions, so a seed gives the same bytes
@@ -23,7 +23,7 @@ pub mod rng;
 pub mod sensor;
 pub mod stats;
 
-use crate::graspdb14::{self, Annotation, AngleUnits, RecordingStart, Trial};
+use crate::io::graspdb14::{self, Annotation, AngleUnits, RecordingStart, Trial};
 use person::Person;
 pub use protocol::{SetupChoice, SynthSetup, TrialSpec};
 use rng::Rng;

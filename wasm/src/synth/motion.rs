@@ -23,7 +23,7 @@ use super::person::Person;
 use super::postures::{self, col, is_free, Posture, REST_TRIAL_SD_RAD};
 use super::protocol::{plausible_grasps, SynthSetup, TrialSpec};
 use super::rng::Rng;
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// Minimum-jerk position profile on `[0, 1]` (clamped outside).
 pub fn min_jerk(tau: f64) -> f64 {

@@ -7,7 +7,7 @@
 //! 1.1–1.5 s at 60 Hz in `01_11_ex03` and `04_ex01`) with room on both sides.
 use super::postures::{self, is_free, Posture, REST_MEAN_RAD, REST_PERSON_SD_RAD};
 use super::rng::Rng;
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// One synthetic subject.
 #[derive(Clone, Debug, PartialEq)]

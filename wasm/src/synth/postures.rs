@@ -27,7 +27,7 @@
 //! (max error 1e-5 rad, [`dip_from_pip`]) and the four abduction columns satisfy
 //! `I-AA + 2.03226·MI-AA + RM-AA = 0` ([`index_abduction`]); see `sensor.rs` for how they
 //! are quantised.
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// A full posture: the 23 sensor values in radians, GraspDB14 column order.
 pub type Posture = [f64; N_SENSORS];
@@ -269,7 +269,7 @@ pub fn limit_violations(p: &Posture, tolerance_rad: f64) -> Vec<String> {
         .map(|&(c, lo, hi)| {
             format!(
                 "{} = {:.3} rad outside [{:.3}, {:.3}]",
-                crate::graspdb14::SENSOR_NAMES[c],
+                crate::io::graspdb14::SENSOR_NAMES[c],
                 p[c],
                 lo,
                 hi
@@ -326,7 +326,7 @@ mod tests {
 
     /// Joint positions (mm) of a posture on the database skeleton, wrist fixed.
     fn joints(p: &Posture) -> Vec<[f64; 3]> {
-        use crate::hand_model::{HandModel, WristMode, N_JOINTS};
+        use crate::kinematics::hand_model::{HandModel, WristMode, N_JOINTS};
         let mut out = vec![0.0; N_JOINTS * 3];
         HandModel::graspdb14_default().joint_positions_mm(p, WristMode::FixedRoot, &mut out);
         out.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect()

@@ -304,7 +304,7 @@ mod tests {
         assert_eq!(c.file_name(), "01_11_ex03-rad-004-grasp-su04.txt");
         let u = TrialSpec { setup: SynthSetup::Uncontrolled, subject: 3, trial: 45, object_id: 4, grasp_id: 3, repetition: 2 };
         assert_eq!(u.file_name(), "04_ex01-rad-045-grasp-su03.txt");
-        let meta = crate::graspdb14::parse_file_name(&c.file_name());
+        let meta = crate::io::graspdb14::parse_file_name(&c.file_name());
         assert_eq!((meta.object_id, meta.grasp_id, meta.subject, meta.trial), (Some(1), Some(11), Some(4), Some(4)));
     }
 }

@@ -23,7 +23,7 @@
 //!   losses are rarer ([`DROP_P`]).
 use super::postures::{dip_from_pip, col, Posture, ABDUCTION_COUPLING};
 use super::rng::Rng;
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// Grid step per column (rad) measured on the real files; 0 for the columns that are not
 /// on a grid of their own (DIPs, the four abductions).

@@ -1,11 +1,11 @@
 //! `handseg sweep` (issue 5 point 5) and `handseg convert-annotation` (issue 5 point 2):
-//! thin shells over `handseg::sweep` and `handseg::annotation_io`.
+//! thin shells over `handseg::evaluation::sweep` and `handseg::io::annotation_io`.
 use super::segment_cli::{parse_options, read_trial, OPTIONS_HELP};
 use super::{read_text, Args};
-use handseg::annotation_io::{export, import, Format};
-use handseg::graspdb14::{annotation_file_name, parse_annotation};
-use handseg::hand_model::HandModel;
-use handseg::sweep::{sweep_cell, SweepGrid};
+use handseg::io::annotation_io::{export, import, Format};
+use handseg::io::graspdb14::{annotation_file_name, parse_annotation};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::evaluation::sweep::{sweep_cell, SweepGrid};
 use serde_json::json;
 use std::path::Path;
 

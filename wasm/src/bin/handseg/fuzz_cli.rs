@@ -1,7 +1,7 @@
 //! `handseg fuzz` (issue 9): long seeded mutation campaigns over every parser, a thin
-//! shell over `handseg::fuzz`.
+//! shell over `handseg::tools::fuzz`.
 use super::Args;
-use handseg::fuzz::{builtin_seeds, campaign, Seed, Target, TARGETS};
+use handseg::tools::fuzz::{builtin_seeds, campaign, Seed, Target, TARGETS};
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;

@@ -1,14 +1,14 @@
 //! `handseg simulate-glove`, `handseg decode-glove` and `handseg bench-online` (issue 8
-//! points 4–6): thin shells over `handseg::glove`, `handseg::online` and
-//! `handseg::online_bench`.
+//! points 4–6): thin shells over `handseg::glove`, `handseg::pipeline::online` and
+//! `handseg::tools::online_bench`.
 use super::{read_text, Args};
-use handseg::bench::long_trial_angles;
+use handseg::tools::bench::long_trial_angles;
 use handseg::glove::calibration::Calibration;
 use handseg::glove::simulate::{raw_sidecar_csv, records_to_trial, trial_bytes};
 use handseg::glove::Protocol;
-use handseg::graspdb14::{parse_trial, write_trial, N_SENSORS};
-use handseg::hand_model::HandModel;
-use handseg::online_bench::bench_online;
+use handseg::io::graspdb14::{parse_trial, write_trial, N_SENSORS};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::tools::online_bench::bench_online;
 use handseg::pipeline::{Method, Params};
 use serde_json::json;
 use std::io::Write;

@@ -1,14 +1,14 @@
 //! `handseg features`, `handseg predict` and `handseg score` (issue 7): the command-line
 //! side of the peer harness in `bench/`. `features` exports the very features our
 //! methods use, `predict` writes our methods' predictions in the shared JSON-lines format
-//! of `handseg::scoreboard`, `score` is the one scorer every method goes through.
+//! of `handseg::evaluation::scoreboard`, `score` is the one scorer every method goes through.
 use crate::segment_cli::{parse_options, read_trial, OPTIONS_HELP};
-use handseg::features::{stack, POINT_DIM};
-use handseg::graspdb14::{annotation_file_name, parse_annotation};
-use handseg::hand_model::{HandModel, FEATURE_JOINTS, JOINT_NAMES};
-use handseg::metrics::segments_to_cuts;
+use handseg::kinematics::features::{stack, POINT_DIM};
+use handseg::io::graspdb14::{annotation_file_name, parse_annotation};
+use handseg::kinematics::hand_model::{HandModel, FEATURE_JOINTS, JOINT_NAMES};
+use handseg::evaluation::measures::segments_to_cuts;
 use handseg::pipeline::{reference_segments, trial_points_mm, SegmentationJob};
-use handseg::scoreboard::{markdown, score_jsonl, PredictionLine, REFERENCE};
+use handseg::evaluation::scoreboard::{markdown, score_jsonl, PredictionLine, REFERENCE};
 use serde_json::json;
 use std::io::Write;
 use std::path::Path;
@@ -111,7 +111,7 @@ pub fn features(args: &[String]) -> Result<(), String> {
     out.flush().map_err(|e| format!("writing features: {e}"))
 }
 
-/// `handseg predict`: one JSON line per trial (see `handseg::scoreboard`). Timings start
+/// `handseg predict`: one JSON line per trial (see `handseg::evaluation::scoreboard`). Timings start
 /// from the 15-D points (file parsing and forward kinematics excluded, as for the Python
 /// peers, which get the exported points); the first call is the first segmentation of the
 /// trial in this process, the warm time the median of `--repeat` more (default 3).

@@ -1,14 +1,14 @@
 //! `handseg segment`, `handseg evaluate` and `handseg bench` (issue 3 point 3 and 6): thin
-//! shells over `handseg::pipeline` and `handseg::bench`.
-use handseg::bench::{bench_run, long_trial_angles, BenchRow};
-use handseg::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Trial};
-use handseg::hand_model::HandModel;
-use handseg::interval::Interval;
-use handseg::metrics::{segments_to_cuts, MeanStd};
+//! shells over `handseg::pipeline` and `handseg::tools::bench`.
+use handseg::tools::bench::{bench_run, long_trial_angles, BenchRow};
+use handseg::io::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Trial};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::base::interval::Interval;
+use handseg::evaluation::measures::{segments_to_cuts, MeanStd};
 use handseg::pipeline::{evaluate_trial, segment_trial, summarise, Method, Params, Search, TrialEvaluation, Wrist};
-use handseg::sssm::Monotone;
-use handseg::segment::OverlapRule;
-use handseg::voegele::Growth;
+use handseg::segmentation::sssm::Monotone;
+use handseg::segmentation::segment::OverlapRule;
+use handseg::baselines::voegele::Growth;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 
@@ -80,7 +80,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             }
             "--radius" => p.radius_const_mm = number(&val(&mut k)?, name)?,
             "--ignoreband" => p.ignoreband_frames = number(&val(&mut k)?, name)?,
-            "--offsets" => p.offsets = Some(handseg::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--offsets: {e}"))?),
+            "--offsets" => p.offsets = Some(handseg::kinematics::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--offsets: {e}"))?),
             "--wrist" => {
                 let v = val(&mut k)?;
                 p.wrist = Wrist::parse(&v).ok_or(format!("--wrist: '{v}' is not full or fixed-root"))?;
@@ -273,7 +273,7 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
 
 /// `handseg bench [--frames 300,1000,…] [--search auto,kd-tree,…] [--repeat K] [--json] TRIAL.txt…`:
 /// per-stage timings and peak heap of the pipeline on long trials made from the given
-/// real trials (`handseg::bench::long_trial_angles`).
+/// real trials (`handseg::tools::bench::long_trial_angles`).
 pub fn bench(args: &[String], peak: &dyn Fn() -> (usize, usize), reset_peak: &dyn Fn()) -> Result<(), String> {
     let mut frames: Vec<usize> = vec![300, 1_000, 10_000, 100_000];
     let mut searches: Vec<Search> = vec![Search::KdTree, Search::BruteForce, Search::Band];

@@ -1,7 +1,7 @@
 //! `handseg generate` and `handseg synth-stats` (issue 4): the synthetic database on disk,
 //! and its statistics side by side with the real trials.
 use super::{read_text, usage, Args};
-use handseg::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Annotation, Setup, Trial};
+use handseg::io::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Annotation, Setup, Trial};
 use std::process::ExitCode;
 
 /// `handseg generate --out DIR [--subjects N] [--setup …] [--seed S] [--demo]`: writes a
@@ -74,7 +74,7 @@ fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
         .map_err(|e| format!("{dir}: cannot list: {e}"))?
         .filter_map(|e| e.ok().and_then(|e| e.file_name().into_string().ok()))
         .filter(|n| n.ends_with(".txt") && !n.ends_with("_annot.txt"))
-        .filter(|n| matches!(handseg::graspdb14::parse_file_name(n).setup, Setup::Uncontrolled | Setup::Controlled))
+        .filter(|n| matches!(handseg::io::graspdb14::parse_file_name(n).setup, Setup::Uncontrolled | Setup::Controlled))
         .collect();
     names.sort();
     let stride = names.len().div_ceil(max.max(1)).max(1);
@@ -100,11 +100,11 @@ fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
 /// transport trials side by side, then the speed-threshold baseline's paper §6.2 measures
 /// on the annotated trials of each (issue 4, point 4).
 pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
-    use handseg::hand_model::HandModel;
-    use handseg::interval::Interval;
-    use handseg::metrics::{score_trial, summarise, MeanStd, OverlapReading, TrialScores};
+    use handseg::kinematics::hand_model::HandModel;
+    use handseg::base::interval::Interval;
+    use handseg::evaluation::measures::{score_trial, summarise, MeanStd, OverlapReading, TrialScores};
     use handseg::pipeline::{segment_trial, Method, Params};
-    use handseg::speed_baseline::{segment_by_speed, SpeedParams};
+    use handseg::baselines::speed::{segment_by_speed, SpeedParams};
     use handseg::synth::stats::{median, set_stats, CHANGE_CLASSES, SPEED_PERCENTILES};
     let args = Args::parse(raw, &["max"])?;
     args.only(&["max"])?;
@@ -131,10 +131,10 @@ pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
     println!("{:<34} {:>24.1} {:>24.1}", "frames per trial (mean)", r.frames as f64 / r.trials as f64, g.frames as f64 / g.trials as f64);
     println!("\nper-sensor range (rad) and steps: grid step / modal change between frames (rad)");
     println!("  {:<7} {:>17} {:>17}   {:>17} {:>17}", "sensor", "real range", "gen range", "real grid/modal", "gen grid/modal");
-    for c in 0..handseg::graspdb14::N_SENSORS {
+    for c in 0..handseg::io::graspdb14::N_SENSORS {
         println!(
             "  {:<7} {:>8.3}..{:<7.3} {:>8.3}..{:<7.3}   {:>8.5}/{:<8.5} {:>8.5}/{:<8.5}",
-            handseg::graspdb14::SENSOR_NAMES[c],
+            handseg::io::graspdb14::SENSOR_NAMES[c],
             r.range_rad[c].0, r.range_rad[c].1, g.range_rad[c].0, g.range_rad[c].1,
             r.grid_rad[c], r.modal_change_rad[c], g.grid_rad[c], g.modal_change_rad[c]
         );

@@ -1,5 +1,5 @@
 use super::*;
-use crate::graspdb14::{parse_annotation, write_annotation};
+use crate::io::graspdb14::{parse_annotation, write_annotation};
 
 fn repo_file(rel: &str) -> Option<String> {
     std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)).ok()

@@ -3,7 +3,7 @@
 //! threshold and *moving* (a transition) elsewhere; cuts fall where the two switch.
 //!
 //! Speed: the paper's feature points (thumb tip and the four DIP joints relative to the
-//! wrist, §4.1) from the database's forward kinematics ([`crate::hand_model`]); per frame
+//! wrist, §4.1) from the database's forward kinematics ([`crate::kinematics::hand_model`]); per frame
 //! the mean over the five points of their displacement from the previous frame, times
 //! the sample rate — frame-based like the paper's segmentation, so the recorder's coarse
 //! clock (15/16/31/32 ms steps) does not jitter the speed. Then a centred moving average.
@@ -13,9 +13,9 @@
 //! and retract peaks reach 200–300 mm/s), still runs shorter than 8 frames count as
 //! moving and moving runs shorter than 4 frames as still (so a single noisy frame does not
 //! cut). The first and last run are kept whatever their length.
-use crate::features::{self, POINT_DIM};
-use crate::hand_model::{self, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, ROOT};
-use crate::interval::Interval;
+use crate::kinematics::features::{self, POINT_DIM};
+use crate::kinematics::hand_model::{self, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, ROOT};
+use crate::base::interval::Interval;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the speed-threshold baseline (serde: every field defaulted; the wrist

@@ -8,12 +8,11 @@
 //! `frame = round(ms · rate_hz / 1000)` on frame boundaries (lossless for rate_hz ≤ 1000).
 //! Every import is checked by [`validate`]: a malformed file is an error naming file,
 //! line (and column where the reader knows it) and problem, never a panic.
-use crate::graspdb14::{AnnotatedInterval, Annotation, ParseError};
+use crate::io::graspdb14::{AnnotatedInterval, Annotation, ParseError};
 
 mod csv;
 mod eaf;
 mod json;
-mod xml;
 #[cfg(test)]
 mod tests;
 
@@ -91,7 +90,7 @@ pub(crate) fn error(file: &str, line: Option<usize>, message: impl Into<String>)
 pub fn import(name: &str, text: &str, format: Format, default_rate_hz: f64) -> Result<Vec<TrialAnnotations>, ParseError> {
     let trials = match format {
         Format::GraspDb14 => {
-            let annotation = crate::graspdb14::parse_annotation(name, text, None)?;
+            let annotation = crate::io::graspdb14::parse_annotation(name, text, None)?;
             let base = name.rsplit(['/', '\\']).next().unwrap_or(name);
             let trial = base.strip_suffix("_annot.txt").or_else(|| base.strip_suffix(".txt")).unwrap_or(base);
             vec![TrialAnnotations {
@@ -122,7 +121,7 @@ pub fn export(trials: &[TrialAnnotations], format: Format) -> Result<String, Str
             if let Some(iv) = s.annotation.intervals.iter().find(|iv| iv.label.chars().any(char::is_whitespace)) {
                 return Err(format!("label {:?} contains white space, which the GraspDB14 format cannot hold", iv.label));
             }
-            Ok(crate::graspdb14::write_annotation(&s.annotation))
+            Ok(crate::io::graspdb14::write_annotation(&s.annotation))
         }
         Format::Json => Ok(write_json(trials)),
         Format::Csv => Ok(write_csv(trials)),

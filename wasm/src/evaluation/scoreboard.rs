@@ -19,7 +19,7 @@
 //!   objects of all meta lines are merged into [`Scores::meta`].
 //!
 //! **Measures per trial** ([`TrialScore`]), on the partitions of `[0, frames)` by the cuts:
-//! - paper §6.2 ([`crate::metrics`]): overlap union ratio per reference interval in both
+//! - paper §6.2 ([`crate::evaluation::measures`]): overlap union ratio per reference interval in both
 //!   readings (best IoU, primary; the longest overlapping interval, literal), cut
 //!   localisation per reference cut (the borders count as cuts), number of cuts;
 //! - covering (Arbelaez et al. 2010, as TCPDBench/TSSB): `(1/n) Σ_{A∈ref} |A| · max_B IoU(A, B)`;
@@ -32,13 +32,13 @@
 //! - Hausdorff distance of the cut sets, `None` when either set is empty (counted).
 //!
 //! **Summaries** per set and method ([`MethodSummary`]): the paper's measures pooled as in
-//! [`crate::metrics::summarise`] (mean ± population std over all reference intervals /
+//! [`crate::evaluation::measures::summarise`] (mean ± population std over all reference intervals /
 //! cuts / trials); the field's as mean ± std over trials plus the median; time as the
 //! median and the largest first call (in a fresh process the largest includes the JIT
 //! compilation of the numba peers; for the others it is mostly scheduling noise) and the
 //! median warm call per trial; memory as the largest peak.
-use crate::interval::Interval;
-use crate::metrics::{cut_localisation, cuts_to_intervals, overlap_union, overlap_union_ratio, MeanStd, OverlapReading};
+use crate::base::interval::Interval;
+use crate::evaluation::measures::{cut_localisation, cuts_to_intervals, overlap_union, overlap_union_ratio, MeanStd, OverlapReading};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;

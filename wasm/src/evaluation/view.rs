@@ -3,20 +3,20 @@
 //!
 //! A [`ViewJob`] is a [`SegmentationJob`] (paper §4, steppable). Its [`ViewResult`] answers
 //! what the view asks: the summary with the paper §6.2 measures against the trial's
-//! annotation, the RGBA image of a window ([`crate::raster`], paper Fig. 2 colours or a
+//! annotation, the RGBA image of a window ([`crate::segmentation::raster`], paper Fig. 2 colours or a
 //! colour-blind-safe palette), the readout of one cell (stacked distance in mm, inside the
 //! radius or not), and — when the SSSM is banded and so keeps no full lists — a step-wise
 //! count of its populated fraction ([`ViewResult::count_step`], row chunk by row chunk with
-//! [`crate::sssm::Sssm::upper_populated_rows`]), so the segments can be shown before the
+//! [`crate::segmentation::sssm::Sssm::upper_populated_rows`]), so the segments can be shown before the
 //! O(n²) count is done.
-use crate::features::{clamp_frame, POINT_DIM};
-use crate::graspdb14::{Annotation, Trial};
-use crate::hand_model::HandModel;
-use crate::interval::Interval;
-use crate::metrics::{self, MeanStd, TrialScores};
-use crate::neighbours::squared_distance;
+use crate::kinematics::features::{clamp_frame, POINT_DIM};
+use crate::io::graspdb14::{Annotation, Trial};
+use crate::kinematics::hand_model::HandModel;
+use crate::base::interval::Interval;
+use crate::evaluation::measures::{self, MeanStd, TrialScores};
+use crate::segmentation::neighbours::squared_distance;
 use crate::pipeline::{self, Params, PipelineError, Search, Segmentation, SegmentationJob, Stage};
-use crate::raster::{EMPTY_RGBA, FAR_GREY};
+use crate::segmentation::raster::{EMPTY_RGBA, FAR_GREY};
 use serde::Serialize;
 
 /// The stage a [`ViewJob`] is in (the pipeline's).
@@ -245,7 +245,7 @@ impl ViewResult {
     pub fn summary(&self) -> ViewSummary {
         let n = self.n_frames();
         let scores = self.reference.as_ref().filter(|r| !r.is_empty()).map(|reference| {
-            let trial = metrics::score_trial(reference, self.seg.segments(), n, self.params.overlap_reading);
+            let trial = measures::score_trial(reference, self.seg.segments(), n, self.params.overlap_reading);
             ViewScores {
                 overlap_union: MeanStd::of(&trial.overlap_union),
                 cut_localisation_frames: MeanStd::of(&trial.cut_localisation_frames),
@@ -306,7 +306,7 @@ impl ViewResult {
     }
 
     /// RGBA8 image of the window `[row0, row1) × [col0, col1)` at `width × height` pixels
-    /// ([`crate::raster::render_rgba`], row-major `height × width × 4`), in `palette`.
+    /// ([`crate::segmentation::raster::render_rgba`], row-major `height × width × 4`), in `palette`.
     pub fn image(&self, row0: usize, row1: usize, col0: usize, col1: usize, width: usize, height: usize, palette: Palette) -> Vec<u8> {
         let mut img = self.seg.sssm_rgba(row0, row1, col0, col1, width, height);
         if palette == Palette::Safe {
@@ -325,7 +325,7 @@ impl ViewResult {
 
 /// Stacked distance `‖F_i − F_j‖` (mm) of frames `i` and `j` from per-frame points
 /// (frame-major `n × dim`, mm) and stacking `offsets`, indices clamped as
-/// [`crate::features::stack`] does. `i`, `j` must be frame indices.
+/// [`crate::kinematics::features::stack`] does. `i`, `j` must be frame indices.
 pub fn stacked_distance_mm(points_mm: &[f64], dim: usize, offsets: &[i32], i: usize, j: usize) -> f64 {
     let n = if dim == 0 { 0 } else { points_mm.len() / dim };
     let at = |t: usize| &points_mm[t * dim..(t + 1) * dim];
@@ -339,8 +339,8 @@ pub fn stacked_distance_mm(points_mm: &[f64], dim: usize, offsets: &[i32], i: us
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::features::stack;
-    use crate::graspdb14::{parse_annotation, parse_trial, write_trial, AngleUnits, TrialMeta, N_SENSORS};
+    use crate::kinematics::features::stack;
+    use crate::io::graspdb14::{parse_annotation, parse_trial, write_trial, AngleUnits, TrialMeta, N_SENSORS};
     use crate::pipeline::{Method, Search};
 
     /// A trial that rests, bends the fingers, holds, opens and rests again (radians).
@@ -441,7 +441,7 @@ mod tests {
         assert!(sc.overlap_union.mean > 0.7, "{sc:?}");
         // The same measures as the metrics module gives for these segments.
         let seg: Vec<Interval> = s.segments.iter().map(|&[a, b]| Interval::new(a, b)).collect();
-        let direct = metrics::score_trial(&pipeline::reference_segments(&annot), &seg, n, Default::default());
+        let direct = measures::score_trial(&pipeline::reference_segments(&annot), &seg, n, Default::default());
         assert_eq!(sc.trial, direct);
         // Cells: the diagonal is populated at distance 0, rest against grasp is not.
         assert_eq!(r.cell(5, 5), Some(Cell { distance_mm: 0.0, in_radius: true }));

@@ -21,7 +21,7 @@
 //! - **Summaries** pool the values: the overlap union mean ± std is over all reference
 //!   intervals of all trials, cut localisation over all reference cuts, number of cuts
 //!   over trials. Std is the population standard deviation (divide by the count).
-use crate::interval::Interval;
+use crate::base::interval::Interval;
 use serde::{Deserialize, Serialize};
 
 /// Which computed interval the overlap union ratio compares a reference interval with.

@@ -10,7 +10,7 @@
 //! `col0 + ⌊(x + ½)·(col1 − col0)/width⌋`, so a zoomed-in window shows each cell as a block
 //! and a zoomed-out one samples the matrix (each pixel costs one cell look-up, whatever
 //! the window holds).
-use crate::sssm::Sssm;
+use crate::segmentation::sssm::Sssm;
 
 /// Colour of an empty cell (distance above the search radius), RGBA.
 pub const EMPTY_RGBA: [u8; 4] = [35, 60, 150, 255];

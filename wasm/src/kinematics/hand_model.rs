@@ -18,7 +18,7 @@
 //!   first), then that chain's MCP abduction; the wrist flexion, then abduction, last.
 //!   I-AA and P-Arch are not applied; MI-AA abducts the index (the middle never abducts).
 //! - [`WristMode::Full`] applies the wrist rotations, [`WristMode::FixedRoot`] skips them.
-use crate::graspdb14::{ParseError, MAX_TEXT_BYTES, N_SENSORS};
+use crate::io::graspdb14::{ParseError, MAX_TEXT_BYTES, N_SENSORS};
 
 /// Joints of the GraspDB14 skeleton: the root, 4 thumb joints and 5 per finger.
 /// (The shared contract first said 26; the skeleton it names has 25.)
@@ -343,7 +343,7 @@ pub fn trial_joint_positions_mm(
 /// A tiny reader for the `.xmlskel` format: elements, text, comments; no attributes needed.
 mod xmlskel {
     use super::{HandModel, Vec3, JOINT_NAMES, MAX_TEXT_BYTES, N_JOINTS, PARENTS};
-    use crate::graspdb14::ParseError;
+    use crate::io::graspdb14::ParseError;
 
     struct Joint {
         name: Option<String>,

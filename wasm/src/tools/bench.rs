@@ -5,8 +5,8 @@
 //! Long trials are made by [`long_trial_angles`]: real trials concatenated in turn until
 //! the length is reached, each copy perturbed by a small deterministic offset per sensor
 //! (±0.01 rad) so that copies are not exact duplicates of one another.
-use crate::features::{self, POINT_DIM};
-use crate::hand_model::{self, HandModel};
+use crate::kinematics::features::{self, POINT_DIM};
+use crate::kinematics::hand_model::{self, HandModel};
 use crate::pipeline::{Params, PipelineError, Search, SegmentationJob, Stage, Wrist};
 use serde::{Deserialize, Serialize};
 
@@ -37,7 +37,7 @@ pub struct BenchRow {
 /// `n_frames` frames of sensor angles (frame-major `n_frames × N_SENSORS`, rad) made from
 /// the `sources` (each frame-major, rad) as the module docs describe.
 pub fn long_trial_angles(sources: &[&[f64]], n_frames: usize) -> Vec<f64> {
-    let n_sensors = crate::graspdb14::N_SENSORS;
+    let n_sensors = crate::io::graspdb14::N_SENSORS;
     let mut out = Vec::with_capacity(n_frames * n_sensors);
     let mut copy = 0u64;
     let usable: Vec<&[f64]> = sources.iter().copied().filter(|s| s.len() >= n_sensors).collect();

@@ -8,10 +8,10 @@
 //! on R only, so for one R they are built once ([`pipeline::SegmentationJob`]) and only the
 //! segment stage runs for every B × reprojection ([`pipeline::SegmentationJob::segments_with`]).
 //! Tested equal to [`sweep`] cell by cell.
-use crate::graspdb14::{Annotation, Trial};
-use crate::hand_model::HandModel;
-use crate::interval::Interval;
-use crate::metrics::{self, TrialScores};
+use crate::io::graspdb14::{Annotation, Trial};
+use crate::kinematics::hand_model::HandModel;
+use crate::base::interval::Interval;
+use crate::evaluation::measures::{self, TrialScores};
 use crate::pipeline::{self, Params, PipelineError, SegmentationJob, Stage};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -172,7 +172,7 @@ impl SweepJob {
         }
         let r = self.grid.radii_mm[t.next_radius];
         let cells = self.grid.cells();
-        let n_frames = t.points_mm.len() / crate::features::POINT_DIM;
+        let n_frames = t.points_mm.len() / crate::kinematics::features::POINT_DIM;
         let first = cells.iter().position(|c| c.0 == r);
         let shared = match first {
             Some(k) if self.base.method.uses_contours() => {
@@ -195,7 +195,7 @@ impl SweepJob {
                 Some(s) => s,
                 None => pipeline::evaluate_trial(&t.trial, &t.annotation, &self.model, &params)?.segments,
             };
-            self.current[k] = Some(metrics::score_trial(&t.reference, &segments, n_frames, self.base.overlap_reading));
+            self.current[k] = Some(measures::score_trial(&t.reference, &segments, n_frames, self.base.overlap_reading));
         }
         t.next_radius += 1;
         self.units_done += 1;
@@ -218,7 +218,7 @@ impl SweepJob {
             .into_iter()
             .zip(&self.scores)
             .map(|((radius, ignoreband, reproject), scores)| {
-                let s = metrics::summarise(scores);
+                let s = measures::summarise(scores);
                 SweepCell {
                     radius,
                     ignoreband,
@@ -253,8 +253,8 @@ mod tests {
             println!("skipped: demo trial {name} not found");
             return;
         };
-        let trial = crate::graspdb14::parse_trial(name, &t).unwrap();
-        let annotation = crate::graspdb14::parse_annotation(name, &a, Some(trial.n_frames())).unwrap();
+        let trial = crate::io::graspdb14::parse_trial(name, &t).unwrap();
+        let annotation = crate::io::graspdb14::parse_annotation(name, &a, Some(trial.n_frames())).unwrap();
         let model = HandModel::graspdb14_default();
         let base = Params::default();
         let pairs = vec![(trial, annotation)];
@@ -283,8 +283,8 @@ mod tests {
             let stem = n.trim_end_matches(".txt");
             let t = std::fs::read_to_string(dir.join(&n)).ok()?;
             let a = std::fs::read_to_string(dir.join(format!("{stem}_annot.txt"))).ok()?;
-            let trial = crate::graspdb14::parse_trial(&n, &t).ok()?;
-            let annotation = crate::graspdb14::parse_annotation(&n, &a, Some(trial.n_frames())).ok()?;
+            let trial = crate::io::graspdb14::parse_trial(&n, &t).ok()?;
+            let annotation = crate::io::graspdb14::parse_annotation(&n, &a, Some(trial.n_frames())).ok()?;
             out.push((trial, annotation));
         }
         Some(out)

@@ -4,7 +4,7 @@
 //! a library: `{"format":"handseg-annotations/1","trials":[{"trial":…,"rate_hz":…,…}, …]}`.
 //! Frames are 1-based inclusive, like the GraspDB14 file edge.
 use super::{error, AnnotationSet, TrialAnnotations};
-use crate::graspdb14::{AnnotatedInterval, Annotation, ParseError};
+use crate::io::graspdb14::{AnnotatedInterval, Annotation, ParseError};
 use serde::{Deserialize, Serialize};
 
 /// The `format` value of the JSON shape.

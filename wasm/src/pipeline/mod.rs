@@ -4,25 +4,27 @@
 //! contours → segments (→ scores against an annotation, paper §6.2).
 //!
 //! Every [`Method`] goes through it on the same 15-D points: the paper's presets on the
-//! SSSM contours, `voegele` ([`crate::voegele`]) on the same neighbour sets as full lists,
-//! `speed` ([`crate::speed_baseline`]) on the points' speed alone.
+//! SSSM contours, `voegele` ([`crate::baselines::voegele`]) on the same neighbour sets as full lists,
+//! `speed` ([`crate::baselines::speed`]) on the points' speed alone.
 //!
 //! [`SegmentationJob`] runs it in steps (`step(max_rows)` returns [`Progress`]) so a worker
 //! can post progress and stay cancellable; [`segment_points`] and [`segment_trial`] run
 //! it at once. [`Params`] (serde, every field defaulted) holds every choice; [`Method`]
 //! picks a preset for the choices the paper leaves open, and any field can override it.
-use crate::features::{self, FeatureError, DEFAULT_OFFSETS, POINT_DIM};
-use crate::graspdb14::{AngleUnits, Annotation, Trial};
-use crate::hand_model::{self, HandModel, WristMode};
-use crate::interval::Interval;
-use crate::metrics::{self, OverlapReading, Summary, TrialScores};
-use crate::neighbours::{search_radius_mm, NeighbourError, NeighbourSearch, SearchMethod, KD_TREE_DIMS};
-use crate::segment::{self, OverlapRule, SegmentParams, SegmentTrace};
-use crate::speed_baseline::{self, SpeedParams};
-use crate::sssm::{Contours, Monotone, Sssm};
-use crate::voegele::{self, VoegeleParams, VoegeleTrace};
+use crate::kinematics::features::{self, FeatureError, DEFAULT_OFFSETS, POINT_DIM};
+use crate::io::graspdb14::{AngleUnits, Annotation, Trial};
+use crate::kinematics::hand_model::{self, HandModel, WristMode};
+use crate::base::interval::Interval;
+use crate::evaluation::measures::{self, OverlapReading, Summary, TrialScores};
+use crate::segmentation::neighbours::{search_radius_mm, NeighbourError, NeighbourSearch, SearchMethod, KD_TREE_DIMS};
+use crate::segmentation::segment::{self, OverlapRule, SegmentParams, SegmentTrace};
+use crate::baselines::speed::{self, SpeedParams};
+use crate::segmentation::sssm::{Contours, Monotone, Sssm};
+use crate::baselines::voegele::{self, VoegeleParams, VoegeleTrace};
 use serde::{Deserialize, Serialize};
 use std::fmt;
+
+pub mod online;
 
 /// A preset for the open choices of the method (issue 3: `paper`, `paper-nr`, `handseg`),
 /// or one of the baselines it is compared with (issue 7: `voegele`, `speed`).
@@ -37,9 +39,9 @@ pub enum Method {
     #[default]
     Handseg,
     /// Vögele, Krüger, Klein 2014 (paper Table 2's baseline) on the same neighbour sets
-    /// ([`crate::voegele`], parameters [`Params::voegele`]).
+    /// ([`crate::baselines::voegele`], parameters [`Params::voegele`]).
     Voegele,
-    /// Speed threshold on the same 15-D points ([`crate::speed_baseline`], parameters
+    /// Speed threshold on the same 15-D points ([`crate::baselines::speed`], parameters
     /// [`Params::speed`]).
     Speed,
 }
@@ -368,7 +370,7 @@ pub struct Segmentation {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum BaselineTrace {
-    /// Both region-growing passes, cuts and primitive borders ([`crate::voegele`]).
+    /// Both region-growing passes, cuts and primitive borders ([`crate::baselines::voegele`]).
     Voegele(VoegeleTrace),
     /// The smoothed mean feature-point speed per frame, mm/s, `n_frames` values.
     Speed {
@@ -390,7 +392,7 @@ impl Segmentation {
 
     /// The cuts of the segments (paper §6.2, [`metrics::segments_to_cuts`]).
     pub fn cuts(&self) -> Vec<usize> {
-        metrics::segments_to_cuts(self.segments(), self.n_frames())
+        measures::segments_to_cuts(self.segments(), self.n_frames())
     }
 
     /// The segments as flat half-open pairs `[start_frame, end_frame, …]` (0-based,
@@ -407,9 +409,9 @@ impl Segmentation {
     }
 
     /// RGBA8 image of the SSSM window `[row0, row1) × [col0, col1)` at `width × height`
-    /// (see [`crate::raster::render_rgba`]).
+    /// (see [`crate::segmentation::raster::render_rgba`]).
     pub fn sssm_rgba(&self, row0: usize, row1: usize, col0: usize, col1: usize, width: usize, height: usize) -> Vec<u8> {
-        crate::raster::render_rgba(&self.sssm, row0, row1, col0, col1, width, height)
+        crate::segmentation::raster::render_rgba(&self.sssm, row0, row1, col0, col1, width, height)
     }
 
     /// Populated fraction of the full SSSM, when it is backed by full lists.
@@ -580,8 +582,8 @@ impl SegmentationJob {
                 (SegmentTrace { segments: t.segments.clone(), ..SegmentTrace::default() }, Some(BaselineTrace::Voegele(t)))
             }
             (Method::Speed, _, Some((points, rate_hz))) => {
-                let smoothed = speed_baseline::smooth(&speed_baseline::points_speed_mm_s(points, *rate_hz), self.speed.smooth_frames);
-                let segments = speed_baseline::still_segments(&smoothed, &self.speed);
+                let smoothed = speed::smooth(&speed::points_speed_mm_s(points, *rate_hz), self.speed.smooth_frames);
+                let segments = speed::still_segments(&smoothed, &self.speed);
                 (SegmentTrace { segments, ..SegmentTrace::default() }, Some(BaselineTrace::Speed { smoothed_mm_s: smoothed }))
             }
             _ => {
@@ -596,7 +598,7 @@ impl SegmentationJob {
     /// The segments with other contour-to-segment parameters `p` (ignoreband,
     /// reprojection, merges; paper §4.3) once the job's contours are done (stage
     /// [`Stage::Segments`], a method that uses contours); None otherwise. The contours and
-    /// the neighbour search depend on R only, so the parameter sweep ([`crate::sweep`],
+    /// the neighbour search depend on R only, so the parameter sweep ([`crate::evaluation::sweep`],
     /// paper §6.1) shares them across B and reprojection. `memo` caches the populated-square
     /// tests (keyed by square and threshold; valid for this job's SSSM only).
     pub fn segments_with(&self, p: &SegmentParams, memo: &mut std::collections::HashMap<(Interval, u64), bool>) -> Option<Vec<Interval>> {
@@ -691,14 +693,14 @@ pub struct TrialEvaluation {
 pub fn evaluate_trial(trial: &Trial, annotation: &Annotation, model: &HandModel, params: &Params) -> Result<TrialEvaluation, PipelineError> {
     let seg = segment_trial(trial, model, params)?;
     let reference = reference_segments(annotation);
-    let scores = metrics::score_trial(&reference, seg.segments(), seg.n_frames(), params.overlap_reading);
+    let scores = measures::score_trial(&reference, seg.segments(), seg.n_frames(), params.overlap_reading);
     Ok(TrialEvaluation { name: trial.name.clone(), frames: seg.n_frames(), segments: seg.segments().to_vec(), scores })
 }
 
 /// Mean ± std of the measures over evaluated trials (paper Table 2).
 pub fn summarise(trials: &[TrialEvaluation]) -> Summary {
     let scores: Vec<TrialScores> = trials.iter().map(|t| t.scores.clone()).collect();
-    metrics::summarise(&scores)
+    measures::summarise(&scores)
 }
 
 #[cfg(test)]
@@ -795,7 +797,7 @@ mod tests {
             assert_eq!(Method::parse(m.name()), Some(m));
         }
         let p: Params = serde_json::from_str(r#"{"method": "voegele", "voegele": {"growth": "triangle"}, "speed": {"threshold_mm_s": 12.5}}"#).unwrap();
-        assert_eq!((p.method, p.voegele.growth, p.speed.threshold_mm_s), (Method::Voegele, crate::voegele::Growth::Triangle, 12.5));
+        assert_eq!((p.method, p.voegele.growth, p.speed.threshold_mm_s), (Method::Voegele, crate::baselines::voegele::Growth::Triangle, 12.5));
         let bad = Params { speed: SpeedParams { threshold_mm_s: f64::NAN, ..SpeedParams::default() }, ..Params::for_method(Method::Speed) };
         assert!(segment_points(&pts, &bad).err().unwrap().to_string().contains("speed threshold"));
     }

@@ -7,7 +7,7 @@
 //! import the frames are the truth: `source`, `start_s` and `end_s` are checked to be
 //! present (the times to be numbers) and otherwise ignored; `source` is written `manual`.
 use super::{error, AnnotationSet, TrialAnnotations};
-use crate::graspdb14::{AnnotatedInterval, Annotation, ParseError};
+use crate::io::graspdb14::{AnnotatedInterval, Annotation, ParseError};
 
 /// The column header row.
 pub const CSV_HEADER: &str = "trial_id,annotator,source,label,start_frame,end_frame,start_s,end_s";

@@ -3,7 +3,7 @@
 //!
 //! The SSSM is the neighbour sets: cell `(i, j)` is populated when `j ∈ S_i`, holding the
 //! distance `d_ij` (mm). Two backings answer the same questions:
-//! - [`Sssm::from_lists`]: the full CSR lists of [`crate::neighbours`] (kd-tree or brute
+//! - [`Sssm::from_lists`]: the full CSR lists of [`crate::segmentation::neighbours`] (kd-tree or brute
 //!   force) — what the paper builds; memory grows with n² × density.
 //! - [`Sssm::banded`]: only the stacked features; cells are tested on demand with the same
 //!   squared-distance test `d² ≤ r²`. Segmentation needs only the run of each row around
@@ -17,9 +17,9 @@
 //! The runs are then made monotone ([`Monotone`]); the paper's wording ("we ensure that the
 //! sequence found up to t_j is monotonically increasing") admits several readings, all
 //! offered.
-use crate::interval::Interval;
-use crate::features::POINT_DIM;
-use crate::neighbours::{squared_distance, NeighbourLists};
+use crate::base::interval::Interval;
+use crate::kinematics::features::POINT_DIM;
+use crate::segmentation::neighbours::{squared_distance, NeighbourLists};
 use serde::{Deserialize, Serialize};
 
 /// How the raw runs become monotone contours (method.md §4 step 2).
@@ -97,7 +97,7 @@ enum Backing {
 /// The banded backing: per-frame points and the stacking offsets. A stacked squared
 /// distance is the sum of the shifted point distances,
 /// `D²(i, j) = Σ_k ‖p(c(i + o_k)) − p(c(j + o_k))‖²` with `c` the border clamp of
-/// [`crate::features::stack`], so the stacked vectors are never stored and one point
+/// [`crate::kinematics::features::stack`], so the stacked vectors are never stored and one point
 /// distance serves every row whose slots meet it (the "sum of shifted distances" trick).
 struct Band {
     points: Vec<f64>,
@@ -136,7 +136,7 @@ impl Band {
     }
 
     fn clamp(&self, t: i64) -> usize {
-        crate::features::clamp_frame(t, self.n())
+        crate::kinematics::features::clamp_frame(t, self.n())
     }
 
     /// Stacked squared distance of frames `i` and `j`.
@@ -302,7 +302,7 @@ impl Sssm {
     }
 
     /// The banded SSSM of the per-frame points (frame-major `n_frames × dim`, mm) stacked
-    /// with `offsets` (as [`crate::features::stack`] does, never materialised), radius
+    /// with `offsets` (as [`crate::kinematics::features::stack`] does, never materialised), radius
     /// `radius_mm`. Cells are tested on demand, `D² ≤ r²`.
     pub fn banded(points: Vec<f64>, dim: usize, offsets: &[i32], radius_mm: f64) -> Sssm {
         let n = if dim == 0 { 0 } else { points.len() / dim };
@@ -463,7 +463,7 @@ impl Sssm {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::neighbours::{neighbour_lists, SearchMethod};
+    use crate::segmentation::neighbours::{neighbour_lists, SearchMethod};
 
     /// Neighbour lists of a hand-drawn symmetric matrix: `#` populated, `.` empty; the
     /// distance of a populated cell is 1 mm.
@@ -550,7 +550,7 @@ pub(crate) mod tests {
         assert_eq!(band.distance_mm(0, 400), None);
         // Stacked with offsets: the banded SSSM sums shifted point distances.
         let offsets = [-2, 0, 3];
-        let stacked = crate::features::stack(&x, 1, &offsets).unwrap();
+        let stacked = crate::kinematics::features::stack(&x, 1, &offsets).unwrap();
         let lists = neighbour_lists(&stacked, 3, 4.0, SearchMethod::BruteForce).unwrap();
         let full3 = Sssm::from_lists(lists, 4.0);
         let band3 = Sssm::banded(x.clone(), 1, &offsets, 4.0);

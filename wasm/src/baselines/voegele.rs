@@ -3,7 +3,7 @@
 //! its successor (Krüger, Vögele et al., IEEE Trans. Multimedia 19(4), 2017).
 //!
 //! It runs on the very same neighbour sets as our method (the full lists of
-//! [`crate::neighbours`], from the same 75-D stacked features and radius), so only the
+//! [`crate::segmentation::neighbours`], from the same 75-D stacked features and radius), so only the
 //! segmentation logic differs (baseline.md point 1):
 //!
 //! 1. **Band removal.** Cells `(i, j)` with `|i − j| ≤ band_frames` are ignored: close in
@@ -48,8 +48,8 @@
 //! at the defaults on the real annotated trial): some 10⁴ frames (≈ 3 min) is the
 //! practical limit (≈ 1.7·10⁷ entries, 140 MB); the passes themselves are `O(n log k)`.
 //! The primitive step visits every populated off-band cell of each activity once.
-use crate::interval::Interval;
-use crate::neighbours::NeighbourLists;
+use crate::base::interval::Interval;
+use crate::segmentation::neighbours::NeighbourLists;
 use serde::{Deserialize, Serialize};
 
 /// How a region's mass is counted (module docs).
@@ -353,7 +353,7 @@ fn primitive_borders_in(lists: &NeighbourLists, act: Interval, p: &Resolved) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::neighbours::{neighbour_lists, SearchMethod};
+    use crate::segmentation::neighbours::{neighbour_lists, SearchMethod};
 
     /// Neighbour lists of 1-D points with radius `r` (brute force).
     fn lists_1d(x: &[f64], r: f64) -> NeighbourLists {

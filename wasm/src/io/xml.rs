@@ -1,8 +1,7 @@
 //! A tiny XML reader and escaper for the ELAN `.eaf` subset: elements, attributes, text,
 //! comments, CDATA, the `<?xml …?>` declaration and the five named plus numeric entities.
 //! No DTDs. Errors name line and column.
-use super::error;
-use crate::graspdb14::ParseError;
+use crate::io::graspdb14::ParseError;
 
 /// Deepest element nesting accepted (EAF needs 5).
 const MAX_DEPTH: usize = 64;
@@ -69,7 +68,7 @@ impl<'a> Reader<'a> {
     }
     fn fail<T>(&self, m: impl Into<String>) -> Result<T, ParseError> {
         let (line, col) = self.here(true);
-        Err(error(self.file, Some(line), format!("column {col}: {}", m.into())))
+        Err(ParseError { file: self.file.to_string(), line: Some(line), message: format!("column {col}: {}", m.into()) })
     }
     fn rest(&self) -> &'a str {
         self.s.get(self.pos..).unwrap_or("")

@@ -11,7 +11,7 @@
 //! 2. **Row runs.** Every row keeps scanning its run upwards, one final column per frame,
 //!    until the run breaks (more than `max_gap` empty cells); its downward run is scanned
 //!    once, when its row becomes final (reusing this frame's upward results).
-//! 3. **Contours** ([`crate::sssm::Contours`]) follow for a prefix of rows. The start
+//! 3. **Contours** ([`crate::segmentation::sssm::Contours`]) follow for a prefix of rows. The start
 //!    contour (a forward running maximum of the downward runs) is final for every final
 //!    row; the end contour needs the closed upward runs: as a running maximum up to the
 //!    first row whose run is still open; as the `inner` backward minimum for row `i` once
@@ -25,13 +25,13 @@
 //! 5. **Cuts.** A frame C that no candidate interval crosses splits the candidate lists into
 //!    two parts that the merges of paper §4.3 (within lists, across, once more, disjoint)
 //!    treat independently — no step joins intervals that do not overlap
-//!    ([`crate::segment::merge_candidates`]). C is certain once the last end candidate
+//!    ([`crate::segmentation::segment::merge_candidates`]). C is certain once the last end candidate
 //!    before C ends before C and no start candidate at or after C can reach below C (the
 //!    start contour is non-decreasing, so this is known once a final row at or after C has
 //!    `s ≥ C`). At each certain cut the closed part [previous cut, C) is merged; its squares
 //!    (reprojection) hold only final cells.
 //! 6. **Neighbour merge** (`handseg` preset): left to right, each segment merges into the
-//!    one before while their hull is populated enough ([`crate::segment::merge_neighbours`]).
+//!    one before while their hull is populated enough ([`crate::segmentation::segment::merge_neighbours`]).
 //!    Run as a fold it stays exact, but the last segment of the merged parts can still merge
 //!    with the next one when that closes, so it is held back (not final) until then.
 //!
@@ -58,12 +58,12 @@
 //! and cuts are amortised O(1) per frame; each closed part is merged once. So the cost
 //! follows the length of the current rest or grasp, not the length of the stream. Memory:
 //! the 15-D points and four indices per frame (≈ 150 bytes per frame).
-use crate::features::{clamp_frame, FeatureError, POINT_DIM};
-use crate::interval::Interval;
-use crate::neighbours::{search_radius_mm, squared_distance};
+use crate::kinematics::features::{clamp_frame, FeatureError, POINT_DIM};
+use crate::base::interval::Interval;
+use crate::segmentation::neighbours::{search_radius_mm, squared_distance};
 use crate::pipeline::{Params, PipelineError, Resolved};
-use crate::segment;
-use crate::sssm::{Contours, Monotone, Sssm};
+use crate::segmentation::segment;
+use crate::segmentation::sssm::{Contours, Monotone, Sssm};
 use std::collections::HashMap;
 
 /// Marks a run end not known yet.
@@ -675,7 +675,7 @@ impl OnlineSegmenter {
 mod tests {
     use super::*;
     use crate::pipeline::{segment_points, Method};
-    use crate::segment::OverlapRule;
+    use crate::segmentation::segment::OverlapRule;
 
     /// 15-D points: rests, holds and ramps of various lengths with a little deterministic
     /// wobble, so bands, gaps and merges all occur.

@@ -28,7 +28,7 @@
 //! - **Beyond the paper** (issue 3 point 7, both off for `paper`): `merge_neighbours_density`
 //!   merges consecutive segments whose hull square is populated at least that much (heals a
 //!   rest or grasp that a gap split); `min_segment_frames` drops shorter segments.
-use crate::interval::Interval;
+use crate::base::interval::Interval;
 use serde::{Deserialize, Serialize};
 
 /// When two intervals overlap "by more than half their widths" (paper §4.3).
@@ -101,7 +101,7 @@ pub struct SegmentTrace {
 }
 
 /// Candidate intervals (paper §4.2; method.md §4 step 3) from the contours `start`/`end`
-/// (inclusive frame indices, see [`crate::sssm::Contours`]): `(end list, start list)`,
+/// (inclusive frame indices, see [`crate::segmentation::sssm::Contours`]): `(end list, start list)`,
 /// each sorted by start frame, half-open.
 pub fn candidates(start: &[usize], end: &[usize], ignoreband_frames: usize) -> (Vec<Interval>, Vec<Interval>) {
     let b = ignoreband_frames as i64;
@@ -233,7 +233,7 @@ pub fn merge_neighbours(mut segments: Vec<Interval>, populated: &mut dyn FnMut(I
 
 /// The whole step from contours to segments (paper §4.2–4.3). `populated(I, t)` tells
 /// whether the square `I × I` of the SSSM is populated by at least the fraction `t` (for
-/// reprojection and the neighbour merge; see [`crate::sssm::Sssm::square_at_least`]).
+/// reprojection and the neighbour merge; see [`crate::segmentation::sssm::Sssm::square_at_least`]).
 pub fn segment(start: &[usize], end: &[usize], populated: &mut dyn FnMut(Interval, f64) -> bool, p: &SegmentParams) -> SegmentTrace {
     let (end_candidates, start_candidates) = candidates(start, end, p.ignoreband_frames);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
@@ -250,8 +250,8 @@ pub fn segment(start: &[usize], end: &[usize], populated: &mut dyn FnMut(Interva
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::sssm::tests::lists_from_picture;
-    use crate::sssm::{Monotone, Sssm};
+    use crate::segmentation::sssm::tests::lists_from_picture;
+    use crate::segmentation::sssm::{Monotone, Sssm};
 
     fn iv(a: usize, b: usize) -> Interval {
         Interval::new(a, b)

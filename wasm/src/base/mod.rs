@@ -1,0 +1,2 @@
+//! The base layer: the small shared types every other layer may use.
+pub mod interval;

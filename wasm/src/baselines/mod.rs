@@ -1,0 +1,3 @@
+//! The baselines the paper's method is compared with.
+pub mod speed;
+pub mod voegele;

@@ -1,0 +1,4 @@
+//! Benchmarks and fuzzing.
+pub mod bench;
+pub mod fuzz;
+pub mod online_bench;
