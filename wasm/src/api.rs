@@ -788,13 +788,14 @@ fn intervals_from_flat(what: &str, flat: &[u32], n_frames: usize) -> Result<Vec<
 /// reference annotation of a trial of `n_frames` frames, in both readings of the overlap
 /// union ratio. `reference_frames`: flat half-open 0-based pairs, one per label in
 /// `reference_labels` (only labels starting with `.` — rests, grasps — are segments, as
-/// `pipeline::reference_segments` takes them); `computed_frames`: flat segment pairs.
+/// `graspdb14::reference_segments` takes them); `computed_frames`: flat segment pairs.
 /// Returns JSON `{"best_iou": TrialScores, "literal": TrialScores}` (`overlap_union` per
 /// reference interval, `cut_localisation_frames` per reference cut, `number_of_cuts`,
 /// `reference_number_of_cuts`).
 #[wasm_bindgen]
 pub fn score_segments_json(reference_frames: Vec<u32>, reference_labels: Vec<String>, computed_frames: Vec<u32>, n_frames: u32) -> Result<String, JsError> {
-    use crate::evaluation::measures::{score_trial, OverlapReading};
+    use crate::base::cuts::OverlapReading;
+    use crate::evaluation::measures::score_trial;
     let n = n_frames as usize;
     let all = intervals_from_flat("reference", &reference_frames, n)?;
     if all.len() != reference_labels.len() {

@@ -4,7 +4,8 @@
 use handseg::io::graspdb14::{parse_annotation, parse_trial, Annotation, Trial};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
-use handseg::pipeline::{evaluate_trial, segment_trial, summarise, trial_points_mm, BaselineTrace, Method, Params, Search, Wrist};
+use handseg::evaluation::evaluate::{evaluate_trial, summarise};
+use handseg::pipeline::{segment_trial, trial_points_mm, BaselineTrace, Method, Params, Search, Wrist};
 use handseg::baselines::voegele::{self, Growth, VoegeleParams};
 use std::path::PathBuf;
 

@@ -2,13 +2,14 @@
 //! read from `../shared/data/graspdb14/` (never copied into the repository; absent in a
 //! user's clone, where these tests print `skipped:` and return).
 use handseg::kinematics::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
-use handseg::io::graspdb14::{parse_annotation, parse_trial, Trial};
+use handseg::evaluation::evaluate::evaluate_trial;
+use handseg::io::graspdb14::{parse_annotation, parse_trial, reference_segments, Trial};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::base::interval::Interval;
 use handseg::evaluation::measures::overlap_union_ratio;
 use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
 use handseg::pipeline::{
-    evaluate_trial, reference_segments, segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist, HANDSEG_OFFSETS,
+    segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist, HANDSEG_OFFSETS,
 };
 use handseg::segmentation::sssm::{Monotone, Sssm};
 use std::path::PathBuf;

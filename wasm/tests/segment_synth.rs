@@ -1,7 +1,8 @@
 //! The `handseg` preset against the paper's method on generated trials with known
 //! annotations (issue 3 point 7: an improvement must win on generated data too).
 use handseg::kinematics::hand_model::HandModel;
-use handseg::pipeline::{evaluate_trial, summarise, Method, Params, TrialEvaluation};
+use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
+use handseg::pipeline::{Method, Params};
 use handseg::synth::{generate_trial, plan_database, SynthConfig};
 
 #[test]

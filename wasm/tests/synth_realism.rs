@@ -7,8 +7,9 @@
 //! that folder is absent the tests print `skipped: …` and pass.
 use handseg::io::graspdb14::{parse_annotation, parse_trial, write_trial, Annotation, Trial, N_SENSORS};
 use handseg::kinematics::hand_model::HandModel;
-use handseg::evaluation::measures::{score_trial, summarise, OverlapReading, TrialScores};
-use handseg::pipeline::reference_segments;
+use handseg::base::cuts::OverlapReading;
+use handseg::evaluation::measures::{score_trial, summarise, TrialScores};
+use handseg::io::graspdb14::reference_segments;
 use handseg::baselines::speed::{segment_by_speed, SpeedParams};
 use handseg::synth::postures::{col, dip_from_pip, ABDUCTION_COUPLING, REST_MEAN_RAD, REST_PERSON_SD_RAD};
 use handseg::synth::sensor::{ABDUCTION_DIFF_STEP_RAD, GRID_STEP_RAD};

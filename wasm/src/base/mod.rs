@@ -1,2 +1,3 @@
 //! The base layer: the small shared types every other layer may use.
 pub mod interval;
+pub mod cuts;

@@ -16,6 +16,7 @@
 use crate::kinematics::features::{self, POINT_DIM};
 use crate::kinematics::hand_model::{self, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, ROOT};
 use crate::base::interval::Interval;
+use crate::segmentation::method::{MethodInput, MethodOutput, Needs, SegmentMethod};
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the speed-threshold baseline (serde: every field defaulted; the wrist
@@ -124,6 +125,21 @@ pub fn still_segments(smoothed_mm_s: &[f64], p: &SpeedParams) -> Vec<Interval> {
 pub fn segment_by_speed(model: &HandModel, angles_rad: &[f64], rate_hz: f64, p: &SpeedParams) -> Vec<Interval> {
     let speed = feature_speed_mm_s(model, angles_rad, rate_hz, p.wrist);
     still_segments(&smooth(&speed, p.smooth_frames), p)
+}
+
+/// The speed threshold as a pipeline method: on the per-frame points alone.
+impl SegmentMethod for SpeedParams {
+    /// The smoothed mean feature-point speed per frame, mm/s, `n_frames` values.
+    type Trace = Vec<f64>;
+
+    fn needs(&self) -> Needs {
+        Needs::Points
+    }
+
+    fn segment(&self, input: &MethodInput<'_>) -> MethodOutput<Vec<f64>> {
+        let smoothed = smooth(&points_speed_mm_s(input.points_mm, input.rate_hz), self.smooth_frames);
+        MethodOutput { segments: still_segments(&smoothed, self), trace: smoothed }
+    }
 }
 
 #[cfg(test)]

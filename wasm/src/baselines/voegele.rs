@@ -49,6 +49,7 @@
 //! practical limit (≈ 1.7·10⁷ entries, 140 MB); the passes themselves are `O(n log k)`.
 //! The primitive step visits every populated off-band cell of each activity once.
 use crate::base::interval::Interval;
+use crate::segmentation::method::{MethodInput, MethodOutput, Needs, SegmentMethod};
 use crate::segmentation::neighbours::NeighbourLists;
 use serde::{Deserialize, Serialize};
 
@@ -168,6 +169,23 @@ pub struct VoegeleTrace {
     pub primitive_borders: Vec<usize>,
     /// Segments: activities, split at primitive borders; sorted, disjoint, half-open.
     pub segments: Vec<Interval>,
+}
+
+/// Vögele et al. as a pipeline method: region growing on the full neighbour lists.
+impl SegmentMethod for Resolved {
+    /// Both passes, cuts and primitive borders.
+    type Trace = VoegeleTrace;
+
+    fn needs(&self) -> Needs {
+        Needs::FullLists
+    }
+
+    /// [`segment`] on the input's full lists (the pipeline builds them for
+    /// [`Needs::FullLists`]; without lists there is nothing to grow, so no segment).
+    fn segment(&self, input: &MethodInput<'_>) -> MethodOutput<VoegeleTrace> {
+        let trace = input.sssm.lists().map(|lists| segment(lists, self)).unwrap_or_default();
+        MethodOutput { segments: trace.segments.clone(), trace }
+    }
 }
 
 /// Runs the baseline on the full neighbour lists of one trial (module docs).

@@ -5,7 +5,8 @@ use crate::io::graspdb14::{Annotation, TrialMeta};
 use crate::io::graspdb14::Trial;
 use crate::kinematics::hand_model::HandModel;
 use crate::base::interval::Interval;
-use crate::pipeline::{reference_segments, segment_points, trial_points_mm, Params, PipelineError};
+use crate::io::graspdb14::reference_segments;
+use crate::pipeline::{segment_points, trial_points_mm, Params, PipelineError};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 

@@ -21,44 +21,9 @@
 //! - **Summaries** pool the values: the overlap union mean ± std is over all reference
 //!   intervals of all trials, cut localisation over all reference cuts, number of cuts
 //!   over trials. Std is the population standard deviation (divide by the count).
+use crate::base::cuts::{cuts_to_intervals, segments_to_cuts, OverlapReading};
 use crate::base::interval::Interval;
 use serde::{Deserialize, Serialize};
-
-/// Which computed interval the overlap union ratio compares a reference interval with.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum OverlapReading {
-    /// The overlapping computed interval with the best ratio (primary reading).
-    #[default]
-    BestIou,
-    /// The longest overlapping computed interval ("we use the largest computed segment",
-    /// paper §6.2, read literally).
-    LargestSegment,
-}
-
-/// Converts segments into cuts (paper §6.2; method.md §4 step 6): sorted, distinct
-/// boundary positions strictly inside `(0, n_frames)`.
-pub fn segments_to_cuts(segments: &[Interval], n_frames: usize) -> Vec<usize> {
-    let mut cuts: Vec<usize> = segments
-        .iter()
-        .flat_map(|s| [s.start_frame, s.end_frame])
-        .filter(|&p| p > 0 && p < n_frames)
-        .collect();
-    cuts.sort_unstable();
-    cuts.dedup();
-    cuts
-}
-
-/// The intervals between consecutive cuts: the partition of `[0, n_frames)` by `cuts`
-/// (which must be sorted and inside `(0, n_frames)`, as [`segments_to_cuts`] returns).
-pub fn cuts_to_intervals(cuts: &[usize], n_frames: usize) -> Vec<Interval> {
-    let mut bounds = Vec::with_capacity(cuts.len() + 2);
-    bounds.push(0);
-    bounds.extend(cuts.iter().copied().filter(|&c| c > 0 && c < n_frames));
-    bounds.push(n_frames);
-    bounds.dedup();
-    bounds.windows(2).map(|w| Interval::new(w[0], w[1])).collect()
-}
 
 /// Overlap union ratio `|I_r ∩ I_c| / |I_r ∪ I_c|` (paper §6.2) of two intervals.
 pub fn overlap_union_ratio(a: &Interval, b: &Interval) -> f64 {
@@ -202,19 +167,6 @@ mod tests {
     /// The real annotation 1–24 rest, 82–164 grasp, 234–282 rest (1-based inclusive).
     fn reference() -> Vec<Interval> {
         vec![iv(0, 24), iv(81, 164), iv(233, 282)]
-    }
-
-    #[test]
-    fn cuts_of_the_annotated_reference() {
-        let cuts = segments_to_cuts(&reference(), 282);
-        assert_eq!(cuts, vec![24, 81, 164, 233]);
-        assert_eq!(
-            cuts_to_intervals(&cuts, 282),
-            vec![iv(0, 24), iv(24, 81), iv(81, 164), iv(164, 233), iv(233, 282)]
-        );
-        // Touching segments give one cut; borders are dropped.
-        assert_eq!(segments_to_cuts(&[iv(0, 10), iv(10, 20)], 20), vec![10]);
-        assert_eq!(cuts_to_intervals(&[], 7), vec![iv(0, 7)]);
     }
 
     #[test]

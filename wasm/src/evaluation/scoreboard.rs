@@ -38,7 +38,8 @@
 //! compilation of the numba peers; for the others it is mostly scheduling noise) and the
 //! median warm call per trial; memory as the largest peak.
 use crate::base::interval::Interval;
-use crate::evaluation::measures::{cut_localisation, cuts_to_intervals, overlap_union, overlap_union_ratio, MeanStd, OverlapReading};
+use crate::base::cuts::{cuts_to_intervals, OverlapReading};
+use crate::evaluation::measures::{cut_localisation, overlap_union, overlap_union_ratio, MeanStd};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;

@@ -1,14 +1,15 @@
 //! The parameter sweep of paper §6.1 / Fig. 3: the mean measures of §6.2 over annotated
 //! trials on a grid of radius constant R × ignoreband B, with and without reprojection.
 //! Pure and cell by cell ([`sweep_cell`]), so a worker can run it with progress; every
-//! cell goes through [`pipeline::evaluate_trial`], the one orchestration.
+//! cell goes through [`evaluate::evaluate_trial`], the one orchestration.
 //!
 //! [`SweepJob`] computes the same cells faster and in steps (one trial × one radius per
 //! step, for a worker's progress and cancel): the neighbour search and the contours depend
 //! on R only, so for one R they are built once ([`pipeline::SegmentationJob`]) and only the
 //! segment stage runs for every B × reprojection ([`pipeline::SegmentationJob::segments_with`]).
 //! Tested equal to [`sweep`] cell by cell.
-use crate::io::graspdb14::{Annotation, Trial};
+use crate::evaluation::evaluate;
+use crate::io::graspdb14::{self, Annotation, Trial};
 use crate::kinematics::hand_model::HandModel;
 use crate::base::interval::Interval;
 use crate::evaluation::measures::{self, TrialScores};
@@ -75,8 +76,8 @@ pub fn cell_params(base: &Params, radius_mm: f64, ignoreband_frames: usize, repr
 /// Evaluates one cell over the annotated trials.
 pub fn sweep_cell(trials: &[(Trial, Annotation)], model: &HandModel, base: &Params, radius_mm: f64, ignoreband_frames: usize, reproject: bool) -> Result<SweepCell, PipelineError> {
     let params = cell_params(base, radius_mm, ignoreband_frames, reproject);
-    let evals = trials.iter().map(|(t, a)| pipeline::evaluate_trial(t, a, model, &params)).collect::<Result<Vec<_>, _>>()?;
-    let s = pipeline::summarise(&evals);
+    let evals = trials.iter().map(|(t, a)| evaluate::evaluate_trial(t, a, model, &params)).collect::<Result<Vec<_>, _>>()?;
+    let s = evaluate::summarise(&evals);
     Ok(SweepCell {
         radius: radius_mm,
         ignoreband: ignoreband_frames,
@@ -144,7 +145,7 @@ impl SweepJob {
     /// Queues an annotated trial (its points are computed now; trials in raw counts are refused).
     pub fn push_trial(&mut self, trial: Trial, annotation: Annotation) -> Result<(), PipelineError> {
         let points_mm = pipeline::trial_points_mm(&trial, &self.model, self.base.wrist)?;
-        let reference = pipeline::reference_segments(&annotation);
+        let reference = graspdb14::reference_segments(&annotation);
         self.units_total += self.grid.radii_mm.len().max(1);
         self.pending.push_back(PendingTrial { points_mm, rate_hz: trial.rate_hz, reference, trial, annotation, next_radius: 0 });
         Ok(())
@@ -193,7 +194,7 @@ impl SweepJob {
             let params = cell_params(&self.base, r, b, rp);
             let segments = match shared.as_ref().and_then(|job| job.segments_with(&params.resolved().segment, &mut memo)) {
                 Some(s) => s,
-                None => pipeline::evaluate_trial(&t.trial, &t.annotation, &self.model, &params)?.segments,
+                None => evaluate::evaluate_trial(&t.trial, &t.annotation, &self.model, &params)?.segments,
             };
             self.current[k] = Some(measures::score_trial(&t.reference, &segments, n_frames, self.base.overlap_reading));
         }
@@ -211,7 +212,7 @@ impl SweepJob {
         Ok(self.pending.is_empty())
     }
 
-    /// The cells over the trials finished so far (means pooled as [`pipeline::summarise`]).
+    /// The cells over the trials finished so far (means pooled as [`evaluate::summarise`]).
     pub fn cells(&self) -> Vec<SweepCell> {
         self.grid
             .cells()
@@ -261,7 +262,7 @@ mod tests {
         let grid = SweepGrid { radii_mm: vec![4.0, 5.0], ignorebands_frames: vec![3], reproject: vec![false, true] };
         let cells = sweep(&pairs, &model, &base, &grid).unwrap();
         assert_eq!(cells.len(), 4);
-        let e = pipeline::evaluate_trial(&pairs[0].0, &pairs[0].1, &model, &cell_params(&base, 5.0, 3, true)).unwrap();
+        let e = evaluate::evaluate_trial(&pairs[0].0, &pairs[0].1, &model, &cell_params(&base, 5.0, 3, true)).unwrap();
         let c = &cells[3];
         assert_eq!((c.radius, c.ignoreband, c.reproject), (5.0, 3, true));
         assert_eq!(c.overlap_union, e.scores.mean_overlap_union());

@@ -10,7 +10,7 @@
 //! [`crate::segmentation::sssm::Sssm::upper_populated_rows`]), so the segments can be shown before the
 //! O(n²) count is done.
 use crate::kinematics::features::{clamp_frame, POINT_DIM};
-use crate::io::graspdb14::{Annotation, Trial};
+use crate::io::graspdb14::{self, Annotation, Trial};
 use crate::kinematics::hand_model::HandModel;
 use crate::base::interval::Interval;
 use crate::evaluation::measures::{self, MeanStd, TrialScores};
@@ -82,7 +82,7 @@ impl ViewJob {
     pub fn new(trial: &Trial, annotation: Option<&Annotation>, params: &Params) -> Result<ViewJob, PipelineError> {
         let points_mm = pipeline::trial_points_mm(trial, &HandModel::graspdb14_default(), params.wrist)?;
         let job = SegmentationJob::from_points_at(&points_mm, trial.rate_hz, params)?;
-        Ok(ViewJob { state: State::Pipeline(job), points_mm, params: params.clone(), reference: annotation.map(pipeline::reference_segments) })
+        Ok(ViewJob { state: State::Pipeline(job), points_mm, params: params.clone(), reference: annotation.map(graspdb14::reference_segments) })
     }
 
     /// Where the job stands, without working.
@@ -441,7 +441,7 @@ mod tests {
         assert!(sc.overlap_union.mean > 0.7, "{sc:?}");
         // The same measures as the metrics module gives for these segments.
         let seg: Vec<Interval> = s.segments.iter().map(|&[a, b]| Interval::new(a, b)).collect();
-        let direct = measures::score_trial(&pipeline::reference_segments(&annot), &seg, n, Default::default());
+        let direct = measures::score_trial(&graspdb14::reference_segments(&annot), &seg, n, Default::default());
         assert_eq!(sc.trial, direct);
         // Cells: the diagonal is populated at distance 0, rest against grasp is not.
         assert_eq!(r.cell(5, 5), Some(Cell { distance_mm: 0.0, in_radius: true }));

@@ -17,6 +17,7 @@
 //! - Annotation intervals must be listed in order and may not overlap; gaps between them
 //!   are allowed (partial annotations); at least one interval is required.
 //! - Sample rate and dropped samples: see [`Trial::rate_hz`] and [`Trial::dropped_samples`].
+use crate::base::interval::Interval;
 use serde::Serialize;
 use std::fmt;
 
@@ -307,6 +308,17 @@ pub struct Annotation {
     /// The intervals, sorted by `start_frame`.
     pub intervals: Vec<AnnotatedInterval>,
 }
+
+/// The reference segments (rests and grasps: labels starting with `.`) of an annotation.
+pub fn reference_segments(annotation: &Annotation) -> Vec<Interval> {
+    annotation
+        .intervals
+        .iter()
+        .filter(|a| a.is_segment())
+        .map(|a| Interval::new(a.start_frame, a.end_frame))
+        .collect()
+}
+
 
 /// The annotation sidecar's name for a trial file: `<stem>_annot.txt` beside it.
 pub fn annotation_file_name(trial_name: &str) -> String {

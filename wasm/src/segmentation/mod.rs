@@ -3,3 +3,4 @@ pub mod neighbours;
 pub mod raster;
 pub mod segment;
 pub mod sssm;
+pub mod method;

@@ -102,7 +102,8 @@ fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
 pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
     use handseg::kinematics::hand_model::HandModel;
     use handseg::base::interval::Interval;
-    use handseg::evaluation::measures::{score_trial, summarise, MeanStd, OverlapReading, TrialScores};
+    use handseg::base::cuts::OverlapReading;
+    use handseg::evaluation::measures::{score_trial, summarise, MeanStd, TrialScores};
     use handseg::pipeline::{segment_trial, Method, Params};
     use handseg::baselines::speed::{segment_by_speed, SpeedParams};
     use handseg::synth::stats::{median, set_stats, CHANGE_CLASSES, SPEED_PERCENTILES};

@@ -1,0 +1,170 @@
+//! The methods the pipeline runs (paper §4 and the baselines of paper Table 2), their
+//! presets for the choices the paper leaves open, and the dispatch from a [`Method`] to
+//! its implementation behind the one interface
+//! ([`crate::segmentation::method::SegmentMethod`]).
+use super::job::BaselineTrace;
+use super::params::Params;
+use crate::baselines::{speed::SpeedParams, voegele};
+use crate::kinematics::features::DEFAULT_OFFSETS;
+use crate::segmentation::method::{ContourMethod, MethodInput, Needs, SegmentMethod};
+use crate::segmentation::segment::{OverlapRule, SegmentTrace};
+use crate::segmentation::sssm::Monotone;
+use serde::{Deserialize, Serialize};
+
+/// A preset for the open choices of the paper's method (`paper`, `paper-nr`, `handseg`),
+/// or one of the baselines it is compared with (`voegele`, `speed`; paper Table 2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// The paper's method with the reprojection test (paper §4.3 "extended").
+    Paper,
+    /// The paper's method without reprojection ("nr", paper Table 2).
+    PaperNr,
+    /// Our default: the paper plus the improvements that beat it ([`HANDSEG_OFFSETS`],
+    /// docs/method.md).
+    #[default]
+    Handseg,
+    /// Vögele, Krüger, Klein 2014 (paper Table 2's baseline) on the same neighbour sets
+    /// ([`crate::baselines::voegele`], parameters [`Params::voegele`]).
+    Voegele,
+    /// Speed threshold on the same 15-D points ([`crate::baselines::speed`], parameters
+    /// [`Params::speed`]).
+    Speed,
+}
+
+impl Method {
+    /// Every method, in the order the comparison tables list them.
+    pub const ALL: [Method; 5] = [Method::Paper, Method::PaperNr, Method::Handseg, Method::Voegele, Method::Speed];
+
+    /// The method named `paper`, `paper-nr`, `handseg`, `voegele` or `speed`.
+    pub fn parse(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// The name as the command line spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Paper => "paper",
+            Method::PaperNr => "paper-nr",
+            Method::Handseg => "handseg",
+            Method::Voegele => "voegele",
+            Method::Speed => "speed",
+        }
+    }
+
+    /// True for the methods that segment from the SSSM contours (paper §4.2–4.3).
+    pub fn uses_contours(self) -> bool {
+        matches!(self, Method::Paper | Method::PaperNr | Method::Handseg)
+    }
+
+    /// The choices this method's preset makes for the [`Params`] fields left `None`. The
+    /// baselines do not use the contour choices; they resolve as `paper`.
+    pub fn preset(self) -> Preset {
+        let paper = Preset {
+            offsets: &DEFAULT_OFFSETS,
+            reprojection: true,
+            max_gap: 0,
+            monotone: Monotone::RunningMax,
+            overlap_rule: OverlapRule::Each,
+            merge_neighbours_density: None,
+            min_segment_frames: 0,
+        };
+        match self {
+            Method::Paper | Method::Voegele | Method::Speed => paper,
+            Method::PaperNr => Preset { reprojection: false, ..paper },
+            Method::Handseg => Preset {
+                offsets: &HANDSEG_OFFSETS,
+                reprojection: true,
+                max_gap: HANDSEG_MAX_GAP,
+                monotone: HANDSEG_MONOTONE,
+                overlap_rule: HANDSEG_OVERLAP_RULE,
+                merge_neighbours_density: HANDSEG_MERGE_NEIGHBOURS,
+                min_segment_frames: HANDSEG_MIN_SEGMENT_FRAMES,
+            },
+        }
+    }
+}
+
+/// What a [`Method`] preset chooses for the open points of paper §4 (the [`Params`] fields
+/// left `None`; docs/method.md lists the decisions).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Preset {
+    /// Time-stacking offsets in frames (paper §4.1).
+    pub offsets: &'static [i32],
+    /// Reprojection test on or off (paper §4.3).
+    pub reprojection: bool,
+    /// Contour gap tolerance in cells (0 = strict).
+    pub max_gap: usize,
+    /// Contour monotonicity reading.
+    pub monotone: Monotone,
+    /// "More than half their widths" reading (paper §4.3).
+    pub overlap_rule: OverlapRule,
+    /// Neighbour merge threshold (`None`: off).
+    pub merge_neighbours_density: Option<f64>,
+    /// Minimum segment length in frames (0 = off).
+    pub min_segment_frames: usize,
+}
+
+/// The `handseg` preset (docs/method.md, "Beyond the paper"): the paper's method
+/// with a wider time stacking (outer offsets ±8 instead of ±6 frames: each feature vector
+/// spans 17 frames, 0.28 s, so a short wrist turn while an object is carried or a slow
+/// drift no longer opens a square of its own), inner contours (tighter segment borders,
+/// which alone show paper §7's splits) and the neighbour merge at 0.8 (heals those
+/// splits). Against `paper` (same R, B, reprojection): on the real annotated trial 0.875 /
+/// 3.50 frames / 4 cuts vs 0.874 / 3.75 / 4; on the 2 000 generated trials (seed 1)
+/// controlled 0.813 / 7.50 / 4.16 vs 0.782 / 9.38 / 4.24 and uncontrolled 0.797 / 8.24 /
+/// 4.40 vs 0.767 / 9.88 / 4.50; the real uncontrolled transports 01_ex01 and 04_ex01 give
+/// rest → grasp → rest (the paper's method over-segments both).
+pub const HANDSEG_OFFSETS: [i32; 5] = [-8, -1, 0, 1, 8];
+const HANDSEG_MAX_GAP: usize = 0;
+const HANDSEG_MONOTONE: Monotone = Monotone::Inner;
+const HANDSEG_OVERLAP_RULE: OverlapRule = OverlapRule::Each;
+const HANDSEG_MERGE_NEIGHBOURS: Option<f64> = Some(0.8);
+const HANDSEG_MIN_SEGMENT_FRAMES: usize = 0;
+
+
+/// A method's implementation, built from the parameters: the one place that maps a
+/// [`Method`] to the file that implements it.
+pub(crate) enum Implementation {
+    /// The paper's method from the contours on (`paper`, `paper-nr`, `handseg`).
+    Contours(ContourMethod),
+    /// Vögele et al. ([`crate::baselines::voegele`]).
+    Voegele(voegele::Resolved),
+    /// The speed threshold ([`crate::baselines::speed`]).
+    Speed(SpeedParams),
+}
+
+impl Implementation {
+    /// The implementation of `params.method` with its parameters resolved.
+    pub(crate) fn of(params: &Params) -> Implementation {
+        match params.method {
+            Method::Paper | Method::PaperNr | Method::Handseg => Implementation::Contours(ContourMethod { params: params.resolved().segment }),
+            Method::Voegele => Implementation::Voegele(params.voegele.resolved()),
+            Method::Speed => Implementation::Speed(SpeedParams { wrist: params.wrist.mode(), ..params.speed }),
+        }
+    }
+
+    /// What the pipeline must build for it.
+    pub(crate) fn needs(&self) -> Needs {
+        match self {
+            Implementation::Contours(m) => m.needs(),
+            Implementation::Voegele(m) => m.needs(),
+            Implementation::Speed(m) => m.needs(),
+        }
+    }
+
+    /// Its segments as the pipeline's trace, plus a baseline's own trace.
+    pub(crate) fn segment(&self, input: &MethodInput<'_>) -> (SegmentTrace, Option<BaselineTrace>) {
+        match self {
+            Implementation::Contours(m) => (m.segment(input).trace, None),
+            Implementation::Voegele(m) => {
+                let out = m.segment(input);
+                (SegmentTrace { segments: out.segments, ..SegmentTrace::default() }, Some(BaselineTrace::Voegele(out.trace)))
+            }
+            Implementation::Speed(m) => {
+                let out = m.segment(input);
+                (SegmentTrace { segments: out.segments, ..SegmentTrace::default() }, Some(BaselineTrace::Speed { smoothed_mm_s: out.trace }))
+            }
+        }
+    }
+}

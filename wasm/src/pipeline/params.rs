@@ -1,0 +1,239 @@
+//! Every parameter of a segmentation ([`Params`], serde with every field defaulted, what
+//! the browser and the command line pass), the presets applied ([`Resolved`]) and why a
+//! segmentation could not run ([`PipelineError`]).
+use super::method::Method;
+use crate::base::cuts::OverlapReading;
+use crate::baselines::speed::SpeedParams;
+use crate::baselines::voegele::VoegeleParams;
+use crate::kinematics::features::FeatureError;
+use crate::kinematics::hand_model::WristMode;
+use crate::segmentation::neighbours::NeighbourError;
+use crate::segmentation::segment::{OverlapRule, SegmentParams};
+use crate::segmentation::sssm::Monotone;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// How the SSSM is built. All three give the same segments (tested); they differ in cost
+/// and in what else they provide (README "Benchmark").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Search {
+    /// Banded SSSM (default): only the runs around the diagonal and the squares the merge
+    /// step reprojects, computed on demand; linear in the trial length.
+    #[default]
+    Band,
+    /// Full neighbour lists by kd-tree (paper §4.2); O(n²) at N = 75, gives the populated
+    /// fraction.
+    KdTree,
+    /// Full neighbour lists by brute force.
+    BruteForce,
+}
+
+/// The wrist mode of the hand model (method.md §2), serde-friendly.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Wrist {
+    /// Wrist flexion and abduction applied (default).
+    #[default]
+    Full,
+    /// Wrist rotations skipped.
+    FixedRoot,
+}
+
+impl Wrist {
+    /// `full` or `fixed-root`.
+    pub fn parse(name: &str) -> Option<Wrist> {
+        match name {
+            "full" => Some(Wrist::Full),
+            "fixed-root" => Some(Wrist::FixedRoot),
+            _ => None,
+        }
+    }
+
+    /// The hand model's wrist mode.
+    pub fn mode(self) -> WristMode {
+        match self {
+            Wrist::Full => WristMode::Full,
+            Wrist::FixedRoot => WristMode::FixedRoot,
+        }
+    }
+}
+
+/// Every parameter of the segmentation (README "Segmentation"). `None` fields take the
+/// value of the [`Method`] preset ([`Params::resolved`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct Params {
+    /// The preset for the open choices.
+    pub method: Method,
+    /// Search radius constant R in mm; r = R·√N (paper §4.2; method.md §3). Default 4.25.
+    pub radius_const_mm: f64,
+    /// Ignoreband B in frames (paper §4.2). Default 4.
+    pub ignoreband_frames: usize,
+    /// Time-stacking offsets in frames (paper §4.1); `None`: the preset's (−6, −1, 0, 1, 6
+    /// for `paper`/`paper-nr`, paper §6.2; −8, −1, 0, 1, 8 for `handseg`). Read them
+    /// through [`Params::offsets`].
+    pub offsets: Option<Vec<i32>>,
+    /// Hand-model wrist mode (method.md §2). Default full.
+    pub wrist: Wrist,
+    /// How the SSSM is built. Default band. The `voegele` method needs full lists: with
+    /// `band` it uses the kd-tree (brute force for dimensions the kd-tree lacks).
+    pub search: Search,
+    /// Reprojection on/off (paper §4.3); `None`: on for `paper`/`handseg`, off for `paper-nr`.
+    pub reprojection: Option<bool>,
+    /// Reprojection threshold (paper §4.3: 0.95).
+    pub reprojection_threshold: f64,
+    /// Contour gap tolerance in cells (0 = strict); `None`: the preset's.
+    pub max_gap: Option<usize>,
+    /// Contour monotonicity reading; `None`: the preset's.
+    pub monotone: Option<Monotone>,
+    /// "More than half their widths" reading; `None`: the preset's.
+    pub overlap_rule: Option<OverlapRule>,
+    /// Merge consecutive segments whose hull square is at least this populated
+    /// (`Some(0.0)` or below disables it); `None`: the preset's.
+    pub merge_neighbours_density: Option<f64>,
+    /// Minimum segment length in frames (0 = off); `None`: the preset's.
+    pub min_segment_frames: Option<usize>,
+    /// Overlap union reading for scores (paper §6.2).
+    pub overlap_reading: OverlapReading,
+    /// Parameters of the `voegele` method (defaults documented as ours there).
+    pub voegele: VoegeleParams,
+    /// Parameters of the `speed` method (its wrist mode is [`Params::wrist`]).
+    pub speed: SpeedParams,
+}
+
+impl Default for Params {
+    fn default() -> Params {
+        Params {
+            method: Method::default(),
+            radius_const_mm: 4.25,
+            ignoreband_frames: 4,
+            offsets: None,
+            wrist: Wrist::Full,
+            search: Search::Band,
+            reprojection: None,
+            reprojection_threshold: 0.95,
+            max_gap: None,
+            monotone: None,
+            overlap_rule: None,
+            merge_neighbours_density: None,
+            min_segment_frames: None,
+            overlap_reading: OverlapReading::BestIou,
+            voegele: VoegeleParams::default(),
+            speed: SpeedParams::default(),
+        }
+    }
+}
+
+/// The contour and segment parameters after applying the method preset.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Resolved {
+    /// Contour gap tolerance in cells.
+    pub max_gap: usize,
+    /// Contour monotonicity reading.
+    pub monotone: Monotone,
+    /// Everything from contours to segments.
+    pub segment: SegmentParams,
+}
+
+impl Params {
+    /// The parameters for `method` with everything else at its default.
+    pub fn for_method(method: Method) -> Params {
+        Params { method, ..Params::default() }
+    }
+
+    /// The time-stacking offsets: the given ones, or the preset's ([`Method::preset`]:
+    /// [`super::HANDSEG_OFFSETS`] for `handseg`, the paper's [`crate::kinematics::features::DEFAULT_OFFSETS`] for every
+    /// other method).
+    pub fn offsets(&self) -> &[i32] {
+        match &self.offsets {
+            Some(o) => o,
+            None => self.method.preset().offsets,
+        }
+    }
+
+    /// Applies the method preset ([`Method::preset`]) to the fields left `None`.
+    pub fn resolved(&self) -> Resolved {
+        let preset = self.method.preset();
+        let merge = match self.merge_neighbours_density {
+            Some(d) if d > 0.0 => Some(d),
+            Some(_) => None,
+            None => preset.merge_neighbours_density,
+        };
+        Resolved {
+            max_gap: self.max_gap.unwrap_or(preset.max_gap),
+            monotone: self.monotone.unwrap_or(preset.monotone),
+            segment: SegmentParams {
+                ignoreband_frames: self.ignoreband_frames,
+                overlap_rule: self.overlap_rule.unwrap_or(preset.overlap_rule),
+                reprojection: self.reprojection.unwrap_or(preset.reprojection),
+                reprojection_threshold: self.reprojection_threshold,
+                merge_neighbours_density: merge,
+                min_segment_frames: self.min_segment_frames.unwrap_or(preset.min_segment_frames),
+            },
+        }
+    }
+
+    /// Checks the parameters (what every segmentation, offline or online, checks first).
+    pub fn check(&self) -> Result<(), PipelineError> {
+        if !(self.radius_const_mm.is_finite() && self.radius_const_mm > 0.0) {
+            return Err(PipelineError::Params(format!("radius constant R = {} mm must be a positive number", self.radius_const_mm)));
+        }
+        if self.offsets().is_empty() {
+            return Err(PipelineError::Params("the offset list is empty".into()));
+        }
+        if !(0.0..=1.0).contains(&self.reprojection_threshold) {
+            return Err(PipelineError::Params(format!("reprojection threshold {} is not in [0, 1]", self.reprojection_threshold)));
+        }
+        let v = &self.voegele;
+        if !(v.primitive_slope_min.is_finite() && v.primitive_slope_max.is_finite() && v.primitive_slope_min <= v.primitive_slope_max) {
+            return Err(PipelineError::Params(format!(
+                "voegele primitive slope range [{}, {}] is not an ordered pair of numbers",
+                v.primitive_slope_min, v.primitive_slope_max
+            )));
+        }
+        if !(self.speed.threshold_mm_s.is_finite() && self.speed.threshold_mm_s >= 0.0) {
+            return Err(PipelineError::Params(format!("speed threshold {} mm/s must be a non-negative number", self.speed.threshold_mm_s)));
+        }
+        Ok(())
+    }
+}
+
+/// Why a segmentation could not run.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PipelineError {
+    /// A parameter out of range.
+    Params(String),
+    /// The trial cannot be turned into features (e.g. raw counts instead of radians).
+    Trial(String),
+    /// Feature building failed.
+    Features(FeatureError),
+    /// The neighbour search cannot run (e.g. unsupported dimension for the kd-tree).
+    Neighbours(NeighbourError),
+}
+
+impl fmt::Display for PipelineError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PipelineError::Params(m) => write!(f, "parameters: {m}"),
+            PipelineError::Trial(m) => write!(f, "{m}"),
+            PipelineError::Features(e) => write!(f, "{e}"),
+            PipelineError::Neighbours(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for PipelineError {}
+
+impl From<FeatureError> for PipelineError {
+    fn from(e: FeatureError) -> PipelineError {
+        PipelineError::Features(e)
+    }
+}
+
+impl From<NeighbourError> for PipelineError {
+    fn from(e: NeighbourError) -> PipelineError {
+        PipelineError::Neighbours(e)
+    }
+}
+

@@ -1,0 +1,1 @@
+//! The method presets and parameter defaults as one JSON document (placeholder).
