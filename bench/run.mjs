@@ -64,7 +64,7 @@ const tryText = (cmd, args) => { try { return execFileSync(cmd, args, { encoding
 
 // --- handseg ---------------------------------------------------------------------------
 log('building handseg (release)…');
-sh('cargo', ['build', '--release', '--quiet', '--manifest-path', join(root, 'wasm', 'Cargo.toml')], { stdio: ['ignore', 'inherit', 'inherit'] });
+sh('cargo', ['build', '--release', '--quiet', '--features', 'tools', '--manifest-path', join(root, 'wasm', 'Cargo.toml')], { stdio: ['ignore', 'inherit', 'inherit'] });
 const handseg = join(root, 'wasm', 'target', 'release', 'handseg');
 
 // --- the Python environment ------------------------------------------------------------

@@ -42,7 +42,7 @@ for (const method of METHODS) {
   const heap = r.heap_live_bytes;
   rows.push({ where: 'WASM (Node)', method, r, mem: `heap ${mb(heap[0] ?? 0)} → ${mb(heap[heap.length - 1] ?? 0)} MB (min 1 → ${heap.length}); linear memory ${mb(heap0)} → ${mb(wasm.memory.buffer.byteLength)} MB` });
   if (!argv.includes('--no-native')) {
-    const out = spawnSync('cargo', ['run', '--quiet', '--release', '--bin', 'handseg', '--', 'bench-online', ...SOURCES, '--minutes', String(MINUTES), '--rate-hz', String(RATE), '--method', method, '--json'],
+    const out = spawnSync('cargo', ['run', '--quiet', '--release', '--features', 'tools', '--bin', 'handseg', '--', 'bench-online', ...SOURCES, '--minutes', String(MINUTES), '--rate-hz', String(RATE), '--method', method, '--json'],
       { cwd: join(root, 'wasm'), encoding: 'utf8', maxBuffer: 64 << 20 });
     if (out.status !== 0) { process.stderr.write(out.stderr); process.exit(1); }
     const n = JSON.parse(out.stdout);

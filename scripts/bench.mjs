@@ -55,8 +55,8 @@ console.log(`machine: ${nproc} cores (nproc), ${model}, ${(totalmem() / 2 ** 30)
 console.log(`native: ${rustc}, release (lto); WASM: Node ${process.version} (V8 ${process.versions.v8}), wasm32-unknown-unknown release`);
 
 // --- builds --------------------------------------------------------------------------------
-console.log('building: cargo build --release --bin handseg; node wasm/build-wasm.mjs');
-sh('cargo', ['build', '--release', '--bin', 'handseg', '--quiet'], { cwd: crate, stdio: ['ignore', 'inherit', 'inherit'] });
+console.log('building: cargo build --release --features tools --bin handseg; node wasm/build-wasm.mjs');
+sh('cargo', ['build', '--release', '--features', 'tools', '--bin', 'handseg', '--quiet'], { cwd: crate, stdio: ['ignore', 'inherit', 'inherit'] });
 sh('node', ['wasm/build-wasm.mjs'], { stdio: ['ignore', 'ignore', 'inherit'] });
 const bin = join(crate, 'target', 'release', 'handseg');
 

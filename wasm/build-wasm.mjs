@@ -5,6 +5,10 @@
 // HANDSEG_WASM_FAST=1 builds the `wasm-fast` profile (no LTO, parallel codegen: about 4×
 // quicker to build, somewhat slower to run) for iterating on the front end; tests, benches
 // and `npm start` use the release profile unless it is set.
+// Features: `tools` (the benchmark exports, api/bench.rs, used by scripts/bench*.mjs) and
+// `debug-hooks` (`debug_exhaust_memory`, called by the end-to-end tests through
+// web/src/wasm/core.ts) are always on here: there is one browser build, and the front end
+// imports both. The library's default build (native `cargo build`) has neither.
 // cargo runs in wasm/, so wasm/.cargo/config.toml applies: WebAssembly SIMD (simd128) on
 // (same results bit for bit; see that file).
 import { execFileSync, spawnSync } from 'node:child_process';
@@ -17,6 +21,7 @@ const root = join(crate, '..');
 const outDir = join(root, 'web', 'src', 'wasm', 'pkg');
 const profile = process.env.HANDSEG_WASM_FAST === '1' ? 'wasm-fast' : 'release';
 const wasmOut = join(crate, 'target', 'wasm32-unknown-unknown', profile, 'handseg.wasm');
+const features = 'tools,debug-hooks';
 const stamp = join(outDir, '.profile');
 
 function newest(dir) {
@@ -46,7 +51,7 @@ if (existsSync(glue) && sameProfile && statSync(glue).mtimeMs > sources && !proc
   process.exit(0);
 }
 
-run('cargo', ['build', '--lib', '--profile', profile, '--target', 'wasm32-unknown-unknown']);
+run('cargo', ['build', '--lib', '--profile', profile, '--target', 'wasm32-unknown-unknown', '--features', features]);
 
 const lock = execFileSync('cargo', ['metadata', '--format-version', '1', '--locked'],
   { cwd: crate, encoding: 'utf8', maxBuffer: 64 << 20 });

@@ -5,7 +5,8 @@
 //! Known truth from real data: the annotated trial, an exact copy and a copy slowed down
 //! by 1.4 (every frame resampled) are one motion, so their segments must match (and, by
 //! path coverage, the three trials form one cluster), whatever the other trials do.
-use handseg::cluster::input::{prepare_trial, ClassKey, SegmentSource};
+use handseg::cluster::input::{prepare_trial, SegmentSource};
+use handseg::cluster::sets::ClassKey;
 use handseg::cluster::measures::score_set;
 use handseg::cluster::{cluster_set, ClusterParams, Criterion, SegmentedTrial};
 use handseg::kinematics::features::{DEFAULT_OFFSETS, POINT_DIM};

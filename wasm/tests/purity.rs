@@ -1,5 +1,5 @@
-//! The core knows nothing of the browser: only `src/api.rs` may name the binding crates
-//! (style.md, "Pure core, thin skin").
+//! The core knows nothing of the browser: only the browser face, `src/api/`, may name the
+//! binding crates (docs/architecture.md, "pure core, thin skin").
 use std::path::{Path, PathBuf};
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
@@ -14,18 +14,18 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
 }
 
 #[test]
-fn only_api_rs_uses_the_browser_bindings() {
+fn only_the_api_uses_the_browser_bindings() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
     assert!(files.len() > 2, "found only {files:?}");
     let offenders: Vec<_> = files
         .iter()
-        .filter(|p| !p.ends_with("src/api.rs"))
+        .filter(|p| !p.starts_with(src.join("api")))
         .filter(|p| {
             let text = std::fs::read_to_string(p).unwrap_or_default();
             ["wasm_bindgen", "js_sys", "web_sys"].iter().any(|w| text.contains(w))
         })
         .collect();
-    assert!(offenders.is_empty(), "browser bindings used outside api.rs: {offenders:?}");
+    assert!(offenders.is_empty(), "browser bindings used outside src/api/: {offenders:?}");
 }

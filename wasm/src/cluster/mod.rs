@@ -63,6 +63,7 @@ pub mod input;
 pub mod measures;
 pub mod path;
 pub mod sequence;
+pub mod sets;
 
 use blocks::{Block, SegmentPoints};
 use components::UnionFind;

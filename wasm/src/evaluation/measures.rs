@@ -156,6 +156,47 @@ pub fn summarise(trials: &[TrialScores]) -> Summary {
     Summary { overlap_union: MeanStd::of(&ou), cut_localisation: MeanStd::of(&cl), number_of_cuts: MeanStd::of(&nc) }
 }
 
+/// One trial's measures in both readings of the overlap union ratio (what the browser's
+/// `score_segments_json` returns per trial).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BothReadings {
+    /// [`OverlapReading::BestIou`] (primary).
+    pub best_iou: TrialScores,
+    /// [`OverlapReading::LargestSegment`] (the paper's literal wording).
+    pub literal: TrialScores,
+}
+
+/// One method's line of paper Table 2 over a set of trials: every measure pooled as
+/// [`summarise`] pools them (mean ± population std over all reference intervals, all
+/// reference cuts, all trials), the overlap union in both readings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Table2Row {
+    /// Number of trials pooled.
+    pub trials: usize,
+    /// Overlap union ratio (best IoU) over all reference intervals.
+    pub overlap_union: MeanStd,
+    /// Overlap union ratio (literal reading) over all reference intervals.
+    pub overlap_union_literal: MeanStd,
+    /// Cut localisation (frames) over all reference cuts.
+    pub cut_localisation: MeanStd,
+    /// Number of cuts over trials.
+    pub number_of_cuts: MeanStd,
+}
+
+/// Pools trials' measures, in the order given, into one line of paper Table 2.
+pub fn table2_row(trials: &[BothReadings]) -> Table2Row {
+    let best: Vec<TrialScores> = trials.iter().map(|t| t.best_iou.clone()).collect();
+    let s = summarise(&best);
+    let literal: Vec<f64> = trials.iter().flat_map(|t| t.literal.overlap_union.iter().copied()).collect();
+    Table2Row {
+        trials: trials.len(),
+        overlap_union: s.overlap_union,
+        overlap_union_literal: MeanStd::of(&literal),
+        cut_localisation: s.cut_localisation,
+        number_of_cuts: s.number_of_cuts,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -220,5 +261,24 @@ mod tests {
         assert_eq!(s.number_of_cuts, MeanStd { mean: 5.0, std: 1.0 });
         assert_eq!(a.mean_overlap_union(), 0.75);
         assert_eq!(MeanStd::of(&[]), MeanStd { mean: 0.0, std: 0.0 });
+    }
+
+    #[test]
+    fn table2_pools_both_readings() {
+        let t = |ou: Vec<f64>, cl: Vec<f64>, n: usize| TrialScores { overlap_union: ou, cut_localisation_frames: cl, number_of_cuts: n, reference_number_of_cuts: 4 };
+        let a = BothReadings { best_iou: t(vec![1.0, 0.5], vec![0.0, 2.0], 4), literal: t(vec![0.5, 0.5], vec![0.0, 2.0], 4) };
+        let b = BothReadings { best_iou: t(vec![0.0, 0.5], vec![4.0, 2.0], 6), literal: t(vec![0.0, 0.0], vec![4.0, 2.0], 6) };
+        let row = table2_row(&[a.clone(), b.clone()]);
+        assert_eq!(row.trials, 2);
+        assert_eq!(row.overlap_union, summarise(&[a.best_iou.clone(), b.best_iou.clone()]).overlap_union);
+        assert_eq!(row.overlap_union_literal, MeanStd::of(&[0.5, 0.5, 0.0, 0.0]));
+        assert_eq!(row.overlap_union_literal, MeanStd { mean: 0.25, std: 0.25 });
+        assert_eq!(row.cut_localisation, MeanStd { mean: 2.0, std: 2.0f64.sqrt() });
+        assert_eq!(row.number_of_cuts, MeanStd { mean: 5.0, std: 1.0 });
+        // Serde: the shape the browser's score_segments_json returns.
+        let json = serde_json::json!([{"best_iou": a.best_iou, "literal": a.literal}]).to_string();
+        let back: Vec<BothReadings> = serde_json::from_str(&json).unwrap();
+        assert_eq!(table2_row(&back).trials, 1);
+        assert_eq!(table2_row(&[]), Table2Row { trials: 0, overlap_union: MeanStd::of(&[]), overlap_union_literal: MeanStd::of(&[]), cut_localisation: MeanStd::of(&[]), number_of_cuts: MeanStd::of(&[]) });
     }
 }

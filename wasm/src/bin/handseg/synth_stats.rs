@@ -1,75 +1,20 @@
-//! `handseg generate` and `handseg synth-stats` (issue 4): the synthetic database on disk,
-//! and its statistics side by side with the real trials.
-use super::{read_text, usage, Args};
-use handseg::io::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Annotation, Setup, Trial};
+//! `handseg synth-stats REAL_DIR GEN_DIR`: generated against real trials side by side, and
+//! the paper §6.2 measures of the speed baseline and the paper's method on both.
+use super::args::Args;
+use super::help::usage;
+use super::load;
+use handseg::io::graspdb14::{Annotation, Setup, Trial};
 use std::process::ExitCode;
 
-/// `handseg generate --out DIR [--subjects N] [--setup …] [--seed S] [--demo]`: writes a
-/// synthetic database (issue 4) — trial files with the database's names and an
-/// `_annot.txt` beside each — and prints trials, frames, bytes and seconds.
-pub fn generate(raw: &[String]) -> Result<ExitCode, String> {
-    use handseg::synth::{self, SetupChoice, SynthConfig};
-    let args = Args::parse(raw, &["out", "subjects", "setup", "seed"])?;
-    args.only(&["out", "subjects", "setup", "seed", "demo"])?;
-    let out = args.options.get("out").ok_or_else(|| format!("generate needs --out DIR\n{}", usage()))?;
-    let number = |key: &str, default: u64| -> Result<u64, String> {
-        args.options.get(key).map_or(Ok(default), |v| v.parse().map_err(|_| format!("--{key} '{v}' is not a whole number")))
-    };
-    let seed = number("seed", 1)?;
-    let subjects = number("subjects", 10)?;
-    if !(1..=99).contains(&subjects) {
-        return Err(format!("--subjects {subjects}: the file names hold 1…99 subjects"));
-    }
-    let setup = match args.options.get("setup").map(String::as_str) {
-        None | Some("both") => SetupChoice::Both,
-        Some("controlled") => SetupChoice::Controlled,
-        Some("uncontrolled") => SetupChoice::Uncontrolled,
-        Some(other) => return Err(format!("--setup '{other}': use controlled, uncontrolled or both")),
-    };
-    let demo = args.flag("demo");
-    if demo && (args.options.contains_key("subjects") || args.options.contains_key("setup")) {
-        return Err("--demo fixes the subjects and set-ups; give only --out and --seed".to_string());
-    }
-    let plan = if demo {
-        synth::demo_plan(seed)
-    } else {
-        synth::plan_database(&SynthConfig { subjects: subjects as u32, setup, seed })
-    };
-    std::fs::create_dir_all(out).map_err(|e| format!("{out}: cannot create: {e}"))?;
-    let started = std::time::Instant::now();
-    let (mut frames, mut bytes) = (0usize, 0usize);
-    for k in 0..plan.len() {
-        let Some(t) = synth::generate_trial(&plan, k) else {
-            return Err(format!("trial {k} could not be generated"));
-        };
-        let annot = t.annotation_text();
-        for (name, text) in [(t.trial.name.as_str(), t.trial_text.as_str()), (t.annotation_name().as_str(), annot.as_str())] {
-            let path = std::path::Path::new(out).join(name);
-            std::fs::write(&path, text).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
-            bytes += text.len();
-        }
-        frames += t.trial.n_frames();
-    }
-    println!(
-        "generated {} trials ({} frames, {:.1} min at 60 Hz) with annotations in {out}: {} bytes, {:.1} s (seed {seed})",
-        plan.len(),
-        frames,
-        frames as f64 / 3600.0,
-        bytes,
-        started.elapsed().as_secs_f64()
-    );
-    Ok(ExitCode::SUCCESS)
-}
-
 /// A transport trial read from a directory, with its annotation text if any.
-struct LoadedTrial {
-    trial: Trial,
-    annotation: Option<(Annotation, String)>,
+pub struct LoadedTrial {
+    pub trial: Trial,
+    pub annotation: Option<(Annotation, String)>,
 }
 
 /// Reads the transport trials (ex01, ex03) of `dir` in name order, at most `max` of them
 /// spread evenly over the sorted names.
-fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
+pub fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
         .map_err(|e| format!("{dir}: cannot list: {e}"))?
         .filter_map(|e| e.ok().and_then(|e| e.file_name().into_string().ok()))
@@ -82,15 +27,8 @@ fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
     for name in names.iter().step_by(stride) {
         let path = std::path::Path::new(dir).join(name);
         let path = path.to_string_lossy().to_string();
-        let trial = read_text(&path).and_then(|t| parse_trial(name, &t)).map_err(|e| e.to_string())?;
-        let annot_path = annotation_file_name(&path);
-        let annotation = if std::path::Path::new(&annot_path).is_file() {
-            let text = read_text(&annot_path).map_err(|e| e.to_string())?;
-            let a = parse_annotation(&annot_path, &text, Some(trial.n_frames())).map_err(|e| e.to_string())?;
-            Some((a, text))
-        } else {
-            None
-        };
+        let trial = load::read_trial(&path).map_err(|e| e.to_string())?;
+        let annotation = load::read_annotation(&path, &trial).map_err(|e| e.to_string())?.map(|a| (a.annotation, a.text));
         out.push(LoadedTrial { trial, annotation });
     }
     Ok(out)
@@ -100,6 +38,7 @@ fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String> {
 /// transport trials side by side, then the speed-threshold baseline's paper §6.2 measures
 /// on the annotated trials of each (issue 4, point 4).
 pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
+    use handseg::io::graspdb14::reference_segments;
     use handseg::kinematics::hand_model::HandModel;
     use handseg::base::interval::Interval;
     use handseg::base::cuts::OverlapReading;
@@ -168,9 +107,7 @@ pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
 
     // Speed-threshold baseline against the references (paper §6.2 measures).
     let params = SpeedParams::default();
-    let segments_of = |a: &Annotation| -> Vec<Interval> {
-        a.intervals.iter().filter(|iv| iv.is_segment()).map(|iv| Interval::new(iv.start_frame, iv.end_frame)).collect()
-    };
+    let segments_of = reference_segments;
     let truth_segments = |b: [usize; 4], n: usize| vec![Interval::new(0, b[0]), Interval::new(b[1], b[2]), Interval::new(b[3], n)];
     // Segments of one trial by a method: the speed baseline or the paper's pipeline.
     let speed = |t: &Trial| segment_by_speed(&model, &t.angles_rad, t.rate_hz.max(1.0), &params);

@@ -1,32 +1,21 @@
-//! `handseg cluster` and `handseg bench-cluster` (issue 6 points 2 and 5): thin shells over
-//! `handseg::cluster`. Trials are read from directories (or named files), segmented by the
-//! pipeline (or taken from their annotations), grouped into sets by subject and clustered.
-use super::{read_text, Args};
-use handseg::cluster::input::{prepare_trial, sets_by_subject, ClassKey, PreparedTrial, SegmentSource};
+//! `handseg cluster DIR… [options]`: trials read from directories (or named files),
+//! segmented by the pipeline (or taken from their annotations), grouped into the sets of
+//! paper §6.3 and clustered (paper §5); a thin shell over `handseg::cluster`.
+use super::args::Args;
+use super::help::CLUSTER;
+use super::load;
+use handseg::cluster::input::{prepare_trial, PreparedTrial, SegmentSource};
+use handseg::cluster::sets::{excerpt, sets_by_subject, ClassKey};
 use handseg::cluster::measures::{class_cluster_matrix, score_set, summarise, SetScores, Summary};
 use handseg::cluster::{ClusterJob, ClusterParams, ClusterResult, Criterion, CrossSearch, SegmentedTrial};
-use handseg::io::graspdb14::{annotation_file_name, parse_annotation, parse_trial, Setup, TrialMeta};
+use handseg::io::graspdb14::{Setup, TrialMeta};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::{Method, Params};
 use serde_json::{json, Value};
 use std::path::Path;
 use std::time::Instant;
 
-/// Help for `cluster` and `bench-cluster`.
-pub const HELP: &str = "  cluster DIR…               trial clusters per person and Table 3's measures (paper §5, §6.3)
-      --criterion area|path  segment similarity (default path)   --class object|grasp (default object)
-      --segments computed|reference  pipeline segments (default) or the annotations' '.' segments
-      --method paper|paper-nr|handseg  segmentation preset (default handseg)   --radius R (mm, segmentation)
-      --cluster-radius R     radius constant of the cross-trial neighbours (mm)
-      --setup all|controlled|uncontrolled  trials to read (default all)   --excerpt  one grasp per object and person
-      --coverage F (0.66)  --min-path-nodes N (5)  --outside-cost F (1, units of r)
-      --search blocks|kd-tree|brute-force  cross-trial neighbour search (same cells; default blocks)
-      --lcs-threshold F (0.75)  --min-common N (2)  --json
-  bench-cluster DIR…         time and peak memory of one set and of all sets, area against path
-      [--repeat K] and the cluster options above (not --criterion, --json)
-";
-
-const VALUE_OPTIONS: [&str; 14] = [
+pub const VALUE_OPTIONS: [&str; 14] = [
     "criterion",
     "search",
     "class",
@@ -43,23 +32,23 @@ const VALUE_OPTIONS: [&str; 14] = [
     "repeat",
 ];
 
-struct Options {
-    params: ClusterParams,
-    segmentation: Params,
-    class: ClassKey,
-    source: SegmentSource,
-    setup: Option<Setup>,
-    excerpt: bool,
+pub struct Options {
+    pub params: ClusterParams,
+    pub segmentation: Params,
+    pub class: ClassKey,
+    pub source: SegmentSource,
+    pub setup: Option<Setup>,
+    pub excerpt: bool,
 }
 
-fn number<T: std::str::FromStr>(args: &Args, name: &str) -> Result<Option<T>, String> {
+pub fn number<T: std::str::FromStr>(args: &Args, name: &str) -> Result<Option<T>, String> {
     args.options
         .get(name)
         .map(|v| v.parse().map_err(|_| format!("--{name}: '{v}' is not a valid number")))
         .transpose()
 }
 
-fn options(args: &Args) -> Result<Options, String> {
+pub fn options(args: &Args) -> Result<Options, String> {
     let mut params = ClusterParams::default();
     let mut segmentation = Params::default();
     if let Some(v) = args.options.get("criterion") {
@@ -115,16 +104,16 @@ fn options(args: &Args) -> Result<Options, String> {
 }
 
 /// One trial read and prepared.
-struct Loaded {
-    name: String,
-    meta: TrialMeta,
-    class: u32,
-    prepared: PreparedTrial,
+pub struct Loaded {
+    pub name: String,
+    pub meta: TrialMeta,
+    pub class: u32,
+    pub prepared: PreparedTrial,
 }
 
 /// The trial files named by `paths`: the `.txt` files of each directory (not annotations),
 /// sorted, and files as given.
-fn trial_files(paths: &[String]) -> Result<Vec<String>, String> {
+pub fn trial_files(paths: &[String]) -> Result<Vec<String>, String> {
     let mut files = Vec::new();
     for p in paths {
         let path = Path::new(p);
@@ -148,15 +137,15 @@ fn trial_files(paths: &[String]) -> Result<Vec<String>, String> {
 
 /// Reads, filters and prepares the trials; problems with single files are reported on
 /// stderr and the file is left out. Returns the trials and the seconds spent.
-fn load(paths: &[String], o: &Options) -> Result<(Vec<Loaded>, f64), String> {
+pub fn load(paths: &[String], o: &Options) -> Result<(Vec<Loaded>, f64), String> {
     let model = HandModel::graspdb14_default();
     let started = Instant::now();
     let mut out = Vec::new();
     let (mut no_class, mut failed) = (0, 0);
     let files = trial_files(paths)?;
     for path in &files {
-        let name = Path::new(path).file_name().map_or(path.clone(), |n| n.to_string_lossy().into_owned());
-        let trial = match read_text(path).and_then(|text| parse_trial(&name, &text)) {
+        let name = load::file_name(path);
+        let trial = match load::read_trial(path) {
             Ok(t) => t,
             Err(e) => {
                 eprintln!("handseg: skipped {e}");
@@ -171,17 +160,12 @@ fn load(paths: &[String], o: &Options) -> Result<(Vec<Loaded>, f64), String> {
             no_class += 1;
             continue;
         };
-        let annot_path = annotation_file_name(path);
-        let annotation = if Path::new(&annot_path).is_file() {
-            match read_text(&annot_path).and_then(|text| parse_annotation(&annot_path, &text, Some(trial.n_frames()))) {
-                Ok(a) => Some(a),
-                Err(e) => {
-                    eprintln!("handseg: {e}");
-                    None
-                }
+        let annotation = match load::read_annotation(path, &trial) {
+            Ok(a) => a.map(|a| a.annotation),
+            Err(e) => {
+                eprintln!("handseg: {e}");
+                None
             }
-        } else {
-            None
         };
         match prepare_trial(&trial, annotation.as_ref(), &model, &o.segmentation, o.source) {
             Ok(prepared) => out.push(Loaded { name, meta: trial.meta, class, prepared }),
@@ -198,32 +182,23 @@ fn load(paths: &[String], o: &Options) -> Result<(Vec<Loaded>, f64), String> {
         return Err(format!("no trial to cluster in {} files ({failed} could not be used)", files.len()));
     }
     if o.excerpt {
-        out = excerpt(out);
+        // Paper §6.3's excerpt (the one `cluster::sets::choose_sets` applies).
+        let metas: Vec<&TrialMeta> = out.iter().map(|t| &t.meta).collect();
+        let keep = excerpt(&metas);
+        out = out.into_iter().enumerate().filter(|(k, _)| keep.binary_search(k).is_ok()).map(|(_, t)| t).collect();
     }
     Ok((out, started.elapsed().as_secs_f64()))
 }
 
-/// Paper §6.3's excerpt: per person and object, the trials of one grasp (the smallest
-/// Feix id recorded for that object by that person).
-fn excerpt(trials: Vec<Loaded>) -> Vec<Loaded> {
-    let mut first: std::collections::BTreeMap<(Option<u32>, Option<u32>), Option<u32>> = std::collections::BTreeMap::new();
-    for t in &trials {
-        let key = (t.meta.subject, t.meta.object_id);
-        let g = first.entry(key).or_insert(t.meta.grasp_id);
-        *g = (*g).min(t.meta.grasp_id);
-    }
-    trials.into_iter().filter(|t| first.get(&(t.meta.subject, t.meta.object_id)) == Some(&t.meta.grasp_id)).collect()
-}
-
 /// One clustered set.
-struct SetRun {
-    subject: u32,
-    members: Vec<usize>,
-    result: ClusterResult,
-    scores: SetScores,
+pub struct SetRun {
+    pub subject: u32,
+    pub members: Vec<usize>,
+    pub result: ClusterResult,
+    pub scores: SetScores,
 }
 
-fn cluster_sets(trials: &[Loaded], offsets: &[i32], params: &ClusterParams) -> Result<Vec<SetRun>, String> {
+pub fn cluster_sets(trials: &[Loaded], offsets: &[i32], params: &ClusterParams) -> Result<Vec<SetRun>, String> {
     let metas: Vec<&TrialMeta> = trials.iter().map(|t| &t.meta).collect();
     let mut runs = Vec::new();
     for (subject, members) in sets_by_subject(&metas) {
@@ -246,7 +221,7 @@ pub fn cluster(raw: &[String]) -> Result<(), String> {
     known.extend(["json", "excerpt"]);
     args.only(&known)?;
     if args.positional.is_empty() {
-        return Err(format!("cluster needs at least one directory or trial file\n{HELP}"));
+        return Err(format!("cluster needs at least one directory or trial file\n{CLUSTER}"));
     }
     let o = options(&args)?;
     let (trials, load_s) = load(&args.positional, &o)?;
@@ -270,7 +245,7 @@ pub fn cluster(raw: &[String]) -> Result<(), String> {
     Ok(())
 }
 
-fn set_json(r: &SetRun, trials: &[Loaded]) -> Result<Value, String> {
+pub fn set_json(r: &SetRun, trials: &[Loaded]) -> Result<Value, String> {
     let classes: Vec<u32> = r.members.iter().map(|&t| trials[t].class).collect();
     let matrix = class_cluster_matrix(&r.result.trial_cluster, &classes).map_err(|e| e.to_string())?;
     let assignments: Vec<Value> = r
@@ -302,7 +277,7 @@ fn set_json(r: &SetRun, trials: &[Loaded]) -> Result<Value, String> {
 }
 
 /// Table 3's layout: one column per set, the last the mean or total.
-fn print_table(criterion: &str, runs: &[SetRun], m: &Summary) {
+pub fn print_table(criterion: &str, runs: &[SetRun], m: &Summary) {
     let mut header = format!("{criterion:<14}");
     for r in runs {
         header += &format!(" {:>7}", format!("set {:02}", r.subject));
@@ -337,96 +312,6 @@ fn print_table(criterion: &str, runs: &[SetRun], m: &Summary) {
     ratio("NMI", &|s| s.nmi, m.nmi);
 }
 
-/// Peak resident memory of the process (`VmHWM`, kB → MB), Linux only.
-fn vm_hwm_mb() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
-
-/// User + system CPU seconds of the process so far (`/proc/self/stat`, 100 ticks per
-/// second), 0 where unavailable. Steadier than wall time on a shared machine.
-fn cpu_s() -> f64 {
-    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
-    // Fields after the parenthesised command name: state is field 3, utime 14, stime 15.
-    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else { return 0.0 };
-    let fields: Vec<&str> = rest.split_whitespace().collect();
-    let ticks = |k: usize| fields.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
-    (ticks(11) + ticks(12)) / 100.0
-}
-
-/// Resets `VmHWM` to the current resident size (Linux ≥ 4.0; ignored elsewhere).
-fn reset_vm_hwm() {
-    let _ = std::fs::write("/proc/self/clear_refs", "5");
-}
-
-/// `handseg bench-cluster DIR… [options]`: time and peak memory of clustering one set (the
-/// first person's) and all sets, for area and for path coverage, on trials segmented once.
-pub fn bench_cluster(raw: &[String], heap: &dyn Fn() -> (usize, usize), reset_heap: &dyn Fn()) -> Result<(), String> {
-    let with_value: Vec<&str> = VALUE_OPTIONS.iter().copied().filter(|&o| o != "criterion").collect();
-    let args = Args::parse(raw, &with_value)?;
-    let mut known = with_value.clone();
-    known.push("excerpt");
-    args.only(&known)?;
-    if args.positional.is_empty() {
-        return Err(format!("bench-cluster needs at least one directory or trial file\n{HELP}"));
-    }
-    let repeat: usize = number(&args, "repeat")?.unwrap_or(1).max(1);
-    let o = options(&args)?;
-    let (trials, load_s) = load(&args.positional, &o)?;
-    let frames: usize = trials.iter().map(|t| t.prepared.segments.iter().map(|s| s.len()).sum::<usize>()).sum();
-    let n_segments: usize = trials.iter().map(|t| t.prepared.segments.len()).sum();
-    println!(
-        "{} trials, {n_segments} segments, {frames} segment frames; read and segmented in {load_s:.2} s ({:.1} ms per trial)",
-        trials.len(),
-        1000.0 * load_s / trials.len() as f64
-    );
-    let metas: Vec<&TrialMeta> = trials.iter().map(|t| &t.meta).collect();
-    let sets = sets_by_subject(&metas);
-    let first_subject = *sets.keys().next().ok_or("no set")?;
-    let one: Vec<usize> = sets[&first_subject].clone();
-    let one_set: Vec<Loaded> = one.iter().map(|&t| clone_loaded(&trials[t])).collect();
-    println!(
-        "{:<10} {:<16} {:>7} {:>9} {:>12} {:>9} {:>9} {:>10} {:>10} {:>7} {:>7}",
-        "criterion", "input", "trials", "pairs", "frame pairs", "time s", "cpu s", "heap MB", "VmHWM MB", "F1", "ARI"
-    );
-    for criterion in [Criterion::Area, Criterion::Path] {
-        let params = ClusterParams { criterion, ..o.params };
-        for (label, input) in [(format!("set {first_subject:02}"), &one_set[..]), (format!("all {} sets", sets.len()), &trials[..])] {
-            let (mut best_s, mut best_cpu_s, mut heap_mb, mut hwm_mb) = (f64::INFINITY, f64::INFINITY, 0.0f64, 0.0f64);
-            let mut runs = Vec::new();
-            for _ in 0..repeat {
-                reset_heap();
-                reset_vm_hwm();
-                let base = heap().0;
-                let started = Instant::now();
-                let cpu_started = cpu_s();
-                runs = cluster_sets(input, o.segmentation.offsets(), &params)?;
-                best_s = best_s.min(started.elapsed().as_secs_f64());
-                best_cpu_s = best_cpu_s.min(cpu_s() - cpu_started);
-                heap_mb = heap_mb.max(heap().1.saturating_sub(base) as f64 / 1e6);
-                hwm_mb = hwm_mb.max(vm_hwm_mb().unwrap_or(0.0));
-            }
-            let scores: Vec<SetScores> = runs.iter().map(|r| r.scores.clone()).collect();
-            let m = summarise(&scores);
-            let pairs: usize = runs.iter().map(|r| r.result.pairs_compared).sum();
-            let entries: usize = runs.iter().map(|r| r.result.neighbour_entries).sum();
-            let name = match criterion {
-                Criterion::Area => "area",
-                Criterion::Path => "path",
-            };
-            println!(
-                "{name:<10} {label:<16} {:>7} {pairs:>9} {entries:>12} {best_s:>9.3} {best_cpu_s:>9.2} {heap_mb:>10.1} {hwm_mb:>10.1} {:>7.3} {:>7.3}",
-                input.len(),
-                m.f1,
-                m.ari
-            );
-        }
-    }
-    Ok(())
-}
-
-fn clone_loaded(t: &Loaded) -> Loaded {
+pub fn clone_loaded(t: &Loaded) -> Loaded {
     Loaded { name: t.name.clone(), meta: t.meta.clone(), class: t.class, prepared: t.prepared.clone() }
 }

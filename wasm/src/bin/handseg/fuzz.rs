@@ -1,20 +1,13 @@
-//! `handseg fuzz` (issue 9): long seeded mutation campaigns over every parser, a thin
-//! shell over `handseg::tools::fuzz`.
-use super::Args;
+//! `handseg fuzz [options] [SEED_DIR…]`: long seeded mutation campaigns over every parser,
+//! a thin shell over `handseg::tools::fuzz`.
+use super::args::Args;
 use handseg::tools::fuzz::{builtin_seeds, campaign, Seed, Target, TARGETS};
 use std::path::Path;
 use std::process::ExitCode;
 use std::time::Instant;
 
-/// Help for the command.
-pub const HELP: &str = "  fuzz [--iterations N] [--seed S] [--target NAME] [--corpus DIR] [--save DIR] [SEED_DIR…]
-                             seeded mutation fuzzing of every parser (default 20000 inputs, seed 1,
-                             corpus wasm/tests/fuzz-corpus): inputs per target, slowest input,
-                             failures (saved into --save DIR/<target>/ to grow the corpus)
-";
-
 /// Files of `dir` as seeds: `<target>/<file>` below a corpus, or by file name.
-fn read_seeds(dir: &Path, corpus: bool, max_trials: usize) -> Result<Vec<Seed>, String> {
+pub fn read_seeds(dir: &Path, corpus: bool, max_trials: usize) -> Result<Vec<Seed>, String> {
     let mut out = Vec::new();
     let mut walk: Vec<(std::path::PathBuf, Option<Target>)> = Vec::new();
     if corpus {

@@ -1,0 +1,79 @@
+//! `handseg evaluate TRIAL.txt… [options]`: the paper §6.2 measures against the
+//! annotation beside each trial and their mean ± std (paper Table 2), a thin shell over
+//! `handseg::evaluation::evaluate`.
+use super::help::SEGMENTATION_OPTIONS;
+use super::load;
+use super::options::parse_options;
+use super::segment::{one_based, one_based_cuts};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::base::cuts::segments_to_cuts;
+use handseg::evaluation::measures::MeanStd;
+use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
+use handseg::pipeline::Params;
+use serde_json::json;
+
+pub fn evaluate_one(path: &str, model: &HandModel, params: &Params) -> Result<TrialEvaluation, String> {
+    let trial = load::read_trial(path).map_err(|e| e.to_string())?;
+    let annotation = load::require_annotation(path, &trial).map_err(|e| e.to_string())?.annotation;
+    evaluate_trial(&trial, &annotation, model, params).map_err(|e| format!("{path}: {e}"))
+}
+
+pub fn mean_std(m: &MeanStd) -> serde_json::Value {
+    json!({"mean": m.mean, "std": m.std})
+}
+
+/// `handseg evaluate TRIAL.txt… [options]` (annotations beside each trial).
+pub fn evaluate(args: &[String]) -> Result<(), String> {
+    let o = parse_options(args)?;
+    if o.files.is_empty() {
+        return Err(format!("evaluate takes trial files\nusage: handseg evaluate TRIAL.txt… [options]\n{SEGMENTATION_OPTIONS}"));
+    }
+    let model = HandModel::graspdb14_default();
+    let evals = o.files.iter().map(|f| evaluate_one(f, &model, &o.params)).collect::<Result<Vec<_>, _>>()?;
+    let summary = summarise(&evals);
+    if o.json {
+        let trials: Vec<serde_json::Value> = evals
+            .iter()
+            .map(|e| {
+                json!({
+                    "name": e.name,
+                    "frames": e.frames,
+                    "segments": one_based(&e.segments),
+                    "cuts": one_based_cuts(&segments_to_cuts(&e.segments, e.frames)),
+                    "overlap_union": e.scores.mean_overlap_union(),
+                    "cut_localisation": e.scores.mean_cut_localisation_frames(),
+                    "number_of_cuts": e.scores.number_of_cuts,
+                })
+            })
+            .collect();
+        let v = json!({
+            "method": o.params.method.name(),
+            "trials": trials,
+            "summary": {
+                "overlap_union": mean_std(&summary.overlap_union),
+                "cut_localisation": mean_std(&summary.cut_localisation),
+                "number_of_cuts": mean_std(&summary.number_of_cuts),
+            }
+        });
+        println!("{v}");
+        return Ok(());
+    }
+    println!("method {}", o.params.method.name());
+    println!("{:<44} {:>6} {:>8} {:>9} {:>5}", "trial", "frames", "overlap", "cut loc", "cuts");
+    for e in &evals {
+        println!(
+            "{:<44} {:>6} {:>8.3} {:>9.2} {:>5}",
+            e.name,
+            e.frames,
+            e.scores.mean_overlap_union(),
+            e.scores.mean_cut_localisation_frames(),
+            e.scores.number_of_cuts
+        );
+    }
+    let s = &summary;
+    println!(
+        "mean ± std: overlap union {:.3} ± {:.3}, cut localisation {:.2} ± {:.2} frames, cuts {:.2} ± {:.2}",
+        s.overlap_union.mean, s.overlap_union.std, s.cut_localisation.mean, s.cut_localisation.std, s.number_of_cuts.mean, s.number_of_cuts.std
+    );
+    Ok(())
+}
