@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // `npm run bench:online` (issue 8 point 6): the cost per incoming frame of the online
 // update (forward kinematics + 15-D point + `OnlineSegmenter::push_point`) at 60 Hz over a
-// 30-minute stream, in WASM under Node (api.rs `BenchTrial.run_online`, `performance.now()`
+// 30-minute stream, in WASM under Node (wasm/src/api/bench.rs `BenchTrial.run_online`, `performance.now()`
 // as the clock, the heap counted by the core's allocator, the linear memory size) next to
 // the native `handseg bench-online` (release build) on the same stream: the real GraspDB14
 // trials in ../shared looped with small perturbations (`bench::long_trial_angles`).

@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // One WASM benchmark measurement (called by scripts/bench.mjs, one fresh process per row so
 // linear memory starts empty): loads the built core under Node, builds the long trial from
-// the given GraspDB14 trials and runs `bench::bench_run` through api.rs `BenchTrial.run`.
+// the given GraspDB14 trials and runs `tools::bench::bench_run` through wasm/src/api/bench.rs `BenchTrial.run`.
 // Prints one JSON line: the fastest of --repeat runs, its heap peak (largest of the runs)
 // and the WASM linear memory size after the runs.
 //   node scripts/bench-wasm.mjs --frames N --search band|kd-tree|brute-force [--repeat K]

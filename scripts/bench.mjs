@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // `npm run bench` (issue 3 point 6): the segmentation pipeline timed stage by stage, natively
 // (`handseg bench --json`, release build) and in WASM under Node (the same `bench::bench_run`
-// through api.rs `BenchTrial.run`, with `performance.now()` as its clock; one fresh Node
+// through wasm/src/api/bench.rs `BenchTrial.run`, with `performance.now()` as its clock; one fresh Node
 // process per row, scripts/bench-wasm.mjs). Long trials are the real GraspDB14 trials in
 // ../shared concatenated (`bench::long_trial_angles`). Prints the machine, one table and the
 // issue's goals with what was reached.

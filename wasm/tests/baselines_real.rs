@@ -1,5 +1,5 @@
-//! The baselines (issue 7: `voegele`, `speed`) on the real annotated trial, read from
-//! `../shared/data/graspdb14/` (absent in a user's clone: the tests print `skipped:`),
+//! The baselines (docs/baselines.md: `voegele`, `speed`) on the real annotated trial of
+//! the database's real recordings (kept beside the repository, never copied into it); absent in a user's clone, where the tests print `skipped:`,
 //! and on generated trials with known phases.
 use handseg::io::graspdb14::{parse_annotation, parse_trial, Annotation, Trial};
 use handseg::kinematics::hand_model::HandModel;

@@ -1,4 +1,4 @@
-//! The committed results of the peer harness (`bench/results/`, issue 7) are what the one
+//! The committed results of the peer harness (`bench/results/`, docs/baselines.md) are what the one
 //! scorer makes of the committed predictions: rescoring `predictions.jsonl` gives
 //! `table.md` exactly and the same summaries as `scores.json`. Rerun the scorer alone with
 //! `handseg score bench/results/predictions.jsonl --json bench/results/scores.json

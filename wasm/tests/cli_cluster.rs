@@ -1,7 +1,7 @@
-//! `handseg cluster` and `bench-cluster` end to end (issue 6 point 2): the table, the JSON
+//! `handseg cluster` and `bench-cluster` end to end (docs/cli.md): the table, the JSON
 //! shape and errors. The input is a temporary directory (outside the repository) holding
 //! copies of real trials under controlled-transport names of two persons, so the truth is
-//! known: a copy must join its original. Skipped without `../shared`.
+//! known: a copy must join its original. Skipped without the real recordings.
 mod common;
 use common::handseg;
 use std::path::{Path, PathBuf};

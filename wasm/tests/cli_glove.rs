@@ -1,5 +1,5 @@
 //! `handseg simulate-glove`, `decode-glove` and `bench-online` end to end on the real
-//! annotated trial (skipped without `../shared`), and their errors.
+//! annotated trial (skipped without the real recordings), and their errors.
 mod common;
 use common::{handseg, real};
 

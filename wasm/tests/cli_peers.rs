@@ -1,6 +1,6 @@
 //! `handseg features`, `predict`, `score` and `segment --method voegele|speed` end to end
-//! (issue 7), on a generated trial written to a temp dir and on the real annotated trial
-//! (skipped without `../shared`).
+//! (docs/baselines.md), on a generated trial written to a temp dir and on the real annotated trial
+//! (skipped without the real recordings).
 mod common;
 use common::handseg;
 use std::path::PathBuf;

@@ -1,5 +1,6 @@
-//! `handseg segment`, `evaluate` and `bench` end to end: the JSON shapes of issue 3
-//! point 3 on the real annotated trial (skipped without `../shared`), and errors.
+//! `handseg segment`, `evaluate` and `bench` end to end: the JSON shapes of
+//! docs/cli.md on the real annotated trial (skipped without the real recordings), and
+//! errors.
 mod common;
 use common::{handseg, real};
 
@@ -13,7 +14,7 @@ fn segment_json_on_the_annotated_trial() {
     assert!(ok, "{stderr}");
     let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
     assert_eq!(v, serde_json::json!({"frames": 282, "segments": [[1, 17], [77, 163], [232, 282]], "cuts": [17, 76, 163, 231]}));
-    // Every option of the issue's command shape is accepted, offsets starting with '-'.
+    // Every segmentation option is accepted, offsets starting with '-'.
     let (ok, stdout, stderr) = handseg(&[
         "segment", &trial, "--method", "paper-nr", "--radius", "4.25", "--ignoreband", "4", "--offsets", "-6,-1,0,1,6", "--wrist", "fixed-root", "--json",
     ]);

@@ -1,6 +1,6 @@
-//! Clustering (paper §5) on the database's real recordings, read from
-//! `../shared/data/graspdb14/` (never copied into the repository; absent in a user's clone,
-//! where these tests print `skipped:` and return).
+//! Clustering (paper §5) on the database's real recordings, kept beside
+//! the repository (never copied into it; absent in a user's clone, where these tests
+//! print `skipped:` and return).
 //!
 //! Known truth from real data: the annotated trial, an exact copy and a copy slowed down
 //! by 1.4 (every frame resampled) are one motion, so their segments must match (and, by

@@ -1,5 +1,5 @@
-//! Fuzzing of every parser and importer (issue 9, `handseg::tools::fuzz`): the built-in seeds,
-//! the demo trials in `data/demo/`, the real recordings in `../shared` when present and
+//! Fuzzing of every parser and importer (`handseg::tools::fuzz`, docs/formats.md "Limits"): the built-in seeds,
+//! the demo trials in `data/demo/`, the real recordings beside the repository when present and
 //! every file of the regression corpus `tests/fuzz-corpus/<target>/` are run unchanged,
 //! then a short seeded campaign of mutations. No input may panic, break a property or
 //! take longer than a second. `handseg fuzz --iterations N` runs long campaigns.

@@ -1,6 +1,6 @@
 //! Glove framing, calibration and online segmentation on the database's real recordings,
-//! read from `../shared/data/graspdb14/` (never copied into the repository; absent in a
-//! user's clone, where these tests print `skipped:` and return).
+//! kept beside the repository (never copied into it; absent in a user's clone, where these
+//! tests print `skipped:` and return).
 use handseg::glove::calibration::{Calibration, PoseTargets};
 use handseg::glove::live::LiveCapture;
 use handseg::glove::simulate::{records_to_trial, trial_bytes};

@@ -1,12 +1,13 @@
-//! The GraspDB14 reader on the database's real recordings (read from `../shared`, never
-//! copied into the repository) and on the hand-made broken fixtures in `tests/fixtures/broken/`.
+//! The GraspDB14 reader on the database's real recordings (kept beside the repository,
+//! never copied into it) and on the hand-made broken fixtures in `tests/fixtures/broken/`.
 use handseg::io::graspdb14::{
     annotation_file_name, parse_annotation, parse_trial, write_annotation, write_trial, AngleUnits,
     Setup,
 };
 use std::path::PathBuf;
 
-/// `../shared/data/graspdb14/` beside the repository, if present (absent in a user's clone).
+/// The folder of the real recordings beside the repository, if present (absent in a
+/// user's clone).
 fn real_dir() -> Option<PathBuf> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/graspdb14");
     dir.is_dir().then_some(dir)
@@ -16,7 +17,7 @@ fn fixtures() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/broken")
 }
 
-/// The real trials and their frame counts (the data folder's README table).
+/// The real trials and their frame counts (the data set's own table).
 const REAL: [(&str, usize); 6] = [
     ("01_11_ex03-rad-004-grasp-su04.txt", 282),
     ("01_ex01-rad-002-grasp-su01.txt", 231),

@@ -1,5 +1,5 @@
 //! The hand model against the database's own skeleton file and over every real trial
-//! (read from `../shared`, never copied into the repository).
+//! (kept beside the repository, never copied into it).
 use handseg::io::graspdb14::parse_trial;
 use handseg::kinematics::hand_model::{
     trial_joint_positions_mm, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, PARENTS, ROOT,
@@ -147,7 +147,7 @@ fn the_annotated_grasp_curls_the_fingers_palmar_and_spans_29_cm() {
         "rest {rest_z:.1} mm, grasp {grasp_z:.1} mm"
     );
 
-    // method.md §3: the largest distance between two 75-D feature vectors ([f(i−6), f(i−1),
+    // docs/method.md §3: the largest distance between two 75-D feature vectors ([f(i−6), f(i−1),
     // f(i), f(i+1), f(i+6)], indices clamped) of this trial is about 29 cm.
     let full = trial_joint_positions_mm(&m, &t.angles_rad, WristMode::Full);
     let n = t.n_frames();

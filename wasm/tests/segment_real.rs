@@ -1,6 +1,6 @@
 //! The segmentation (paper §4) and its measures (§6.2) on the database's real recordings,
-//! read from `../shared/data/graspdb14/` (never copied into the repository; absent in a
-//! user's clone, where these tests print `skipped:` and return).
+//! kept beside the repository (never copied into it; absent in a user's clone, where
+//! these tests print `skipped:` and return).
 use handseg::kinematics::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
 use handseg::evaluation::evaluate::evaluate_trial;
 use handseg::io::graspdb14::{parse_annotation, parse_trial, reference_segments, Trial};
@@ -87,7 +87,7 @@ fn populated_fraction_with_r_in_mm() {
         println!("skipped: ../shared/data/graspdb14 not found");
         return;
     };
-    // method.md §3: with features in mm and R = 4.25, r ≈ 36.8 mm and about 17–20 % of the
+    // docs/method.md §3: with features in mm and R = 4.25, r ≈ 36.8 mm and about 17–20 % of the
     // SSSM is populated. We measure 17.1 % on the annotated trial.
     let trial = load(&dir, ANNOTATED);
     let paper = Params { search: Search::KdTree, ..Params::for_method(Method::Paper) };
@@ -128,7 +128,7 @@ fn annotated_trial_is_rest_grasp_rest_with_four_cuts() {
             assert!(e.scores.mean_cut_localisation_frames() < 8.0, "{method:?} {wrist:?}: {:?}", e.scores);
         }
     }
-    // The values reported in the README (wrist full).
+    // The values docs/method.md reports (wrist full).
     let paper = evaluate_trial(&trial, &annotation, &model, &Params::for_method(Method::Paper)).unwrap();
     assert_eq!(paper.segments, vec![Interval::new(0, 17), Interval::new(76, 163), Interval::new(231, 282)]);
     assert!((paper.scores.mean_overlap_union() - 0.874).abs() < 0.001);
@@ -167,7 +167,7 @@ fn uncontrolled_trials_are_rest_grasp_rest() {
     for name in UNCONTROLLED {
         let trial = load(&dir, name);
         // The default (`handseg`, wrist full): the wider stacking keeps the carried grasp
-        // whole (README "Beyond the paper").
+        // whole (docs/method.md §8).
         assert_rest_grasp_rest(&trial, &Params::default(), &format!("{name} default"));
         // In the hand's own frame (fixed-root) every method finds it.
         for method in [Method::Paper, Method::PaperNr, Method::Handseg] {
@@ -183,7 +183,7 @@ fn uncontrolled_trials_are_rest_grasp_rest() {
         assert!(paper.segments().len() > 3, "{name}: {:?}", paper.segments());
     }
     // 10_ex01 (bottle crate) is not one transport: the hand changes shape several times
-    // while holding (README of the data). It still starts and ends in a rest.
+    // while holding (the data set's own notes). It still starts and ends in a rest.
     let trial = load(&dir, "10_ex01-rad-003-grasp-su04.txt");
     let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &Params::default()).unwrap();
     let s = seg.segments();

@@ -1,5 +1,5 @@
 //! The `handseg` preset against the paper's method on generated trials with known
-//! annotations (issue 3 point 7: an improvement must win on generated data too).
+//! annotations (docs/method.md §8: an improvement must win on generated data too).
 use handseg::kinematics::hand_model::HandModel;
 use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
 use handseg::pipeline::{Method, Params};

@@ -1,10 +1,10 @@
-//! The synthetic database against the real GraspDB14 trials (issue 4 points 1–4):
+//! The synthetic database against the real GraspDB14 trials (docs/synthetic.md):
 //! what `synth` claims to have learned from the real files is re-measured here, generated
 //! trials read back through the database reader, and generated statistics are compared
 //! with the real ones within tolerances explained at each check.
 //!
-//! The real files are read from `../shared/data/graspdb14/` beside the repository; when
-//! that folder is absent the tests print `skipped: …` and pass.
+//! The real files are kept beside the repository (never copied into it); when they are
+//! absent the tests print `skipped: …` and pass.
 use handseg::io::graspdb14::{parse_annotation, parse_trial, write_trial, Annotation, Trial, N_SENSORS};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::base::cuts::OverlapReading;

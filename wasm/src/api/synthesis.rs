@@ -2,7 +2,8 @@
 //! trials, byte for byte, as `handseg generate` writes (docs/formats.md).
 use wasm_bindgen::prelude::*;
 
-/// A plan of synthetic GraspDB14 trials (issue 4; `handseg generate` in the browser).
+/// A plan of synthetic GraspDB14 trials (docs/synthetic.md; `handseg generate` in the
+/// browser).
 /// The worker generates it trial by trial, so the page can show progress and stop.
 #[wasm_bindgen]
 pub struct SynthPlan {

@@ -7,7 +7,7 @@ use crate::io::graspdb14::{self, AngleUnits, Annotation, Setup, Trial};
 use crate::kinematics::hand_model::{self, HandModel, WristMode as CoreWristMode, FEATURE_JOINTS, JOINT_NAMES};
 use wasm_bindgen::prelude::*;
 
-/// Whether the wrist rotations are applied when computing joint positions (method.md §2).
+/// Whether the wrist rotations are applied when computing joint positions (docs/method.md §2).
 #[wasm_bindgen]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WristMode {
@@ -145,7 +145,7 @@ impl TrialHandle {
         self.trial.time_s.clone()
     }
 
-    /// Joint positions of every frame from the default GraspDB14 skeleton (method.md §2):
+    /// Joint positions of every frame from the default GraspDB14 skeleton (docs/method.md §2):
     /// frame-major `[frame][joint][xyz]`, `n_frames * joint_names().length * 3` values, mm, in the
     /// root (wrist) frame. These are the positions the segmentation's features use.
     pub fn joint_positions_mm(&self, mode: WristMode) -> Vec<f32> {

@@ -22,7 +22,7 @@ pub enum OverlapReading {
     LargestSegment,
 }
 
-/// Converts segments into cuts (paper §6.2; method.md §4 step 6): sorted, distinct
+/// Converts segments into cuts (paper §6.2; docs/method.md §4 step 6): sorted, distinct
 /// boundary positions strictly inside `(0, n_frames)`.
 pub fn segments_to_cuts(segments: &[Interval], n_frames: usize) -> Vec<usize> {
     let mut cuts: Vec<usize> = segments

@@ -4,7 +4,7 @@
 //!
 //! It runs on the very same neighbour sets as our method (the full lists of
 //! [`crate::segmentation::neighbours`], from the same 75-D stacked features and radius), so only the
-//! segmentation logic differs (baseline.md point 1):
+//! segmentation logic differs (docs/baselines.md point 1):
 //!
 //! 1. **Band removal.** Cells `(i, j)` with `|i − j| ≤ band_frames` are ignored: close in
 //!    time is always close in pose.
@@ -36,9 +36,9 @@
 //! the 2014 variant against a literal recount of the square. The variants therefore
 //! differ only in their default band, stall and mass.
 //!
-//! **Defaults are ours** (the parameters for hand data are not published; baseline.md):
+//! **Defaults are ours** (the parameters for hand data are not published; docs/baselines.md):
 //! - 2014 ([`Growth::Square`], the default): band 15 frames, stall 10 frames, mass 128
-//!   neighbours — the values of the authors' older code as baseline.md reports them.
+//!   neighbours — the values of the authors' older code as docs/baselines.md reports them.
 //! - 2017 ([`Growth::Triangle`]): band 60 frames (the paper's ±1 s at GraspDB14's nominal
 //!   60 Hz), stall 8 frames (the paper's w), mass 240 (the code's 4·fps at 60 Hz).
 //!

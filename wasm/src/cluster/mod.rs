@@ -1,4 +1,4 @@
-//! Clustering of segments and of trials (paper §5, §6.3; method.md §6).
+//! Clustering of segments and of trials (paper §5, §6.3; docs/method.md §6).
 //!
 //! A *set* of segmented trials (in the paper: one person's controlled-transport trials)
 //! goes in; out come a cluster id per segment (the components of the segment similarity
@@ -24,7 +24,7 @@
 //!   every segment frame of the set, the frames of each segment searched once among the
 //!   later trials' frames; [`PointIndex`] prunes on 15-D block means, as a kd-tree cannot
 //!   prune in 75 dimensions); `brute-force` is the oracle. On a 55-trial set `blocks` is
-//!   the fastest (README, benchmark).
+//!   the fastest (docs/benchmarks.md, "Clustering").
 //! - **Which pairs.** Every pair of segments from *different* trials (paper §5.1:
 //!   "clustering is aimed at inter-trial comparison"); segments of one trial are not
 //!   compared with each other (their rests join through other trials' rests).

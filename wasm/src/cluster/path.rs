@@ -1,4 +1,4 @@
-//! Path coverage (paper §5.1, §6.3; method.md §6): the best warping path between two
+//! Path coverage (paper §5.1, §6.3; docs/method.md §6): the best warping path between two
 //! segments through their cross neighbour sets, a subsequence DTW on the neighbourhood
 //! graph of Krüger et al. 2010.
 //!

@@ -1,8 +1,8 @@
-//! The segmentation quality measures of paper §6.2 (method.md §5): overlap union ratio,
+//! The segmentation quality measures of paper §6.2 (docs/method.md §5): overlap union ratio,
 //! cut localisation and number of cuts, per trial and as mean ± std over a set.
 //!
 //! Decisions on what the paper leaves open:
-//! - **Cuts** (paper §6.2, method.md §4 step 6): the boundaries of the segments (rests and
+//! - **Cuts** (paper §6.2, docs/method.md §4 step 6): the boundaries of the segments (rests and
 //!   grasps) are concatenated, boundaries equal to the motion's first frame (position 0)
 //!   or its end (position `n_frames`) are dropped, duplicates (two segments that touch)
 //!   are kept once. A cut is a *boundary position* `p`: it lies between frames `p − 1`

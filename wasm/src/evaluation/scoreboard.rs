@@ -1,4 +1,4 @@
-//! The one scorer of the side-by-side comparison (issue 7, peers.md §4–5): predictions of
+//! The one scorer of the side-by-side comparison (issue 7, docs/baselines.md §4–5): predictions of
 //! any method — ours, the baselines, the Python peers — in one shared format, scored
 //! against the reference with the paper's measures (§6.2) and the field's, into one
 //! table (markdown) and one JSON document the evaluation view can load.
@@ -51,11 +51,11 @@ pub const FORMAT: &str = "handseg-peer-scores/1";
 pub const REFERENCE: &str = "reference";
 
 /// Largest `frames` of a line (about 190 days at 60 Hz): sums of interval lengths stay
-/// far from overflow (issue 9 fuzzing found `frames` near `usize::MAX` overflowing).
+/// far from overflow (fuzzing found `frames` near `usize::MAX` overflowing).
 pub const MAX_FRAMES: usize = 1_000_000_000;
 
 /// Most cuts on one line: the measures compare every reference cut with every predicted
-/// one, so this bounds the time of a line (issue 9).
+/// one, so this bounds the time of a line.
 pub const MAX_CUTS: usize = 10_000;
 
 /// One prediction (or reference) line of the shared format (module docs).

@@ -1,5 +1,5 @@
-//! What the browser's SSSM view needs from one segmentation (issue 3 point 5), pure Rust so
-//! it is tested natively; `api.rs` only binds it.
+//! What the browser's SSSM view needs from one segmentation, pure Rust so it is tested
+//! natively; the browser face (`api/segmentation.rs`) only binds it.
 //!
 //! A [`ViewJob`] is a [`SegmentationJob`] (paper §4, steppable). Its [`ViewResult`] answers
 //! what the view asks: the summary with the paper §6.2 measures against the trial's

@@ -1,4 +1,4 @@
-//! CyberGlove III 16-bit stream (command `1S`; glove.md §1.3): 61 bytes per record —
+//! CyberGlove III 16-bit stream (command `1S`; docs/gloves.md §1.3): 61 bytes per record —
 //! 14 ASCII characters `HH:MM:SS:FF:nS` (FF = frame of a 30 Hz timecode, n = sub-index of
 //! the frame-rate multiplier), 22 × uint16 big-endian (12-bit values, valid 1…4094; 0
 //! marks a sensor error), then `CR LF NUL`. The 22 values are in the 22-sensor order

@@ -1,4 +1,4 @@
-//! CyberGlove 8-bit streaming (command `S`; glove.md §1.3, followed exactly): each record
+//! CyberGlove 8-bit streaming (command `S`; docs/gloves.md §1.3, followed exactly): each record
 //! is `0x53` (`S`), n sensor bytes (n = 18 or 22, values 1…254, never 0), an optional
 //! status byte (command `U 1`), then `0x00`. Because no sensor byte is 0, NUL is an
 //! unambiguous terminator: the decoder splits the stream on NUL and accepts a piece only if

@@ -1,4 +1,4 @@
-//! Sensor orders on the wire and their GraspDB14 columns (method.md §1, glove.md §1.4).
+//! Sensor orders on the wire and their GraspDB14 columns (docs/method.md §1, docs/gloves.md §1.4).
 //!
 //! - **CyberGlove, 22 sensors** (8-bit and the CyberGlove III 16-bit stream): the bytes are
 //!   the GraspDB14 columns 0…22 in order without column 7 (I-AA, "not yet implemented" in

@@ -1,4 +1,4 @@
-//! Data gloves (issue 8): byte-level framing of the glove protocols, their encoders (the
+//! Data gloves (docs/gloves.md): byte-level framing of the glove protocols, their encoders (the
 //! simulated glove), raw → angle calibration and the live capture that feeds the online
 //! segmentation. Pure Rust: the Web Serial plumbing (port, baud rate, read loop, writing the
 //! command bytes) stays in TypeScript and only passes byte chunks in.
@@ -7,7 +7,7 @@
 //! `feed(&[u8])` takes chunks cut anywhere (one byte at a time included) and returns the
 //! [`GloveRecord`]s completed by the chunk; it resynchronises after corrupted, shifted or
 //! truncated records and counts them ([`Counters`]). [`Protocol::encode`] is the inverse
-//! (records → bytes). Protocol facts: `../shared/reference/glove.md` §1.3 (CyberGlove), §2.1
+//! (records → bytes). Protocol facts: docs/gloves.md §1.3 (CyberGlove), §2.1
 //! (OpenGloves).
 //!
 //! | protocol | record on the wire | modules |
@@ -261,13 +261,13 @@ impl Protocol {
         }
     }
 
-    /// Default serial baud rate: 115200 for all three (glove.md §1.1, §2.1; a user setting).
+    /// Default serial baud rate: 115200 for all three (docs/gloves.md §1.1, §2.1; a user setting).
     pub fn default_baud_rate(&self) -> u32 {
         115_200
     }
 }
 
-/// Command bytes the TypeScript side writes to the port (glove.md §1.2). The glove echoes
+/// Command bytes the TypeScript side writes to the port (docs/gloves.md §1.2). The glove echoes
 /// set commands, so flush the input before `START`.
 pub mod commands {
     /// CyberGlove: start 8-bit streaming (`S`).

@@ -1,4 +1,4 @@
-//! OpenGloves / LucidGloves ASCII protocol (glove.md §2.1; key table of Monado's
+//! OpenGloves / LucidGloves ASCII protocol (docs/gloves.md §2.1; key table of Monado's
 //! `alpha_encoding.cpp`): one record per line ending in `\n` (a `\r` before it is
 //! ignored). A line is a run of keys, each followed by its decimal value:
 //! curls `A`…`E`, splays `(AB)`…`(EB)`, joints `(AAA)`…`(EAD)`, joystick `F`/`G` and

@@ -1,9 +1,9 @@
-//! The simulated glove (issue 8 point 4) and the way back: a trial's angles → raw counts
+//! The simulated glove (docs/gloves.md §2.4) and the way back: a trial's angles → raw counts
 //! (the inverse of a [`Calibration`]) → the bytes of a protocol; decoded records →
 //! calibrated angles → a GraspDB14 trial, plus a raw sidecar CSV.
 //!
 //! The glove switch column travels in the CyberGlove status byte when it is on: status
-//! `0b01 | switch << 1` (bit 1 = wrist switch, glove.md §1.2; bit 0 set so the byte is never
+//! `0b01 | switch << 1` (bit 1 = wrist switch, docs/gloves.md §1.2; bit 0 set so the byte is never
 //! NUL). Decoding sets the switch column from bit 1 of the status byte, or to 1 without one.
 use super::calibration::Calibration;
 use super::{layout, GloveError, GloveRecord, Protocol};

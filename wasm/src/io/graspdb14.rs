@@ -9,7 +9,7 @@
 //! An annotation file has `#` comment lines and `start end label` rows with **1-based,
 //! inclusive** frame numbers; inside the crate intervals are half-open and 0-based.
 //!
-//! Decisions on points the format leaves open (also in the README):
+//! Decisions on points the format leaves open (also in docs/formats.md):
 //! - Text over [`MAX_TEXT_BYTES`] is refused (≈ 280 000 frames, 78 min at 60 Hz).
 //! - Blank lines are skipped; every other trial line must have exactly 30 columns.
 //! - Timestamps may repeat (a coarse clock) but never go back: a later frame stamped
@@ -21,7 +21,7 @@ use crate::base::interval::Interval;
 use serde::Serialize;
 use std::fmt;
 
-/// GraspDB14 sensor columns after the switch column (CyberGlove byte order, method.md §1).
+/// GraspDB14 sensor columns after the switch column (CyberGlove byte order, docs/method.md §1).
 pub const N_SENSORS: usize = 23;
 
 /// Columns of a trial row: 6 date/time columns, the switch, [`N_SENSORS`] sensors.
@@ -32,17 +32,17 @@ pub const N_COLUMNS: usize = 7 + N_SENSORS;
 /// a wrong file from exhausting the browser's memory.
 pub const MAX_TEXT_BYTES: usize = 64 * 1024 * 1024;
 
-/// A value whose magnitude exceeds this (rad) marks the file as raw counts (method.md §1).
+/// A value whose magnitude exceeds this (rad) marks the file as raw counts (docs/method.md §1).
 pub const RAW_COUNT_THRESHOLD: f64 = 7.0;
 
-/// Sensor names in column order (CyberGlove reference manual; method.md §1 table).
+/// Sensor names in column order (CyberGlove reference manual; docs/method.md §1 table).
 pub const SENSOR_NAMES: [&str; N_SENSORS] = [
     "T-TMCJ", "T-MCPJ", "T-IPJ", "TI-AA", "I-MCPJ", "I-PIPJ", "I-DIPJ", "I-AA", "M-MCPJ", "M-PIPJ",
     "M-DIPJ", "MI-AA", "R-MCPJ", "R-PIPJ", "R-DIPJ", "RM-AA", "L-MCPJ", "L-PIPJ", "L-DIPJ",
     "LR-AA", "P-Arch", "W-FE", "W-AA",
 ];
 
-/// Object names by GraspDB14 object id 1…16 (method.md §1; index = id − 1).
+/// Object names by GraspDB14 object id 1…16 (docs/method.md §1; index = id − 1).
 pub const OBJECT_NAMES: [&str; 16] = [
     "ball",
     "pen",
@@ -296,7 +296,7 @@ pub struct AnnotatedInterval {
 
 impl AnnotatedInterval {
     /// True for segments (labels starting with `.`: `.rest`, `.grasp`); transitions
-    /// (`reach-…`, `retract-…`) are false (method.md §1).
+    /// (`reach-…`, `retract-…`) are false (docs/method.md §1).
     pub fn is_segment(&self) -> bool {
         self.label.starts_with('.')
     }

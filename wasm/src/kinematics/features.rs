@@ -1,9 +1,9 @@
-//! Feature vectors (paper §4.1, method.md §2): per frame the positions of the thumb tip
+//! Feature vectors (paper §4.1, docs/method.md §2): per frame the positions of the thumb tip
 //! and the four DIP joints minus the wrist (root) position, in mm — 15 numbers — then
 //! stacked in time, `[f(i+o_1), …, f(i+o_k)]` for the offsets `o` (default −6, −1, 0, 1, 6,
 //! giving N = 75 dimensions).
 //!
-//! Decision (method.md §2, "clamp the index"): at the trial borders the frame index
+//! Decision (docs/method.md §2, "clamp the index"): at the trial borders the frame index
 //! `i + o` is clamped to `[0, n_frames − 1]`, so the first frames repeat frame 0 in their
 //! past slots and the last frames repeat the last frame in their future slots. This keeps
 //! one feature vector per frame (no frame is dropped) and treats the motion as resting

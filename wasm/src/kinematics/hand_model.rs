@@ -1,6 +1,6 @@
 //! The schematic hand model of GraspDB14 (paper §4.1, Fig. 4): the database's default
 //! skeleton (`default.xmlskel`) and its forward kinematics, computed as the database's own
-//! tools compute joint positions from the 23 CyberGlove angles (method.md §2).
+//! tools compute joint positions from the 23 CyberGlove angles (docs/method.md §2).
 //!
 //! Conventions (the tools'):
 //! - Rest pose: a flat right hand in the x/y plane, wrist (root) at the origin, fingers
@@ -21,7 +21,6 @@
 use crate::io::graspdb14::{ParseError, MAX_TEXT_BYTES, N_SENSORS};
 
 /// Joints of the GraspDB14 skeleton: the root, 4 thumb joints and 5 per finger.
-/// (The shared contract first said 26; the skeleton it names has 25.)
 pub const N_JOINTS: usize = 25;
 
 /// Joint names in skeleton (depth-first) order.
@@ -66,7 +65,7 @@ pub const PARENTS: [Option<usize>; N_JOINTS] = [
     Some(23),
 ];
 
-/// Rest positions of `default.xmlskel`, mm, root frame (method.md §2 table).
+/// Rest positions of `default.xmlskel`, mm, root frame (docs/method.md §2 table).
 pub const DEFAULT_REST_MM: [[f64; 3]; N_JOINTS] = [
     [0.0, 0.0, 0.0],
     [27.0, -31.0, 0.0],
@@ -116,7 +115,7 @@ impl Axis {
     }
 }
 
-/// Sensor → (joint, axis), in the order the rotations are applied (method.md §2; the
+/// Sensor → (joint, axis), in the order the rotations are applied (docs/method.md §2; the
 /// database tools' map). `None`: I-AA (never measured) and P-Arch (off in the tools).
 pub const SENSOR_TO_JOINT: [Option<(usize, Axis)>; N_SENSORS] = [
     Some((1, Axis::Roll)),    // T-TMCJ → th-tmc
@@ -354,7 +353,7 @@ mod xmlskel {
 
     pub(super) fn parse(file: &str, text: &str) -> Result<HandModel, ParseError> {
         // (offset, line there) of the last query: joints are met in order, so counting
-        // from there keeps line numbers O(n) in total (issue 9: 3000 joints took 0.2 s).
+        // from there keeps line numbers O(n) in total (a skeleton of 3000 joints stays fast).
         let mark = std::cell::Cell::new((0usize, 1usize));
         let line_at = |offset: usize| {
             let (mut from, mut line) = mark.get();

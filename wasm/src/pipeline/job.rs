@@ -202,7 +202,7 @@ impl SegmentationJob {
         })
     }
 
-    /// A job on a trial: forward kinematics with `model` (method.md §2), the 15-D points
+    /// A job on a trial: forward kinematics with `model` (docs/method.md §2), the 15-D points
     /// (paper §4.1), then [`SegmentationJob::from_points`]. Trials in raw counts are refused.
     pub fn from_trial(trial: &Trial, model: &HandModel, params: &Params) -> Result<SegmentationJob, PipelineError> {
         let points = trial_points_mm(trial, model, params.wrist)?;
@@ -319,7 +319,7 @@ impl SegmentationJob {
     }
 }
 
-/// GraspDB14's nominal sample rate (method.md §1), used where no trial gives one.
+/// GraspDB14's nominal sample rate (docs/method.md §1), used where no trial gives one.
 pub const NOMINAL_RATE_HZ: f64 = 60.0;
 
 fn no_contours() -> Contours {

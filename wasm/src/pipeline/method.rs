@@ -105,7 +105,7 @@ pub struct Preset {
     pub min_segment_frames: usize,
 }
 
-/// The `handseg` preset (docs/method.md, "Beyond the paper"): the paper's method
+/// The `handseg` preset (docs/method.md §8, beyond the paper): the paper's method
 /// with a wider time stacking (outer offsets ±8 instead of ±6 frames: each feature vector
 /// spans 17 frames, 0.28 s, so a short wrist turn while an object is carried or a slow
 /// drift no longer opens a square of its own), inner contours (tighter segment borders,

@@ -1,4 +1,4 @@
-//! Online segmentation (issue 8 point 3): frames arrive one at a time (a glove at 60 Hz);
+//! Online segmentation (docs/method.md §9): frames arrive one at a time (a glove at 60 Hz);
 //! segments are reported as they close; after the whole stream the segments **equal** those
 //! of [`crate::pipeline::segment_points`] on the same frames (tested on the real trials for
 //! every preset and for the other contour and merge options).
@@ -39,7 +39,7 @@
 //! reported. A cut is certain only when no candidate interval crosses it, and the candidates
 //! of a chain of overlapping blocks (a grasp re-adjusted several times, an ex02 interaction)
 //! can overlap for many seconds, so final segments can lag (measured on the real trials:
-//! README). [`OnlineSegmenter::pending_segments`] run the same merges on every candidate known
+//! docs/benchmarks.md). [`OnlineSegmenter::pending_segments`] run the same merges on every candidate known
 //! so far after the last cut (squares memoised, only when a candidate changed); they may
 //! still change, and after [`OnlineSegmenter::finish`] everything is final and equals the
 //! offline result.
@@ -49,7 +49,7 @@
 //! SSSM band (the row runs) at the start of the transition after it — o_max frames for the
 //! cells to become final, w rows until the run ends, one row for the candidate test
 //! ([`OnlineSegmenter::delays_frames`] gives the delays of final segments; the tests and
-//! the README measure both on the real trials). A rest or grasp is a block of mutually
+//! docs/benchmarks.md measure both on the real trials). A rest or grasp is a block of mutually
 //! similar frames whose runs stay open until it ends, so no segment appears before it is
 //! over.
 //!

@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// How the SSSM is built. All three give the same segments (tested); they differ in cost
-/// and in what else they provide (README "Benchmark").
+/// and in what else they provide (docs/benchmarks.md).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Search {
@@ -29,7 +29,7 @@ pub enum Search {
     BruteForce,
 }
 
-/// The wrist mode of the hand model (method.md §2), serde-friendly.
+/// The wrist mode of the hand model (docs/method.md §2), serde-friendly.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Wrist {
@@ -59,14 +59,14 @@ impl Wrist {
     }
 }
 
-/// Every parameter of the segmentation (README "Segmentation"). `None` fields take the
+/// Every parameter of the segmentation (docs/method.md §4, "Parameters"). `None` fields take the
 /// value of the [`Method`] preset ([`Params::resolved`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct Params {
     /// The preset for the open choices.
     pub method: Method,
-    /// Search radius constant R in mm; r = R·√N (paper §4.2; method.md §3). Default 4.25.
+    /// Search radius constant R in mm; r = R·√N (paper §4.2; docs/method.md §3). Default 4.25.
     pub radius_const_mm: f64,
     /// Ignoreband B in frames (paper §4.2). Default 4.
     pub ignoreband_frames: usize,
@@ -74,7 +74,7 @@ pub struct Params {
     /// for `paper`/`paper-nr`, paper §6.2; −8, −1, 0, 1, 8 for `handseg`). Read them
     /// through [`Params::offsets`].
     pub offsets: Option<Vec<i32>>,
-    /// Hand-model wrist mode (method.md §2). Default full.
+    /// Hand-model wrist mode (docs/method.md §2). Default full.
     pub wrist: Wrist,
     /// How the SSSM is built. Default band. The `voegele` method needs full lists: with
     /// `band` it uses the kd-tree (brute force for dimensions the kd-tree lacks).

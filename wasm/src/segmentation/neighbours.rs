@@ -1,8 +1,8 @@
-//! Fixed-radius neighbour sets (paper §4.2, method.md §4 step 1):
+//! Fixed-radius neighbour sets (paper §4.2, docs/method.md §4 step 1):
 //! `S_i = { j : ‖F_i − F_j‖ ≤ r }` with `r = R·√N`, by kd-tree (the crate `kiddo`; this is
 //! the only file that uses it) or by brute force, as sorted CSR lists.
 //!
-//! - Units: features in mm, so `R = 4.25` gives `r ≈ 36.8 mm` for N = 75 (method.md §3).
+//! - Units: features in mm, so `R = 4.25` gives `r ≈ 36.8 mm` for N = 75 (docs/method.md §3).
 //! - The boundary is inclusive (`≤ r`); the test is done on squared distances,
 //!   `‖F_i − F_j‖² ≤ r²`, for the kd-tree (kiddo's `SquaredEuclidean` metric takes the
 //!   squared radius) and for the brute force alike.

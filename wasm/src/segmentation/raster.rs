@@ -1,5 +1,5 @@
 //! The SSSM as an image (paper Fig. 2): rows `[row0, row1)` × columns `[col0, col1)`
-//! resampled to `width × height` RGBA8 pixels, for the browser's heatmap (issue 3 point 5).
+//! resampled to `width × height` RGBA8 pixels, for the browser's heatmap.
 //!
 //! Colours as in paper Fig. 2: populated cells in greyscale by distance — white at
 //! distance 0, darkening linearly to [`FAR_GREY`] at the search radius — and empty cells in

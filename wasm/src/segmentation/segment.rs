@@ -1,4 +1,4 @@
-//! Segments from the contours (paper §4.2–4.3, method.md §4 steps 3–6): candidate intervals
+//! Segments from the contours (paper §4.2–4.3, docs/method.md §4 steps 3–6): candidate intervals
 //! with the ignoreband, the merge within and across the two candidate lists, the
 //! reprojection test, and two optional steps beyond the paper (§7's over-segmentation).
 //!
@@ -25,7 +25,7 @@
 //! - **Result**: the kept intervals are merged once more by the same rule; where two still
 //!   overlap, both are cut at the middle of the overlap (an interval inside another is
 //!   dropped), so segments are disjoint and sorted.
-//! - **Beyond the paper** (issue 3 point 7, both off for `paper`): `merge_neighbours_density`
+//! - **Beyond the paper** (docs/method.md §8, both off for `paper`): `merge_neighbours_density`
 //!   merges consecutive segments whose hull square is populated at least that much (heals a
 //!   rest or grasp that a gap split); `min_segment_frames` drops shorter segments.
 use crate::base::interval::Interval;
@@ -100,7 +100,7 @@ pub struct SegmentTrace {
     pub segments: Vec<Interval>,
 }
 
-/// Candidate intervals (paper §4.2; method.md §4 step 3) from the contours `start`/`end`
+/// Candidate intervals (paper §4.2; docs/method.md §4 step 3) from the contours `start`/`end`
 /// (inclusive frame indices, see [`crate::segmentation::sssm::Contours`]): `(end list, start list)`,
 /// each sorted by start frame, half-open.
 pub fn candidates(start: &[usize], end: &[usize], ignoreband_frames: usize) -> (Vec<Interval>, Vec<Interval>) {
@@ -350,7 +350,7 @@ mod tests {
         // Cells (16,17)/(17,16) empty: the strict row runs of rows 16 and 17 break there.
         let holes = [(16, 17)];
         let each = SegmentParams { ignoreband_frames: 2, ..SegmentParams::default() };
-        // method.md's running max heals the upper contour but not the lower one: the start
+        // docs/method.md's running max heals the upper contour but not the lower one: the start
         // list splits the grasp into [13,17) + [17,21), neither overlaps [13,21) by more than
         // half of each width, so the grasp is lost under the `Each` rule ...
         let t = run(&holes, &each, Monotone::RunningMax, 0);

@@ -1,5 +1,5 @@
 //! The sparse self-similarity matrix (SSSM, paper §4.2) and its monotone upper and lower
-//! contours (method.md §4 step 2).
+//! contours (docs/method.md §4 step 2).
 //!
 //! The SSSM is the neighbour sets: cell `(i, j)` is populated when `j ∈ S_i`, holding the
 //! distance `d_ij` (mm). Two backings answer the same questions:
@@ -22,11 +22,11 @@ use crate::kinematics::features::POINT_DIM;
 use crate::segmentation::neighbours::{squared_distance, NeighbourLists};
 use serde::{Deserialize, Serialize};
 
-/// How the raw runs become monotone contours (method.md §4 step 2).
+/// How the raw runs become monotone contours (docs/method.md §4 step 2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Monotone {
-    /// method.md's reading: a forward running maximum on both sequences,
+    /// docs/method.md's reading: a forward running maximum on both sequences,
     /// `e_i = max(e_i, e_{i−1})`, `s_i = max(s_i, s_{i−1})`.
     #[default]
     RunningMax,

@@ -1,9 +1,9 @@
-//! Hand postures in the database's own angle convention (method.md §1): 23 sensor values
+//! Hand postures in the database's own angle convention (docs/method.md §1): 23 sensor values
 //! in radians, CyberGlove byte order, **flexion negative**.
 //!
 //! *Rest* — the flat hand on the table — is learned from the real trials: the median of
-//! the first and of the last 10 frames of the four real transport trials in
-//! `../shared/data/graspdb14/` (`01_11_ex03…su04`, `01_ex01…su01`, `04_ex01…su03`,
+//! the first and of the last 10 frames of the four real transport trials of
+//! the real recordings (`01_11_ex03…su04`, `01_ex01…su01`, `04_ex01…su03`,
 //! `10_ex01…su04`) gives eight rest postures; [`REST_MEAN_RAD`] is their mean,
 //! [`REST_PERSON_SD_RAD`] the spread between them (subjects 1, 3, 4: glove fit and
 //! anatomy) and [`REST_TRIAL_SD_RAD`] the difference between the rest before and after the
@@ -17,7 +17,7 @@
 //! extension grasps keep PIPs straight; thumb adduction stops at 42° beyond rest, where
 //! every real recording's TI-AA saturates (≤ 0.17 rad, even in the calibration stream).
 //! The canonical postures (mean rest + delta) lie
-//! inside the skeleton's joint limits ([`JOINT_LIMITS_RAD`], glove.md §3.3); real
+//! inside the skeleton's joint limits ([`JOINT_LIMITS_RAD`], docs/gloves.md §3.3); real
 //! recordings exceed them (su04's T-MCPJ reads +0.39 rad at rest, MCPs hyperextend to
 //! +0.5 rad while the hand opens), and so may the person- and trial-varied synthetic
 //! ones and the pre-shaping "over-open" posture, deliberately.
@@ -32,7 +32,7 @@ use crate::io::graspdb14::N_SENSORS;
 /// A full posture: the 23 sensor values in radians, GraspDB14 column order.
 pub type Posture = [f64; N_SENSORS];
 
-/// Column indices (method.md §1).
+/// Column indices (docs/method.md §1).
 pub mod col {
     #![allow(missing_docs)]
     pub const T_TMCJ: usize = 0;
@@ -189,7 +189,7 @@ pub fn delta_rad(d: &GraspDelta, amplitude: f64) -> Posture {
         p[col::MCP[f]] = -r(d[4 + 2 * f]);
         p[col::PIP[f]] = -r(d[5 + 2 * f]);
     }
-    // Index spread = −MI-AA; ring and little spread = +RM-AA, +LR-AA (method.md §2 FK:
+    // Index spread = −MI-AA; ring and little spread = +RM-AA, +LR-AA (docs/method.md §2 FK:
     // each value is negated and turns about the dorsal axis).
     p[col::MI_AA] = -r(d[12]);
     p[col::RM_AA] = r(d[13]);
@@ -220,9 +220,9 @@ pub fn canonical_grasp(feix_id: u32) -> Option<Posture> {
     Some(add(&rest, &delta_rad(&d, 1.0)))
 }
 
-/// Joint limits of the database skeleton (`default.xmlskel`, glove.md §3.3) in sensor
+/// Joint limits of the database skeleton (`default.xmlskel`, docs/gloves.md §3.3) in sensor
 /// space: `(column, lowest, highest)` in rad. A sensor value is the negated rotation of
-/// its joint (method.md §2), so a flexion limit 0…90° reads −90°…0°. Columns without a
+/// its joint (docs/method.md §2), so a flexion limit 0…90° reads −90°…0°. Columns without a
 /// usable limit are absent: T-TMCJ (the skeleton's th-tmc roll limit is 0…0 though every
 /// real frame reads −0.3…−2.2 rad), I-AA and P-Arch (not applied by the tools), and the
 /// wrist (±180°).

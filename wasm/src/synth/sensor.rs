@@ -1,8 +1,8 @@
 //! The CyberGlove as the database recorded it: quantised, dead-banded sensor values, the
 //! database's derived columns, and timestamps from a coarse clock.
 //!
-//! Everything here is measured on the real files in `../shared/data/graspdb14/` (the
-//! integration test `synth_realism` re-measures it):
+//! Everything here is measured on the database's real recordings (kept beside the
+//! repository, not in it; the integration test `synth_realism` re-measures it):
 //! - **Grid**: each measured sensor's value is an exact multiple of a per-sensor step
 //!   ([`GRID_STEP_RAD`], e.g. T-TMCJ 0.01584 rad: `-0.68112 = −43 × 0.01584`).
 //! - **Dead band**: between consecutive frames a value changes by 4 grid steps (≈ 75 % of

@@ -1,5 +1,5 @@
 //! Statistics of a set of trials, for comparing generated with real ones side by side
-//! (issue 4, "evidence"): per-sensor ranges and steps, how often and by how much values
+//! (docs/synthetic.md, "Evidence"): per-sensor ranges and steps, how often and by how much values
 //! change, fingertip speeds through the hand model, annotated phase durations, sampling
 //! steps, and how well the database's derived-column rules hold.
 use super::postures::{col, dip_from_pip, ABDUCTION_COUPLING};

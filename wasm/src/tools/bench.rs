@@ -1,4 +1,4 @@
-//! The benchmark core (issue 3 point 6): the very pipeline of [`crate::pipeline`], timed
+//! The benchmark core (docs/benchmarks.md): the very pipeline of [`crate::pipeline`], timed
 //! stage by stage with a clock the caller passes in (`std::time::Instant` natively,
 //! `performance.now()` in the browser or Node), so native and WASM time the same code.
 //!

@@ -1,4 +1,4 @@
-//! Seeded mutation fuzzing of every parser and importer (issue 9): GraspDB14 trials and
+//! Seeded mutation fuzzing of every parser and importer (docs/formats.md, "Limits"): GraspDB14 trials and
 //! `_annot.txt` files, annotation JSON, CSV and ELAN `.eaf`, `.xmlskel` skeletons, the
 //! three glove byte framings, calibration JSON and tables, and peer-score JSON lines.
 //!

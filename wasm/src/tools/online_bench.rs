@@ -1,4 +1,4 @@
-//! The online benchmark core (issue 8 point 6): the cost per incoming frame of the live
+//! The online benchmark core (docs/benchmarks.md, "Online segmentation"): the cost per incoming frame of the live
 //! path — forward kinematics of the frame, its 15-D point, [`OnlineSegmenter::push_point`]
 //! — over a long stream, timed with a clock the caller passes in (`std::time::Instant`
 //! natively, `performance.now()` in the browser), so native and WASM time the same code.

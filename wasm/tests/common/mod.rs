@@ -9,7 +9,8 @@ pub fn handseg(args: &[&str]) -> (bool, String, String) {
     (out.status.success(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
-/// Path of a real GraspDB14 file in `../shared/data/graspdb14/`, or None when it is absent.
+/// Path of a file of the real GraspDB14 recordings beside the repository, or None when
+/// it is absent.
 pub fn real(name: &str) -> Option<String> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/graspdb14");
     dir.is_dir().then(|| dir.join(name).to_string_lossy().into_owned())

@@ -5,7 +5,7 @@ use super::help::usage;
 use std::process::ExitCode;
 
 /// `handseg generate --out DIR [--subjects N] [--setup …] [--seed S] [--demo]`: writes a
-/// synthetic database (issue 4) — trial files with the database's names and an
+/// synthetic database (docs/synthetic.md) — trial files with the database's names and an
 /// `_annot.txt` beside each — and prints trials, frames, bytes and seconds.
 pub fn generate(raw: &[String]) -> Result<ExitCode, String> {
     use handseg::synth::{self, SetupChoice, SynthConfig};

@@ -46,7 +46,7 @@ pub const SEGMENTATION_OPTIONS: &str = "\
   --search band|kd-tree|brute-force (band: default, same result)   --reprojection on|off
   --reprojection-threshold F   --max-gap G   --monotone running-max|outer|inner
   --overlap-rule each|smaller   --merge-density F (0 = off)   --min-length FRAMES
- voegele (defaults are ours: README, Baselines and peers):
+ voegele (defaults are ours: docs/baselines.md):
   --voegele-growth square|triangle (2014 | 2017 variant)   --voegele-band FRAMES
   --voegele-stall FRAMES   --voegele-min-mass CELLS   --voegele-primitives on|off
  speed:

@@ -36,7 +36,7 @@ pub fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String
 
 /// `handseg synth-stats REAL_DIR GEN_DIR [--max N]`: statistics of real and generated
 /// transport trials side by side, then the speed-threshold baseline's paper §6.2 measures
-/// on the annotated trials of each (issue 4, point 4).
+/// on the annotated trials of each (docs/synthetic.md).
 pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
     use handseg::io::graspdb14::reference_segments;
     use handseg::kinematics::hand_model::HandModel;

@@ -1,6 +1,6 @@
 //! Import and export of named annotation sets (one per annotator) for one trial or a
 //! whole library: the GraspDB14 `_annot.txt` format, a versioned JSON, a VIA-style CSV and
-//! ELAN `.eaf` (issue 5; the reference annotations of paper §6.2).
+//! ELAN `.eaf` (docs/formats.md; the reference annotations of paper §6.2).
 //!
 //! Inside, intervals are half-open 0-based ([`AnnotatedInterval`]); every file format
 //! writes frames 1-based inclusive like the GraspDB14 file edge, except `.eaf`, which
