@@ -1,6 +1,8 @@
-//! A tiny XML reader and escaper for the ELAN `.eaf` subset: elements, attributes, text,
-//! comments, CDATA, the `<?xml …?>` declaration and the five named plus numeric entities.
-//! No DTDs. Errors name line and column.
+//! The crate's one XML reader (and escaper), for the two XML files it reads: ELAN `.eaf`
+//! annotations (`annotation_io::eaf`) and `.xmlskel` skeletons
+//! (`kinematics::hand_model`). The subset both need: elements, attributes, text, comments,
+//! CDATA, the `<?xml …?>` declaration and the five named plus numeric entities; no DTDs.
+//! The document becomes a tree of [`Element`]s; errors name file, line and column.
 use crate::io::graspdb14::ParseError;
 
 /// Deepest element nesting accepted (EAF needs 5).
@@ -9,18 +11,24 @@ const MAX_DEPTH: usize = 64;
 /// One element.
 #[derive(Debug)]
 pub struct Element {
+    /// Tag name.
     pub name: String,
+    /// Attributes in document order, values decoded.
     pub attrs: Vec<(String, String)>,
+    /// Child elements in document order.
     pub children: Vec<Element>,
     /// Concatenated text content directly inside this element.
     pub text: String,
+    /// 1-based line of the start tag.
     pub line: usize,
 }
 
 impl Element {
+    /// The value of attribute `name`, if present.
     pub fn attr(&self, name: &str) -> Option<&str> {
         self.attrs.iter().find(|(k, _)| k == name).map(|(_, v)| v.as_str())
     }
+    /// The child elements named `name`, in order.
     pub fn children_named<'a>(&'a self, name: &'a str) -> impl Iterator<Item = &'a Element> + 'a {
         self.children.iter().filter(move |c| c.name == name)
     }
