@@ -1,12 +1,12 @@
 //! The baselines (docs/baselines.md: `voegele`, `speed`) on the real annotated trial of
 //! the database's real recordings (kept beside the repository, never copied into it); absent in a user's clone, where the tests print `skipped:`,
 //! and on generated trials with known phases.
+use handseg::baselines::voegele::{self, Growth, VoegeleParams};
+use handseg::evaluation::evaluate::{evaluate_trial, summarise};
 use handseg::io::graspdb14::{parse_annotation, parse_trial, Annotation, Trial};
 use handseg::kinematics::hand_model::HandModel;
-use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
-use handseg::evaluation::evaluate::{evaluate_trial, summarise};
 use handseg::pipeline::{segment_trial, trial_points_mm, BaselineTrace, Method, Params, Search, Wrist};
-use handseg::baselines::voegele::{self, Growth, VoegeleParams};
+use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
 use std::path::PathBuf;
 
 const ANNOTATED: &str = "01_11_ex03-rad-004-grasp-su04.txt";

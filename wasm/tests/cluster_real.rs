@@ -5,14 +5,14 @@
 //! Known truth from real data: the annotated trial, an exact copy and a copy slowed down
 //! by 1.4 (every frame resampled) are one motion, so their segments must match (and, by
 //! path coverage, the three trials form one cluster), whatever the other trials do.
-use handseg::cluster::input::{prepare_trial, SegmentSource};
-use handseg::cluster::sets::ClassKey;
-use handseg::cluster::measures::score_set;
-use handseg::cluster::{cluster_set, ClusterParams, Criterion, SegmentedTrial};
-use handseg::kinematics::features::{DEFAULT_OFFSETS, POINT_DIM};
-use handseg::io::graspdb14::{parse_annotation, parse_trial, Trial};
-use handseg::kinematics::hand_model::HandModel;
 use handseg::base::interval::Interval;
+use handseg::cluster::input::{prepare_trial, SegmentSource};
+use handseg::cluster::measures::score_set;
+use handseg::cluster::sets::ClassKey;
+use handseg::cluster::{cluster_set, ClusterParams, Criterion, SegmentedTrial};
+use handseg::io::graspdb14::{parse_annotation, parse_trial, Trial};
+use handseg::kinematics::features::{DEFAULT_OFFSETS, POINT_DIM};
+use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::{trial_points_mm, Params, Wrist};
 use std::path::PathBuf;
 

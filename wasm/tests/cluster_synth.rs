@@ -2,8 +2,8 @@
 //! the paper's excerpt of controlled transport (11 objects × 5 trials each, one grasp per
 //! object), segmented by the pipeline's default method, clustered per person.
 use handseg::cluster::input::{prepare_trial, PreparedTrial, SegmentSource};
-use handseg::cluster::sets::ClassKey;
 use handseg::cluster::measures::{class_cluster_matrix, score_set};
+use handseg::cluster::sets::ClassKey;
 use handseg::cluster::{cluster_set, ClusterParams, CrossSearch, Criterion, SegmentedTrial};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::Params;

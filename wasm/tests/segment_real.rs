@@ -1,12 +1,12 @@
 //! The segmentation (paper §4) and its measures (§6.2) on the database's real recordings,
 //! kept beside the repository (never copied into it; absent in a user's clone, where
 //! these tests print `skipped:` and return).
-use handseg::kinematics::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
-use handseg::evaluation::evaluate::evaluate_trial;
-use handseg::io::graspdb14::{parse_annotation, parse_trial, reference_segments, Trial};
-use handseg::kinematics::hand_model::HandModel;
 use handseg::base::interval::Interval;
+use handseg::evaluation::evaluate::evaluate_trial;
 use handseg::evaluation::measures::overlap_union_ratio;
+use handseg::io::graspdb14::{parse_annotation, parse_trial, reference_segments, Trial};
+use handseg::kinematics::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
+use handseg::kinematics::hand_model::HandModel;
 use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
 use handseg::pipeline::{
     segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist, HANDSEG_OFFSETS,

@@ -1,7 +1,7 @@
 //! The `handseg` preset against the paper's method on generated trials with known
 //! annotations (docs/method.md §8: an improvement must win on generated data too).
-use handseg::kinematics::hand_model::HandModel;
 use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
+use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::{Method, Params};
 use handseg::synth::{generate_trial, plan_database, SynthConfig};
 

@@ -5,12 +5,12 @@
 //!
 //! The real files are kept beside the repository (never copied into it); when they are
 //! absent the tests print `skipped: …` and pass.
-use handseg::io::graspdb14::{parse_annotation, parse_trial, write_trial, Annotation, Trial, N_SENSORS};
-use handseg::kinematics::hand_model::HandModel;
 use handseg::base::cuts::OverlapReading;
+use handseg::baselines::speed::{segment_by_speed, SpeedParams};
 use handseg::evaluation::measures::{score_trial, summarise, TrialScores};
 use handseg::io::graspdb14::reference_segments;
-use handseg::baselines::speed::{segment_by_speed, SpeedParams};
+use handseg::io::graspdb14::{parse_annotation, parse_trial, write_trial, Annotation, Trial, N_SENSORS};
+use handseg::kinematics::hand_model::HandModel;
 use handseg::synth::postures::{col, dip_from_pip, ABDUCTION_COUPLING, REST_MEAN_RAD, REST_PERSON_SD_RAD};
 use handseg::synth::sensor::{ABDUCTION_DIFF_STEP_RAD, GRID_STEP_RAD};
 use handseg::synth::stats::{set_stats, SetStats};

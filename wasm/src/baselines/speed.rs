@@ -13,9 +13,9 @@
 //! and retract peaks reach 200–300 mm/s), still runs shorter than 8 frames count as
 //! moving and moving runs shorter than 4 frames as still (so a single noisy frame does not
 //! cut). The first and last run are kept whatever their length.
+use crate::base::interval::Interval;
 use crate::kinematics::features::{self, POINT_DIM};
 use crate::kinematics::hand_model::{self, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, ROOT};
-use crate::base::interval::Interval;
 use crate::segmentation::method::{MethodInput, MethodOutput, Needs, SegmentMethod};
 use serde::{Deserialize, Serialize};
 

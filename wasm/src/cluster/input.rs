@@ -1,10 +1,10 @@
 //! From GraspDB14 trials to a clustering input (paper §6.3): each trial's feature points
 //! and segments through [`crate::pipeline`] (or from its reference annotation). Which
 //! trials form which sets is [`super::sets`].
-use crate::io::graspdb14::{Annotation, Trial};
-use crate::kinematics::hand_model::HandModel;
 use crate::base::interval::Interval;
 use crate::io::graspdb14::reference_segments;
+use crate::io::graspdb14::{Annotation, Trial};
+use crate::kinematics::hand_model::HandModel;
 use crate::pipeline::{segment_points, trial_points_mm, Params, PipelineError};
 use serde::{Deserialize, Serialize};
 

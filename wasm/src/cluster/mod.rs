@@ -51,8 +51,8 @@
 //! - **Classes, majority, singletons** are applied by [`measures`]: a trial cluster takes
 //!   its most frequent class (ties: the smallest class id); clusters of one trial are
 //!   disregarded and their trials count as unidentified (§5.2).
-use crate::kinematics::features::POINT_DIM;
 use crate::base::interval::Interval;
+use crate::kinematics::features::POINT_DIM;
 use crate::segmentation::neighbours::{search_radius_mm, NeighbourError, PointIndex, SearchMethod};
 use serde::{Deserialize, Serialize};
 use std::fmt;

@@ -1,6 +1,6 @@
 //! Clustering on hand-made feature sequences with known structure.
-use super::measures::score_set;
 use super::*;
+use super::measures::score_set;
 use crate::kinematics::features::DEFAULT_OFFSETS;
 
 const DIM: usize = 15;

@@ -37,8 +37,8 @@
 //! median and the largest first call (in a fresh process the largest includes the JIT
 //! compilation of the numba peers; for the others it is mostly scheduling noise) and the
 //! median warm call per trial; memory as the largest peak.
-use crate::base::interval::Interval;
 use crate::base::cuts::{cuts_to_intervals, OverlapReading};
+use crate::base::interval::Interval;
 use crate::evaluation::measures::{cut_localisation, overlap_union, overlap_union_ratio, MeanStd};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;

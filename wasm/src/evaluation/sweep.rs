@@ -8,11 +8,11 @@
 //! on R only, so for one R they are built once ([`pipeline::SegmentationJob`]) and only the
 //! segment stage runs for every B × reprojection ([`pipeline::SegmentationJob::segments_with`]).
 //! Tested equal to [`sweep`] cell by cell.
+use crate::base::interval::Interval;
 use crate::evaluation::evaluate;
+use crate::evaluation::measures::{self, TrialScores};
 use crate::io::graspdb14::{self, Annotation, Trial};
 use crate::kinematics::hand_model::HandModel;
-use crate::base::interval::Interval;
-use crate::evaluation::measures::{self, TrialScores};
 use crate::pipeline::{self, Params, PipelineError, SegmentationJob, Stage};
 use serde::Serialize;
 use std::collections::HashMap;

@@ -9,13 +9,13 @@
 //! count of its populated fraction ([`ViewResult::count_step`], row chunk by row chunk with
 //! [`crate::segmentation::sssm::Sssm::upper_populated_rows`]), so the segments can be shown before the
 //! O(n²) count is done.
-use crate::kinematics::features::{clamp_frame, POINT_DIM};
-use crate::io::graspdb14::{self, Annotation, Trial};
-use crate::kinematics::hand_model::HandModel;
 use crate::base::interval::Interval;
 use crate::evaluation::measures::{self, MeanStd, TrialScores};
-use crate::segmentation::neighbours::squared_distance;
+use crate::io::graspdb14::{self, Annotation, Trial};
+use crate::kinematics::features::{clamp_frame, POINT_DIM};
+use crate::kinematics::hand_model::HandModel;
 use crate::pipeline::{self, Params, PipelineError, Search, Segmentation, SegmentationJob, Stage};
+use crate::segmentation::neighbours::squared_distance;
 use crate::segmentation::raster::{EMPTY_RGBA, FAR_GREY};
 use serde::Serialize;
 

@@ -11,8 +11,8 @@
 use super::calibration::Calibration;
 use super::simulate::{switch_of, trial_from_angles};
 use super::{layout, Counters, Decoder, GloveError, GloveRecord, Protocol};
-use crate::kinematics::features::points_from_joints;
 use crate::io::graspdb14::{ParseError, Trial, N_SENSORS};
+use crate::kinematics::features::points_from_joints;
 use crate::kinematics::hand_model::{HandModel, WristMode, FEATURE_JOINTS, N_JOINTS};
 use crate::pipeline::online::OnlineSegmenter;
 use crate::pipeline::{Params, PipelineError, Wrist};

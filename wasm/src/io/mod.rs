@@ -1,4 +1,8 @@
-//! Bytes ↔ records: GraspDB14 trials and annotations, annotation formats, one XML reader.
+//! Bytes ↔ records (paper §3; docs/formats.md): GraspDB14 file names, trials and
+//! `_annot.txt` annotations ([`graspdb14`]), named annotation sets in the GraspDB14, JSON,
+//! CSV and ELAN `.eaf` formats ([`annotation_io`]), and the one XML reader that `.eaf` and
+//! the `.xmlskel` skeleton share (`xml`). Every reader refuses bad input with an error
+//! naming file, line and problem, never a panic.
 pub mod annotation_io;
 pub mod graspdb14;
 pub(crate) mod xml;

@@ -4,9 +4,9 @@
 //! steps, and how well the database's derived-column rules hold.
 use super::postures::{col, dip_from_pip, ABDUCTION_COUPLING};
 use super::sensor::GRID_STEP_RAD;
+use crate::baselines::speed::{feature_speed_mm_s, smooth};
 use crate::io::graspdb14::{Annotation, Trial, N_SENSORS};
 use crate::kinematics::hand_model::{HandModel, WristMode};
-use crate::baselines::speed::{feature_speed_mm_s, smooth};
 
 /// Percentiles reported for speeds.
 pub const SPEED_PERCENTILES: [f64; 6] = [10.0, 25.0, 50.0, 75.0, 90.0, 99.0];

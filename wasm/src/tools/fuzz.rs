@@ -17,11 +17,11 @@
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-use crate::io::annotation_io::{self, AnnotationSet, Format, TrialAnnotations};
+use crate::evaluation::scoreboard;
 use crate::glove::{self, calibration::Calibration, Protocol};
+use crate::io::annotation_io::{self, AnnotationSet, Format, TrialAnnotations};
 use crate::io::graspdb14::{self, ParseError, N_SENSORS};
 use crate::kinematics::hand_model::{HandModel, WristMode, DEFAULT_REST_MM, JOINT_NAMES, N_JOINTS, PARENTS};
-use crate::evaluation::scoreboard;
 use crate::synth::{self, rng::Rng};
 
 /// Largest mutated input, bytes: keeps every parse well under a second.

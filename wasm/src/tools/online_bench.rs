@@ -4,8 +4,8 @@
 //! natively, `performance.now()` in the browser), so native and WASM time the same code.
 //! Every `frames_per_minute` frames the caller's `on_minute` runs (the command line samples
 //! VmHWM / RSS there, the browser the WASM memory size).
-use crate::kinematics::features::points_from_joints;
 use crate::io::graspdb14::N_SENSORS;
+use crate::kinematics::features::points_from_joints;
 use crate::kinematics::hand_model::{HandModel, WristMode, FEATURE_JOINTS, N_JOINTS};
 use crate::pipeline::online::OnlineSegmenter;
 use crate::pipeline::{Params, PipelineError, Wrist};

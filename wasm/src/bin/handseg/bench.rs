@@ -3,9 +3,9 @@
 use super::load;
 use super::options::{number, parse_options, value};
 use handseg::base::heap;
-use handseg::tools::bench::{bench_run, long_trial_angles, BenchRow};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::Search;
+use handseg::tools::bench::{bench_run, long_trial_angles, BenchRow};
 use serde_json::json;
 
 /// `handseg bench [--frames 300,1000,…] [--search auto,kd-tree,…] [--repeat K] [--json] TRIAL.txt…`:

@@ -1,11 +1,11 @@
 //! `handseg bench-cluster DIR… [options]`: time and peak memory of the clustering of one
 //! set and of all sets, area against path criterion (docs/benchmarks.md).
 use super::args::Args;
-use super::help::CLUSTER;
 use super::cluster::{clone_loaded, cluster_sets, load, number, options, Loaded, VALUE_OPTIONS};
+use super::help::CLUSTER;
 use handseg::base::heap;
-use handseg::cluster::sets::sets_by_subject;
 use handseg::cluster::measures::{summarise, SetScores};
+use handseg::cluster::sets::sets_by_subject;
 use handseg::cluster::{ClusterParams, Criterion};
 use handseg::io::graspdb14::TrialMeta;
 use std::time::Instant;

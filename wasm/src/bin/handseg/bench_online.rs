@@ -1,14 +1,14 @@
 //! `handseg bench-online TRIAL.txt… [options]`: the online segmentation on a long stream,
 //! timed frame by frame (`handseg::tools::online_bench`, docs/benchmarks.md).
-use super::load;
 use super::args::Args;
 use super::help::GLOVES;
+use super::load;
 use handseg::base::heap;
-use handseg::tools::bench::long_trial_angles;
 use handseg::io::graspdb14::N_SENSORS;
 use handseg::kinematics::hand_model::HandModel;
-use handseg::tools::online_bench::bench_online;
 use handseg::pipeline::{Method, Params};
+use handseg::tools::bench::long_trial_angles;
+use handseg::tools::online_bench::bench_online;
 use serde_json::json;
 use std::time::Instant;
 

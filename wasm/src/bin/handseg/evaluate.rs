@@ -5,10 +5,10 @@ use super::help::SEGMENTATION_OPTIONS;
 use super::load;
 use super::options::parse_options;
 use super::segment::{one_based, one_based_cuts};
-use handseg::kinematics::hand_model::HandModel;
 use handseg::base::cuts::segments_to_cuts;
-use handseg::evaluation::measures::MeanStd;
 use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
+use handseg::evaluation::measures::MeanStd;
+use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::Params;
 use serde_json::json;
 

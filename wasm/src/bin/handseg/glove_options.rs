@@ -3,8 +3,8 @@
 use super::args::Args;
 use super::help::GLOVES;
 use super::load::read_text;
-use handseg::glove::calibration::Calibration;
 use handseg::glove::Protocol;
+use handseg::glove::calibration::Calibration;
 
 pub const GLOVE_OPTIONS: [&str; 4] = ["protocol", "multiplier", "analog-max", "calibration"];
 

@@ -1,9 +1,9 @@
 //! The segmentation options shared by `segment`, `evaluate`, `bench`, `sweep` and
 //! `predict`: every field of `handseg::pipeline::Params` (docs/cli.md).
-use handseg::pipeline::{Method, Params, Search, Wrist};
-use handseg::segmentation::sssm::Monotone;
-use handseg::segmentation::segment::OverlapRule;
 use handseg::baselines::voegele::Growth;
+use handseg::pipeline::{Method, Params, Search, Wrist};
+use handseg::segmentation::segment::OverlapRule;
+use handseg::segmentation::sssm::Monotone;
 
 /// Parsed segmentation options (shared with `predict`).
 pub struct Options {

@@ -3,12 +3,12 @@
 use super::help::{PEERS, SEGMENTATION_OPTIONS};
 use super::load;
 use super::options::parse_options;
-use handseg::base::heap;
-use handseg::kinematics::hand_model::HandModel;
 use handseg::base::cuts::segments_to_cuts;
-use handseg::io::graspdb14::reference_segments;
-use handseg::pipeline::{trial_points_mm, SegmentationJob};
+use handseg::base::heap;
 use handseg::evaluation::scoreboard::{PredictionLine, REFERENCE};
+use handseg::io::graspdb14::reference_segments;
+use handseg::kinematics::hand_model::HandModel;
+use handseg::pipeline::{trial_points_mm, SegmentationJob};
 use std::io::Write;
 use std::time::Instant;
 

@@ -3,8 +3,8 @@
 use super::help::SEGMENTATION_OPTIONS;
 use super::load;
 use super::options::parse_options;
-use handseg::kinematics::hand_model::HandModel;
 use handseg::base::interval::Interval;
+use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::segment_trial;
 use serde_json::json;
 

@@ -1,9 +1,9 @@
 //! `handseg simulate-glove TRIAL.txt --protocol P`: the bytes a data glove would send
 //! while the hand moves as the trial (`handseg::glove::simulate`, docs/gloves.md).
-use super::load;
 use super::args::Args;
 use super::glove_options::{calibration, protocol, with};
 use super::help::GLOVES;
+use super::load;
 use handseg::glove::simulate::trial_bytes;
 use std::io::Write;
 

@@ -3,8 +3,8 @@
 use super::help::{ANNOTATIONS, SEGMENTATION_OPTIONS};
 use super::load;
 use super::options::parse_options;
-use handseg::kinematics::hand_model::HandModel;
 use handseg::evaluation::sweep::{sweep_cell, SweepGrid};
+use handseg::kinematics::hand_model::HandModel;
 use serde_json::json;
 use std::path::Path;
 

@@ -5,9 +5,9 @@
 //! export `ms = round(frame · 1000 / rate_hz)` of the interval's boundary frames
 //! (0-based start, exclusive end), import `frame = round(ms · rate_hz / 1000)`, exact for
 //! rate_hz ≤ 1000. Tiers without annotations are skipped on import.
-use crate::io::xml::{self, escape, Element};
 use super::{error, AnnotationSet, TrialAnnotations};
 use crate::io::graspdb14::{AnnotatedInterval, Annotation, ParseError};
+use crate::io::xml::{self, escape, Element};
 use std::collections::BTreeMap;
 
 fn to_ms(frame: usize, rate_hz: f64) -> u64 {

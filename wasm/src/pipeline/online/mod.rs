@@ -58,10 +58,10 @@
 //! and cuts are amortised O(1) per frame; each closed part is merged once. So the cost
 //! follows the length of the current rest or grasp, not the length of the stream. Memory:
 //! the 15-D points and four indices per frame (≈ 150 bytes per frame).
-use crate::kinematics::features::{clamp_frame, FeatureError, POINT_DIM};
 use crate::base::interval::Interval;
-use crate::segmentation::neighbours::{search_radius_mm, squared_distance};
+use crate::kinematics::features::{clamp_frame, FeatureError, POINT_DIM};
 use crate::pipeline::{Params, PipelineError, Resolved};
+use crate::segmentation::neighbours::{search_radius_mm, squared_distance};
 use crate::segmentation::segment;
 use crate::segmentation::sssm::{Contours, Monotone, Sssm};
 use std::collections::HashMap;
