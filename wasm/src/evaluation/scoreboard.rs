@@ -1,4 +1,4 @@
-//! The one scorer of the side-by-side comparison (issue 7, docs/baselines.md §4–5): predictions of
+//! The one scorer of the side-by-side comparison (docs/baselines.md, "The comparison"): predictions of
 //! any method — ours, the baselines, the Python peers — in one shared format, scored
 //! against the reference with the paper's measures (§6.2) and the field's, into one
 //! table (markdown) and one JSON document the evaluation view can load.

@@ -1,4 +1,4 @@
-//! Raw glove counts → GraspDB14 joint angles (issue 8 point 2; docs/gloves.md §1.5).
+//! Raw glove counts → GraspDB14 joint angles (docs/gloves.md §1.5).
 //!
 //! A [`Calibration`] maps each of the 23 columns linearly, `angle = gain·raw + offset`
 //! (rad, **flexion negative** as in the database), then fills what the device does not

@@ -32,7 +32,7 @@
 //! }
 //! ```
 //! `Params`, `Resolved` and `SegmentParams` are the serde forms of
-//! [`Params`](super::Params), [`Resolved`](super::Resolved) and
+//! [`super::Params`], [`super::Resolved`] and
 //! [`crate::segmentation::segment::SegmentParams`] (docs/method.md lists every field).
 use super::job::NOMINAL_RATE_HZ;
 use super::method::Method;

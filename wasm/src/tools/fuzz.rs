@@ -356,7 +356,7 @@ fn default_xmlskel() -> String {
     s
 }
 
-/// Seeds built in memory: a generated trial (first [`SEED_TRIAL_LINES`] lines) and its
+/// Seeds built in memory: a generated trial (first `SEED_TRIAL_LINES` lines) and its
 /// annotation in all four formats, the default skeleton, the trial as each glove's byte
 /// stream, calibrations and a peer-score file.
 pub fn builtin_seeds() -> Vec<Seed> {

@@ -102,7 +102,7 @@ pub enum Hand {
 }
 
 /// Trial metadata: parsed from the file name ([`parse_file_name`]), plus the recording
-/// start from the first row when read by [`parse_trial`].
+/// start from the first row when read by [`super::parse_trial`].
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct TrialMeta {
     /// Recording set-up (`ex01`, `ex02`, `ex03`, `calib`).

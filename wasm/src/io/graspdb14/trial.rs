@@ -23,7 +23,7 @@ pub struct RecordingStart {
 }
 
 impl RecordingStart {
-    /// Start used by [`write_trial`] when a trial carries none (generated data).
+    /// Start used by [`super::write_trial`] when a trial carries none (generated data).
     pub const DEFAULT: RecordingStart = RecordingStart {
         year: 2014,
         month: 1,

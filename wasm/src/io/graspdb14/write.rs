@@ -7,7 +7,7 @@ use std::fmt;
 /// Writes a trial in the database's layout: `YYYY MM DD hh mm ss.sssss switch` then each
 /// value as `%8.5f` separated by one space, a trailing space, `\n` line ends. Dates count
 /// from `meta.recorded_at` ([`RecordingStart::DEFAULT`] when absent). Reading the text
-/// back with [`parse_trial`] gives the same values (to 5 decimals) and times (to 10 µs);
+/// back with [`super::parse_trial`] gives the same values (to 5 decimals) and times (to 10 µs);
 /// a real file read and written comes back byte for byte.
 pub fn write_trial(t: &Trial) -> String {
     use fmt::Write;
