@@ -1,16 +1,16 @@
 //! Glove framing, calibration and online segmentation on the database's real recordings,
-//! read from `../shared/data/graspdb14/` (never copied into the repository; absent in a
-//! user's clone, where these tests print `skipped:` and return).
+//! kept beside the repository (never copied into it; absent in a user's clone, where these
+//! tests print `skipped:` and return).
 use handseg::glove::calibration::{Calibration, PoseTargets};
 use handseg::glove::live::LiveCapture;
 use handseg::glove::simulate::{records_to_trial, trial_bytes};
 use handseg::glove::{decode_all, Counters, Protocol};
-use handseg::graspdb14::{parse_trial, Trial, N_SENSORS};
-use handseg::hand_model::HandModel;
-use handseg::online::OnlineSegmenter;
+use handseg::io::graspdb14::{parse_trial, Trial, N_SENSORS};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::pipeline::online::OnlineSegmenter;
 use handseg::pipeline::{segment_points, segment_trial, trial_points_mm, Method, Params, Wrist};
-use handseg::segment::OverlapRule;
-use handseg::sssm::Monotone;
+use handseg::segmentation::segment::OverlapRule;
+use handseg::segmentation::sssm::Monotone;
 use handseg::synth::postures::col;
 use std::path::PathBuf;
 

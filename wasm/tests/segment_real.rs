@@ -1,16 +1,17 @@
 //! The segmentation (paper §4) and its measures (§6.2) on the database's real recordings,
-//! read from `../shared/data/graspdb14/` (never copied into the repository; absent in a
-//! user's clone, where these tests print `skipped:` and return).
-use handseg::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
-use handseg::graspdb14::{parse_annotation, parse_trial, Trial};
-use handseg::hand_model::HandModel;
-use handseg::interval::Interval;
-use handseg::metrics::overlap_union_ratio;
-use handseg::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
+//! kept beside the repository (never copied into it; absent in a user's clone, where
+//! these tests print `skipped:` and return).
+use handseg::base::interval::Interval;
+use handseg::evaluation::evaluate::evaluate_trial;
+use handseg::evaluation::measures::overlap_union_ratio;
+use handseg::io::graspdb14::{parse_annotation, parse_trial, reference_segments, Trial};
+use handseg::kinematics::features::{stack, DEFAULT_OFFSETS, POINT_DIM};
+use handseg::kinematics::hand_model::HandModel;
+use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
 use handseg::pipeline::{
-    evaluate_trial, reference_segments, segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist, HANDSEG_OFFSETS,
+    segment_trial, trial_points_mm, Method, Params, Search, SegmentationJob, Stage, Wrist, HANDSEG_OFFSETS,
 };
-use handseg::sssm::{Monotone, Sssm};
+use handseg::segmentation::sssm::{Monotone, Sssm};
 use std::path::PathBuf;
 
 const ANNOTATED: &str = "01_11_ex03-rad-004-grasp-su04.txt";
@@ -86,7 +87,7 @@ fn populated_fraction_with_r_in_mm() {
         println!("skipped: ../shared/data/graspdb14 not found");
         return;
     };
-    // method.md §3: with features in mm and R = 4.25, r ≈ 36.8 mm and about 17–20 % of the
+    // docs/method.md §3: with features in mm and R = 4.25, r ≈ 36.8 mm and about 17–20 % of the
     // SSSM is populated. We measure 17.1 % on the annotated trial.
     let trial = load(&dir, ANNOTATED);
     let paper = Params { search: Search::KdTree, ..Params::for_method(Method::Paper) };
@@ -127,7 +128,7 @@ fn annotated_trial_is_rest_grasp_rest_with_four_cuts() {
             assert!(e.scores.mean_cut_localisation_frames() < 8.0, "{method:?} {wrist:?}: {:?}", e.scores);
         }
     }
-    // The values reported in the README (wrist full).
+    // The values docs/method.md reports (wrist full).
     let paper = evaluate_trial(&trial, &annotation, &model, &Params::for_method(Method::Paper)).unwrap();
     assert_eq!(paper.segments, vec![Interval::new(0, 17), Interval::new(76, 163), Interval::new(231, 282)]);
     assert!((paper.scores.mean_overlap_union() - 0.874).abs() < 0.001);
@@ -166,7 +167,7 @@ fn uncontrolled_trials_are_rest_grasp_rest() {
     for name in UNCONTROLLED {
         let trial = load(&dir, name);
         // The default (`handseg`, wrist full): the wider stacking keeps the carried grasp
-        // whole (README "Beyond the paper").
+        // whole (docs/method.md §8).
         assert_rest_grasp_rest(&trial, &Params::default(), &format!("{name} default"));
         // In the hand's own frame (fixed-root) every method finds it.
         for method in [Method::Paper, Method::PaperNr, Method::Handseg] {
@@ -182,7 +183,7 @@ fn uncontrolled_trials_are_rest_grasp_rest() {
         assert!(paper.segments().len() > 3, "{name}: {:?}", paper.segments());
     }
     // 10_ex01 (bottle crate) is not one transport: the hand changes shape several times
-    // while holding (README of the data). It still starts and ends in a rest.
+    // while holding (the data set's own notes). It still starts and ends in a rest.
     let trial = load(&dir, "10_ex01-rad-003-grasp-su04.txt");
     let seg = segment_trial(&trial, &HandModel::graspdb14_default(), &Params::default()).unwrap();
     let s = seg.segments();

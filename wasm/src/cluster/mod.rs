@@ -1,4 +1,4 @@
-//! Clustering of segments and of trials (paper §5, §6.3; method.md §6).
+//! Clustering of segments and of trials (paper §5, §6.3; docs/method.md §6).
 //!
 //! A *set* of segmented trials (in the paper: one person's controlled-transport trials)
 //! goes in; out come a cluster id per segment (the components of the segment similarity
@@ -24,7 +24,7 @@
 //!   every segment frame of the set, the frames of each segment searched once among the
 //!   later trials' frames; [`PointIndex`] prunes on 15-D block means, as a kd-tree cannot
 //!   prune in 75 dimensions); `brute-force` is the oracle. On a 55-trial set `blocks` is
-//!   the fastest (README, benchmark).
+//!   the fastest (docs/benchmarks.md, "Clustering").
 //! - **Which pairs.** Every pair of segments from *different* trials (paper §5.1:
 //!   "clustering is aimed at inter-trial comparison"); segments of one trial are not
 //!   compared with each other (their rests join through other trials' rests).
@@ -51,9 +51,9 @@
 //! - **Classes, majority, singletons** are applied by [`measures`]: a trial cluster takes
 //!   its most frequent class (ties: the smallest class id); clusters of one trial are
 //!   disregarded and their trials count as unidentified (§5.2).
-use crate::features::POINT_DIM;
-use crate::interval::Interval;
-use crate::neighbours::{search_radius_mm, NeighbourError, PointIndex, SearchMethod};
+use crate::base::interval::Interval;
+use crate::kinematics::features::POINT_DIM;
+use crate::segmentation::neighbours::{search_radius_mm, NeighbourError, PointIndex, SearchMethod};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -63,6 +63,7 @@ pub mod input;
 pub mod measures;
 pub mod path;
 pub mod sequence;
+pub mod sets;
 
 use blocks::{Block, SegmentPoints};
 use components::UnionFind;

@@ -1,4 +1,4 @@
-//! OpenGloves / LucidGloves ASCII protocol (glove.md §2.1; key table of Monado's
+//! OpenGloves / LucidGloves ASCII protocol (docs/gloves.md §2.1; key table of Monado's
 //! `alpha_encoding.cpp`): one record per line ending in `\n` (a `\r` before it is
 //! ignored). A line is a run of keys, each followed by its decimal value:
 //! curls `A`…`E`, splays `(AB)`…`(EB)`, joints `(AAA)`…`(EAD)`, joystick `F`/`G` and
@@ -18,7 +18,7 @@
 //!   bad record. `dropped` stays 0 (no sequence number).
 use super::layout::{opengloves_columns, N_OPENGLOVES_CHANNELS, OPENGLOVES_JOINT0};
 use super::{Counters, Decoder, GloveError, GloveRecord, Piece};
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// Longest line accepted, in bytes.
 pub const MAX_LINE: usize = 512;

@@ -1,12 +1,12 @@
 //! Statistics of a set of trials, for comparing generated with real ones side by side
-//! (issue 4, "evidence"): per-sensor ranges and steps, how often and by how much values
+//! (docs/synthetic.md, "Evidence"): per-sensor ranges and steps, how often and by how much values
 //! change, fingertip speeds through the hand model, annotated phase durations, sampling
 //! steps, and how well the database's derived-column rules hold.
 use super::postures::{col, dip_from_pip, ABDUCTION_COUPLING};
 use super::sensor::GRID_STEP_RAD;
-use crate::graspdb14::{Annotation, Trial, N_SENSORS};
-use crate::hand_model::{HandModel, WristMode};
-use crate::speed_baseline::{feature_speed_mm_s, smooth};
+use crate::baselines::speed::{feature_speed_mm_s, smooth};
+use crate::io::graspdb14::{Annotation, Trial, N_SENSORS};
+use crate::kinematics::hand_model::{HandModel, WristMode};
 
 /// Percentiles reported for speeds.
 pub const SPEED_PERCENTILES: [f64; 6] = [10.0, 25.0, 50.0, 75.0, 90.0, 99.0];
