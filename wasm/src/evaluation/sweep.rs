@@ -192,7 +192,7 @@ impl SweepJob {
                 continue;
             }
             let params = cell_params(&self.base, r, b, rp);
-            let segments = match shared.as_ref().and_then(|job| job.segments_with(&params.resolved().segment, &mut memo)) {
+            let segments = match shared.as_ref().and_then(|job| job.segments_with(&params.at_rate(t.rate_hz).resolved().segment, &mut memo)) {
                 Some(s) => s,
                 None => evaluate::evaluate_trial(&t.trial, &t.annotation, &self.model, &params)?.segments,
             };

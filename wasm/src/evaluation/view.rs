@@ -301,7 +301,7 @@ impl ViewResult {
         if i >= n || j >= n {
             return None;
         }
-        let distance_mm = stacked_distance_mm(&self.points_mm, POINT_DIM, self.params.offsets(), i, j);
+        let distance_mm = stacked_distance_mm(&self.points_mm, POINT_DIM, &self.seg.offsets, i, j);
         Some(Cell { distance_mm, in_radius: self.seg.sssm.is_neighbour(i, j) })
     }
 

@@ -8,7 +8,7 @@ use crate::baselines::voegele::VoegeleTrace;
 use crate::io::graspdb14::{AngleUnits, Trial};
 use crate::kinematics::features::{self, FeatureError, POINT_DIM};
 use crate::kinematics::hand_model::{self, HandModel};
-use crate::segmentation::method::{segment_contours, MethodInput, Needs};
+use crate::segmentation::method::{segment_contours_with_points, MethodInput, Needs};
 use crate::segmentation::neighbours::{search_radius_mm, NeighbourSearch, SearchMethod, KD_TREE_DIMS};
 use crate::segmentation::segment::{SegmentParams, SegmentTrace};
 use crate::segmentation::sssm::{Contours, Sssm};
@@ -49,6 +49,9 @@ pub struct Segmentation {
     pub resolved: Resolved,
     /// Stacked feature dimension N.
     pub dim: usize,
+    /// The time-stacking offsets used, in frames at the trial's rate (the parameters'
+    /// offsets are frames at 60 Hz: docs/method.md §4, "Lengths in time").
+    pub offsets: Vec<i32>,
     /// Search radius r = R·√N in mm.
     pub radius_mm: f64,
     /// The SSSM (lists or banded).
@@ -129,11 +132,12 @@ pub struct SegmentationJob {
     method: Method,
     /// The method's implementation (the dispatch, [`Implementation::of`]).
     implementation: Implementation,
-    /// The per-frame points, kept for the methods that need only them ([`Needs::Points`]);
-    /// empty otherwise.
+    /// The per-frame points, kept for the methods that need only them ([`Needs::Points`])
+    /// and for the border refinement (`crate::segmentation::refine`); empty otherwise.
     points_mm: Vec<f64>,
     rate_hz: f64,
     resolved: Resolved,
+    offsets: Vec<i32>,
     dim: usize,
     radius_mm: f64,
     n_frames: usize,
@@ -142,17 +146,20 @@ pub struct SegmentationJob {
 
 impl SegmentationJob {
     /// A job on per-frame 15-D points (frame-major `n_frames × 15`, mm, relative to the
-    /// wrist), sampled at GraspDB14's nominal [`NOMINAL_RATE_HZ`] (only the `speed` method
-    /// uses the rate; see [`SegmentationJob::from_points_at`]).
+    /// wrist), sampled at GraspDB14's nominal [`NOMINAL_RATE_HZ`] (see
+    /// [`SegmentationJob::from_points_at`]).
     pub fn from_points(points_mm: &[f64], params: &Params) -> Result<SegmentationJob, PipelineError> {
         SegmentationJob::from_points_at(points_mm, NOMINAL_RATE_HZ, params)
     }
 
     /// A job on per-frame 15-D points sampled at `rate_hz` (a rate that is not a positive
-    /// number counts as [`NOMINAL_RATE_HZ`]). For full lists it stacks them and builds the
-    /// kd-tree; banded, the points are kept unstacked; `speed` needs neither.
+    /// number counts as [`NOMINAL_RATE_HZ`]). The parameters' frame lengths are frames at
+    /// 60 Hz, turned into frames at `rate_hz` here ([`Params::at_rate`]). For full lists it
+    /// stacks the points and builds the kd-tree; banded, the points are kept unstacked;
+    /// `speed` needs neither.
     pub fn from_points_at(points_mm: &[f64], rate_hz: f64, params: &Params) -> Result<SegmentationJob, PipelineError> {
         params.check()?;
+        let params = &params.at_rate(rate_hz);
         if points_mm.len() % POINT_DIM != 0 {
             return Err(PipelineError::Features(FeatureError(format!("{} values are not a whole number of 15-D points", points_mm.len()))));
         }
@@ -172,7 +179,8 @@ impl SegmentationJob {
             (Search::BruteForce, _) => Some(SearchMethod::BruteForce),
         };
         let rate_hz = if rate_hz.is_finite() && rate_hz > 0.0 { rate_hz } else { NOMINAL_RATE_HZ };
-        let kept_points = if needs == Needs::Points { points_mm.to_vec() } else { Vec::new() };
+        let refines = params.method.uses_contours() && params.resolved().segment.refine_frames > 0;
+        let kept_points = if needs == Needs::Points || refines { points_mm.to_vec() } else { Vec::new() };
         let state = match lists {
             // A method on the points alone needs no SSSM: the banded one (the points,
             // nothing computed) stands in for display.
@@ -195,6 +203,7 @@ impl SegmentationJob {
             points_mm: kept_points,
             rate_hz,
             resolved: params.resolved(),
+            offsets: params.offsets().to_vec(),
             dim,
             radius_mm,
             n_frames,
@@ -262,6 +271,7 @@ impl SegmentationJob {
                     method: self.method,
                     resolved: self.resolved,
                     dim: self.dim,
+                    offsets: self.offsets.clone(),
                     radius_mm: self.radius_mm,
                     sssm,
                     contours,
@@ -281,14 +291,18 @@ impl SegmentationJob {
     }
 
     /// The segments with other contour-to-segment parameters `p` (ignoreband,
-    /// reprojection, merges; paper §4.3) once the job's contours are done (stage
+    /// reprojection, merges; paper §4.3; lengths in frames at the job's rate, as
+    /// [`Params::at_rate`] gives them) once the job's contours are done (stage
     /// [`Stage::Segments`], a method that uses contours); None otherwise. The contours and
     /// the neighbour search depend on R only, so the parameter sweep (`evaluation::sweep`,
     /// paper §6.1) shares them across B and reprojection. `memo` caches the populated-square
     /// tests (keyed by square and threshold; valid for this job's SSSM only).
     pub fn segments_with(&self, p: &SegmentParams, memo: &mut HashMap<(Interval, u64), bool>) -> Option<Vec<Interval>> {
         match &self.state {
-            JobState::Segments { sssm, contours } if self.method.uses_contours() => Some(segment_contours(sssm, contours, p, memo).segments),
+            JobState::Segments { sssm, contours } if self.method.uses_contours() => {
+                let points = (!self.points_mm.is_empty()).then_some(self.points_mm.as_slice());
+                Some(segment_contours_with_points(sssm, contours, p, memo, points).segments)
+            }
             _ => None,
         }
     }
@@ -338,9 +352,16 @@ pub fn trial_points_mm(trial: &Trial, model: &HandModel, wrist: Wrist) -> Result
     Ok(features::points_from_joints(&joints, hand_model::N_JOINTS, &hand_model::FEATURE_JOINTS, 0)?)
 }
 
-/// Segments per-frame 15-D points at once (see [`SegmentationJob::from_points`]).
+/// Segments per-frame 15-D points sampled at the nominal 60 Hz at once (see
+/// [`SegmentationJob::from_points`]; [`segment_points_at`] for another rate).
 pub fn segment_points(points_mm: &[f64], params: &Params) -> Result<Segmentation, PipelineError> {
     Ok(SegmentationJob::from_points(points_mm, params)?.finish())
+}
+
+/// Segments per-frame 15-D points sampled at `rate_hz` at once (see
+/// [`SegmentationJob::from_points_at`]).
+pub fn segment_points_at(points_mm: &[f64], rate_hz: f64, params: &Params) -> Result<Segmentation, PipelineError> {
+    Ok(SegmentationJob::from_points_at(points_mm, rate_hz, params)?.finish())
 }
 
 /// Segments a trial at once (see [`SegmentationJob::from_trial`]).

@@ -68,6 +68,9 @@ impl Method {
             overlap_rule: OverlapRule::Each,
             merge_neighbours_density: None,
             min_segment_frames: 0,
+            border_candidates: false,
+            refine_frames: 0,
+            refine_radius: 1.0,
         };
         match self {
             Method::Paper | Method::Voegele | Method::Speed => paper,
@@ -80,6 +83,9 @@ impl Method {
                 overlap_rule: HANDSEG_OVERLAP_RULE,
                 merge_neighbours_density: HANDSEG_MERGE_NEIGHBOURS,
                 min_segment_frames: HANDSEG_MIN_SEGMENT_FRAMES,
+                border_candidates: HANDSEG_BORDER_CANDIDATES,
+                refine_frames: HANDSEG_REFINE_FRAMES,
+                refine_radius: HANDSEG_REFINE_RADIUS,
             },
         }
     }
@@ -103,6 +109,12 @@ pub struct Preset {
     pub merge_neighbours_density: Option<f64>,
     /// Minimum segment length in frames (0 = off).
     pub min_segment_frames: usize,
+    /// The trial's borders as candidate ends.
+    pub border_candidates: bool,
+    /// Border refinement window in frames (0 = off).
+    pub refine_frames: usize,
+    /// Border refinement radius, a multiple of R·√15.
+    pub refine_radius: f64,
 }
 
 /// The `handseg` preset (docs/method.md §8, beyond the paper): the paper's method
@@ -121,6 +133,9 @@ const HANDSEG_MONOTONE: Monotone = Monotone::Inner;
 const HANDSEG_OVERLAP_RULE: OverlapRule = OverlapRule::Each;
 const HANDSEG_MERGE_NEIGHBOURS: Option<f64> = Some(0.8);
 const HANDSEG_MIN_SEGMENT_FRAMES: usize = 0;
+const HANDSEG_BORDER_CANDIDATES: bool = false;
+const HANDSEG_REFINE_FRAMES: usize = 0;
+const HANDSEG_REFINE_RADIUS: f64 = 1.0;
 
 
 /// A method's implementation, built from the parameters: the one place that maps a

@@ -21,9 +21,10 @@ mod method;
 pub mod online;
 mod params;
 pub mod presets;
+pub mod rate;
 #[cfg(test)]
 mod tests;
 
-pub use job::{segment_points, segment_trial, trial_points_mm, BaselineTrace, Progress, Segmentation, SegmentationJob, Stage, NOMINAL_RATE_HZ};
+pub use job::{segment_points, segment_points_at, segment_trial, trial_points_mm, BaselineTrace, Progress, Segmentation, SegmentationJob, Stage, NOMINAL_RATE_HZ};
 pub use method::{Method, Preset, HANDSEG_OFFSETS};
 pub use params::{Params, PipelineError, Resolved, Search, Wrist};

@@ -5,9 +5,9 @@ use super::method::Method;
 use crate::base::cuts::OverlapReading;
 use crate::baselines::speed::SpeedParams;
 use crate::baselines::voegele::VoegeleParams;
-use crate::kinematics::features::FeatureError;
+use crate::kinematics::features::{FeatureError, POINT_DIM};
 use crate::kinematics::hand_model::WristMode;
-use crate::segmentation::neighbours::NeighbourError;
+use crate::segmentation::neighbours::{search_radius_mm, NeighbourError};
 use crate::segmentation::segment::{OverlapRule, SegmentParams};
 use crate::segmentation::sssm::Monotone;
 use serde::{Deserialize, Serialize};
@@ -94,6 +94,15 @@ pub struct Params {
     pub merge_neighbours_density: Option<f64>,
     /// Minimum segment length in frames (0 = off); `None`: the preset's.
     pub min_segment_frames: Option<usize>,
+    /// The trial's borders as candidate ends (docs/method.md §4 step 3); `None`: the
+    /// preset's.
+    pub border_candidates: Option<bool>,
+    /// Border refinement window in frames (0 = off; docs/method.md §4 step 5); `None`: the
+    /// preset's.
+    pub refine_frames: Option<usize>,
+    /// Border refinement radius as a multiple of R·√15 (the one-frame radius at the
+    /// segmentation's R); `None`: the preset's.
+    pub refine_radius: Option<f64>,
     /// Overlap union reading for scores (paper §6.2).
     pub overlap_reading: OverlapReading,
     /// Parameters of the `voegele` method (defaults documented as ours there).
@@ -118,6 +127,9 @@ impl Default for Params {
             overlap_rule: None,
             merge_neighbours_density: None,
             min_segment_frames: None,
+            border_candidates: None,
+            refine_frames: None,
+            refine_radius: None,
             overlap_reading: OverlapReading::BestIou,
             voegele: VoegeleParams::default(),
             speed: SpeedParams::default(),
@@ -170,6 +182,9 @@ impl Params {
                 reprojection_threshold: self.reprojection_threshold,
                 merge_neighbours_density: merge,
                 min_segment_frames: self.min_segment_frames.unwrap_or(preset.min_segment_frames),
+                border_candidates: self.border_candidates.unwrap_or(preset.border_candidates),
+                refine_frames: self.refine_frames.unwrap_or(preset.refine_frames),
+                refine_radius_mm: search_radius_mm(self.radius_const_mm, POINT_DIM) * self.refine_radius.unwrap_or(preset.refine_radius),
             },
         }
     }
@@ -181,6 +196,11 @@ impl Params {
         }
         if self.offsets().is_empty() {
             return Err(PipelineError::Params("the offset list is empty".into()));
+        }
+        if let Some(f) = self.refine_radius {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(PipelineError::Params(format!("border refinement radius factor {f} must be a positive number")));
+            }
         }
         if !(0.0..=1.0).contains(&self.reprojection_threshold) {
             return Err(PipelineError::Params(format!("reprojection threshold {} is not in [0, 1]", self.reprojection_threshold)));

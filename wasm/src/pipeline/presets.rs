@@ -56,6 +56,9 @@ pub fn explicit_params(method: Method) -> Params {
         overlap_rule: Some(preset.overlap_rule),
         merge_neighbours_density: Some(preset.merge_neighbours_density.unwrap_or(0.0)),
         min_segment_frames: Some(preset.min_segment_frames),
+        border_candidates: Some(preset.border_candidates),
+        refine_frames: Some(preset.refine_frames),
+        refine_radius: Some(preset.refine_radius),
         ..Params::for_method(method)
     }
 }

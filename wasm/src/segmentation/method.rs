@@ -28,7 +28,8 @@ pub enum Needs {
 /// What the pipeline hands a method.
 pub struct MethodInput<'a> {
     /// Per-frame 15-D points, frame-major `n_frames × 15`, mm, relative to the wrist
-    /// (paper §4.1). Filled for [`Needs::Points`] only; empty otherwise.
+    /// (paper §4.1). Filled for [`Needs::Points`] and for a [`ContourMethod`] that refines
+    /// its borders ([`crate::segmentation::refine`]); empty otherwise.
     pub points_mm: &'a [f64],
     /// Sample rate of the points, Hz.
     pub rate_hz: f64,
@@ -76,7 +77,8 @@ impl SegmentMethod for ContourMethod {
     fn segment(&self, input: &MethodInput<'_>) -> MethodOutput<SegmentTrace> {
         // Merges ask for the same squares again; count each once.
         let mut memo: HashMap<(Interval, u64), bool> = HashMap::new();
-        let trace = segment_contours(input.sssm, input.contours, &self.params, &mut memo);
+        let points = (!input.points_mm.is_empty()).then_some(input.points_mm);
+        let trace = segment_contours_with_points(input.sssm, input.contours, &self.params, &mut memo, points);
         MethodOutput { segments: trace.segments.clone(), trace }
     }
 }
@@ -85,6 +87,18 @@ impl SegmentMethod for ContourMethod {
 /// populated-square tests (keyed by square and threshold), valid for this SSSM only: the
 /// parameter sweep (paper §6.1) shares it across ignorebands and reprojection.
 pub fn segment_contours(sssm: &Sssm, contours: &Contours, p: &SegmentParams, memo: &mut HashMap<(Interval, u64), bool>) -> SegmentTrace {
+    segment_contours_with_points(sssm, contours, p, memo, None)
+}
+
+/// [`segment_contours`] with the per-frame 15-D points for the border refinement
+/// ([`crate::segmentation::refine`]).
+pub fn segment_contours_with_points(
+    sssm: &Sssm,
+    contours: &Contours,
+    p: &SegmentParams,
+    memo: &mut HashMap<(Interval, u64), bool>,
+    points: Option<&[f64]>,
+) -> SegmentTrace {
     let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| sssm.square_at_least(iv, t));
-    segment::segment(&contours.start, &contours.end, &mut populated, p)
+    segment::segment_with_points(&contours.start, &contours.end, &mut populated, p, points)
 }

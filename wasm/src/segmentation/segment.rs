@@ -25,9 +25,20 @@
 //! - **Result**: the kept intervals are merged once more by the same rule; where two still
 //!   overlap, both are cut at the middle of the overlap (an interval inside another is
 //!   dropped), so segments are disjoint and sorted.
-//! - **Beyond the paper** (docs/method.md §8, both off for `paper`): `merge_neighbours_density`
+//! - **Beyond the paper** (docs/method.md §8, all off for `paper`): `merge_neighbours_density`
 //!   merges consecutive segments whose hull square is populated at least that much (heals a
-//!   rest or grasp that a gap split); `min_segment_frames` drops shorter segments.
+//!   rest or grasp that a gap split); `refine_frames` moves each segment border to where the
+//!   unstacked points leave the segment ([`crate::segmentation::refine`]);
+//!   `min_segment_frames` drops shorter segments.
+//! - **Border candidates** (beyond the paper, `border_candidates`): the virtual borders give
+//!   a square at the trial's first frame its end-list candidate and one at its last frame its
+//!   start-list candidate, but the other list needs a contour jump at the square's far side,
+//!   which a short edge rest followed by a gradual start of motion does not show (the start
+//!   contour leaves frame 0 in steps of 1–3 frames, each within the ignoreband). With the
+//!   option the last row whose run reaches frame 0 gives the start-list candidate `[0, i]`,
+//!   and the first row whose run reaches frame n − 1 the end-list candidate `[i, n − 1]`
+//!   (each only when wider than the ignoreband), so an edge square is found as an interior
+//!   one is.
 use crate::base::interval::Interval;
 use serde::{Deserialize, Serialize};
 
@@ -70,6 +81,16 @@ pub struct SegmentParams {
     pub merge_neighbours_density: Option<f64>,
     /// Drop segments shorter than this many frames (beyond the paper; 0 = off).
     pub min_segment_frames: usize,
+    /// The trial's borders as candidate ends (beyond the paper; module docs, "Border
+    /// candidates"): a square at the trial's first frame also gives a start-list
+    /// candidate, one at its last frame an end-list candidate.
+    pub border_candidates: bool,
+    /// Border refinement window in frames (beyond the paper; 0 = off;
+    /// [`crate::segmentation::refine`]).
+    pub refine_frames: usize,
+    /// The one-frame radius of the border refinement, mm
+    /// ([`crate::segmentation::refine`]).
+    pub refine_radius_mm: f64,
 }
 
 impl Default for SegmentParams {
@@ -81,6 +102,9 @@ impl Default for SegmentParams {
             reprojection_threshold: 0.95,
             merge_neighbours_density: None,
             min_segment_frames: 0,
+            border_candidates: false,
+            refine_frames: 0,
+            refine_radius_mm: 0.0,
         }
     }
 }
@@ -104,25 +128,45 @@ pub struct SegmentTrace {
 /// (inclusive frame indices, see [`crate::segmentation::sssm::Contours`]): `(end list, start list)`,
 /// each sorted by start frame, half-open.
 pub fn candidates(start: &[usize], end: &[usize], ignoreband_frames: usize) -> (Vec<Interval>, Vec<Interval>) {
+    candidates_with(start, end, ignoreband_frames, false)
+}
+
+/// [`candidates`], with the trial's borders as candidate ends when `border` is set (module
+/// docs, "Border candidates").
+pub fn candidates_with(start: &[usize], end: &[usize], ignoreband_frames: usize, border: bool) -> (Vec<Interval>, Vec<Interval>) {
     let b = ignoreband_frames as i64;
+    let n = end.len();
     let mut from_end = Vec::new();
     let mut prev = -1i64;
     for (i, &e) in end.iter().enumerate() {
-        if e as i64 - prev > b {
+        if e as i64 - prev > b || (border && is_end_border_row(end, i, b)) {
             from_end.push(Interval::inclusive(i, e));
         }
         prev = e as i64;
     }
     let mut from_start = Vec::new();
-    let mut next = start.len() as i64;
+    let mut next = n as i64;
     for (i, &s) in start.iter().enumerate().rev() {
-        if next - s as i64 > b {
+        if next - s as i64 > b || (border && is_start_border_row(start, i, b)) {
             from_start.push(Interval::inclusive(s, i));
         }
         next = s as i64;
     }
     from_start.sort();
     (from_end, from_start)
+}
+
+/// Row `i` is the last whose run reaches the trial's first frame (`s_i = 0 < s_{i+1}`) and
+/// the square `[0, i]` is wider than the ignoreband `b`: a start-list border candidate.
+pub fn is_start_border_row(start: &[usize], i: usize, b: i64) -> bool {
+    start[i] == 0 && start.get(i + 1).is_some_and(|&s| s > 0) && i as i64 + 1 > b
+}
+
+/// Row `i` is the first whose run reaches the trial's last frame (`e_{i−1} < n − 1 = e_i`)
+/// and the square `[i, n − 1]` is wider than the ignoreband `b`: an end-list border candidate.
+pub fn is_end_border_row(end: &[usize], i: usize, b: i64) -> bool {
+    let n = end.len();
+    end[i] + 1 == n && i > 0 && end[i - 1] + 1 < n && (n - i) as i64 > b
 }
 
 /// Merges intervals of one list that satisfy `rule` and that `accept` allows (module docs):
@@ -235,11 +279,28 @@ pub fn merge_neighbours(mut segments: Vec<Interval>, populated: &mut dyn FnMut(I
 /// whether the square `I × I` of the SSSM is populated by at least the fraction `t` (for
 /// reprojection and the neighbour merge; see [`crate::segmentation::sssm::Sssm::square_at_least`]).
 pub fn segment(start: &[usize], end: &[usize], populated: &mut dyn FnMut(Interval, f64) -> bool, p: &SegmentParams) -> SegmentTrace {
-    let (end_candidates, start_candidates) = candidates(start, end, p.ignoreband_frames);
+    segment_with_points(start, end, populated, p, None)
+}
+
+/// [`segment`], with the per-frame 15-D points (frame-major, mm) the border refinement
+/// reads ([`crate::segmentation::refine`]; without them no refinement).
+pub fn segment_with_points(
+    start: &[usize],
+    end: &[usize],
+    populated: &mut dyn FnMut(Interval, f64) -> bool,
+    p: &SegmentParams,
+    points: Option<&[f64]>,
+) -> SegmentTrace {
+    let (end_candidates, start_candidates) = candidates_with(start, end, p.ignoreband_frames, p.border_candidates);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
     let (end_merged, start_merged, mut segments) = merge_candidates(&end_candidates, &start_candidates, p.overlap_rule, &mut accept);
     if let Some(threshold) = p.merge_neighbours_density {
         segments = merge_neighbours(segments, populated, threshold);
+    }
+    if p.refine_frames > 0 {
+        if let Some(points) = points {
+            segments = crate::segmentation::refine::refine_borders(points, &segments, p.refine_frames, p.refine_radius_mm);
+        }
     }
     if p.min_segment_frames > 0 {
         segments.retain(|s| s.len() >= p.min_segment_frames);

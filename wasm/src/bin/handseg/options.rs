@@ -93,6 +93,16 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             }
             "--merge-density" => p.merge_neighbours_density = Some(number(&val(&mut k)?, name)?),
             "--min-length" => p.min_segment_frames = Some(number(&val(&mut k)?, name)?),
+            "--border-candidates" => {
+                let v = val(&mut k)?;
+                p.border_candidates = Some(match v.as_str() {
+                    "on" => true,
+                    "off" => false,
+                    _ => return Err(format!("--border-candidates: '{v}' is not on or off")),
+                });
+            }
+            "--refine" => p.refine_frames = Some(number(&val(&mut k)?, name)?),
+            "--refine-radius" => p.refine_radius = Some(number(&val(&mut k)?, name)?),
             "--voegele-growth" => {
                 let v = val(&mut k)?;
                 p.voegele.growth = match v.as_str() {

@@ -1,6 +1,7 @@
-//! Online segmentation (docs/method.md §9): frames arrive one at a time (a glove at 60 Hz);
-//! segments are reported as they close; after the whole stream the segments **equal** those
-//! of [`crate::pipeline::segment_points`] on the same frames (tested on the real trials for
+//! Online segmentation (docs/method.md §9): frames arrive one at a time (a glove at 60 Hz, or
+//! at the rate given to [`OnlineSegmenter::new_at`]); segments are reported as they close;
+//! after the whole stream the segments **equal** those of
+//! [`crate::pipeline::segment_points_at`] at that rate on the same frames (tested on the real trials for
 //! every preset and for the other contour and merge options).
 //!
 //! How (banded, as the offline band search; same cell test, same sums, so bit-identical):
@@ -136,10 +137,19 @@ pub struct OnlineSegmenter {
 }
 
 impl OnlineSegmenter {
-    /// An empty stream segmented with `params` (checked as the offline pipeline does; the
-    /// search choice is ignored — every search gives the same segments).
+    /// An empty stream at the nominal 60 Hz segmented with `params` (checked as the
+    /// offline pipeline does; the search choice is ignored — every search gives the same
+    /// segments). [`OnlineSegmenter::new_at`] for a stream at another rate.
     pub fn new(params: &Params) -> Result<OnlineSegmenter, PipelineError> {
+        OnlineSegmenter::new_at(params, crate::pipeline::NOMINAL_RATE_HZ)
+    }
+
+    /// An empty stream sampled at `rate_hz`: the parameters' frame lengths (frames at
+    /// 60 Hz) in frames at the stream's rate ([`Params::at_rate`]), as the offline
+    /// [`crate::pipeline::segment_points_at`] at that rate.
+    pub fn new_at(params: &Params, rate_hz: f64) -> Result<OnlineSegmenter, PipelineError> {
         params.check()?;
+        let params = &params.at_rate(rate_hz);
         let omax = params.offsets().iter().copied().max().unwrap_or(0);
         let omin = params.offsets().iter().copied().min().unwrap_or(0);
         let radius_mm = search_radius_mm(params.radius_const_mm, POINT_DIM * params.offsets().len());
