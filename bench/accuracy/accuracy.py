@@ -34,10 +34,10 @@ SETS = ['graspdb14', 'ninapro-trials', 'ninapro-seq', 'ninapro-concat', 'generat
 # crop-edge's first / last / both and the random draws differ from trial to trial.
 FULL = {
     'variants': {
-        'graspdb14': {'timewarp': 60, 'crop-edge': 30, 'drift': 20, 'drop': 20},
-        'ninapro-trials': {'timewarp': 3, 'crop-edge': 3, 'drift': 2, 'drop': 2},
+        'graspdb14': {'timewarp': 60, 'warp-smooth': 60, 'crop-edge': 30, 'drift': 20, 'drop': 20},
+        'ninapro-trials': {'timewarp': 3, 'warp-smooth': 3, 'crop-edge': 3, 'drift': 2, 'drop': 2},
         'ninapro-seq': {'crop-edge': 3},
-        'ninapro-concat': {'timewarp': 3, 'crop-edge': 3, 'drift': 2, 'drop': 2},
+        'ninapro-concat': {'timewarp': 3, 'warp-smooth': 3, 'crop-edge': 3, 'drift': 2, 'drop': 2},
         'generated': {},
     },
     'generated': {'seeds': [11, 12, 13], 'subjects': 3, 'setup': 'both', 'every': 5, 'per_person': None},
@@ -48,7 +48,7 @@ FULL = {
 }
 SMOKE = {
     'variants': {
-        'graspdb14': {'timewarp': 3, 'crop-edge': 3, 'drift': 2, 'drop': 2},
+        'graspdb14': {'timewarp': 3, 'warp-smooth': 3, 'crop-edge': 3, 'drift': 2, 'drop': 2},
         'ninapro-trials': {},
         'ninapro-seq': {},
         'ninapro-concat': {},
@@ -309,7 +309,7 @@ def failure_classes(rows, sweep_rows):
     # it short) or an interior merge (both edge rests found, an inner cut missing).
     tw = {}
     for r in rows:
-        if r['kind'] in ('timewarp', 'none') and 'error' not in r and r['set'] in ('graspdb14', 'generated'):
+        if r['kind'] in ('timewarp', 'warp-smooth', 'none') and 'error' not in r and r['set'] in ('graspdb14', 'generated'):
             d = tw.setdefault(r['set'], {}).setdefault(r['method'], {}).setdefault(
                 r['kind'], {'n': 0, 'fewer': 0, 'cuts': 0.0, 'edge_rest_lost': 0, 'interior_merge': 0, 'missed_cut': {}})
             d['n'] += 1
@@ -362,9 +362,12 @@ def sweep_rows(sources, mat, ev, candidates, seconds):
 
 # --- leave one person out -------------------------------------------------------------------
 
-def lopo(rows, candidates, pool_sets, default_name):
+def lopo(rows, candidates, pool_sets, default_name, weight='trial'):
     """For each person of `pool_sets`: the candidate with the best mean selection score on the
-    other people's trials (all perturbations pooled), and its score on the held-out person."""
+    other people (all perturbations pooled), and its score on the held-out person. `weight`:
+    'trial' — the mean over the other people's trial variants (a person with more trials counts
+    more); 'person' — the mean over the other people of each one's mean (every person alike, so
+    the 9 generated people and the 11 real ones weigh by head count, not by trial count)."""
     names = [c['name'] for c in candidates]
     pool = [r for r in rows if r['set'] in pool_sets]
     people = sorted({r['person'] for r in pool})
@@ -384,8 +387,9 @@ def lopo(rows, candidates, pool_sets, default_name):
     for p in people:
         sel = {}
         for c in names:
-            tot = sum(mean[(q, c)] * count[(q, c)] for q in people if q != p and (q, c) in mean)
-            n = sum(count[(q, c)] for q in people if q != p and (q, c) in mean)
+            w = (lambda q: 1) if weight == 'person' else (lambda q: count[(q, c)])
+            tot = sum(mean[(q, c)] * w(q) for q in people if q != p and (q, c) in mean)
+            n = sum(w(q) for q in people if q != p and (q, c) in mean)
             sel[c] = tot / n if n else float('-inf')
         best = max(names, key=lambda c: (sel[c], -names.index(c)))
         folds.append({'held_out': p, 'chosen': best, 'selection_score': round(sel[best], 4),
@@ -409,7 +413,7 @@ def lopo(rows, candidates, pool_sets, default_name):
     for fo in folds:
         chosen[fo['chosen']] = chosen.get(fo['chosen'], 0) + 1
     return {
-        'pool_sets': pool_sets, 'people': people, 'folds': folds,
+        'pool_sets': pool_sets, 'weight': weight, 'people': people, 'folds': folds,
         'lopo_held_out_mean': round(sum(fo['held_out_score'] for fo in folds) / len(folds), 4),
         'default': default_name,
         'default_held_out_mean': fixed.get(default_name),
@@ -445,6 +449,8 @@ def main():
     ap.add_argument('--kinds', default=','.join(perturb.KINDS))
     ap.add_argument('--lopo', action='store_true', help='leave-one-person-out selection among the candidates')
     ap.add_argument('--lopo-sets', default='generated', help='sets whose people the selection pools (default generated)')
+    ap.add_argument('--lopo-weight', default='trial', choices=['trial', 'person'],
+                    help="selection mean over the other people's trials (default) or over the people")
     ap.add_argument('--default', default='handseg', help='the candidate the selection is compared with')
     ap.add_argument('--all-seq', action='store_true', help='all 36 raw NinaPro sequences instead of six')
     ap.add_argument('--stem', help='output file names (default accuracy, or lopo with --lopo)')
@@ -502,7 +508,7 @@ def main():
     lopo_res = None
     if a.lopo:
         pool = [s for s in a.lopo_sets.split(',') if s]
-        lopo_res = lopo(rows, candidates, pool, a.default if a.default in names else names[0])
+        lopo_res = lopo(rows, candidates, pool, a.default if a.default in names else names[0], a.lopo_weight)
         md += ['## Leave-one-person-out selection', '', lopo_markdown(lopo_res, summ, set_order, names), '']
     md += ['## Failure classes of the issue', '', failure_markdown(fc, names), '',
            f'Check: our overlap union / cut localisation / number of cuts equal `handseg evaluate`\'s on '
@@ -568,8 +574,10 @@ def failure_markdown(fc, names):
             lines.append(f'| {s} | ' + ' | '.join(f'{f(ms.get(m, {}).get("none"), 0)} → {f(ms.get(m, {}).get("crop-edge"), 0)}' for m in names) + ' |')
         lines.append('')
     tw = fc.get('fewer_cuts_than_reference', {})
-    if tw:
-        lines.append('**Time warp** — trials with fewer cuts than the reference (%) and mean cuts, unperturbed → timewarp:')
+    for warp in ('timewarp', 'warp-smooth'):
+        if not any(warp in d for ms in tw.values() for d in ms.values()):
+            continue
+        lines.append(f'**Time warp** — trials with fewer cuts than the reference (%) and mean cuts, unperturbed → {warp}:')
         lines.append('')
         lines.append('| set | ' + ' | '.join(names) + ' |')
         lines.append('|---|' + '---|' * len(names))
@@ -577,7 +585,7 @@ def failure_markdown(fc, names):
             cells = []
             for m in names:
                 d = ms.get(m, {})
-                a0, a1 = d.get('none'), d.get('timewarp')
+                a0, a1 = d.get('none'), d.get(warp)
                 cells.append(f'{f(a0 and a0["fewer_cuts_pct"], 0)} % ({f(a0 and a0["mean_cuts"], 2)}) → '
                              f'{f(a1 and a1["fewer_cuts_pct"], 0)} % ({f(a1 and a1["mean_cuts"], 2)})'
                              + (f' [{a1["fewer_with_edge_rest_lost"]} edge rest lost, {a1["fewer_interior_merge"]} interior]' if a1 else ''))
@@ -590,7 +598,9 @@ def failure_markdown(fc, names):
 
 
 def lopo_markdown(res, summ, set_order, names):
-    lines = [f'Pool: {", ".join(res["pool_sets"])} ({len(res["people"])} people, all perturbations pooled). '
+    how = 'over the other people, each alike' if res.get('weight') == 'person' else "over the other people's trials"
+    lines = [f'Pool: {", ".join(res["pool_sets"])} ({len(res["people"])} people, all perturbations pooled; the selection '
+             f'mean {how}). '
              f'Score per trial: {measures.SCORE_CL_PER_S} per second of cut localisation and {measures.SCORE_CUT} per '
              'wrong cut subtracted from the overlap union (NinaPro sets: the rests\' mean best IoU minus '
              f'{measures.SCORE_CL_PER_S} per second of rest-boundary error); a candidate\'s score on a set of people is the '

@@ -5,6 +5,7 @@
 |---|---|
 | `none` | the trial as it is |
 | `timewarp` | every annotated phase resampled on its own by a factor drawn from U(0.6, 1.6) (linear interpolation inside the phase); timestamps rewritten at the file's rate |
+| `warp-smooth` | a continuous random time warp: local speed exp(0.5 · g(t)), g a sum of three random sinusoids (periods U(0.5, 3) s, unit variance), so phases speed up and slow down within themselves; timestamps at the file's rate |
 | `crop-edge` | the first rest (variant 0 mod 3), the last rest (1 mod 3) or both (2 mod 3) cropped to U(0.25, 0.5) s, keeping the frames next to the transition; a rest already shorter is left; original timestamps kept |
 | `rate-30`, `rate-100`, `rate-120` | resampled to that rate on the time axis (linear interpolation between the recorded timestamps, so jitter and gaps are honoured), timestamps k / rate; a cut at the midpoint time between two frames goes to the first new frame after that time |
 | `drift` | per sensor: constant offset U(−0.04, 0.04) rad + linear drift reaching U(−0.03, 0.03) rad at the end + sinusoid of amplitude U(0, 0.02) rad, period U(2, 8) s, random phase |
@@ -17,11 +18,16 @@ import zlib
 
 import numpy as np
 
-KINDS = ['none', 'timewarp', 'crop-edge', 'rate-30', 'rate-100', 'rate-120', 'drift', 'drop']
+KINDS = ['none', 'timewarp', 'warp-smooth', 'crop-edge', 'rate-30', 'rate-100', 'rate-120', 'drift', 'drop']
 # Bumped when a perturbation's output changes (part of every cache key).
 VERSION = 1
 
 WARP_RANGE = (0.6, 1.6)
+# warp-smooth: local speed exp(SMOOTH_SIGMA · g(t)), g a sum of SMOOTH_TERMS sinusoids of
+# unit total variance with periods U(SMOOTH_PERIOD_S): speeds mostly within 0.5–2×.
+SMOOTH_SIGMA = 0.5
+SMOOTH_TERMS = 3
+SMOOTH_PERIOD_S = (0.5, 3.0)
 CROP_RANGE_S = (0.25, 0.5)
 DRIFT_OFFSET = 0.04
 DRIFT_LINEAR = 0.03
@@ -59,6 +65,40 @@ def timewarp(tr, rng, variant=0):
     sw = np.full(n, int(np.bincount(tr.switch - tr.switch.min()).argmax() + tr.switch.min()))
     out = tr.replace(angles=angles, time_s=np.arange(n) / rate, switch=sw, annotation=_relabel(tr.annotation, bounds))
     return out, {'factors': [round(f, 4) for f in factors]}
+
+
+def warp_smooth(tr, rng, variant=0):
+    """A continuous random time warp: the new frame k (at k / rate) shows the original
+    motion at time s_k, s_0 = 0, s_{k+1} = s_k + v_k / rate with the local speed
+    v_k = exp(SMOOTH_SIGMA · g(k / rate)), g a sum of random sinusoids; so a phase gets
+    faster or slower within itself, not by one factor. Angles by linear interpolation on the
+    recorded timestamps; each boundary (at the midpoint time of its two frames) moves to the
+    first new frame whose s is at or after it."""
+    rate = tr.rate_hz()
+    t = tr.time_s
+    per = rng.uniform(*SMOOTH_PERIOD_S, SMOOTH_TERMS)
+    ph = rng.uniform(0, 2 * np.pi, SMOOTH_TERMS)
+    amp = np.sqrt(2.0 / SMOOTH_TERMS)  # each sinusoid has variance amp² / 2
+    s = [0.0]
+    while s[-1] < t[-1]:
+        k = len(s) - 1
+        g = amp * np.sin(2 * np.pi * (k / rate) / per + ph).sum()
+        s.append(s[-1] + np.exp(SMOOTH_SIGMA * g) / rate)
+    s = np.minimum(np.array(s), t[-1])
+    n = len(s)
+    angles = np.stack([np.interp(s, t, tr.angles[:, j]) for j in range(tr.angles.shape[1])], 1)
+    bounds = [0]
+    for p in _bounds(tr.annotation)[1:-1]:
+        tau = 0.5 * (t[p - 1] + t[p])
+        bounds.append(int(np.searchsorted(s, tau)))
+    bounds.append(n)
+    for k in range(1, len(bounds) - 1):
+        bounds[k] = min(max(bounds[k], bounds[k - 1] + 1), n - (len(bounds) - 1 - k))
+    sw = np.full(n, int(np.bincount(tr.switch - tr.switch.min()).argmax() + tr.switch.min()))
+    speeds = np.diff(s) * rate
+    out = tr.replace(angles=angles, time_s=np.arange(n) / rate, switch=sw, annotation=_relabel(tr.annotation, bounds))
+    return out, {'periods_s': [round(x, 3) for x in per], 'speed_min': round(float(speeds.min()), 3),
+                 'speed_max': round(float(speeds.max()), 3)}
 
 
 def crop_edge(tr, rng, variant=0):
@@ -170,6 +210,8 @@ def apply(tr, kind, seed, variant=0):
         return tr, {}
     if kind == 'timewarp':
         return timewarp(tr, rng, variant)
+    if kind == 'warp-smooth':
+        return warp_smooth(tr, rng, variant)
     if kind == 'crop-edge':
         return crop_edge(tr, rng, variant)
     if kind.startswith('rate-'):

@@ -118,24 +118,24 @@ pub struct Preset {
 }
 
 /// The `handseg` preset (docs/method.md §8, beyond the paper): the paper's method
-/// with a wider time stacking (outer offsets ±8 instead of ±6 frames: each feature vector
-/// spans 17 frames, 0.28 s, so a short wrist turn while an object is carried or a slow
-/// drift no longer opens a square of its own), inner contours (tighter segment borders,
-/// which alone show paper §7's splits) and the neighbour merge at 0.8 (heals those
-/// splits). Against `paper` (same R, B, reprojection): on the real annotated trial 0.875 /
-/// 3.50 frames / 4 cuts vs 0.874 / 3.75 / 4; on the 2 000 generated trials (seed 1)
-/// controlled 0.813 / 7.50 / 4.16 vs 0.782 / 9.38 / 4.24 and uncontrolled 0.797 / 8.24 /
-/// 4.40 vs 0.767 / 9.88 / 4.50; the real uncontrolled transports 01_ex01 and 04_ex01 give
-/// rest → grasp → rest (the paper's method over-segments both).
+/// with a wider time stacking (outer offsets ±8 instead of ±6 frames at 60 Hz: each feature
+/// vector spans 0.28 s, so a short wrist turn while an object is carried or a slow drift no
+/// longer opens a square of its own), inner contours (tighter segment borders, which alone
+/// show paper §7's splits), the neighbour merge at 0.8 (heals those splits), the trial's
+/// borders as candidate ends (a short rest at a trial's edge is found as an inner one is)
+/// and each border refined from the unstacked points over up to 10 frames at 0.4·R·√15
+/// (the stacking moves a square's border inwards by up to its outer offset). Chosen by a
+/// leave-one-person-out selection over generated and real people with every perturbation
+/// of the accuracy suite (bench/accuracy/README.md; figures in docs/method.md §8).
 pub const HANDSEG_OFFSETS: [i32; 5] = [-8, -1, 0, 1, 8];
 const HANDSEG_MAX_GAP: usize = 0;
 const HANDSEG_MONOTONE: Monotone = Monotone::Inner;
 const HANDSEG_OVERLAP_RULE: OverlapRule = OverlapRule::Each;
 const HANDSEG_MERGE_NEIGHBOURS: Option<f64> = Some(0.8);
 const HANDSEG_MIN_SEGMENT_FRAMES: usize = 0;
-const HANDSEG_BORDER_CANDIDATES: bool = false;
-const HANDSEG_REFINE_FRAMES: usize = 0;
-const HANDSEG_REFINE_RADIUS: f64 = 1.0;
+const HANDSEG_BORDER_CANDIDATES: bool = true;
+const HANDSEG_REFINE_FRAMES: usize = 10;
+const HANDSEG_REFINE_RADIUS: f64 = 0.4;
 
 
 /// A method's implementation, built from the parameters: the one place that maps a

@@ -63,14 +63,20 @@ pub fn refine_borders(points: &[f64], segments: &[Interval], window: usize, radi
             refine_one(points, segments[k], lo, hi, window, radius_mm)
         })
         .collect();
-    for k in 1..out.len() {
-        if out[k - 1].end_frame > out[k].start_frame {
-            let mid = (out[k - 1].end_frame + out[k].start_frame) / 2;
-            out[k - 1].end_frame = mid;
-            out[k].start_frame = mid;
+    cut_overlaps(&mut out);
+    out
+}
+
+/// Cuts consecutive refined segments that overlap at the middle of the overlap (each pair
+/// on its own: a cut moves one segment's end and the next one's start).
+pub fn cut_overlaps(segments: &mut [Interval]) {
+    for k in 1..segments.len() {
+        if segments[k - 1].end_frame > segments[k].start_frame {
+            let mid = (segments[k - 1].end_frame + segments[k].start_frame) / 2;
+            segments[k - 1].end_frame = mid;
+            segments[k].start_frame = mid;
         }
     }
-    out
 }
 
 #[cfg(test)]

@@ -36,6 +36,14 @@
 //!    Run as a fold it stays exact, but the last segment of the merged parts can still merge
 //!    with the next one when that closes, so it is held back (not final) until then.
 //!
+//! 7. **Border candidates and refinement** (docs/method.md §4, when the parameters ask for
+//!    them): the start-list candidate of a square at frame 0 is row-local like the others;
+//!    the end-list one of a square at the last frame needs the stream's end and comes at
+//!    [`OnlineSegmenter::finish`] (the rows whose runs reach the last frame are still open
+//!    until then, so no cut is decided across it). A segment's refined borders
+//!    ([`crate::segmentation::refine`]) depend on its neighbours, so a final segment is
+//!    refined and reported once the next one is final (or at the end).
+//!
 //! **Final and pending segments.** [`OnlineSegmenter::final_segments`] never change once
 //! reported. A cut is certain only when no candidate interval crosses it, and the candidates
 //! of a chain of overlapping blocks (a grasp re-adjusted several times, an ex02 interaction)
@@ -63,7 +71,7 @@ use crate::base::interval::Interval;
 use crate::kinematics::features::{clamp_frame, FeatureError, POINT_DIM};
 use crate::pipeline::{Params, PipelineError, Resolved};
 use crate::segmentation::neighbours::{search_radius_mm, squared_distance};
-use crate::segmentation::segment;
+use crate::segmentation::{refine, segment};
 use crate::segmentation::sssm::{Contours, Monotone, Sssm};
 use std::collections::HashMap;
 
@@ -127,6 +135,11 @@ pub struct OnlineSegmenter {
     m_ptr: usize,
     start_ptr: usize,
     final_segments: Vec<Interval>,
+    /// With the border refinement: the segments after the neighbour merge, before the
+    /// refinement (a segment's refined borders need the next one: module docs, step 7);
+    /// the first `refined` of them are in `final_segments`.
+    raw_final: Vec<Interval>,
+    refined: usize,
     tail: Option<Interval>,
     /// Segments after the final ones as the candidates known so far give them.
     pending: Vec<Interval>,
@@ -183,6 +196,8 @@ impl OnlineSegmenter {
             m_ptr: 0,
             start_ptr: 0,
             final_segments: Vec::new(),
+            raw_final: Vec::new(),
+            refined: 0,
             tail: None,
             pending: Vec::new(),
             pending_key: (0, 0, 0),
@@ -227,7 +242,8 @@ impl OnlineSegmenter {
         self.runs_final = self.n;
         let contours = Contours::from_runs(self.raw_s.clone(), self.raw_e.clone(), self.resolved.monotone);
         debug_assert!(contours.start.starts_with(&self.start) && contours.end.starts_with(&self.end));
-        let (ec, sc) = segment::candidates(&contours.start, &contours.end, self.resolved.segment.ignoreband_frames);
+        let p = self.resolved.segment;
+        let (ec, sc) = segment::candidates_with(&contours.start, &contours.end, p.ignoreband_frames, p.border_candidates);
         let keep = |v: Vec<Interval>, from: usize| -> Vec<Interval> { v.into_iter().filter(|iv| iv.start_frame >= from).collect() };
         let (ec, sc) = (keep(ec, self.committed), keep(sc, self.committed));
         self.start = contours.start;
@@ -236,6 +252,7 @@ impl OnlineSegmenter {
         if let Some(t) = self.tail.take() {
             self.push_final(t);
         }
+        self.refine_finals(true);
         self.committed = self.n;
         self.end_cands.clear();
         self.start_cand_rows.clear();
@@ -443,6 +460,9 @@ impl OnlineSegmenter {
         }
         // Candidates (paper §4.2).
         let b = self.resolved.segment.ignoreband_frames as i64;
+        // The end-list border candidate needs the last frame: it comes at the end
+        // (`finish`); the start-list one is row-local (segment::candidates_with).
+        let border = self.resolved.segment.border_candidates;
         for i in self.end_flags..self.end.len() {
             let prev = if i == 0 { -1 } else { self.end[i - 1] as i64 };
             if self.end[i] as i64 - prev > b {
@@ -452,7 +472,7 @@ impl OnlineSegmenter {
         self.end_flags = self.end.len();
         while self.start_flags + 1 < self.start.len() {
             let i = self.start_flags;
-            if self.start[i + 1] as i64 - self.start[i] as i64 > b {
+            if self.start[i + 1] as i64 - self.start[i] as i64 > b || (border && segment::is_start_border_row(&self.start, i, b)) {
                 self.start_cand_rows.push(i);
             }
             self.start_flags += 1;
@@ -536,11 +556,11 @@ impl OnlineSegmenter {
         self.start_cand_rows.drain(..ns);
         self.end_ptr -= ne.min(self.end_ptr);
         self.start_ptr -= ns.min(self.start_ptr);
-        let before = (self.final_segments.len(), self.tail);
+        let before = (self.final_segments.len(), self.raw_final.len(), self.tail);
         let reported = self.merge_part(&ends, &starts);
         self.delays.extend(reported.iter().map(|s| self.n.saturating_sub(s.end_frame)));
         self.committed = cut;
-        if (self.final_segments.len(), self.tail) != before {
+        if (self.final_segments.len(), self.raw_final.len(), self.tail) != before {
             self.revision += 1;
         }
     }
@@ -594,7 +614,15 @@ impl OnlineSegmenter {
         let mut memo = std::mem::take(&mut self.memo);
         let (_, mut list) = self.merged(self.tail, &ends, &starts, &mut memo);
         self.memo = memo;
-        let min = self.resolved.segment.min_segment_frames;
+        let p = self.resolved.segment;
+        if p.refine_frames > 0 {
+            // The finals not refined yet, then the pending ones, refined as offline.
+            let mut all: Vec<Interval> = self.raw_final[self.refined..].to_vec();
+            all.extend(list);
+            let lo = if self.refined == 0 { 0 } else { self.raw_final[self.refined - 1].end_frame };
+            list = self.refined_run(&all, lo);
+        }
+        let min = p.min_segment_frames;
         list.retain(|s| s.len() >= min);
         if list != self.pending {
             self.pending = list;
@@ -603,9 +631,49 @@ impl OnlineSegmenter {
     }
 
     fn push_final(&mut self, s: Interval) {
-        if s.len() >= self.resolved.segment.min_segment_frames {
+        if self.resolved.segment.refine_frames > 0 {
+            self.raw_final.push(s);
+            self.refine_finals(false);
+        } else if s.len() >= self.resolved.segment.min_segment_frames {
             self.final_segments.push(s);
         }
+    }
+
+    /// Refines the borders of the final segments whose next segment is known (every one
+    /// when `all`, at the end of the stream) and reports them (module docs, step 7).
+    fn refine_finals(&mut self, all: bool) {
+        let p = self.resolved.segment;
+        if p.refine_frames == 0 {
+            return;
+        }
+        while self.refined + 1 < self.raw_final.len() || (all && self.refined < self.raw_final.len()) {
+            let k = self.refined;
+            let from = k.saturating_sub(1);
+            let to = (k + 2).min(self.raw_final.len());
+            let lo = if from == 0 { 0 } else { self.raw_final[from - 1].end_frame };
+            let run = self.refined_run(&self.raw_final[from..to], lo);
+            let s = run[k - from];
+            self.refined += 1;
+            if s.len() >= p.min_segment_frames {
+                self.final_segments.push(s);
+            }
+        }
+    }
+
+    /// `segs` (consecutive segments, the one before them ending at `lo`) with refined
+    /// borders as [`refine::refine_borders`] gives them within the whole list; the last
+    /// one's end is bounded by the frames received.
+    fn refined_run(&self, segs: &[Interval], lo: usize) -> Vec<Interval> {
+        let p = self.resolved.segment;
+        let mut out: Vec<Interval> = (0..segs.len())
+            .map(|k| {
+                let lo = if k == 0 { lo } else { segs[k - 1].end_frame };
+                let hi = segs.get(k + 1).map_or(self.n, |s| s.start_frame);
+                refine::refine_one(&self.points, segs[k], lo, hi, p.refine_frames, p.refine_radius_mm)
+            })
+            .collect();
+        refine::cut_overlaps(&mut out);
+        out
     }
 
     /// The offline reprojection test ([`Sssm::square_at_least`]), answered from bounds

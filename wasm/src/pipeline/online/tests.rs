@@ -47,7 +47,34 @@ fn param_variants() -> Vec<Params> {
     v.push(Params { monotone: Some(Monotone::Outer), ..Params::default() });
     v.push(Params { overlap_rule: Some(OverlapRule::Smaller), min_segment_frames: Some(15), ..Params::default() });
     v.push(Params { offsets: Some(vec![-3, 0, 2]), radius_const_mm: 3.0, ignoreband_frames: 2, ..Params::default() });
+    // Border candidates and the border refinement (docs/method.md §4 steps 3, 5).
+    v.push(Params { border_candidates: Some(true), refine_frames: Some(8), refine_radius: Some(0.5), ..Params::default() });
+    v.push(Params {
+        border_candidates: Some(true),
+        refine_frames: Some(12),
+        refine_radius: Some(2.0),
+        min_segment_frames: Some(15),
+        ..Params::for_method(Method::Paper)
+    });
+    v.push(Params { border_candidates: Some(true), refine_frames: Some(5), merge_neighbours_density: Some(0.0), ..Params::for_method(Method::PaperNr) });
     v
+}
+
+#[test]
+fn online_equals_offline_at_other_rates() {
+    // The stream's rate scales every frame length as offline (pipeline/rate.rs).
+    let pts = motion(4);
+    for rate in [30.0, 100.0, 120.0] {
+        for params in param_variants() {
+            let offline = crate::pipeline::segment_points_at(&pts, rate, &params).unwrap();
+            let mut o = OnlineSegmenter::new_at(&params, rate).unwrap();
+            for p in pts.chunks_exact(POINT_DIM) {
+                o.push_point(p).unwrap();
+            }
+            o.finish();
+            assert_eq!(o.segments(), offline.segments(), "{rate} Hz {params:?}");
+        }
+    }
 }
 
 #[test]
