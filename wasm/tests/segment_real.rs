@@ -135,9 +135,11 @@ fn annotated_trial_is_rest_grasp_rest_with_four_cuts() {
     assert_eq!(paper.scores.cut_localisation_frames, vec![7.0, 5.0, 1.0, 2.0]);
     // Issue 3 point 7: `handseg` beats `paper` here (and on generated data,
     // tests/segment_synth.rs): a better overlap union and cut localisation, 4 cuts.
+    // The border refinement (docs/method.md §4 step 5) moves the first rest's end from 16 to
+    // 18 and the grasp's from 162 to 163.
     let ours = evaluate_trial(&trial, &annotation, &model, &Params::default()).unwrap();
-    assert_eq!(ours.segments, vec![Interval::new(0, 16), Interval::new(78, 162), Interval::new(232, 282)]);
-    assert_eq!(ours.scores.cut_localisation_frames, vec![8.0, 3.0, 2.0, 1.0]);
+    assert_eq!(ours.segments, vec![Interval::new(0, 18), Interval::new(78, 163), Interval::new(232, 282)]);
+    assert_eq!(ours.scores.cut_localisation_frames, vec![6.0, 3.0, 1.0, 1.0]);
     assert!(ours.scores.mean_overlap_union() > paper.scores.mean_overlap_union(), "{:?}", ours.scores);
     assert!(ours.scores.mean_cut_localisation_frames() < paper.scores.mean_cut_localisation_frames());
 }
@@ -203,7 +205,7 @@ fn handseg_keeps_the_grasp_of_04_ex01_whole() {
     let paper = segment_trial(&trial, &model, &Params::for_method(Method::Paper)).unwrap();
     assert_eq!(paper.segments(), [Interval::new(0, 32), Interval::new(74, 126), Interval::new(126, 143), Interval::new(223, 276)]);
     let ours = segment_trial(&trial, &model, &Params::for_method(Method::Handseg)).unwrap();
-    assert_eq!(ours.segments(), [Interval::new(0, 30), Interval::new(76, 142), Interval::new(223, 276)]);
+    assert_eq!(ours.segments(), [Interval::new(0, 34), Interval::new(74, 142), Interval::new(215, 276)]);
 }
 
 #[test]
