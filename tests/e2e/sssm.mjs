@@ -61,8 +61,9 @@ test('the SSSM of the annotated trial: paper colours, hover readout, click seeks
   // The measures of paper §6.2 for the current result.
   const measures = await page.locator('table.measures').innerText();
   assert(/overlap union\s+0\.\d{3} ± 0\.\d{3}/.test(measures) && /number of cuts\s+\d/.test(measures), `measures ${measures}`);
-  // As `handseg evaluate` prints for the real annotated trial (handseg preset, ±8 stacking).
-  if (t.real) assert(/overlap union\s+0\.875 ± 0\.116/.test(measures), `real-trial measures ${measures}`);
+  // As `handseg evaluate` prints for the real annotated trial (handseg preset: ±8 stacking,
+  // border candidates and refinement, docs/method.md §8).
+  if (t.real) assert(/overlap union\s+0\.902 ± 0\.088/.test(measures), `real-trial measures ${measures}`);
   await page.keyboard.press('Escape');
   assert((await state(page)).ghost === null, 'Escape clears the ghost');
   await page.screenshot({ path: 'tests/e2e/artifacts/sssm-real-trial.png' });
