@@ -1,7 +1,11 @@
-// Start-up and routing: lays out the page (header, library column, tab bar over the centre
-// column), adds the pages to the router (the Workbench first, then Compare, Evaluate, Sweep,
-// Clustering and Live, which use the workbench through its `PageHost`), applies the saved
-// colour palette and loads the core. Everything a page does lives in `pages/`.
+// Start-up and routing: lays out the page (header, the tab bar, the library column beside
+// the page shown), adds the pages to the router (the Workbench first, then Compare, Evaluate,
+// Sweep, Clustering and Live, which use the workbench through its `PageHost`), applies the
+// saved colour palette and loads the core. Everything a page does lives in `pages/`.
+// The library column (library and segmentation panel) belongs to the Workbench: it is open
+// there and folded away on the other pages, which use the whole width; the *Library* button
+// at the start of the tab bar opens or folds it on any page, remembered per page
+// (docs/workbench.md).
 import { isPalette, setPalette as applyPalette, type Palette } from '../model/palette';
 import type { LibraryStore } from '../store/db';
 import { ClusterPage } from '../pages/cluster';
@@ -22,6 +26,10 @@ export class App {
   readonly pages = new Pages();
   private readonly notices = new Notices();
   private readonly workbench: Workbench;
+  private readonly layout: HTMLElement;
+  private readonly sideToggle: HTMLButtonElement;
+  /** Per page: the library column open (true) or folded; pages not named take SIDE_OPEN's default. */
+  private readonly sideOpen = new Map<string, boolean>();
 
   constructor(root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
     const w: Workbench = new Workbench({
@@ -31,13 +39,26 @@ export class App {
     });
     this.workbench = w;
     const colourSelect = paletteSelect((p) => this.setPalette(p, true));
+    const side = h('aside', { class: 'side', id: 'library-column', 'aria-label': 'Library and segmentation' }, ...w.side);
+    this.sideToggle = h('button', {
+      type: 'button', class: 'side-toggle', 'aria-controls': side.id, 'aria-expanded': 'true',
+      title: 'Show or hide the library and the segmentation panel',
+    }, 'Library');
+    this.sideToggle.addEventListener('click', () => {
+      const id = this.pages.shownId();
+      if (id) this.sideOpen.set(id, !this.isSideOpen(id));
+      this.applySide();
+    });
+    this.layout = h('main', { class: 'layout' },
+      h('div', { class: 'tabs-row' }, this.sideToggle, this.pages.bar),
+      side,
+      h('div', { class: 'centre' }, this.pages.root));
     root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
         h('div', { class: 'actions' }, ...w.actions, colourSelect, w.helpButton), w.status),
-      h('main', { class: 'layout' },
-        h('aside', { class: 'side' }, ...w.side),
-        h('div', { class: 'centre' }, this.pages.bar, this.pages.root)),
+      this.layout,
       this.notices.root, ...w.overlays);
+    this.pages.onChange = () => this.applySide();
     this.pages.add(w);
     const host = w.host();
     this.pages.add(new ComparePage(host));
@@ -59,6 +80,19 @@ export class App {
   /** The hooks the end-to-end tests use (window.__handseg). */
   testHooks(): TestHooks {
     return this.workbench.testHooks();
+  }
+
+  /** Whether the library column is open on page `id`: on the Workbench by default, folded elsewhere. */
+  private isSideOpen(id: string): boolean {
+    return this.sideOpen.get(id) ?? id === this.workbench.id;
+  }
+
+  /** Opens or folds the library column for the page shown. */
+  private applySide(): void {
+    const id = this.pages.shownId();
+    const open = id !== null && this.isSideOpen(id);
+    this.layout.classList.toggle('side-folded', !open);
+    this.sideToggle.setAttribute('aria-expanded', open ? 'true' : 'false');
   }
 
   /** Applies palette `p` to every view (live); with `save`, remembers it. */

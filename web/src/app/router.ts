@@ -14,6 +14,8 @@ export class Pages {
   private readonly pages: Page[] = [];
   private readonly tabs = new Map<string, HTMLButtonElement>();
   private current: Page | null = null;
+  /** Called after another page was selected, with its id. */
+  onChange: (id: string) => void = () => {};
 
   constructor() {
     this.bar = h('div', { class: 'page-tabs', role: 'tablist', 'aria-label': 'Pages' });
@@ -68,6 +70,7 @@ export class Pages {
       if (tab) tab.tabIndex = on ? 0 : -1;
     }
     previous?.hidden?.();
+    this.onChange(page.id);
     page.shown?.();
   }
 

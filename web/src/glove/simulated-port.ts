@@ -1,8 +1,11 @@
 // The simulated glove as a serial port (docs/gloves.md): it holds the bytes a glove would
 // send for a library trial (encoded by the core, `GloveBytes`) and, once it receives the
 // protocol's start command (at once for protocols without one), sends them record by record
-// at the trial's rate, in the chunks a timer tick gathers — so the live path is exactly the
-// one a real port takes. The stop command pauses it; the end of the trial ends the stream.
+// when each record's time stamp in the trial falls due, in the chunks a timer tick gathers —
+// so the live path is exactly the one a real port takes, and a recording replays at the rate
+// it was recorded at, gaps included (a GraspDB14 trial steps mostly 15–16 ms with dropped
+// samples between: its median step says 62.5–66.7 Hz, its time line 60 Hz). The stop command
+// pauses it; the end of the trial ends the stream.
 import type { SerialOptionsLike, SerialPortLike } from './serial';
 
 /** What the simulated port sends. */
@@ -11,8 +14,10 @@ export interface SimulatedStream {
   bytes: Uint8Array;
   /** End offset (exclusive) of every record in `bytes`. */
   recordEnds: Uint32Array;
-  /** Records per second. */
+  /** Records per second: the pace when `timesS` is absent. */
   rateHz: number;
+  /** Time stamp of every record, seconds since the first (the trial's own clock); absent: `k / rateHz`. */
+  timesS?: Float64Array;
   /** Bytes that start streaming (empty: streams at once). */
   start: Uint8Array;
   /** Bytes that stop streaming. */
@@ -87,9 +92,25 @@ export class SimulatedPort implements SerialPortLike {
     this.controller = null;
   }
 
+  /** Records due `elapsedS` seconds (at `speed`) after the stream (re)started with record `from` next. */
+  private dueAfter(from: number, elapsedS: number): number {
+    const n = this.stream.recordEnds.length;
+    const times = this.stream.timesS;
+    if (!times || times.length !== n) return Math.min(n, from + Math.floor(elapsedS * this.stream.rateHz * this.speed));
+    // Record k is due once times[k] − times[from] ≤ elapsed · speed; the first is due at once.
+    const limit = (times[from] ?? 0) + elapsedS * this.speed;
+    let lo = from, hi = n; // first record after the limit, by bisection (times never decrease)
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if ((times[mid] ?? Infinity) <= limit) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  }
+
   private tick(): void {
     const ends = this.stream.recordEnds;
-    const due = Math.min(ends.length, this.sentAtStart + Math.floor(((this.now() - this.t0) / 1000) * this.stream.rateHz * this.speed));
+    const due = this.dueAfter(this.sentAtStart, (this.now() - this.t0) / 1000);
     if (due > this.sent && this.controller) {
       const from = this.sent === 0 ? 0 : ends[this.sent - 1] ?? 0;
       const to = ends[due - 1] ?? from;

@@ -6,9 +6,10 @@
 // disconnect or a reload keeps what was received; an interrupted recording is replayed and
 // saved on the next start. A finished recording lands in the library as a GraspDB14 trial
 // (named as the database names its files) with its raw values beside it.
+// Layout: the live hand and the SSSM so far first and large, the status and counters over
+// them; the source, recording and calibration forms in a column beside them.
 import { ingestSummary } from './live-save';
 import type { Page, PageHost } from './page';
-import { colours } from '../model/palette';
 import { restartNotice } from '../worker/client';
 import { coreParamsJson } from '../model/seg-params';
 import type { TrialEntry } from '../model/library';
@@ -23,12 +24,14 @@ import { SimulatedPort } from '../glove/simulated-port';
 import { CalibrationPanel } from '../view/calibration-panel';
 import { h } from '../view/dom';
 import { HandView, webgl2Available } from '../view/hand3d';
+import { LiveSssmView } from '../view/live-sssm';
+import { shortName } from '../view/library-view';
+import { RateMeter } from '../model/rate-meter';
 
 /** Stored chunks are written at most this often (ms): a reload loses at most this much. */
 export const FLUSH_MS = 250;
 /** The SSSM picture is refreshed this often while streaming (ms). */
 const MASK_MS = 500;
-const MASK_SIZE = 240;
 
 /** What the end-to-end tests read (window.__handsegLive). */
 export interface LiveState {
@@ -90,8 +93,8 @@ export class LivePage implements Page {
   private visible = false;
   private looping = false;
   private maskTimer: ReturnType<typeof setInterval> | null = null;
-  private rates: { t: number; n: number }[] = [];
-  private rateHz = 0;
+  /** Frames received per second, over the last two seconds of snapshots. */
+  private readonly rate = new RateMeter();
   private readonly calibration: CalibrationPanel;
 
   // Controls.
@@ -111,9 +114,9 @@ export class LivePage implements Page {
   private readonly counters: HTMLElement;
   private readonly delayNote: HTMLElement;
   private readonly viewport: HTMLElement;
-  private readonly sssm: HTMLCanvasElement;
+  private readonly sssm: LiveSssmView;
   private readonly segmentList: HTMLOListElement;
-  private mask: { size: number; data: Uint8Array } | null = null;
+  private readonly segmentsSummary: HTMLElement;
 
   constructor(private readonly host: PageHost) {
     const field = (label: string, control: HTMLElement, id: string) => {
@@ -122,7 +125,7 @@ export class LivePage implements Page {
     };
     this.serialNote = h('p', { class: 'serial-note', role: 'note' });
     this.sourceSelect = h('select', {});
-    for (const [v, t] of [['serial', 'Glove (Web Serial)'], ['simulate', 'Simulated glove (a library trial)']]) this.sourceSelect.append(h('option', { value: v }, t));
+    for (const [v, t] of [['serial', 'Glove (Web Serial)'], ['simulate', 'Simulated glove (library trial)']]) this.sourceSelect.append(h('option', { value: v }, t));
     this.protocolSelect = h('select', {});
     for (const p of PROTOCOLS) this.protocolSelect.append(h('option', { value: p.id }, p.label));
     this.baudSelect = h('select', {});
@@ -147,8 +150,9 @@ export class LivePage implements Page {
     this.counters = h('dl', { class: 'live-counters' });
     this.delayNote = h('p', { class: 'live-delay' });
     this.viewport = h('section', { class: 'viewport live-hand', 'aria-label': 'Live 3D hand' });
-    this.sssm = h('canvas', { class: 'live-sssm', width: MASK_SIZE, height: MASK_SIZE, role: 'img', 'aria-label': 'SSSM of the stream so far' });
     this.segmentList = h('ol', { class: 'live-segments', 'aria-label': 'Segments so far' });
+    this.segmentsSummary = h('summary', {}, 'Segments so far (0) and their delay');
+    this.sssm = new LiveSssmView(h('details', { class: 'live-more' }, this.segmentsSummary, this.segmentList, this.delayNote));
     this.calibration = new CalibrationPanel({
       capturePose: () => this.capturePose(),
       fit: (json, flat, fist) => this.live.calibration({ op: 'fit', json, flatRaw: flat, fistRaw: fist }),
@@ -170,10 +174,11 @@ export class LivePage implements Page {
       field('Set-up', this.meta.setup, 'live-setup'), field('Object id', this.meta.object, 'live-object'),
       field('Grasp type (Feix id)', this.meta.grasp, 'live-grasp'), field('Action (ex02)', this.meta.action, 'live-action'),
       field('Hand (ex02)', this.meta.hand, 'live-hand'), h('div', { class: 'buttons' }, this.recordButton));
-    const side = h('div', { class: 'live-side' }, this.serialNote, sourceBox, metaBox, this.calibration.root);
-    const views = h('div', { class: 'live-views' }, this.viewport,
-      h('section', { class: 'live-sssm-box', 'aria-label': 'Online segmentation' }, h('h2', {}, 'SSSM and segments'), this.sssm, this.delayNote, this.segmentList));
-    this.root = h('div', { class: 'live-page' }, side, h('div', { class: 'live-main' }, this.statusLine, this.counters, views));
+    const side = h('div', { class: 'live-side', role: 'region', 'aria-label': 'Source, recording and calibration' },
+      this.serialNote, sourceBox, metaBox, this.calibration.root);
+    const views = h('div', { class: 'live-views' }, this.viewport, this.sssm.root);
+    this.root = h('div', { class: 'live-page' },
+      h('div', { class: 'live-main' }, h('div', { class: 'live-head' }, this.statusLine, this.counters), views), side);
 
     const sync = () => {
       const sim = this.sourceSelect.value === 'simulate';
@@ -250,7 +255,7 @@ export class LivePage implements Page {
     return {
       connected: this.connection !== null, streaming: this.streaming, recording: this.recording?.name ?? null,
       nFrames: s?.nFrames ?? 0, good: s?.good ?? 0, bad: s?.bad ?? 0, dropped: s?.dropped ?? 0, discardedBytes: s?.discardedBytes ?? 0,
-      rateHz: this.rateHz, segments: s?.segments ?? [], saved: [...this.saved], recovered: [...this.recovered], storedChunks: this.storedChunks, last: this.last,
+      rateHz: this.rate.hz, segments: s?.segments ?? [], saved: [...this.saved], recovered: [...this.recovered], storedChunks: this.storedChunks, last: this.last,
     };
   }
 
@@ -292,7 +297,7 @@ export class LivePage implements Page {
   private renderTrials(): void {
     const keep = this.trialSelect.value;
     const entries: readonly TrialEntry[] = this.host.entries();
-    this.trialSelect.replaceChildren(...entries.map((e) => h('option', { value: e.id, selected: e.id === keep }, `${e.id} (${e.summary.nFrames} frames)`)));
+    this.trialSelect.replaceChildren(...entries.map((e) => h('option', { value: e.id, selected: e.id === keep, title: `${e.id}, ${e.summary.nFrames} frames` }, shortName(e.id))));
     if (entries.length === 0) this.trialSelect.append(h('option', { value: '' }, 'the library is empty'));
   }
 
@@ -443,9 +448,8 @@ export class LivePage implements Page {
 
   private resetView(): void {
     this.snapshot = null;
-    this.mask = null;
-    this.rates = [];
-    this.rateHz = 0;
+    this.sssm.clear();
+    this.rate.reset();
     this.framed = false;
     this.renderSnapshot();
   }
@@ -568,19 +572,14 @@ export class LivePage implements Page {
     if (this.maskTimer !== null) return;
     this.maskTimer = setInterval(() => {
       if (!this.connection && !this.recording) { if (this.maskTimer !== null) clearInterval(this.maskTimer); this.maskTimer = null; return; }
-      if (this.visible) this.live.requestMask(MASK_SIZE);
+      if (this.visible) this.live.requestMask(this.sssm.wantedCells);
     }, MASK_MS);
   }
 
   private onSnapshot(s: LiveSnapshot, final = false): void {
     this.snapshot = s;
-    if (s.mask) this.mask = { size: s.maskSize, data: s.mask };
-    const now = performance.now();
-    this.rates.push({ t: now, n: s.nFrames });
-    while (this.rates.length > 2 && now - (this.rates[0]?.t ?? now) > 2000) this.rates.shift();
-    const first = this.rates[0];
-    this.rateHz = first && now - first.t > 200 && !final ? ((s.nFrames - first.n) * 1000) / (now - first.t) : this.rateHz;
-    this.renderSnapshot();
+    if (!final) this.rate.add(performance.now(), s.nFrames);
+    this.renderSnapshot(s.mask ? { size: s.maskSize, data: s.mask } : null);
   }
 
   private drawHand(): void {
@@ -590,19 +589,19 @@ export class LivePage implements Page {
     if (joints && !this.framed) { this.hand.frameTrial(joints, this.nJoints); this.framed = true; }
   }
 
-  private renderSnapshot(): void {
+  private renderSnapshot(mask: { size: number; data: Uint8Array } | null = null): void {
     this.drawHand();
     this.renderCounters();
     this.renderDelay();
     this.renderSegments();
-    this.drawMask();
+    this.sssm.set(mask, this.snapshot?.nFrames ?? 0, this.snapshot?.segments ?? []);
   }
 
   private renderCounters(): void {
     const s = this.snapshot;
     const item = (k: string, v: string) => [h('dt', {}, k), h('dd', {}, v)];
     this.counters.replaceChildren(
-      ...item('frames', String(s?.nFrames ?? 0)), ...item('rate', `${this.rateHz.toFixed(1)} Hz`),
+      ...item('frames', String(s?.nFrames ?? 0)), ...item('rate', `${this.rate.hz.toFixed(1)} Hz`),
       ...item('bad records', String(s?.bad ?? 0)), ...item('dropped', String(s?.dropped ?? 0)),
       ...item('discarded bytes', String(s?.discardedBytes ?? 0)), ...item('stored chunks', this.recording ? String(this.storedChunks) : '–'));
   }
@@ -620,36 +619,8 @@ export class LivePage implements Page {
 
   private renderSegments(): void {
     const segs = this.snapshot?.segments ?? [];
+    this.segmentsSummary.textContent = `Segments so far (${segs.length}) and their delay`;
     this.segmentList.replaceChildren(...segs.map((s) => h('li', { 'data-start': s.startFrame, 'data-end': s.endFrame, 'data-final': s.final ? 'true' : 'false' },
       `frames ${s.startFrame + 1}–${s.endFrame} ${s.final ? '(final)' : '(pending)'}`)));
-  }
-
-  private drawMask(): void {
-    const ctx = this.sssm.getContext('2d');
-    if (!ctx) return;
-    const W = this.sssm.width;
-    ctx.fillStyle = '#ffffff';
-    ctx.fillRect(0, 0, W, W);
-    const m = this.mask, n = this.snapshot?.nFrames ?? 0;
-    if (!m || m.size === 0 || n === 0) return;
-    const img = ctx.createImageData(m.size, m.size);
-    for (let k = 0; k < m.data.length; k++) {
-      const v = m.data[k];
-      const [r, g, b] = v === 1 ? [31, 78, 160] : v === 2 ? [220, 224, 230] : [255, 255, 255];
-      img.data[4 * k] = r; img.data[4 * k + 1] = g; img.data[4 * k + 2] = b; img.data[4 * k + 3] = 255;
-    }
-    const off = document.createElement('canvas');
-    off.width = m.size; off.height = m.size;
-    off.getContext('2d')?.putImageData(img, 0, 0);
-    ctx.imageSmoothingEnabled = false;
-    ctx.drawImage(off, 0, 0, W, W);
-    const scale = W / Math.max(1, n);
-    for (const s of this.snapshot?.segments ?? []) {
-      ctx.strokeStyle = colours().series[1];
-      ctx.lineWidth = 2;
-      ctx.setLineDash(s.final ? [] : [4, 3]);
-      ctx.strokeRect(s.startFrame * scale, s.startFrame * scale, (s.endFrame - s.startFrame) * scale, (s.endFrame - s.startFrame) * scale);
-    }
-    ctx.setLineDash([]);
   }
 }

@@ -120,8 +120,8 @@ export class LiveClient {
 
   /** The bytes a glove of `protocol` would send for trial `name` / `text` (the simulated glove). */
   async simulate(name: string, text: string, protocol: GloveProtocol, calibrationJson: string): Promise<Omit<SimulatedStream, 'start' | 'stop'>> {
-    const r = await this.ask<{ bytes: Uint8Array; recordEnds: Uint32Array; rateHz: number }>((id) => ({ kind: 'simulate', id, session: -1, name, text, protocol, calibrationJson }));
-    return { bytes: r.bytes, recordEnds: r.recordEnds, rateHz: r.rateHz };
+    const r = await this.ask<{ bytes: Uint8Array; recordEnds: Uint32Array; rateHz: number; timesS: Float64Array }>((id) => ({ kind: 'simulate', id, session: -1, name, text, protocol, calibrationJson }));
+    return { bytes: r.bytes, recordEnds: r.recordEnds, rateHz: r.rateHz, timesS: r.timesS };
   }
 
   /** A calibration computation in the core (rejects with the core's message). */

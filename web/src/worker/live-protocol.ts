@@ -61,7 +61,8 @@ export type LiveResponse =
   | { kind: 'snapshot'; snapshot: LiveSnapshot }
   | { kind: 'rawMeans'; id: number; means: Float64Array }
   | { kind: 'finished'; id: number; session: number; trialText: string; rawCsv: string; snapshot: LiveSnapshot }
-  | { kind: 'simulated'; id: number; bytes: Uint8Array; recordEnds: Uint32Array; rateHz: number }
+  /** `timesS`: every record's time stamp in the trial, seconds since the first (one per record). */
+  | { kind: 'simulated'; id: number; bytes: Uint8Array; recordEnds: Uint32Array; rateHz: number; timesS: Float64Array }
   | { kind: 'calibration'; id: number; result: CalibrationResult }
   | { kind: 'error'; session: number; id: number | null; message: string }
   /** The WASM instance trapped or ran out of memory: the worker must be replaced. */

@@ -5,7 +5,7 @@
 import {
   GloveBytes, LiveSession, calibration_with_table, check_calibration_json, default_calibration_json, fit_two_pose_json, glove_protocol_info,
 } from '../wasm/pkg/handseg.js';
-import { debugHook, fatalError, loadCore } from '../wasm/core';
+import { CoreTrial, debugHook, fatalError, loadCore } from '../wasm/core';
 import type { LiveSegment } from '../model/segmentation';
 import type { CalibrationOp, CalibrationResult, LiveRequest, LiveResponse, LiveSnapshot } from './live-protocol';
 
@@ -98,7 +98,11 @@ self.onmessage = async (ev: MessageEvent<LiveRequest>) => {
       const g = GloveBytes.simulate(msg.name, msg.text, JSON.stringify(msg.protocol), msg.calibrationJson);
       const bytes = g.bytes(), recordEnds = g.record_ends(), rateHz = g.rate_hz();
       g.free();
-      post({ kind: 'simulated', id: msg.id, bytes, recordEnds, rateHz }, [bytes.buffer, recordEnds.buffer]);
+      // The records' own time stamps: the simulated port replays them on the trial's clock.
+      const trial = CoreTrial.parse(msg.name, msg.text);
+      const timesS = trial.timeS();
+      trial.free();
+      post({ kind: 'simulated', id: msg.id, bytes, recordEnds, rateHz, timesS }, [bytes.buffer, recordEnds.buffer, timesS.buffer]);
       return;
     }
     if (msg.kind === 'calibration') {

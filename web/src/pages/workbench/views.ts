@@ -98,10 +98,15 @@ export class WorkbenchViews {
     this.hand?.setGhost(o && col !== null ? o.positionsMm : null, o?.nJoints ?? 0, col);
   }
 
-  /** Sizes the SSSM panel so its matrix area is square and leaves the hand room. */
+  /**
+   * Sizes the SSSM panel so its matrix area is square and leaves the hand room: the panel's
+   * rows other than the matrix (tools, readout, legend) are measured, since the legend wraps
+   * on narrow panels.
+   */
   private size(): void {
     const w = this.root.clientWidth, hgt = this.root.clientHeight;
-    const chrome = 96; // tools, readout and legend rows
+    const panel = this.heatmap.root, wrap = panel.querySelector<HTMLElement>('.sssm-wrap');
+    const chrome = wrap && panel.offsetHeight > 0 ? Math.max(60, panel.offsetHeight - wrap.offsetHeight) : 96;
     const side = Math.max(200, Math.min(hgt - chrome, Math.round(w * 0.58)));
     this.root.style.setProperty('--sssm-w', `${side}px`);
   }
