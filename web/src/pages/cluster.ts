@@ -121,7 +121,7 @@ export class ClusterPage implements Page {
     });
     this.setSelect = h('select', { name: 'set', 'aria-label': 'Set shown in the matrix' });
     this.setSelect.addEventListener('change', () => this.showSet());
-    this.matrixBox = h('div', { class: 'cluster-matrix-wrap' });
+    this.matrixBox = h('div', { class: 'cluster-matrix-box' });
     this.measuresBox = h('div', { class: 'cluster-measures-wrap' });
     this.cellBox = h('div', { class: 'cluster-cell', 'aria-live': 'polite' });
     this.results = h('div', { class: 'cluster-results', hidden: true },
@@ -296,11 +296,14 @@ export class ClusterPage implements Page {
         return h('td', {}, b);
       })));
     const s = set.result.scores;
+    // The matrix scrolls inside its own box, its class column and cluster row sticky; the
+    // caption stays above it, in view however far the matrix is scrolled.
     this.matrixBox.replaceChildren(
-      h('table', { class: 'cluster-matrix' },
-        h('caption', {}, `${set.label}: ${s.clusters} clusters, ${s.classes} classes, ${s.unidentified} unidentified; ` +
+      h('p', { class: 'cluster-matrix-caption', id: 'cluster-matrix-caption' },
+        `${set.label}: ${s.clusters} clusters, ${s.classes} classes, ${s.unidentified} unidentified; ` +
           `${set.result.n_segment_clusters} segment clusters, ${set.result.n_edges.toLocaleString('en-US')} edges`),
-        h('thead', {}, head), h('tbody', {}, ...rows)),
+      h('div', { class: 'cluster-matrix-wrap', tabindex: 0, role: 'region', 'aria-labelledby': 'cluster-matrix-caption' },
+        h('table', { class: 'cluster-matrix', 'aria-labelledby': 'cluster-matrix-caption' }, h('thead', {}, head), h('tbody', {}, ...rows))),
       h('p', { class: 'cluster-legend' }, `Cells: trials of the class in the cluster / trials of the class; ${colours().agreementLegend} ` +
         '(agreement n² / (class · cluster)).'));
   }

@@ -24,6 +24,7 @@ import { SimulatedPort } from '../glove/simulated-port';
 import { CalibrationPanel } from '../view/calibration-panel';
 import { h } from '../view/dom';
 import { HandView, webgl2Available } from '../view/hand3d';
+import { HandTools } from '../view/hand-tools';
 import { LiveSssmView } from '../view/live-sssm';
 import { shortName } from '../view/library-view';
 import { RateMeter } from '../model/rate-meter';
@@ -114,6 +115,9 @@ export class LivePage implements Page {
   private readonly counters: HTMLElement;
   private readonly delayNote: HTMLElement;
   private readonly viewport: HTMLElement;
+  /** The live hand's canvas box, under its tool row. */
+  private readonly handStage: HTMLElement;
+  private readonly handTools: HandTools;
   private readonly sssm: LiveSssmView;
   private readonly segmentList: HTMLOListElement;
   private readonly segmentsSummary: HTMLElement;
@@ -149,7 +153,11 @@ export class LivePage implements Page {
     this.statusLine = h('p', { class: 'live-status', role: 'status', 'aria-live': 'polite' }, 'not connected');
     this.counters = h('dl', { class: 'live-counters' });
     this.delayNote = h('p', { class: 'live-delay' });
-    this.viewport = h('section', { class: 'viewport live-hand', 'aria-label': 'Live 3D hand' });
+    const reset = h('button', { type: 'button', title: 'Frame the hand again' }, 'Reset view');
+    reset.addEventListener('click', () => { this.framed = false; this.drawHand(); this.hand?.resetCamera(); });
+    this.handTools = new HandTools({ style: 'mesh', hand: 'right' }, (c) => { this.hand?.setStyle(c.style); this.hand?.setHand(c.hand); }, reset);
+    this.handStage = h('div', { class: 'viewport-stage' });
+    this.viewport = h('section', { class: 'viewport live-hand', 'aria-label': 'Live 3D hand' }, this.handTools.root, this.handStage);
     this.segmentList = h('ol', { class: 'live-segments', 'aria-label': 'Segments so far' });
     this.segmentsSummary = h('summary', {}, 'Segments so far (0) and their delay');
     this.sssm = new LiveSssmView(h('details', { class: 'live-more' }, this.segmentsSummary, this.segmentList, this.delayNote));
@@ -270,15 +278,15 @@ export class LivePage implements Page {
       void this.host.client.request('hello', {}).then((hello) => {
         if (this.hand) return;
         try {
-          this.hand = new HandView(this.viewport, hello.skeleton);
+          this.hand = new HandView(this.handStage, hello.skeleton, this.handTools.choice);
           this.nJoints = hello.skeleton.jointNames.length;
           this.drawHand();
         } catch (e) {
-          this.viewport.append(h('p', { class: 'no-webgl', role: 'note' }, `3D view unavailable: ${e instanceof Error ? e.message : String(e)}`));
+          this.handStage.append(h('p', { class: 'no-webgl', role: 'note' }, `3D view unavailable: ${e instanceof Error ? e.message : String(e)}`));
         }
       });
     } else if (!this.hand && !this.viewport.querySelector('.no-webgl')) {
-      this.viewport.append(h('p', { class: 'no-webgl', role: 'note' }, '3D view unavailable: no WebGL2 in this browser.'));
+      this.handStage.append(h('p', { class: 'no-webgl', role: 'note' }, '3D view unavailable: no WebGL2 in this browser.'));
     }
     if (this.looping) return;
     this.looping = true;

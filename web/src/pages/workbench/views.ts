@@ -1,7 +1,8 @@
-// The workbench's two views side by side: the 3D hand (with its readout, camera reset and
-// wrist buttons) and the SSSM heatmap (paper Fig. 2). The hand draws the joint positions the
-// worker computed with the same forward kinematics as the features (docs/method.md), the
-// frame at the playhead and, while an SSSM cell is chosen, its column's frame as a ghost.
+// The workbench's two views side by side: the 3D hand (with its readout and a tool row:
+// mesh or skeleton, right or left hand, wrist buttons, camera reset) and the SSSM heatmap
+// (paper Fig. 2). The hand draws the joint positions the worker computed with the same
+// forward kinematics as the features (docs/method.md), the frame at the playhead and, while
+// an SSSM cell is chosen, its column's frame as a ghost.
 import { displayLabel, intervalAt } from '../../model/phases';
 import type { Palette } from '../../model/palette';
 import type { SssmImage } from '../../model/segmentation';
@@ -9,6 +10,7 @@ import type { ImageRequest } from '../../model/sssm-view-math';
 import type { OpenedTrial, Skeleton, WristMode } from '../../model/trial';
 import { h } from '../../view/dom';
 import { HandView, webgl2Available } from '../../view/hand3d';
+import { HandTools, type HandChoice } from '../../view/hand-tools';
 import { HeatmapView } from '../../view/heatmap';
 import { shortName } from '../../view/library-view';
 
@@ -22,6 +24,8 @@ export interface ViewsActions {
   seekCell(row: number, col: number): void;
   /** A wrist button was pressed. */
   setWrist(mode: WristMode): void;
+  /** Mesh or skeleton, right or left hand was chosen. */
+  setHandChoice?(c: HandChoice): void;
 }
 
 const WRIST_BUTTONS = [
@@ -38,10 +42,13 @@ export class WorkbenchViews {
   /** The frame shown as a ghost hand (an SSSM column), or null. */
   ghost: number | null = null;
   private readonly viewport: HTMLElement;
+  /** The canvas' box under the tool row. */
+  private readonly stage: HTMLElement;
+  readonly tools: HandTools;
   private readonly hud: HTMLElement;
   private readonly wristButtons = new Map<WristMode, HTMLButtonElement>();
 
-  constructor(actions: ViewsActions, wrist: WristMode) {
+  constructor(actions: ViewsActions, wrist: WristMode, handChoice: HandChoice = { style: 'mesh', hand: 'right' }) {
     const reset = h('button', { type: 'button', title: 'Reset the camera (R)', 'aria-keyshortcuts': 'R' }, 'Reset view');
     reset.addEventListener('click', () => this.hand?.resetCamera());
     const wristGroup = h('div', { class: 'segmented', role: 'group', 'aria-label': 'Wrist rotations' });
@@ -57,10 +64,14 @@ export class WorkbenchViews {
       seek: (row, col) => actions.seekCell(row, col),
     });
     this.hud = h('div', { class: 'hud', 'aria-hidden': 'true' });
-    this.viewport = h('section', { class: 'viewport', 'aria-label': '3D hand view' },
-      this.hud,
-      h('div', { class: 'view-tools' }, reset, wristGroup),
+    this.tools = new HandTools(handChoice, (c) => {
+      this.hand?.setStyle(c.style);
+      this.hand?.setHand(c.hand);
+      actions.setHandChoice?.(c);
+    }, wristGroup, reset);
+    this.stage = h('div', { class: 'viewport-stage' }, this.hud,
       h('div', { class: 'legend', 'aria-hidden': 'true' }, h('span', { class: 'dot feature' }), 'feature points (th-tip, DIPs)'));
+    this.viewport = h('section', { class: 'viewport', 'aria-label': '3D hand view' }, this.tools.root, this.stage);
     this.root = h('div', { class: 'views' }, this.viewport, this.heatmap.root);
     new ResizeObserver(() => this.size()).observe(this.root);
   }
@@ -68,14 +79,14 @@ export class WorkbenchViews {
   /** Creates the 3D hand for `skeleton`, or says why there is none. */
   createHand(skeleton: Skeleton): void {
     if (!webgl2Available()) {
-      this.viewport.append(h('p', { class: 'no-webgl', role: 'note' },
+      this.stage.append(h('p', { class: 'no-webgl', role: 'note' },
         '3D view unavailable: this browser could not create a WebGL2 context. The library and the timeline still work.'));
       return;
     }
     try {
-      this.hand = new HandView(this.viewport, skeleton);
+      this.hand = new HandView(this.stage, skeleton, this.tools.choice);
     } catch (e) {
-      this.viewport.append(h('p', { class: 'no-webgl', role: 'note' }, `3D view unavailable: ${e instanceof Error ? e.message : String(e)}`));
+      this.stage.append(h('p', { class: 'no-webgl', role: 'note' }, `3D view unavailable: ${e instanceof Error ? e.message : String(e)}`));
     }
   }
 
