@@ -1,6 +1,7 @@
 // End-to-end tests of the built app (`dist/`) in headless Debian chromium.
 import { assert, runAll, test } from './harness.mjs';
 import './workbench.mjs';
+import './hand.mjs';
 import './generate.mjs';
 import './sssm.mjs';
 import './evaluate.mjs';

@@ -31,7 +31,7 @@ const BONE_RADIUS_MM = 5;
 /** Feature points drawn over the skin (seen through it). */
 const FEATURE_OVER_SKIN_MM = 5;
 /** Share of the view's narrower side the framed hand may take. */
-const FILL = 0.86;
+const FILL = 0.92;
 
 /** Direction from the hand towards the camera: above, in front, from the thumb side. */
 const VIEW_DIRECTION = new Vector3(0.45, 0.6, 0.66).normalize();
@@ -70,6 +70,10 @@ export interface HandSample {
   featurePixels: number;
   /** Pixels of the skin's colour: the mesh was drawn. */
   skinPixels: number;
+  /** Box of the skin and feature pixels, fractions of the view `[left, top, right, bottom]` (null: none). */
+  handBox: [number, number, number, number] | null;
+  /** Share of skin pixels in each cell of an 8 × 8 grid over the view, row by row from the top. */
+  skinGrid: number[];
   /** How the hand was drawn: the mesh, or the skeleton (also while the mesh is loading). */
   drawn: HandStyle;
   total: number;
@@ -282,7 +286,7 @@ export class HandView {
     if (!Number.isFinite(x0)) return;
     const target = right.clone().multiplyScalar((x0 + x1) / 2).addScaledVector(up, (y0 + y1) / 2).addScaledVector(back, z / points.length);
     const tanV = Math.tan((this.camera.fov * Math.PI) / 360) * FILL, tanH = tanV * this.camera.aspect;
-    const pad = 1.5 * FEATURE_RADIUS_MM * UNITS_PER_MM; // the skin and the spheres around the joints
+    const pad = FEATURE_RADIUS_MM * UNITS_PER_MM; // the skin and the spheres around the joints
     let d = 0.5;
     const q = new Vector3();
     for (const p of points) {
@@ -393,13 +397,27 @@ export class HandView {
     const hex = Number.parseInt(BACKGROUND.slice(1), 16);
     const [br, bgG, bb] = [(hex >> 16) & 255, (hex >> 8) & 255, hex & 255];
     let n = 0, feature = 0, skin = 0;
+    let x0 = w, x1 = -1, y0 = h, y1 = -1;
+    const G = 8, grid = new Array<number>(G * G).fill(0);
     for (let i = 0; i < px.length; i += 4) {
       const r = px[i] ?? 0, g = px[i + 1] ?? 0, b = px[i + 2] ?? 0;
       if (Math.abs(r - br) + Math.abs(g - bgG) + Math.abs(b - bb) > 24) n++;
-      if (r > g + 60 && r > b + 80) feature++; // the orange of the feature points, nothing else is
-      else if (isSkinPixel(r, g, b)) skin++;
+      const isFeature = r > g + 60 && r > b + 80; // the orange of the feature points, nothing else is
+      const isSkin = !isFeature && isSkinPixel(r, g, b);
+      if (isFeature) feature++;
+      if (isSkin) skin++;
+      if (isFeature || isSkin) {
+        const k = i / 4, x = k % w, y = h - 1 - Math.floor(k / w); // readPixels rows run bottom-up
+        x0 = Math.min(x0, x); x1 = Math.max(x1, x); y0 = Math.min(y0, y); y1 = Math.max(y1, y);
+        const c = Math.min(G - 1, Math.floor((y * G) / h)) * G + Math.min(G - 1, Math.floor((x * G) / w));
+        if (isSkin) grid[c] = (grid[c] ?? 0) + 1;
+      }
     }
-    return { nonBackground: n, featurePixels: feature, skinPixels: skin, total: w * h, contextLost: gl.isContextLost(), drawn: this.drawnStyle() };
+    const cell = (w * h) / (G * G);
+    return {
+      nonBackground: n, featurePixels: feature, skinPixels: skin, total: w * h, contextLost: gl.isContextLost(), drawn: this.drawnStyle(),
+      handBox: x1 >= 0 ? [x0 / w, y0 / h, (x1 + 1) / w, (y1 + 1) / h] : null, skinGrid: grid.map((c) => c / cell),
+    };
   }
 
   /** Releases GPU resources. */
