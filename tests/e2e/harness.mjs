@@ -68,7 +68,10 @@ export async function runAll({ dist = 'dist' } = {}) {
       '--use-angle=swiftshader', '--ignore-gpu-blocklist'],
   });
   let passed = 0, failed = 0, skipped = 0;
+  // E2E_ONLY=<regular expression> runs only the tests whose names match (while iterating).
+  const only = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
   for (const t of tests) {
+    if (only && !only.test(t.name)) continue;
     if (t.skip) { skipped++; console.log(`  - ${t.name} (skipped: ${t.skip})`); continue; }
     const context = await browser.newContext({ acceptDownloads: true });
     const csp = await reportCsp(context);

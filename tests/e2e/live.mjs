@@ -310,3 +310,33 @@ test('live: without Web Serial the page says so and file upload still works', as
   await page.setInputFiles('input[type=file]', [{ name: SOURCE_NAME, mimeType: 'text/plain', buffer: Buffer.from(SOURCE_TEXT) }]);
   await page.waitForFunction((id) => window.__handseg.state().trials === 1 && window.__handseg.state().selectedId === id, SOURCE_NAME);
 });
+
+test('live: the simulated glove replays a trial at its recorded rate: 60 Hz reads 60 Hz, not its median step', async ({ page, url }) => {
+  // The generated trial steps 15–16 ms with dropped samples between, as GraspDB14's do: its
+  // median step says 62.5 Hz, its time line 60 Hz.
+  const t = SOURCE_TEXT.trim().split('\n').map((l) => { const v = l.trim().split(/\s+/).map(Number); return v[3] * 3600 + v[4] * 60 + v[5]; });
+  const mean = (t.length - 1) / (t[t.length - 1] - t[0]);
+  const steps = t.slice(1).map((x, k) => x - t[k]).sort((a, b) => a - b);
+  const median = 1 / steps[Math.floor(steps.length / 2)];
+  assert(Math.abs(mean - 60) < 0.5 && median > 62, `the source: mean ${mean.toFixed(2)} Hz, median step ${median.toFixed(2)} Hz`);
+  await openApp(page, url);
+  await page.setInputFiles('input[type=file]', [{ name: SOURCE_NAME, mimeType: 'text/plain', buffer: Buffer.from(SOURCE_TEXT) }]);
+  await page.waitForFunction((id) => window.__handseg.state().selectedId === id, SOURCE_NAME);
+  await page.getByRole('tab', { name: 'Live' }).click();
+  await page.locator('#live-source').selectOption('simulate');
+  await page.getByRole('button', { name: 'Connect' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().connected);
+  await page.getByRole('button', { name: 'Start stream' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().nFrames > 0);
+  const readings = [];
+  for (const ms of [2200, 2700, 3200, 3700]) {
+    await page.waitForTimeout(ms - (readings.length ? [2200, 2700, 3200, 3700][readings.length - 1] : 0));
+    readings.push((await liveState(page)).rateHz);
+  }
+  readings.sort((a, b) => a - b);
+  const measured = (readings[1] + readings[2]) / 2;
+  console.log(`    live rate: ${readings.map((r) => r.toFixed(1)).join(', ')} Hz (trial ${mean.toFixed(2)} Hz, median step ${median.toFixed(1)} Hz)`);
+  assert(Math.abs(measured - mean) < 1.5, `measured ${measured.toFixed(2)} Hz for a ${mean.toFixed(2)} Hz trial`);
+  const shown = await page.locator('.live-counters').textContent();
+  assert(/rate\s*(59|60|61)\.\d Hz/.test(shown ?? ''), `the counters show ${shown}`);
+});

@@ -154,7 +154,7 @@ export class LivePage implements Page {
     this.counters = h('dl', { class: 'live-counters' });
     this.delayNote = h('p', { class: 'live-delay' });
     const reset = h('button', { type: 'button', title: 'Frame the hand again' }, 'Reset view');
-    reset.addEventListener('click', () => { this.framed = false; this.drawHand(); this.hand?.resetCamera(); });
+    reset.addEventListener('click', () => { this.hand?.resetCamera(); this.framed = false; this.drawHand(); });
     this.handTools = new HandTools({ style: 'mesh', hand: 'right' }, (c) => { this.hand?.setStyle(c.style); this.hand?.setHand(c.hand); }, reset);
     this.handStage = h('div', { class: 'viewport-stage' });
     this.viewport = h('section', { class: 'viewport live-hand', 'aria-label': 'Live 3D hand' }, this.handTools.root, this.handStage);
@@ -594,7 +594,10 @@ export class LivePage implements Page {
     const joints = this.snapshot?.jointsMm ?? null;
     if (!this.hand) return;
     this.hand.setFrame(joints, this.nJoints, 0);
-    if (joints && !this.framed) { this.hand.frameTrial(joints, this.nJoints); this.framed = true; }
+    if (!joints) return;
+    // The first frames of a stream start the framing afresh; later ones widen it as the hand moves.
+    if (!this.framed) { this.hand.clearFraming(); this.framed = true; }
+    this.hand.frameFrame(joints, this.nJoints);
   }
 
   private renderSnapshot(mask: { size: number; data: Uint8Array } | null = null): void {

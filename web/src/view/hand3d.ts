@@ -32,6 +32,8 @@ const BONE_RADIUS_MM = 5;
 const FEATURE_OVER_SKIN_MM = 5;
 /** Share of the view's narrower side the framed hand may take. */
 const FILL = 0.92;
+/** Frames of a stream the home view holds (`frameFrame`). */
+const MAX_STREAM_FRAMES = 240;
 
 /** Direction from the hand towards the camera: above, in front, from the thumb side. */
 const VIEW_DIRECTION = new Vector3(0.45, 0.6, 0.66).normalize();
@@ -43,6 +45,28 @@ export function webgl2Available(): boolean {
   } catch {
     return false;
   }
+}
+
+let software: boolean | null = null;
+
+/**
+ * True when WebGL runs on a software rasteriser (SwiftShader, llvmpipe): every pixel costs
+ * CPU time there, so the view draws without multisampling (4 samples a pixel) and at one
+ * pixel per CSS pixel, which keeps a large view from slowing the page and its workers.
+ */
+export function softwareRenderer(): boolean {
+  if (software !== null) return software;
+  software = false;
+  try {
+    const gl = document.createElement('canvas').getContext('webgl2');
+    const ext = gl?.getExtension('WEBGL_debug_renderer_info');
+    const name = gl ? String(gl.getParameter(ext ? ext.UNMASKED_RENDERER_WEBGL : gl.RENDERER)) : '';
+    software = /swiftshader|llvmpipe|softpipe|software/i.test(name);
+    gl?.getExtension('WEBGL_lose_context')?.loseContext();
+  } catch {
+    software = false;
+  }
+  return software;
 }
 
 /**
@@ -123,8 +147,9 @@ export class HandView {
     this.canvas.setAttribute('aria-label', '3D hand');
     this.canvas.className = 'hand-canvas';
     container.prepend(this.canvas);
-    this.renderer = new WebGLRenderer({ canvas: this.canvas, antialias: true });
-    this.renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+    const soft = softwareRenderer();
+    this.renderer = new WebGLRenderer({ canvas: this.canvas, antialias: !soft });
+    this.renderer.setPixelRatio(soft ? 1 : Math.min(2, window.devicePixelRatio || 1));
     this.scene.background = new Color(BACKGROUND);
 
     this.scene.add(new HemisphereLight('#ffffff', '#8a8f99', 1.6), new AmbientLight('#ffffff', 0.3));
@@ -266,6 +291,33 @@ export class HandView {
     for (let f = 0; f < nFrames; f += step) for (let j = 0; j < nJoints; j++) points.push(scenePosition(positionsMm, nJoints, f, j, new Vector3(), mirror));
     this.homePoints = points;
     this.frame(points);
+  }
+
+  /**
+   * Widens the home view to hold the hand at frame `frame` too (a stream: the hand is framed
+   * as it moves, from its first frames on): its joints join the framed points (the last
+   * MAX_STREAM_FRAMES frames added), and the camera is framed again when one of them is out
+   * of the framed extent — only while the user has not moved the camera.
+   */
+  frameFrame(positionsMm: Float32Array, nJoints: number, frame = 0): void {
+    if ((frame + 1) * nJoints * 3 > positionsMm.length) return;
+    const mirror = this.side === 'left';
+    const pts = Array.from({ length: nJoints }, (_, j) => scenePosition(positionsMm, nJoints, frame, j, new Vector3(), mirror));
+    this.homePoints.push(...pts);
+    if (this.homePoints.length > MAX_STREAM_FRAMES * nJoints) this.homePoints.splice(0, this.homePoints.length - MAX_STREAM_FRAMES * nJoints);
+    if (!this.atHome) return;
+    this.camera.updateMatrixWorld();
+    const v = new Vector3();
+    const outside = pts.some((p) => {
+      v.copy(p).project(this.camera);
+      return Math.abs(v.x) > FILL + 0.02 || Math.abs(v.y) > FILL + 0.02 || v.z > 1;
+    });
+    if (outside || this.homePoints.length === pts.length) this.frame(this.homePoints);
+  }
+
+  /** Forgets the framed points (a new stream). */
+  clearFraming(): void {
+    this.homePoints = [];
   }
 
   /**

@@ -42,6 +42,8 @@ export class LiveSssmView {
   private readonly legend: HTMLElement;
   private readonly off = document.createElement('canvas');
   private mask: { size: number; data: Uint8Array } | null = null;
+  /** `off` holds the picture of `mask` in the palette shown (rebuilt only when either changes). */
+  private painted = false;
   private nFrames = 0;
   private segments: readonly LiveSegment[] = [];
   private side = 0;
@@ -54,7 +56,7 @@ export class LiveSssmView {
     this.root = h('section', { class: 'live-sssm-box', 'aria-label': 'Online segmentation' },
       h('h2', {}, 'SSSM so far and its segments'), this.legend, this.box, ...extra);
     this.renderLegend();
-    onPaletteChange(() => { this.renderLegend(); this.draw(); });
+    onPaletteChange(() => { this.renderLegend(); this.painted = false; this.draw(); });
     new ResizeObserver(() => this.fit()).observe(this.box);
   }
 
@@ -65,7 +67,7 @@ export class LiveSssmView {
 
   /** Shows the stream's picture (null keeps the last one), its length and segments. */
   set(mask: { size: number; data: Uint8Array } | null, nFrames: number, segments: readonly LiveSegment[]): void {
-    if (mask) this.mask = mask;
+    if (mask) { this.mask = mask; this.painted = false; }
     this.nFrames = nFrames;
     this.segments = segments;
     this.draw();
@@ -74,6 +76,7 @@ export class LiveSssmView {
   /** Forgets the picture (a new stream). */
   clear(): void {
     this.mask = null;
+    this.painted = false;
     this.nFrames = 0;
     this.segments = [];
     this.draw();
@@ -102,16 +105,19 @@ export class LiveSssmView {
     ctx.fillRect(0, 0, W, W);
     const m = this.mask, n = this.nFrames;
     if (!m || m.size === 0 || n === 0) return;
-    this.off.width = this.off.height = m.size;
-    const octx = this.off.getContext('2d');
-    if (!octx) return;
-    const img = octx.createImageData(m.size, m.size);
-    for (let k = 0; k < m.data.length; k++) {
-      const v = m.data[k];
-      const [r, g, b] = fill[v === 1 ? 1 : v === 2 ? 2 : 0];
-      img.data[4 * k] = r; img.data[4 * k + 1] = g; img.data[4 * k + 2] = b; img.data[4 * k + 3] = 255;
+    if (!this.painted) {
+      this.off.width = this.off.height = m.size;
+      const octx = this.off.getContext('2d');
+      if (!octx) return;
+      const img = octx.createImageData(m.size, m.size);
+      for (let k = 0; k < m.data.length; k++) {
+        const v = m.data[k];
+        const [r, g, b] = fill[v === 1 ? 1 : v === 2 ? 2 : 0];
+        img.data[4 * k] = r; img.data[4 * k + 1] = g; img.data[4 * k + 2] = b; img.data[4 * k + 3] = 255;
+      }
+      octx.putImageData(img, 0, 0);
+      this.painted = true;
     }
-    octx.putImageData(img, 0, 0);
     ctx.imageSmoothingEnabled = false;
     ctx.drawImage(this.off, 0, 0, W, W);
     // Segments as squares on the diagonal, outlined dark first as on the Workbench SSSM.
