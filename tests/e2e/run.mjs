@@ -2,6 +2,7 @@
 import { assert, runAll, test } from './harness.mjs';
 import './workbench.mjs';
 import './hand.mjs';
+import './layout.mjs';
 import './generate.mjs';
 import './sssm.mjs';
 import './evaluate.mjs';

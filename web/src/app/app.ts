@@ -43,7 +43,7 @@ export class App {
     this.sideToggle = h('button', {
       type: 'button', class: 'side-toggle', 'aria-controls': side.id, 'aria-expanded': 'true',
       title: 'Show or hide the library and the segmentation panel',
-    }, 'Library');
+    }, h('span', { class: 'side-arrow', 'aria-hidden': 'true' }), 'Library');
     this.sideToggle.addEventListener('click', () => {
       const id = this.pages.shownId();
       if (id) this.sideOpen.set(id, !this.isSideOpen(id));

@@ -117,8 +117,41 @@ export class WorkbenchViews {
   private size(): void {
     const w = this.root.clientWidth, hgt = this.root.clientHeight;
     const panel = this.heatmap.root, wrap = panel.querySelector<HTMLElement>('.sssm-wrap');
-    const chrome = wrap && panel.offsetHeight > 0 ? Math.max(60, panel.offsetHeight - wrap.offsetHeight) : 96;
-    const side = Math.max(200, Math.min(hgt - chrome, Math.round(w * 0.58)));
+    // The rows' height depends on the width (the legend wraps): settle it in a few steps,
+    // from the widest candidate down, so the same room always gives the same size.
+    const widest = Math.max(230, Math.round(w * 0.58));
+    let side = widest;
+    for (let k = 0; k < 4; k++) {
+      this.root.style.setProperty('--sssm-w', `${side}px`);
+      const chrome = wrap && panel.offsetHeight > 0 ? Math.max(60, panel.offsetHeight - wrap.offsetHeight) : 96;
+      const next = Math.max(230, Math.min(hgt - chrome, widest));
+      if (next >= side) break;
+      side = next;
+    }
     this.root.style.setProperty('--sssm-w', `${side}px`);
   }
+}
+
+/**
+ * Keeps the views' height while a box under them is open (the intervals table): the
+ * workbench page scrolls instead of squeezing the hand and the SSSM. The height is the one
+ * the page gives the views with every such box closed, recomputed when the page is resized.
+ */
+export function keepViewsHeight(page: HTMLElement, views: HTMLElement, below: HTMLElement): void {
+  const apply = (): void => {
+    const open = [...below.querySelectorAll<HTMLDetailsElement>('details[open]')];
+    if (open.length === 0) {
+      views.style.flex = '';
+      views.style.height = '';
+      return;
+    }
+    const tall = (el: Element | null): number => el?.getBoundingClientRect().height ?? 0;
+    const extra = open.reduce((sum, d) => sum + tall(d) - tall(d.querySelector('summary')), 0);
+    const height = Math.max(330, page.clientHeight - (tall(below) - extra));
+    views.style.flex = 'none';
+    views.style.height = `${height}px`;
+  };
+  // `toggle` does not bubble: listen while it is captured on the way down.
+  below.addEventListener('toggle', apply, true);
+  new ResizeObserver(apply).observe(page);
 }

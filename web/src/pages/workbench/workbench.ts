@@ -27,7 +27,7 @@ import { libraryFileControls } from './library-file';
 import { Playback } from './playback';
 import { Segmentation } from './segmentation';
 import { testHooks, type TestHooks } from './test-hooks';
-import { WorkbenchViews } from './views';
+import { keepViewsHeight, WorkbenchViews } from './views';
 
 /** What the workbench needs from the app around it. */
 export interface WorkbenchDeps {
@@ -135,6 +135,7 @@ export class Workbench implements Page {
     });
     this.timeline.root.append(this.annotations.root);
     this.root = h('div', { class: 'workbench' }, this.views.root, this.timeline.root);
+    keepViewsHeight(this.root, this.views.root, this.timeline.root);
     this.actions = [...this.files.controls,
       ...libraryFileControls({ store, channel: this.channel, notify: (t, o) => notices.notify(t, o), refresh: () => this.refresh() })];
     this.side = [this.library.root, this.panel.root, this.errors.root];
