@@ -28,6 +28,9 @@ export interface ViewsActions {
   setHandChoice?(c: HandChoice): void;
 }
 
+/** The hand view's least width beside the SSSM (css px). */
+const HAND_LEAST = 320;
+
 const WRIST_BUTTONS = [
   ['full', 'Full wrist', 'apply wrist flexion and abduction'],
   ['fixed-root', 'Fixed root', 'skip the wrist rotations'],
@@ -110,26 +113,27 @@ export class WorkbenchViews {
   }
 
   /**
-   * Sizes the SSSM panel so its matrix area is square and leaves the hand room: the panel's
-   * rows other than the matrix (tools, readout, legend) are measured, since the legend wraps
-   * on narrow panels.
+   * Sizes the SSSM panel: as wide as its matrix area is high, so the matrix is a square that
+   * leaves the hand the rest. Its other rows (tools, readout, legend) wrap on a narrow panel
+   * and take height from the matrix, so widths from the widest (58 % of the views, leaving the
+   * hand at least HAND_LEAST) down are tried and the one giving the largest square kept (the
+   * narrowest of equals).
    */
   private size(): void {
     const w = this.root.clientWidth, hgt = this.root.clientHeight;
     const panel = this.heatmap.root, wrap = panel.querySelector<HTMLElement>('.sssm-wrap');
-    // The rows' height depends on the width (the legend wraps): settle it in a few steps,
-    // from the widest candidate down, so the same room always gives the same size.
-    const widest = Math.max(230, Math.round(w * 0.58));
-    let side = widest;
-    for (let k = 0; k < 4; k++) {
-      this.root.style.setProperty('--sssm-w', `${side}px`);
+    const least = 230, widest = Math.max(least, Math.min(Math.round(w * 0.58), w - HAND_LEAST));
+    let best = { width: widest, side: -1 };
+    for (let width = widest; ; width = Math.max(least, width - 16)) {
+      this.root.style.setProperty('--sssm-w', `${width}px`);
       const chrome = wrap && panel.offsetHeight > 0 ? Math.max(60, panel.offsetHeight - wrap.offsetHeight) : 96;
-      const next = Math.max(230, Math.min(hgt - chrome, widest));
-      if (next >= side) break;
-      side = next;
+      const side = Math.min(width, hgt - chrome);
+      if (side >= best.side) best = { width, side };
+      if (width === least) break;
     }
-    this.root.style.setProperty('--sssm-w', `${side}px`);
+    this.root.style.setProperty('--sssm-w', `${best.width}px`);
   }
+
 }
 
 /**
