@@ -93,6 +93,15 @@ async function show(page, id) {
   await page.waitForFunction((i) => document.querySelector(`#tab-${i}`)?.getAttribute('aria-selected') === 'true', id);
 }
 
+/** The simulated glove streams the trial open in the workbench (afresh: a trial lasts seconds) until 150 frames are in. */
+async function stream(page) {
+  if (await page.evaluate(() => window.__handsegLive.state().connected)) await page.getByRole('button', { name: 'Disconnect' }).click();
+  await page.getByRole('button', { name: 'Connect' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().connected);
+  await page.getByRole('button', { name: 'Start stream' }).click();
+  await page.waitForFunction(() => window.__handsegLive.state().nFrames > 150 && window.__handsegLive.state().rateHz > 0, null, { timeout: 30000 });
+}
+
 /** Waits for the resize observers and the redraws after a change of size or page. */
 const settle = (page) => page.evaluate(() => new Promise((ok) => requestAnimationFrame(() => requestAnimationFrame(() => setTimeout(ok, 250)))));
 
@@ -115,10 +124,6 @@ test('every page at 1024 × 700, 1280 × 720 and 1440 × 900: no sideways scroll
   await page.waitForSelector('table.compare-tracks tbody tr', { timeout: 60000 });
   await show(page, 'live');
   await page.locator('#live-source').selectOption('simulate');
-  await page.getByRole('button', { name: 'Connect' }).click();
-  await page.waitForFunction(() => window.__handsegLive.state().connected);
-  await page.getByRole('button', { name: 'Start stream' }).click();
-  await page.waitForFunction(() => window.__handsegLive.state().nFrames > 200, null, { timeout: 30000 });
   await show(page, 'workbench');
 
   if (SHOTS) mkdirSync(SHOTS, { recursive: true });
@@ -127,6 +132,7 @@ test('every page at 1024 × 700, 1280 × 720 and 1440 × 900: no sideways scroll
     await page.setViewportSize({ width: w, height: h });
     for (const id of PAGES) {
       await show(page, id);
+      if (id === 'live') await stream(page);
       await settle(page);
       for (const p of await page.evaluate(layoutProblems)) problems.push(`${w} × ${h} ${id}: ${p}`);
       const v = await page.evaluate(viewSizes);

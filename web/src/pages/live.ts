@@ -418,7 +418,14 @@ export class LivePage implements Page {
     this.streaming = false;
     this.simulated = null;
     this.statusLine.textContent = 'not connected';
+    this.streamEnded();
     this.syncButtons();
+  }
+
+  /** No more frames come: the rate reads 0 (not the last window's, which ran into the end). */
+  private streamEnded(): void {
+    this.rate.reset();
+    this.renderCounters();
   }
 
   private async toggleStream(): Promise<void> {
@@ -491,6 +498,7 @@ export class LivePage implements Page {
     this.streaming = false;
     this.simulated = null;
     this.statusLine.textContent = `disconnected: ${how.message}`;
+    this.streamEnded();
     if (wasRecording) await this.stopRecording('disconnected');
     this.syncButtons();
   }
