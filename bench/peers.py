@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The Python peers of the side-by-side comparison (issue 7; ../shared/reference/peers.md §5).
+"""The Python peers of the side-by-side comparison (docs/baselines.md).
 
 Reads the features handseg exports (`handseg features --json [--stacked]`: one JSON object
 per trial per line, `values` = frame-major rows, mm; `--features` the 15-D points,
@@ -7,7 +7,7 @@ per trial per line, `values` = frame-major rows, mm; `--features` the 15-D point
 --reference`: only their cut counts are used, for the configurations that are told the
 number of segments), runs the given peer configurations one after the other in this one
 process (`--config`, repeatable), and writes predictions in the shared JSON-lines format
-that `handseg score` reads (see bench/README.md and wasm/src/scoreboard.rs):
+that `handseg score` reads (see bench/README.md and wasm/src/evaluation/scoreboard.rs):
 
   {"set": ..., "trial": ..., "method": ..., "frames": n, "cuts": [...],
    "first_call_s": ..., "warm_s": ..., "peak_heap_bytes": ...}

@@ -1,4 +1,4 @@
-"""Per-trial measures (paper §6.2 as method.md §5 and wasm/src/metrics.rs define them, plus
+"""Per-trial measures (paper §6.2 as docs/method.md §5 and wasm/src/evaluation/measures.rs define them, plus
 the rest measures the NinaPro README asks for), computed here from `handseg evaluate
 --json`'s segments and cuts; `accuracy.py` checks the §6.2 ones against evaluate's own
 per-trial numbers on every run.
