@@ -1,4 +1,4 @@
-"""GraspDB14 text trials and their `_annot.txt` sidecars (method.md §1), numpy only.
+"""GraspDB14 text trials and their `_annot.txt` sidecars (docs/formats.md), numpy only.
 
 A `Trial` holds what the perturbations need: the 23 sensor columns (radians), the glove
 switch column, the time of each frame in seconds since the first, the first frame's wall
