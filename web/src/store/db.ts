@@ -8,7 +8,7 @@ import { isPartition, type HistoryStacks } from '../model/annotation-edit';
 import type { TrialEntry } from '../model/library';
 import { unwrap } from 'idb';
 import { ConflictError, writeAll } from './backup';
-import { newSetId, REFERENCE_NAME, referenceSetOf } from './migrate';
+import { markSources, newSetId, REFERENCE_NAME, referenceSetOf } from './migrate';
 import type { Interval } from '../model/trial';
 
 /**
@@ -28,6 +28,24 @@ export interface AnnotationSet {
   intervals: Interval[];
   /** Last change, ms since the epoch. */
   updatedAt: number;
+  /**
+   * `file`: read from a file (the paired `_annot.txt`, an imported file): read-only in the
+   * editor, an edit goes to a copy; `user` (or absent): made in the editor (version 5).
+   */
+  source?: 'file' | 'user';
+}
+
+/** True for a set read from a file: the editor never changes it (docs/workbench.md). */
+export function isReadOnly(set: { source?: 'file' | 'user' }): boolean {
+  return set.source === 'file';
+}
+
+/** A write that would change a set read from a file from the editor (see {@link isReadOnly}). */
+export class ReadOnlySet extends Error {
+  constructor(readonly setName: string) {
+    super(`the annotation set '${setName}' was read from a file and is read-only`);
+    this.name = 'ReadOnlySet';
+  }
 }
 
 /** The undo/redo history of one annotation set, stored beside it (written with it, removed with it). */
@@ -113,7 +131,7 @@ interface Schema extends DBSchema {
 }
 
 /** Bump when the stores change shape (and migrate in `upgrade`, and backups in migrate.ts' `BACKUP_STEPS`). */
-const VERSION = 4;
+const VERSION = 5;
 
 /** Sets sorted for display: the reference first, then by name. */
 function sortSets(sets: AnnotationSet[]): AnnotationSet[] {
@@ -159,6 +177,17 @@ export class LibraryStore {
           for (const entry of await tx.objectStore('trials').getAll()) {
             const set = await referenceFrom(tx as unknown as AnyTx, entry, now);
             if (set) await tx.objectStore('annotations').put(set);
+          }
+        }
+        if (oldVersion < 5) {
+          // Where each set came from: the paired reference read-only, an edited one kept as "reference (edited)".
+          const annotations = tx.objectStore('annotations');
+          const byTrial = new Map<string, AnnotationSet[]>();
+          for (const s of await annotations.getAll()) byTrial.set(s.trialId, [...(byTrial.get(s.trialId) ?? []), s]);
+          const now = Date.now();
+          for (const [trialId, sets] of byTrial) {
+            const entry = (await tx.objectStore('trials').get(trialId)) ?? null;
+            for (const s of markSources(sets, entry, newSetId, now)) await annotations.put(s as AnnotationSet);
           }
         }
       },
@@ -236,7 +265,9 @@ export class LibraryStore {
    * of it; undefined for a set it made), a listed set is written only when the store still
    * holds that version — else it rejects with a {@link ConflictError} (another tab changed or
    * deleted it), writing nothing — and gets a fresh `updatedAt`, later than the one it
-   * replaces. A name taken by another set of the trial rejects with {@link SetNameTaken}.
+   * replaces. A name taken by another set of the trial rejects with {@link SetNameTaken}; a
+   * set stored as read from a file is replaced only by one read from a file, else it rejects
+   * with {@link ReadOnlySet} (the editor copies such a set instead of changing it).
    * `histories` (undo/redo of some of the sets) are written in the same transaction.
    * Resolves with the sets as written.
    */
@@ -255,8 +286,9 @@ export class LibraryStore {
         if (!isPartition(set.intervals, entry.summary.nFrames)) {
           throw new Error(`annotation set '${set.name}' of ${set.trialId}: the intervals do not tile its ${entry.summary.nFrames} frames`);
         }
+        const current = await annotations.get(set.id);
+        if (current && isReadOnly(current) && !isReadOnly(set)) throw new ReadOnlySet(current.name);
         if (expected?.has(set.id)) {
-          const current = await annotations.get(set.id);
           if (current?.updatedAt !== expected.get(set.id)) throw new ConflictError(`The annotation set '${set.name}'`);
           set = { ...set, updatedAt: Math.max(Date.now(), (current?.updatedAt ?? 0) + 1) };
         }

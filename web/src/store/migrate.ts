@@ -12,6 +12,8 @@ export interface StoredSet {
   name: string;
   intervals: { startFrame: number; endFrame: number; label: string }[];
   updatedAt: number;
+  /** `file`: read from a file (the paired `_annot.txt`, an import), read-only in the editor; `user`: made in the editor (schema ≥ 5). */
+  source?: 'file' | 'user';
 }
 
 /** A new opaque annotation set id. */
@@ -22,10 +24,44 @@ export function newSetId(): string {
 /** The set name of a trial's paired `_annot.txt` (db.ts `REFERENCE_SET`). */
 export const REFERENCE_NAME = 'reference';
 
-/** The reference set of `entry` (made from its paired annotation), or null when it has none. */
+/** The reference set of `entry` (made from its paired annotation, read-only), or null when it has none. */
 export function referenceSetOf(entry: TrialEntry, id: string, now: number): StoredSet | null {
   if (!entry.annotation) return null;
-  return { id, trialId: entry.id, name: REFERENCE_NAME, intervals: toPartition(entry.annotation.intervals, entry.summary.nFrames), updatedAt: now };
+  return { id, trialId: entry.id, name: REFERENCE_NAME, intervals: toPartition(entry.annotation.intervals, entry.summary.nFrames), updatedAt: now, source: 'file' };
+}
+
+/** The name of the copy an edit of the read-only set `name` goes to (docs/workbench.md, Annotating). */
+export function editedName(name: string): string {
+  return `${name} (edited)`;
+}
+
+/** `base`, or `base 2`, `base 3`, … : the first not in `taken`. */
+export function uniqueSetName(base: string, taken: ReadonlySet<string>): string {
+  if (!taken.has(base)) return base;
+  for (let k = 2; ; k++) if (!taken.has(`${base} ${k}`)) return `${base} ${k}`;
+}
+
+/**
+ * Schema 5 marks where each set came from. Before it the paired annotation's `reference`
+ * set could be edited in place; such an edited set keeps its id (so its undo history) as a
+ * user set renamed "reference (edited)", and the reference is made again from the trial's
+ * paired annotation, read-only. An unedited reference becomes read-only; every other set is
+ * a user set (imports were not told apart before). Answers the sets of one trial to write
+ * (`sets` are that trial's stored sets; `entry` null when the trial is gone).
+ */
+export function markSources(sets: readonly StoredSet[], entry: TrialEntry | null, newId: () => string, now: number): StoredSet[] {
+  const out: StoredSet[] = [];
+  const names = new Set(sets.map((s) => s.name));
+  for (const s of sets) {
+    if (s.source === 'file' || s.source === 'user') { out.push(s); continue; }
+    const ref = s.name === REFERENCE_NAME && entry ? referenceSetOf(entry, s.id, now) : null;
+    if (!ref) { out.push({ ...s, source: 'user' }); continue; }
+    if (JSON.stringify(ref.intervals) === JSON.stringify(s.intervals)) { out.push({ ...s, source: 'file' }); continue; }
+    const name = uniqueSetName(editedName(REFERENCE_NAME), names);
+    names.add(name);
+    out.push({ ...s, name, source: 'user' }, { ...ref, id: newId() });
+  }
+  return out;
 }
 
 /** The stores of a backup file: records as the file holds them (values still encoded). */
@@ -58,7 +94,28 @@ export const BACKUP_STEPS: Readonly<Record<number, ((stores: BackupStores, ctx: 
   3: null,
   // v4 added the sets' undo/redo histories (annotationHistory): restored sets start without one.
   4: null,
+  // v5 marks each set read from a file (read-only) or made by the user; an edited reference becomes "reference (edited)".
+  5: (stores, ctx) => {
+    const entries = new Map((stores.trials?.records ?? []).map((r) => { const e = asEntry(r.value); return [e.id, e]; }));
+    const byTrial = new Map<string, StoredSet[]>();
+    for (const r of stores.annotations?.records ?? []) {
+      const s = asSet(r.value);
+      byTrial.set(s.trialId, [...(byTrial.get(s.trialId) ?? []), s]);
+    }
+    const records: { value: unknown }[] = [];
+    for (const [trialId, sets] of byTrial) for (const s of markSources(sets, entries.get(trialId) ?? null, ctx.newId, ctx.now)) records.push({ value: s });
+    if (stores.annotations) stores.annotations.records = records;
+  },
 };
+
+/** An annotation set record of a schema-2…4 file, checked as far as the migration reads it. */
+function asSet(v: unknown): StoredSet {
+  const s = v as Partial<StoredSet> | null;
+  if (!s || typeof s.id !== 'string' || typeof s.trialId !== 'string' || typeof s.name !== 'string' || !Array.isArray(s.intervals)) {
+    throw new Error(`an annotation set record has no id, trial, name or intervals (${JSON.stringify(v)?.slice(0, 80)})`);
+  }
+  return s as StoredSet;
+}
 
 /** A trial record of a v1 file, checked as far as the migration reads it. */
 function asEntry(v: unknown): TrialEntry {
