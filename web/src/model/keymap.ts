@@ -15,7 +15,8 @@ export type Action =
   | { type: 'escape' }
   // The annotation editor: the active set of the open trial.
   | { type: 'boundary' }
-  | { type: 'label'; label: string }
+  /** `key`: 0–4 for keys 1–5; `label`: the default label (the trial's own label of that phase is used when it has one). */
+  | { type: 'label'; label: string; key: number }
   | { type: 'free-label' }
   | { type: 'nudge'; frames: number }
   | { type: 'split' }
@@ -71,8 +72,8 @@ export const KEYMAP: readonly Binding[] = [
   { keys: '?', description: 'show / hide this help', match: anyShift('?'), action: { type: 'help' } },
   { keys: 'Esc', description: 'close dialogs; deselect', match: anyShift('Escape'), action: { type: 'escape' } },
   ...(['rest', 'reaching', 'grasp', 'retraction', 'rest'] as const).map((name, k): Binding => ({
-    keys: String(k + 1), description: `label the segment ${name} (${NUMBER_LABELS[k]})`, group: ANNOTATING,
-    match: plainOrShift(String(k + 1)), action: { type: 'label', label: NUMBER_LABELS[k] ?? name },
+    keys: String(k + 1), description: `label the segment ${name} (the trial’s own ${name} label, shown beside the lane; else ${NUMBER_LABELS[k]})`, group: ANNOTATING,
+    match: plainOrShift(String(k + 1)), action: { type: 'label', label: NUMBER_LABELS[k] ?? name, key: k },
   })),
   { keys: 'Enter', description: 'boundary at the playhead (also while playing)', group: ANNOTATING, match: anyShift('Enter'), action: { type: 'boundary' } },
   { keys: 'L', description: 'free label for the segment…', group: ANNOTATING, match: anyShift('l', 'L'), action: { type: 'free-label' } },

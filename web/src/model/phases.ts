@@ -33,3 +33,19 @@ export function intervalAt(intervals: readonly Interval[], frame: number): Inter
 export function displayLabel(label: string): string {
   return label.replace(/^\./, '');
 }
+
+/**
+ * The label each number key 1–5 sets on a trial (paper §6.2's five phases): for each key,
+ * the label of that phase the trial's own annotations use most (`labels`, e.g. the
+ * GraspDB14 reference's `reach-overopen-closing`), else the default of `defaults`.
+ */
+export function keyLabels(labels: readonly string[], defaults: readonly string[]): string[] {
+  const counts = new Map<string, number>();
+  for (const l of labels) counts.set(l, (counts.get(l) ?? 0) + 1);
+  return defaults.map((d) => {
+    const phase = phaseOf(d);
+    let best = d, n = 0;
+    if (phase !== 'other') for (const [l, c] of counts) if (phaseOf(l) === phase && c > n) { best = l; n = c; }
+    return best;
+  });
+}

@@ -1,8 +1,9 @@
 // The comparison page (paper Fig. 5): for the trial open in the workbench,
 // one track per reference set (at the bottom) and one per automatic method above, each
 // showing the intervals between its cuts coloured by the best-matched interval of the
-// chosen reference, with the paper §6.2 measures beside it. Clicking an interval seeks the
-// workbench's playhead there. Everything is computed in the analysis worker.
+// set chosen under "Score against" (the one choice of every page, pages/score-against.ts),
+// with the paper §6.2 measures beside it and a legend of the colours. Clicking an interval
+// seeks the workbench's playhead there. Everything is computed in the analysis worker.
 import {
   ANALYSIS_METHODS, bestMatch, cutsToIntervals, matchColour, meanStd, METHOD_LABEL, methodParamsJson, segmentsToCuts,
   type AnalysisMethod, type Span, type TrialMeasures,
@@ -14,6 +15,7 @@ import { ComputeError } from '../worker/client';
 import type { ReferenceSet, TrialAnalysis } from '../model/analysis';
 import { AnalysisWorker, analysisTrial, PAIRED_SET } from './analysis-source';
 import type { Page, PageHost } from './page';
+import { SetChoice } from './set-choice';
 import { ProgressLine } from '../view/analysis-ui';
 import { h } from '../view/dom';
 import { shortName } from '../view/library-view';
@@ -42,8 +44,8 @@ export class ComparePage implements Page {
   private readonly title: HTMLElement;
   private readonly message: HTMLElement;
   private readonly progress: ProgressLine;
-  private readonly refChoice: HTMLSelectElement;
-  private readonly refField: HTMLElement;
+  private readonly refChoice: SetChoice;
+  private readonly legend: HTMLElement;
   private readonly table: HTMLTableElement;
   private readonly body: HTMLTableSectionElement;
   private readonly recompute: HTMLButtonElement;
@@ -64,10 +66,10 @@ export class ComparePage implements Page {
     this.recompute = h('button', { type: 'button' }, 'Recompute');
     this.recompute.addEventListener('click', () => { this.shownKey = null; this.cache.clear(); void this.ensure(); });
     this.progress = new ProgressLine('Comparison', () => this.cancel());
-    this.refChoice = h('select', { id: 'compare-ref', 'aria-label': 'Reference set to colour and score against' });
-    this.refChoice.addEventListener('change', () => this.render());
+    this.refChoice = new SetChoice(host, 'compare-ref');
+    host.scoreAgainst.onChange(() => this.render());
     onPaletteChange(() => this.render());
-    this.refField = h('label', { class: 'field', hidden: true }, 'Score against ', this.refChoice);
+    this.legend = h('div', { class: 'compare-legend swatches', 'aria-label': 'What the colours mean' });
     this.message = h('p', { class: 'muted', role: 'status' });
     this.body = h('tbody');
     this.table = h('table', { class: 'compare-tracks' },
@@ -82,15 +84,16 @@ export class ComparePage implements Page {
       this.body);
     this.table.hidden = true;
     this.root = h('div', { class: 'analysis compare', 'data-status': 'idle' },
-      h('header', { class: 'page-head' }, this.title, h('div', { class: 'tools' }, this.refField, this.recompute, this.progress.root)),
-      h('p', { class: 'hint' }, 'Paper Fig. 5: each track shows the intervals between its cuts, coloured by the reference interval they match best (largest overlap union ratio; grey: none). Click an interval to move the workbench’s playhead there.'),
-      this.message, h('div', { class: 'table-wrap' }, this.table));
+      h('header', { class: 'page-head' }, this.title, h('div', { class: 'tools' }, this.refChoice.root, this.recompute, this.progress.root)),
+      h('p', { class: 'hint' }, 'Paper Fig. 5: each track shows the intervals between its cuts, coloured by the interval of the “Score against” set they match best (largest overlap union ratio; grey: none). Click an interval to move the workbench’s playhead there.'),
+      this.message, h('div', { class: 'table-wrap' }, this.table), this.legend);
     host.onSelect(() => { if (this.visible) void this.ensure(); });
     host.onLibraryChange(() => { if (this.visible) void this.ensure(); });
   }
 
   shown(): void {
     this.visible = true;
+    this.refChoice.shown();
     void this.ensure();
     const loop = () => {
       this.drawCursor();
@@ -101,6 +104,7 @@ export class ComparePage implements Page {
 
   hidden(): void {
     this.visible = false;
+    this.refChoice.hidden();
     cancelAnimationFrame(this.cursorRaf);
   }
 
@@ -180,12 +184,8 @@ export class ComparePage implements Page {
     this.analysis = analysis;
     this.refs = refs;
     this.agreement = agreement;
-    const previous = this.refChoice.value;
-    this.refChoice.replaceChildren(...refs.map((r, k) => h('option', { value: String(k) }, r.name)));
-    if (previous && Number(previous) < refs.length) this.refChoice.value = previous;
-    this.refField.hidden = refs.length < 2;
+    this.root.dataset.status = 'done';
     this.render();
-    this.setStatus('done', refs.length ? '' : 'This trial has no reference annotation: the tracks are shown without measures.');
   }
 
   /** Draws the tracks against the chosen reference set. */
@@ -193,8 +193,13 @@ export class ComparePage implements Page {
     const a = this.analysis;
     if (!a) return;
     const n = a.nFrames;
-    const k = Math.max(0, Math.min(this.refs.length - 1, Number(this.refChoice.value) || 0));
+    const against = this.host.scoreAgainst.value;
+    const k = this.refs.findIndex((r) => r.name === against);
     const primary = this.refs[k];
+    if (this.root.dataset.status === 'done') {
+      this.message.textContent = this.refs.length === 0 ? 'This trial has no annotation set: the tracks are shown without measures.'
+        : primary ? '' : `This trial has no annotation set “${against}” to score against: choose another under Score against.`;
+    }
     const primaryParts = primary ? cutsToIntervals(segmentsToCuts(referenceSegments(primary.intervals), n), n) : [];
     const rows: HTMLTableRowElement[] = [];
     for (const m of TRACK_ORDER) {
@@ -220,7 +225,7 @@ export class ComparePage implements Page {
     }
     this.refs.forEach((ref, r) => {
       const parts = cutsToIntervals(segmentsToCuts(referenceSegments(ref.intervals), n), n);
-      const match = r === k ? parts.map((_, i) => i) : bestMatch(primaryParts, parts);
+      const match = r === k ? parts.map((_, i) => i) : primary ? bestMatch(primaryParts, parts) : parts.map(() => -1);
       const strip = this.strip(ref.name, parts, n, (i) => match[i] ?? -1, (i) => labelAt(ref.intervals, parts[i]?.startFrame ?? 0));
       const nCuts = Math.max(0, parts.length - 1);
       const vs = this.agreement.get(`${k}/${r}`);
@@ -229,12 +234,22 @@ export class ComparePage implements Page {
           h('td', { class: 'num muted' }, r === k ? '0.00' : '—'), h('td', { class: 'num' }, `${nCuts}`)]
         : [h('td', { class: 'num' }, meanStd(vs.overlapUnion).mean.toFixed(3)), h('td', { class: 'num' }, meanStd(vs.overlapUnionLiteral).mean.toFixed(3)),
           h('td', { class: 'num' }, meanStd(vs.cutLocalisationFrames).mean.toFixed(2)), h('td', { class: 'num' }, `${vs.numberOfCuts} / ${vs.referenceNumberOfCuts}`)];
-      rows.push(h('tr', { class: 'reference', 'data-reference': ref.name }, h('th', { scope: 'row' }, ref.name === PAIRED_SET ? 'reference' : `${ref.name} (reference)`),
+      rows.push(h('tr', { class: r === k ? 'reference scored-against' : 'reference', 'data-reference': ref.name },
+        h('th', { scope: 'row' }, ref.name, r === k ? h('span', { class: 'muted' }, ' (scored against)') : ref.name === PAIRED_SET ? h('span', { class: 'muted' }, ' (file)') : null),
         h('td', { class: 'strip-cell' }, strip), ...cells, h('td', {})));
     });
     this.body.replaceChildren(...rows);
+    this.renderLegend(primary, primaryParts);
     this.table.hidden = false;
     this.lastCursor = -1;
+  }
+
+  /** The colour key: one swatch per interval of the set scored against (its label), and grey for none. */
+  private renderLegend(primary: ReferenceSet | undefined, parts: readonly Span[]): void {
+    const item = (colour: string, text: string) => h('span', { class: 'key-item' }, h('span', { class: 'sw', style: `background: ${colour}`, 'aria-hidden': 'true' }), text);
+    if (!primary) { this.legend.replaceChildren(h('span', { class: 'muted' }, 'Colours: no set to match against.')); return; }
+    this.legend.replaceChildren(h('span', { class: 'muted' }, `Colours: the interval of “${primary.name}” matched best —`),
+      ...parts.map((p, i) => item(matchColour(i), `${i + 1} ${labelAt(primary.intervals, p.startFrame)}`)), item(matchColour(-1), 'no match'));
   }
 
   /** One track: a button per interval, coloured by `colour(i)`, seeking to its start. */

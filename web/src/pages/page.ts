@@ -6,6 +6,7 @@ import type { TrialEntry } from '../model/library';
 import type { SegParams } from '../model/seg-params';
 import type { LibraryStore } from '../store/db';
 import type { ComputeClient } from '../worker/client';
+import type { ScoreAgainst } from './score-against';
 
 /** One page: a root element shown in the centre column while its tab is selected. */
 export interface Page {
@@ -24,6 +25,8 @@ export interface Page {
 export interface PageHost {
   readonly store: LibraryStore;
   readonly client: ComputeClient;
+  /** The annotation set every page scores against (one choice, remembered). */
+  readonly scoreAgainst: ScoreAgainst;
   /** The library as last listed (sorted by the store). */
   entries(): readonly TrialEntry[];
   /** Called after every change of the library (add, delete, annotation import). */

@@ -1,35 +1,38 @@
-// The annotation set an analysis page scores against (Evaluate, Sweep), chosen from the
-// library's sets.
-import { PAIRED_SET, setNames } from './analysis-source';
+// The "Score against" control: a labelled choice of the library's annotation sets (with
+// their trial counts) bound to the one ScoreAgainst choice, so choosing on any page
+// (Workbench, Compare, Evaluate, Sweep) changes it on every page.
+import { setNames } from './analysis-source';
 import type { PageHost } from './page';
 import { h } from '../view/dom';
 
-/** Fills a set choice with `names` (keeping the chosen one when it is still there). */
-function fillSetChoice(select: HTMLSelectElement, names: readonly { name: string; trials: number }[]): void {
-  const keep = select.value;
-  select.replaceChildren(...names.map((n) => h('option', { value: n.name }, `${n.name} (${n.trials} trial${n.trials === 1 ? '' : 's'})`)));
-  if (names.some((n) => n.name === keep)) select.value = keep;
+/** Fills a set choice with `names`, choosing `chosen` (listed even when no trial has it). */
+export function fillSetChoice(select: HTMLSelectElement, names: readonly { name: string; trials: number }[], chosen: string): void {
+  const all = names.some((n) => n.name === chosen) ? names : [{ name: chosen, trials: 0 }, ...names];
+  select.replaceChildren(...all.map((n) => h('option', { value: n.name }, `${n.name} (${n.trials} trial${n.trials === 1 ? '' : 's'})`)));
+  select.value = chosen;
 }
 
-/**
- * The annotation set a page scores against (Evaluate, Sweep): a labelled choice of the
- * library's sets with their trial counts, refilled when the page is shown and, while it
- * is, when the library changes.
- */
+const TITLE = 'The annotation set every page scores against and shows as the reference (Workbench, Compare, Evaluate, Sweep). '
+  + '“reference” is the paired _annot.txt, read-only.';
+
 export class SetChoice {
   readonly select: HTMLSelectElement;
   readonly root: HTMLElement;
   private visible = false;
 
-  constructor(private readonly host: PageHost, id: string) {
-    this.select = h('select', { id, 'aria-label': 'Reference annotation set' }, h('option', { value: PAIRED_SET }, PAIRED_SET));
-    this.root = h('label', { class: 'field' }, 'against ', this.select);
-    host.onLibraryChange(() => { if (this.visible) void this.refresh(); });
+  /** `always`: refilled on every library change, shown or not (the workbench's, which is always on screen). */
+  constructor(private readonly host: PageHost, id: string, always = false) {
+    this.select = h('select', { id, title: TITLE }, h('option', { value: host.scoreAgainst.value }, host.scoreAgainst.value));
+    this.root = h('label', { class: 'field score-against', title: TITLE }, 'Score against ', this.select);
+    this.select.addEventListener('change', () => host.scoreAgainst.set(this.select.value));
+    host.scoreAgainst.onChange(() => { if (this.visible || always) void this.refresh(); });
+    host.onLibraryChange(() => { if (this.visible || always) void this.refresh(); });
+    if (always) { this.visible = true; void this.refresh(); }
   }
 
   /** The chosen set's name. */
   get value(): string {
-    return this.select.value || PAIRED_SET;
+    return this.host.scoreAgainst.value;
   }
 
   shown(): void {
@@ -41,7 +44,8 @@ export class SetChoice {
     this.visible = false;
   }
 
-  private async refresh(): Promise<void> {
-    fillSetChoice(this.select, await setNames(this.host));
+  /** Re-reads the library's set names. */
+  async refresh(): Promise<void> {
+    fillSetChoice(this.select, await setNames(this.host), this.host.scoreAgainst.value);
   }
 }

@@ -34,12 +34,15 @@ export interface LaneActions {
 export interface LaneState {
   /** Frames of the open trial (0: none open). */
   nFrames: number;
-  sets: readonly { id: string; name: string }[];
+  /** `readOnly`: read from a file; an edit goes to a copy (the controller makes it). */
+  sets: readonly { id: string; name: string; readOnly?: boolean }[];
   activeId: string | null;
   intervals: readonly Interval[];
   selection: Selection;
   canUndo: boolean;
   canRedo: boolean;
+  /** The label each number key 1–5 sets (shown beside the lane, with its colour). */
+  keyLabels?: readonly string[];
 }
 
 const LANE_PX = 34;
@@ -60,6 +63,9 @@ export class AnnotationLane {
   private readonly tableCount: HTMLElement;
   /** The polite live region announcing edits. */
   readonly status: HTMLElement;
+  private readonly badge: HTMLElement;
+  private readonly keysLegend: HTMLElement;
+  private readonly notice: HTMLElement;
   private state: LaneState = { nFrames: 0, sets: [], activeId: null, intervals: [], selection: null, canUndo: false, canRedo: false };
   private cuts: readonly number[] = [];
   private frame = -1;
@@ -95,6 +101,9 @@ export class AnnotationLane {
     this.scopeSelect = h('select', { 'aria-label': 'Export what' },
       h('option', { value: 'trial' }, 'this trial'), h('option', { value: 'library' }, 'whole library'));
     this.status = h('span', { class: 'annot-status', role: 'status', 'aria-live': 'polite' });
+    this.badge = h('span', { class: 'annot-readonly', hidden: true, title: 'Read from a file: kept as it is. Editing it starts the copy “… (edited)”.' }, 'read-only');
+    this.keysLegend = h('p', { class: 'annot-keys swatches', 'aria-label': 'Number keys and the labels they set' });
+    this.notice = h('div', { class: 'annot-notice', role: 'status', hidden: true });
 
     this.canvas = h('canvas', { class: 'annot-canvas', 'aria-hidden': 'true' });
     this.playhead = h('div', { class: 'playhead', hidden: true });
@@ -107,11 +116,13 @@ export class AnnotationLane {
       this.tableBody);
     this.root = h('section', { class: 'annotation', 'aria-label': 'Annotation editor' },
       h('div', { class: 'annot-tools' },
-        h('span', { class: 'annot-title', 'aria-hidden': 'true' }, 'Annotation'), this.setSelect, newButton, this.buttons.rename, this.buttons.duplicate, this.buttons.delete,
+        h('span', { class: 'annot-title', 'aria-hidden': 'true' }, 'Annotation'), this.setSelect, this.badge, newButton, this.buttons.rename, this.buttons.duplicate, this.buttons.delete,
         h('span', { class: 'sep', 'aria-hidden': 'true' }), this.buttons.undo, this.buttons.redo, this.buttons.boundary,
         h('span', { class: 'sep', 'aria-hidden': 'true' }), importButton, this.fileInput, this.formatSelect, this.scopeSelect, this.buttons.export,
         this.status),
+      this.notice,
       h('div', { class: 'track-row' }, h('div', { class: 'lane-labels', 'aria-hidden': 'true' }, h('span', { class: 'lane-label annot' }, 'annotation')), this.lane),
+      this.keysLegend,
       h('details', { class: 'annot-details' }, h('summary', {}, 'Intervals table ', this.tableCount), table));
 
     this.lane.addEventListener('pointerdown', (e) => this.onDown(e));
@@ -129,7 +140,7 @@ export class AnnotationLane {
       }
     }, true);
     new ResizeObserver(() => this.draw()).observe(this.lane);
-    onPaletteChange(() => this.draw());
+    onPaletteChange(() => { this.renderKeys(this.state.keyLabels ?? [], this.state.nFrames > 0); this.draw(); });
   }
 
   /** Shows `state` (sets, intervals, selection, history). */
@@ -141,7 +152,11 @@ export class AnnotationLane {
     this.setSelect.value = state.activeId ?? '';
     this.setSelect.disabled = state.nFrames === 0;
     const active = state.activeId !== null;
-    this.buttons.rename.disabled = !active;
+    const readOnly = state.sets.find((s) => s.id === state.activeId)?.readOnly === true;
+    this.badge.hidden = !readOnly;
+    this.buttons.rename.disabled = !active || readOnly;
+    this.buttons.rename.title = readOnly ? 'Read from a file: duplicate it to make a set you can rename' : 'Rename the annotation set…';
+    this.renderKeys(state.keyLabels ?? [], state.nFrames > 0);
     this.buttons.duplicate.disabled = !active;
     this.buttons.delete.disabled = !active;
     this.buttons.undo.disabled = !state.canUndo;
@@ -164,6 +179,23 @@ export class AnnotationLane {
     const n = this.state.nFrames;
     this.playhead.hidden = n === 0;
     if (n) this.playhead.style.transform = `translateX(${xOfFrame(frame, this.lane.clientWidth, n)}px)`;
+  }
+
+  /** Shows `text` above the lane until the user dismisses it (then `dismissed` is called). */
+  showNotice(text: string, dismissed: () => void): void {
+    const ok = h('button', { type: 'button' }, 'Got it');
+    ok.addEventListener('click', () => { this.notice.hidden = true; this.notice.replaceChildren(); dismissed(); });
+    this.notice.replaceChildren(h('span', {}, text), ok);
+    this.notice.hidden = false;
+  }
+
+  /** The key legend: each number key with the colour and the label it sets. */
+  private renderKeys(labels: readonly string[], shown: boolean): void {
+    this.keysLegend.hidden = !shown || labels.length === 0;
+    this.keysLegend.replaceChildren(h('span', { class: 'muted' }, 'Keys:'), ...labels.map((l, k) => {
+      const c = phaseColour(phaseOf(l));
+      return h('span', { class: 'key-item' }, h('kbd', {}, String(k + 1)), h('span', { class: 'sw', style: `background: ${c.fill}`, 'aria-hidden': 'true' }), displayLabel(l));
+    }), h('span', { class: 'muted' }, '· L: any label'));
   }
 
   /** Says `text` in the live region. */

@@ -1,13 +1,13 @@
 // The segmentation parameter panel: method, R (with r = R·√N), B, offsets, reprojection and
 // its threshold, wrist mode, search; checked as typed (messages beside the field), applied
 // after a short pause; a progress bar with Cancel while the worker computes; the result
-// (segments, cuts, populated fraction) and, with a reference annotation, the paper §6.2
-// measures the core computed.
+// (segments, cuts, populated fraction) and the paper §6.2 measures against the set chosen
+// under "Score against" (its control is put in by the workbench).
 import {
   formatOffsets, formOf, METHODS, methodOffsets, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
   type FieldError, type Method, type ParamForm, type Search, type SegParams,
 } from '../model/seg-params';
-import type { SegResult } from '../model/segmentation';
+import type { SegResult, SegScores } from '../model/segmentation';
 import type { WristMode } from '../model/trial';
 import { h } from './dom';
 
@@ -29,6 +29,11 @@ export type SegStatus =
 
 const APPLY_DELAY_MS = 450;
 
+/** What the result line's counts mean (docs/method.md, step 6). */
+export const SEGMENTS_TITLE = 'Segments: the rests and grasps found (the numbered squares on the SSSM’s diagonal); the gaps between them are transitions.';
+export const CUTS_TITLE = 'Cuts: where a segment starts or ends (touching segments share one; the trial’s first and last frame are no cut), '
+  + 'as paper §6.2 counts them — a five-phase annotation has 4.';
+
 export class SegPanel {
   readonly root: HTMLElement;
   private readonly method: HTMLSelectElement;
@@ -48,6 +53,7 @@ export class SegPanel {
   private readonly statusLine: HTMLElement;
   private readonly resultLine: HTMLElement;
   private readonly measures: HTMLElement;
+  private readonly scoreRow: HTMLElement;
   private nFrames = 0;
   private timer = 0;
   private last: string | null = null;
@@ -79,6 +85,7 @@ export class SegPanel {
     this.statusLine = h('div', { class: 'seg-status', 'aria-live': 'polite' });
     this.resultLine = h('p', { class: 'seg-result' });
     this.measures = h('div', { class: 'seg-measures' });
+    this.scoreRow = h('div', { class: 'seg-score-row' });
 
     this.root = h('section', { class: 'seg-panel', 'aria-label': 'Segmentation parameters' },
       h('header', {}, h('h2', {}, 'Segmentation'), this.statusLine),
@@ -91,7 +98,7 @@ export class SegPanel {
         field('Offsets', this.offsets, 'frames'),
         h('label', { class: 'field check' }, this.reprojection, h('span', { class: 'name' }, 'Reprojection')),
         field('threshold', this.threshold)),
-      this.errorsBox, this.resultLine, this.measures);
+      this.errorsBox, this.resultLine, this.scoreRow, this.measures);
 
     this.setParams(initial);
     this.method.addEventListener('change', () => {
@@ -196,33 +203,50 @@ export class SegPanel {
     this.root.dataset.status = s.kind;
   }
 
+  /** Puts the "Score against" control above the measures. */
+  setScoreChoice(el: HTMLElement): void {
+    this.scoreRow.replaceChildren(el);
+  }
+
   /** Shows a finished result (or clears it); `populatedNote` stands in for a populated fraction not known. */
   setResult(r: SegResult | null, populatedNote = 'not counted'): void {
     if (!r) {
       this.resultLine.textContent = '';
-      this.measures.replaceChildren();
       return;
     }
     const n = r.segments.length;
     const pf = r.populatedFraction === null ? `populated fraction ${populatedNote}` : `populated ${(100 * r.populatedFraction).toFixed(1)} %`;
     const ms = r.elapsedMs > 0 ? ` · ${r.elapsedMs < 10 ? r.elapsedMs.toFixed(1) : r.elapsedMs.toFixed(0)} ms` : '';
+    const c = r.cuts.length;
     this.resultLine.replaceChildren(
-      h('strong', {}, `${n} segment${n === 1 ? '' : 's'}`), ` · ${r.cuts.length} cut${r.cuts.length === 1 ? '' : 's'} · `,
-      h('span', { class: 'populated' }, pf), ` · r = ${r.radiusMm.toFixed(1)} mm${ms}`);
-    const s = r.scores;
+      h('strong', { title: SEGMENTS_TITLE }, `${n} segment${n === 1 ? '' : 's'}`),
+      ' · ', h('span', { class: 'cuts', title: CUTS_TITLE }, `${c} cut${c === 1 ? '' : 's'}`), ' · ',
+      h('span', { class: 'populated', title: 'share of the SSSM’s cells within the search radius r' }, pf), ` · r = ${r.radiusMm.toFixed(1)} mm${ms}`);
+  }
+
+  /**
+   * Shows the paper §6.2 measures of the result against the set `name` (scored by the
+   * workbench), or says the open trial has no such set; `hasResult` false clears them.
+   */
+  setScores(s: SegScores | null, name: string, method: string, hasResult: boolean): void {
+    if (!hasResult) {
+      this.measures.replaceChildren();
+      return;
+    }
     if (!s) {
-      this.measures.replaceChildren(h('p', { class: 'muted' }, 'No reference annotation: add the trial’s _annot.txt to compare (paper §6.2).'));
+      this.measures.replaceChildren(h('p', { class: 'muted' }, `This trial has no annotation set “${name}” to score against: choose another set above, `
+        + 'or add the trial’s _annot.txt (paper §6.2).'));
       return;
     }
     const pm = (m: number, sd: number, d: number) => `${m.toFixed(d)} ± ${sd.toFixed(d)}`;
-    this.measures.replaceChildren(h('table', { class: 'measures' },
-      h('caption', {}, `Against the reference (paper §6.2), ${r.method}`),
+    this.measures.replaceChildren(h('table', { class: 'measures', 'data-against': name },
+      h('caption', {}, `Against “${name}” (paper §6.2), ${method}`),
       h('tbody', {},
         h('tr', {}, h('th', { scope: 'row' }, 'overlap union'), h('td', {}, pm(s.overlapUnionMean, s.overlapUnionStd, 3)),
           h('td', { class: 'muted' }, s.overlapUnion.map((v) => v.toFixed(2)).join(' '))),
         h('tr', {}, h('th', { scope: 'row' }, 'cut localisation'), h('td', {}, `${pm(s.cutLocalisationMean, s.cutLocalisationStd, 2)} frames`),
           h('td', { class: 'muted' }, s.cutLocalisationFrames.map((v) => v.toFixed(0)).join(' '))),
-        h('tr', {}, h('th', { scope: 'row' }, 'number of cuts'), h('td', {}, String(s.numberOfCuts)),
-          h('td', { class: 'muted' }, `reference ${s.referenceNumberOfCuts}`)))));
+        h('tr', { title: `cuts of the segmentation, and of “${name}” (a five-phase annotation has 4)` }, h('th', { scope: 'row' }, 'number of cuts'),
+          h('td', {}, String(s.numberOfCuts)), h('td', { class: 'muted' }, `“${name}” has ${s.referenceNumberOfCuts}`)))));
   }
 }

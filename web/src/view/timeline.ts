@@ -62,6 +62,9 @@ export class TimelineView {
   private segMessage = '';
   private segFill: SegmentFill | null = null;
   private readonly segLabel: HTMLElement;
+  private readonly refLabel: HTMLElement;
+  /** The set drawn in the reference lane (undefined: the trial's own annotation; null intervals: the trial has no such set). */
+  private reference: { name: string; intervals: Interval[] | null } | undefined;
   private pendingFrame = -1;
   private raf = 0;
   private shown = { frame: -1, playing: false, speed: 0 };
@@ -93,8 +96,9 @@ export class TimelineView {
       'aria-valuemax': 1, 'aria-valuenow': 1, 'aria-valuetext': 'no trial', 'aria-disabled': 'true',
     }, this.canvas, this.playhead);
     this.segLabel = h('span', { class: 'lane-label seg' }, 'segments');
+    this.refLabel = h('span', { class: 'lane-label ref' }, 'reference');
     const labels = h('div', { class: 'lane-labels', 'aria-hidden': 'true' },
-      h('span', { class: 'lane-label ruler' }, 'time'), h('span', { class: 'lane-label ref' }, 'reference'), this.segLabel);
+      h('span', { class: 'lane-label ruler' }, 'time'), this.refLabel, this.segLabel);
     this.root = h('section', { class: 'timeline', 'aria-label': 'Timeline' }, transport, h('div', { class: 'track-row' }, labels, this.track));
 
     this.track.addEventListener('pointerdown', (e) => {
@@ -133,6 +137,9 @@ export class TimelineView {
   /** Shows `trial` (or nothing). */
   setTrial(trial: TimelineTrial | null): void {
     this.trial = trial;
+    this.reference = undefined;
+    this.refLabel.textContent = 'reference';
+    this.speedSelect.disabled = !trial;
     this.track.setAttribute('aria-valuemax', String(trial?.nFrames ?? 1));
     this.track.setAttribute('aria-disabled', trial ? 'false' : 'true');
     this.shown.frame = -1;
@@ -145,6 +152,23 @@ export class TimelineView {
     this.segMessage = message;
     this.segLabel.textContent = segs ? segs.method : 'segments';
     this.draw();
+  }
+
+  /**
+   * Draws set `name` in the reference lane (the set chosen under "Score against"); null
+   * intervals: the open trial has no set of that name.
+   */
+  setReference(name: string, intervals: Interval[] | null): void {
+    this.reference = { name, intervals };
+    this.refLabel.textContent = name;
+    this.refLabel.title = `the reference lane shows the annotation set “${name}” (Score against)`;
+    this.shown.frame = -1;
+    this.draw();
+  }
+
+  /** The intervals of the reference lane. */
+  private refIntervals(): readonly Interval[] {
+    return this.reference ? this.reference.intervals ?? [] : this.trial?.intervals ?? [];
   }
 
   /** Fills the computed segments by `fill` (null: the default alternating slate). */
@@ -166,7 +190,7 @@ export class TimelineView {
       const t = this.trial;
       if (t && t.nFrames > 0) {
         const timeS = t.timeS[frame] ?? 0;
-        const iv = intervalAt(t.intervals, frame);
+        const iv = intervalAt(this.refIntervals(), frame);
         const label = iv ? displayLabel(iv.label) : null;
         this.readout.textContent = `Frame ${frame + 1} / ${t.nFrames} · ${formatSeconds(timeS)} / ${formatSeconds(t.timeS[t.nFrames - 1] ?? 0)}${label ? ` · ${label}` : ''}`;
         this.track.setAttribute('aria-valuenow', String(frame + 1));
@@ -207,15 +231,16 @@ export class TimelineView {
     }
     ctx.textAlign = 'left';
     this.drawSegments(ctx, w, t.nFrames);
-    if (t.intervals.length === 0) {
+    const ref = this.refIntervals();
+    if (ref.length === 0) {
       ctx.fillStyle = '#dde2e8';
       ctx.fillRect(0, RULER_PX + 4, w, LANE_PX - 8);
-      ctx.fillStyle = '#6b7580';
-      ctx.fillText('no reference annotation', 8, RULER_PX + LANE_PX / 2);
+      ctx.fillStyle = '#4f5964';
+      ctx.fillText(this.reference ? `no annotation set “${this.reference.name}” on this trial` : 'no reference annotation', 8, RULER_PX + LANE_PX / 2);
       this.shown.frame = -1;
       return;
     }
-    for (const iv of t.intervals) {
+    for (const iv of ref) {
       const x0 = xOfFrameEdge(iv.startFrame, w, t.nFrames), x1 = xOfFrameEdge(iv.endFrame, w, t.nFrames);
       const c = phaseColour(phaseOf(iv.label));
       ctx.fillStyle = c.fill;

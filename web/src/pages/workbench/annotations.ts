@@ -6,16 +6,19 @@
 // read or wrote; a refused write re-reads the set and re-applies this tab's change on top
 // (model/annotation-merge.ts) or, when the changes touch, keeps this tab's version as the
 // set "<name> (conflict <time>)". Every write is broadcast, so the other tabs' lanes follow.
+// A set read from a file (the paired `_annot.txt`, an import) is never changed here: the
+// first edit of it goes to a copy "<name> (edited)" (docs/workbench.md, Annotating).
 import { AnnotationEditor, newPartition, NUMBER_LABELS, toPartition, type EditResult, type HistoryStacks } from '../../model/annotation-edit';
 import { mergePartitions } from '../../model/annotation-merge';
 import {
   annotFileName, FILE_TYPE, formatOfFile, parseAnnotName, trialStem, zipStored, type AnnotationFormat, type TrialAnnotations,
 } from '../../model/annotation-io';
 import type { TrialEntry } from '../../model/library';
-import { displayLabel } from '../../model/phases';
+import { displayLabel, keyLabels } from '../../model/phases';
 import type { Interval, ReaderError } from '../../model/trial';
 import { ConflictError } from '../../store/backup';
-import { newSetId, REFERENCE_SET, SetNameTaken, type AnnotationSet, type LibraryStore, type SetHistory } from '../../store/db';
+import { isReadOnly, newSetId, REFERENCE_SET, SetNameTaken, type AnnotationSet, type LibraryStore, type SetHistory } from '../../store/db';
+import { editedName, uniqueSetName } from '../../store/migrate';
 import { AnnotationLane, askText } from '../../view/annotation-lane';
 import type { ComputeClient } from '../../worker/client';
 import type { TextFile } from '../../store/ingest';
@@ -32,13 +35,18 @@ export interface AnnotationHost {
   errors(list: ReaderError[]): void;
   /** Tells the other tabs that trial `trialId`'s annotation sets changed. */
   changed(trialId: string): void;
+  /** The open trial's sets as shown (after every change), for the reference track and measures. */
+  setsShown?(sets: readonly AnnotationSet[]): void;
 }
+
+/** The setting that remembers the user was told that sets read from a file are edited as copies. */
+export const READ_ONLY_NOTICE_SETTING = 'readOnlyNoticeSeen';
 
 /** What the end-to-end tests read (window.__handseg.annotations()). */
 export interface AnnotationTestState {
   trialId: string | null;
   activeId: string | null;
-  sets: { id: string; name: string; intervals: Interval[] }[];
+  sets: { id: string; name: string; intervals: Interval[]; readOnly: boolean }[];
   selection: AnnotationEditor['selection'];
   /** Writes not yet acknowledged by IndexedDB. */
   pendingWrites: number;
@@ -70,6 +78,10 @@ export class Annotations {
   private readonly conflicts = { merged: 0, copied: 0 };
   private imports = 0;
   private exports = 0;
+  /** The label each number key sets on the open trial (its own labels of the five phases). */
+  private keys: string[] = [...NUMBER_LABELS];
+  /** True once the user dismissed the notice about read-only sets (remembered in the settings). */
+  private noticeSeen: boolean | null = null;
 
   constructor(private readonly host: AnnotationHost) {
     this.lane = new AnnotationLane({
@@ -106,6 +118,7 @@ export class Annotations {
     const sets = await this.host.store.annotationSets(id);
     const histories = await this.host.store.annotationHistories(id);
     const remembered = await this.host.store.setting<string>(`annotationSet:${id}`);
+    this.noticeSeen ??= (await this.host.store.setting<boolean>(READ_ONLY_NOTICE_SETTING)) === true;
     if (seq !== this.seq) return;
     this.trial = { id, nFrames };
     this.sets = [];
@@ -184,15 +197,19 @@ export class Annotations {
 
   private render(): void {
     const e = this.editor();
+    const files = this.sets.filter(isReadOnly);
+    this.keys = keyLabels((files.length ? files : this.sets).flatMap((s) => s.intervals.map((iv) => iv.label)), NUMBER_LABELS);
     this.lane.render({
       nFrames: this.trial?.nFrames ?? 0,
-      sets: this.sets.map((s) => ({ id: s.id, name: s.name })),
+      sets: this.sets.map((s) => ({ id: s.id, name: s.name, readOnly: isReadOnly(s) })),
       activeId: this.activeId,
       intervals: e?.intervals ?? [],
       selection: e?.selection ?? null,
       canUndo: e?.canUndo ?? false,
       canRedo: e?.canRedo ?? false,
+      keyLabels: this.keys,
     });
+    this.host.setsShown?.(this.sets);
   }
 
   private announceSelection(): void {
@@ -215,7 +232,11 @@ export class Annotations {
     this.frame = frame;
     switch (a.type) {
       case 'boundary': this.edit((e) => e.boundaryAt(frame), true); return true;
-      case 'label': this.edit((e) => e.label(a.label, frame), true); return true;
+      case 'label': {
+        const label = this.keys[a.key] ?? a.label;
+        this.edit((e) => e.label(label, frame), true);
+        return true;
+      }
       case 'free-label': void this.freeLabel(); return true;
       case 'nudge': this.edit((e) => e.nudge(a.frames)); return true;
       case 'split': this.edit((e) => e.split(frame), true); return true;
@@ -249,6 +270,8 @@ export class Annotations {
   private edit(fn: (e: AnnotationEditor) => EditResult, start = false): void {
     if (!this.trial) return;
     if (!this.active() && start) this.createSet(this.uniqueName('annotator-1'), newPartition(this.trial.nFrames));
+    const current = this.active();
+    if (current && isReadOnly(current)) { this.editCopy(current, fn); return; }
     const e = this.editor(), set = this.active();
     if (!e || !set) return;
     const what = fn(e);
@@ -256,6 +279,53 @@ export class Annotations {
     this.save({ ...set, intervals: e.intervals.slice(), updatedAt: Date.now() });
     this.render();
     this.lane.announce(what);
+  }
+
+  /**
+   * An edit of `file`, a set read from a file: it goes to the copy "<name> (edited)" (the one
+   * the trial has, or a new one starting from `file` with this edit as its first undo step),
+   * which becomes the active set; `file` stays as it is. An edit that changes nothing makes
+   * no copy. The user is told (the first time with a notice they dismiss, remembered).
+   */
+  private editCopy(file: AnnotationSet, fn: (e: AnnotationEditor) => EditResult): void {
+    if (!this.trial) return;
+    const source = this.editors.get(file.id) ?? this.syncEditor(file);
+    const probe = new AnnotationEditor(file.intervals, this.trial.nFrames);
+    probe.select(source.selection);
+    const tried = fn(probe);
+    if (tried === null) { this.render(); return; }
+    const existing = this.sets.find((s) => s.name === editedName(file.name) && !isReadOnly(s));
+    let copy: AnnotationSet | null;
+    let what: EditResult = tried;
+    if (existing) {
+      this.setActive(existing.id);
+      const e = this.editor();
+      if (!e) return;
+      if (JSON.stringify(e.intervals) === JSON.stringify(file.intervals)) e.select(source.selection);
+      what = fn(e);
+      copy = existing;
+      if (what !== null) this.save({ ...existing, intervals: e.intervals.slice(), updatedAt: Date.now() });
+    } else {
+      copy = this.createSet(uniqueSetName(editedName(file.name), new Set(this.sets.map((s) => s.name))), probe.intervals.slice(), probe);
+    }
+    source.select(null);
+    this.render();
+    if (!copy) return;
+    this.lane.announce(`${file.name} is read-only; editing the copy ${copy.name}${what ? `: ${what}` : ''}`);
+    this.tellCopied(file.name, copy.name);
+  }
+
+  /** Tells the user that `file` is read-only and the edits go to `copy`: once as a notice to dismiss, then briefly. */
+  private tellCopied(file: string, copy: string): void {
+    if (this.noticeSeen) {
+      this.host.notify(`“${file}” is read-only: your edit went to “${copy}”.`, 'info');
+      return;
+    }
+    this.lane.showNotice(`“${file}” was read from a file, so it is kept as it is: edits go to the copy “${copy}”, now the active set. `
+      + 'Measures still score against the set chosen under “Score against”.', () => {
+      this.noticeSeen = true;
+      void this.host.store.setSetting(READ_ONLY_NOTICE_SETTING, true);
+    });
   }
 
   /** Writes `set` (in order with earlier writes) and keeps it as the current version. */
@@ -360,11 +430,12 @@ export class Annotations {
     return this.sets.some((s) => s.name === name && s.id !== except) ? `This trial already has a set named “${name}”.` : null;
   }
 
-  private createSet(name: string, intervals: Interval[]): AnnotationSet | null {
+  /** A new user set `name` of the open trial (with `editor`, its undo history so far), written and made active. */
+  private createSet(name: string, intervals: Interval[], editor?: AnnotationEditor): AnnotationSet | null {
     if (!this.trial) return null;
-    const set: AnnotationSet = { id: newSetId(), trialId: this.trial.id, name, intervals, updatedAt: Date.now() };
+    const set: AnnotationSet = { id: newSetId(), trialId: this.trial.id, name, intervals, updatedAt: Date.now(), source: 'user' };
     this.sets = [...this.sets, set];
-    this.editors.set(set.id, new AnnotationEditor(intervals, this.trial.nFrames));
+    this.editors.set(set.id, editor ?? new AnnotationEditor(intervals, this.trial.nFrames));
     this.save(set);
     this.setActive(set.id);
     this.lane.announce(`new annotation set ${name}`);
@@ -391,7 +462,7 @@ export class Annotations {
 
   private async renameSet(): Promise<void> {
     const set = this.active();
-    if (!set) return;
+    if (!set || isReadOnly(set)) return;
     const name = await askText('Rename annotation set', 'New name', set.name, (t) => this.nameProblem(t, set.id));
     if (!name || name === set.name) return;
     const current = this.sets.find((s) => s.id === set.id);
@@ -499,7 +570,7 @@ export class Annotations {
     for (const x of found) {
       const key = `${x.trial.id}\u0000${x.name}`;
       const old = byKey.get(key) ?? (await this.host.store.annotationSets(x.trial.id)).find((s) => s.name === x.name);
-      byKey.set(key, { id: old?.id ?? newSetId(), trialId: x.trial.id, name: x.name, intervals: x.intervals, updatedAt: now });
+      byKey.set(key, { id: old?.id ?? newSetId(), trialId: x.trial.id, name: x.name, intervals: x.intervals, updatedAt: now, source: 'file' });
     }
     const sets = [...byKey.values()];
     try {
@@ -572,7 +643,7 @@ export class Annotations {
     const e = this.editor();
     return {
       trialId: this.trial?.id ?? null, activeId: this.activeId,
-      sets: this.sets.map((s) => ({ id: s.id, name: s.name, intervals: s.intervals })),
+      sets: this.sets.map((s) => ({ id: s.id, name: s.name, intervals: s.intervals, readOnly: isReadOnly(s) })),
       selection: e?.selection ?? null, pendingWrites: this.pendingWrites, imports: this.imports, exports: this.exports,
       conflicts: { ...this.conflicts },
     };

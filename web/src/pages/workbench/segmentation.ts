@@ -3,13 +3,16 @@
 // segmentations (summary, segments, contours) by key, so going back to earlier parameters
 // shows them at once; the worker keeps the SSSMs the images are drawn from. A banded SSSM's
 // populated fraction is counted afterwards (O(n²), in steps) while its segments are shown.
+// The measures are scored in the worker against the set chosen under "Score against"
+// (pages/score-against.ts), so they equal Compare's and Evaluate's for that set.
 import {
   COUNT_PLAN, coreParamsJson, DEFAULT_PARAMS, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
 } from '../../model/seg-params';
 import type { Palette } from '../../model/palette';
-import type { SegResult } from '../../model/segmentation';
+import { meanStd, type TrialMeasures } from '../../model/analysis';
+import type { SegResult, SegScores } from '../../model/segmentation';
 import type { ImageRequest } from '../../model/sssm-view-math';
-import type { OpenedTrial } from '../../model/trial';
+import type { Interval, OpenedTrial } from '../../model/trial';
 import type { HeatmapView } from '../../view/heatmap';
 import type { SegPanel } from '../../view/seg-panel';
 import type { TimelineView } from '../../view/timeline';
@@ -19,6 +22,22 @@ import { ComputeError, type ComputeClient } from '../../worker/client';
 export const COUNT_MAX_FRAMES = 12000;
 /** Finished segmentations kept on the main thread (summary, contours), most recent last. */
 const RESULT_CACHE = 32;
+
+/** The paper §6.2 measures of one trial (as the worker scores them) as the panel shows them. */
+export function segScores(m: TrialMeasures): SegScores {
+  const ou = meanStd(m.overlapUnion), cl = meanStd(m.cutLocalisationFrames);
+  return {
+    overlapUnion: m.overlapUnion, overlapUnionMean: ou.mean, overlapUnionStd: ou.std,
+    cutLocalisationFrames: m.cutLocalisationFrames, cutLocalisationMean: cl.mean, cutLocalisationStd: cl.std,
+    numberOfCuts: m.numberOfCuts, referenceNumberOfCuts: m.referenceNumberOfCuts,
+  };
+}
+
+/** The set scored against: its name and intervals (null intervals: the open trial has no such set). */
+export interface ScoreReference {
+  name: string;
+  intervals: Interval[] | null;
+}
 
 /** `running`: segmenting; `counting`: segments shown, populated cells being counted. */
 export type SegStatus = 'idle' | 'running' | 'counting' | 'done' | 'error' | 'cancelled';
@@ -52,6 +71,12 @@ export class Segmentation {
   private seq = 0;
   /** Results whose populated-cell count was cancelled: not counted again by themselves. */
   private readonly noCount = new Set<string>();
+  /** The set the measures score against. */
+  private reference: ScoreReference = { name: 'reference', intervals: null };
+  /** The measures shown, against {@link Segmentation.reference} (null: none). */
+  scores: SegScores | null = null;
+  private scoreSeq = 0;
+  private readonly scoreCache = new Map<string, SegScores>();
 
   constructor(private readonly deps: SegmentationDeps) {}
 
@@ -130,6 +155,41 @@ export class Segmentation {
     this.status = 'idle';
   }
 
+  /** Scores the shown segmentation against `ref` from now on (the "Score against" set of the open trial). */
+  setReference(ref: ScoreReference): void {
+    if (ref.name === this.reference.name && JSON.stringify(ref.intervals) === JSON.stringify(this.reference.intervals)) return;
+    this.reference = ref;
+    void this.showScores(this.shown);
+  }
+
+  /** Scores `res` against the reference set in the worker and shows the measures in the panel. */
+  private async showScores(res: SegResult | null): Promise<void> {
+    const seq = ++this.scoreSeq;
+    const { name, intervals } = this.reference;
+    const panel = this.deps.panel;
+    if (!res || !intervals || intervals.length === 0) {
+      this.scores = null;
+      panel.setScores(null, name, res?.method ?? '', res !== null);
+      return;
+    }
+    const key = `${res.key}|${JSON.stringify(intervals)}`;
+    let scores = this.scoreCache.get(key) ?? null;
+    if (!scores) {
+      try {
+        scores = segScores(await this.deps.client.request('scoreAgainst', { reference: intervals, segments: res.segments, nFrames: res.nFrames }));
+      } catch {
+        scores = null; // the worker was replaced meanwhile; the next result scores again
+      }
+      if (scores) {
+        this.scoreCache.set(key, scores);
+        while (this.scoreCache.size > RESULT_CACHE) this.scoreCache.delete(this.scoreCache.keys().next().value as string);
+      }
+    }
+    if (seq !== this.scoreSeq || this.shown !== res) return;
+    this.scores = scores;
+    panel.setScores(scores, name, res.method, true);
+  }
+
   /** The image of a window of the SSSM shown; recomputed when the worker no longer holds it. */
   async image(req: ImageRequest, palette: Palette) {
     const res = this.shown;
@@ -192,6 +252,7 @@ export class Segmentation {
       ? (res.nFrames > COUNT_MAX_FRAMES ? `not counted (over ${COUNT_MAX_FRAMES.toLocaleString('en-US')} frames)` : this.noCount.has(res.key) ? 'not counted (cancelled)' : 'counting…')
       : '';
     panel.setResult(res, note);
+    void this.showScores(res);
     this.deps.setCuts(res?.cuts ?? []);
     if (!res) {
       heatmap.setData(null, message || null);

@@ -2,6 +2,7 @@
 // the library size, the segmentation's state, the pixels of the 3D view and of the SSSM
 // canvas, the annotation editor's state. Read-only apart from `seek`.
 import type { SegParams } from '../../model/seg-params';
+import type { SegScores } from '../../model/segmentation';
 import type { OpenedTrial } from '../../model/trial';
 import type { HandSample } from '../../view/hand3d';
 import type { ComputeClient } from '../../worker/client';
@@ -29,6 +30,9 @@ export interface SegState {
   cancels: number;
   /** SSSM images drawn so far. */
   imagesDrawn: number;
+  /** The measures shown, against the "Score against" set `scoreAgainst` (null: none). */
+  scores: SegScores | null;
+  scoreAgainst: string;
 }
 
 /** What the end-to-end tests may ask the running app (window.__handseg). */
@@ -59,6 +63,8 @@ export interface HookSource {
   readonly segmentation: Segmentation;
   readonly views: WorkbenchViews;
   readonly annotations: Annotations;
+  /** The name of the set scored against. */
+  scoreAgainst(): string;
 }
 
 /** The hooks over `w`. */
@@ -74,7 +80,7 @@ export function testHooks(w: HookSource): TestHooks {
         status: s.status, key: res?.key ?? null, method: res?.method ?? null,
         segments: res?.segments ?? [], cuts: res?.cuts ?? [], populatedFraction: res?.populatedFraction ?? null,
         progressEvents: s.progressEvents, computed: s.computed, params: s.params, cancels: w.client.cancels,
-        imagesDrawn: w.views.heatmap.imagesDrawn,
+        imagesDrawn: w.views.heatmap.imagesDrawn, scores: s.scores, scoreAgainst: w.scoreAgainst(),
       };
     },
     sssmPixels: () => countPixels(w.views.heatmap.canvas),

@@ -10,7 +10,7 @@ import { DEFAULT_QUERY, queryLibrary, type LibraryQuery, type TrialEntry } from 
 import { DEFAULT_PARAMS, type SegParams } from '../../model/seg-params';
 import type { OpenedTrial, Skeleton, WristMode } from '../../model/trial';
 import { LibraryChannel, type LibraryChange } from '../../store/backup';
-import type { LibraryStore } from '../../store/db';
+import type { AnnotationSet, LibraryStore } from '../../store/db';
 import { toReaderError } from '../../store/ingest';
 import { h } from '../../view/dom';
 import { HelpOverlay } from '../../view/help';
@@ -20,6 +20,8 @@ import { SegPanel } from '../../view/seg-panel';
 import { TimelineView } from '../../view/timeline';
 import { ComputeError, restartNotice, type ComputeClient } from '../../worker/client';
 import type { Page, PageHost } from '../page';
+import { ScoreAgainst } from '../score-against';
+import { SetChoice } from '../set-choice';
 import { Annotations } from './annotations';
 import { FileInput } from './file-input';
 import { installKeys } from './keys';
@@ -79,12 +81,17 @@ export class Workbench implements Page {
   private readonly channel = new LibraryChannel();
   /** The annotation editor under the timeline. */
   private readonly annotations: Annotations;
+  /** The set every page scores against; the reference track and the measures show it. */
+  readonly scoreAgainst: ScoreAgainst;
+  /** The open trial's sets as the editor shows them. */
+  private shownSets: readonly AnnotationSet[] = [];
 
   constructor(private readonly deps: WorkbenchDeps) {
     const { store, client, notices } = deps;
     this.store = store;
     this.client = client;
     this.notices = notices;
+    this.scoreAgainst = new ScoreAgainst(store);
     const playback = this.playback;
     this.library = new LibraryView({
       select: (id) => void this.select(id),
@@ -105,6 +112,7 @@ export class Workbench implements Page {
       notify: (message, tone = 'info', action) => notices.notify(message, { tone, action, ms: action ? 10000 : undefined }),
       errors: (list) => this.errors.add(list),
       changed: (trialId) => this.channel.changed(['annotations'], [trialId]),
+      setsShown: (sets) => { this.shownSets = sets; this.updateReference(); },
     });
     this.status = h('span', { class: 'status', 'aria-live': 'polite' }, 'starting…');
     this.files = new FileInput({
@@ -139,6 +147,8 @@ export class Workbench implements Page {
       ...libraryFileControls({ store, channel: this.channel, notify: (t, o) => notices.notify(t, o), refresh: () => this.refresh() })];
     this.side = [this.library.root, this.panel.root, this.errors.root];
     this.overlays = [this.help.root, ...this.files.overlays];
+    this.panel.setScoreChoice(new SetChoice(this.host(), 'workbench-score', true).root);
+    this.scoreAgainst.onChange(() => this.updateReference());
     installKeys({
       playback, help: this.help, annotations: this.annotations,
       resetCamera: () => this.views.hand?.resetCamera(),
@@ -151,6 +161,7 @@ export class Workbench implements Page {
   async restore(): Promise<void> {
     this.client.onRestart = (message, lost) => void this.onWorkerRestart(message, lost);
     this.channel.onChange = (c) => void this.onOtherTab(c);
+    await this.scoreAgainst.restore();
     const saved = await this.store.setting<SegParams>('segParams');
     if (saved && typeof saved === 'object' && Array.isArray(saved.offsets)) {
       this.segmentation.params = { ...DEFAULT_PARAMS, ...saved };
@@ -181,6 +192,7 @@ export class Workbench implements Page {
     return {
       store: this.store,
       client: this.client,
+      scoreAgainst: this.scoreAgainst,
       entries: () => this.entries,
       onLibraryChange: (l) => { this.libraryListeners.push(l); },
       selectedId: () => this.selectedId,
@@ -219,6 +231,7 @@ export class Workbench implements Page {
       segmentation: this.segmentation,
       views: this.views,
       annotations: this.annotations,
+      scoreAgainst: () => this.scoreAgainst.value,
     });
   }
 
@@ -250,6 +263,7 @@ export class Workbench implements Page {
       this.playback.pause();
       this.views.hand?.frameTrial(opened.positionsMm, opened.nJoints);
       this.timeline.setTrial(opened);
+      this.segmentation.setReference({ name: this.scoreAgainst.value, intervals: null });
       void this.annotations.setTrial(id, opened.nFrames);
       this.setGhost(null);
       this.playback.seek(0);
@@ -376,6 +390,16 @@ export class Workbench implements Page {
   private async onWorkerRestart(message: string, lost: string[]): Promise<void> {
     this.notices.notify(restartNotice('compute worker', message, lost, this.selectedId), { tone: 'warn', ms: 0 });
     if (this.selectedId) await this.select(this.selectedId);
+  }
+
+  /** The reference track and the measures follow the "Score against" set of the open trial. */
+  private updateReference(): void {
+    if (!this.opened || !this.selectedId) return;
+    const name = this.scoreAgainst.value, id = this.selectedId;
+    const set = this.shownSets.find((s) => s.trialId === id && s.name === name);
+    const intervals = set && set.intervals.length ? set.intervals : null;
+    this.timeline.setReference(name, intervals);
+    this.segmentation.setReference({ name, intervals });
   }
 
   private setGhost(col: number | null): void {
