@@ -2,7 +2,9 @@
 // column), adds the pages to the router (the Workbench first, then Compare, Evaluate, Sweep,
 // Clustering and Live, which use the workbench through its `PageHost`), applies the saved
 // colour palette and loads the core. Everything a page does lives in `pages/`.
+import { HINTS_SETTING, PAGE_HINTS, tourSteps } from '../model/first-steps';
 import { isPalette, setPalette as applyPalette, type Palette } from '../model/palette';
+import tourMarkdown from '../../../docs/workbench.md?raw';
 import type { LibraryStore } from '../store/db';
 import { ClusterPage } from '../pages/cluster';
 import { ComparePage } from '../pages/compare';
@@ -12,6 +14,7 @@ import { SweepPage } from '../pages/sweep';
 import type { TestHooks } from '../pages/workbench/test-hooks';
 import { Workbench } from '../pages/workbench/workbench';
 import { h } from '../view/dom';
+import { HintBar, TourDialog } from '../view/first-steps';
 import { Notices } from '../view/messages';
 import { paletteSelect } from '../view/palette-select';
 import type { ComputeClient } from '../worker/client';
@@ -22,6 +25,8 @@ export class App {
   readonly pages = new Pages();
   private readonly notices = new Notices();
   private readonly workbench: Workbench;
+  private readonly tour = new TourDialog(tourSteps(tourMarkdown));
+  private readonly hints: HintBar;
 
   constructor(root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
     const w: Workbench = new Workbench({
@@ -31,13 +36,17 @@ export class App {
     });
     this.workbench = w;
     const colourSelect = paletteSelect((p) => this.setPalette(p, true));
+    this.hints = new HintBar(PAGE_HINTS, () => this.tour.open(), () => void store.setSetting(HINTS_SETTING, true));
+    this.hints.root.hidden = true;
+    this.pages.onShow = (id) => this.hints.show(id);
+    w.onTour(() => this.tour.open());
     root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
-        h('div', { class: 'actions' }, ...w.actions, colourSelect, w.helpButton), w.status),
+        h('div', { class: 'actions' }, ...w.actions, colourSelect, w.helpButton), w.status.root),
       h('main', { class: 'layout' },
         h('aside', { class: 'side' }, ...w.side),
-        h('div', { class: 'centre' }, this.pages.bar, this.pages.root)),
-      this.notices.root, ...w.overlays);
+        h('div', { class: 'centre' }, this.pages.bar, this.hints.root, this.pages.root)),
+      this.notices.root, ...w.overlays, this.tour.root);
     this.pages.add(w);
     const host = w.host();
     this.pages.add(new ComparePage(host));
@@ -51,6 +60,8 @@ export class App {
   async start(): Promise<void> {
     await this.workbench.restore();
     const palette = await this.store.setting<Palette>('palette');
+    this.hints.show(this.pages.shownId() ?? 'workbench');
+    this.hints.root.hidden = (await this.store.setting<boolean>(HINTS_SETTING)) === true;
     if (isPalette(palette)) this.setPalette(palette, false);
     const hello = await this.client.request('hello', {});
     await this.workbench.start(hello);

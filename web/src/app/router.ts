@@ -69,7 +69,11 @@ export class Pages {
     }
     previous?.hidden?.();
     page.shown?.();
+    this.onShow?.(page.id);
   }
+
+  /** Called after another page was shown, with its id. */
+  onShow: ((id: string) => void) | null = null;
 
   private fromHash(): void {
     const id = hashPage();

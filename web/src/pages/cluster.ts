@@ -258,6 +258,14 @@ export class ClusterPage implements Page {
       const c = colours.get(trialId);
       const m = c ? matchSegment(c.segments, seg) : null;
       return m ? segmentClusterColour(m.cluster, m.size) : null;
+    }, (trialId) => {
+      const segs = colours.get(trialId)?.segments ?? [];
+      const clusters = new Map<number, number>();
+      for (const s of segs) if (s.size >= 2) clusters.set(s.cluster, s.size);
+      const items = [...clusters].sort((a, b) => a[0] - b[0]).slice(0, 8)
+        .map(([id, size]) => ({ colour: segmentClusterColour(id, size), label: `cluster ${id + 1} (${size} segments)` }));
+      items.push({ colour: segmentClusterColour(0, 1), label: 'similar to no other segment' });
+      return { text: segs.length ? 'Segment colours: their segment cluster (Clustering page):' : 'Segment colours: this trial was not clustered (grey).', items };
     });
     this.setSelect.replaceChildren(...run.sets.map((s, i) => h('option', { value: String(i) }, `${s.label} (${s.names.length} trials)`)));
     this.results.hidden = false;

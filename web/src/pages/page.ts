@@ -55,8 +55,11 @@ export interface PageHost {
    * Colours the workbench's computed segments (timeline lane, SSSM squares) by `colour`
    * (trial id, segment) → CSS colour or null for the default; null clears it.
    */
-  setSegmentColour(colour: SegmentColourOf | null): void;
+  setSegmentColour(colour: SegmentColourOf | null, key?: SegmentColourKey): void;
 }
+
+/** The colour key of a segment colouring for the open trial `trialId` (shown under the timeline). */
+export type SegmentColourKey = (trialId: string) => { text: string; items: { colour: string; label: string }[] };
 
 /** A segment's colour on the workbench (e.g. its cluster), or null for the default. */
 export type SegmentColourOf = (trialId: string, seg: { startFrame: number; endFrame: number }) => string | null;

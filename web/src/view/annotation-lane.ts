@@ -10,7 +10,7 @@ import { displayLabel, phaseColour, phaseOf } from '../model/phases';
 import { onPaletteChange } from '../model/palette';
 import { xOfFrame, xOfFrameEdge } from '../model/timeline-math';
 import type { Interval } from '../model/trial';
-import { h, trackContext } from './dom';
+import { h, trackContext, trapFocus } from './dom';
 
 /** What the editor asks the controller to do. */
 export interface LaneActions {
@@ -365,6 +365,7 @@ export function askText(title: string, label: string, value: string, check: (tex
     });
     cancel.addEventListener('click', () => dialog.close());
     dialog.addEventListener('close', () => { dialog.remove(); resolve(result); });
+    trapFocus(dialog);
     document.body.append(dialog);
     dialog.showModal();
     input.select();

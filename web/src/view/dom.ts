@@ -37,3 +37,22 @@ export function trackContext(canvas: HTMLCanvasElement, width: number, height: n
   ctx.textBaseline = 'middle';
   return ctx;
 }
+
+const FOCUSABLE = 'button:not([disabled]), [href], input:not([disabled]):not([tabindex="-1"]), select:not([disabled]), textarea:not([disabled]), summary, [tabindex]:not([tabindex="-1"])';
+
+/**
+ * Keeps Tab and Shift+Tab inside the modal `dialog` (from the last control to the first and
+ * back), so focus never leaves it for the browser's own controls; Esc closes it from any
+ * control (the native `cancel`, which the app's keys leave to the dialog).
+ */
+export function trapFocus(dialog: HTMLDialogElement): void {
+  dialog.addEventListener('keydown', (e) => {
+    if (e.key !== 'Tab') return;
+    const items = [...dialog.querySelectorAll<HTMLElement>(FOCUSABLE)].filter((el) => !el.hidden && el.getClientRects().length > 0);
+    const first = items[0], last = items[items.length - 1];
+    if (!first || !last) return;
+    const at = document.activeElement;
+    if (e.shiftKey && (at === first || !dialog.contains(at))) { e.preventDefault(); last.focus(); }
+    else if (!e.shiftKey && (at === last || !dialog.contains(at))) { e.preventDefault(); first.focus(); }
+  });
+}

@@ -1,7 +1,7 @@
 // The "Generate database" dialog: people, set-ups and seed of a
 // synthetic GraspDB14 database, a progress bar while the app generates it, and Stop.
 import type { SynthPlanConfig } from '../model/synth';
-import { h } from './dom';
+import { h, trapFocus } from './dom';
 
 /** What the dialog asks of the app. */
 export interface GenerateActions {
@@ -53,7 +53,8 @@ export class GenerateDialog {
     this.start.addEventListener('click', () => void this.run());
     this.stop.addEventListener('click', () => { this.stopRequested = true; });
     for (const el of [this.subjects, this.setup]) el.addEventListener('input', () => this.describe());
-    this.root.addEventListener('cancel', (e) => { if (this.running) e.preventDefault(); });
+    // Esc closes it from any control, also while it generates (the header's status line follows the run).
+    trapFocus(this.root);
   }
 
   open(): void {

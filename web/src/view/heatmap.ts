@@ -137,6 +137,11 @@ export class HeatmapView {
     this.setView(fitView(this.view.n, this.view.width, this.view.height));
   }
 
+  /** The cell marked under the pointer, 0-based (tests). */
+  get hoverCell(): { i: number; j: number } | null {
+    return this.hover;
+  }
+
   /** The current view (tests). */
   get currentView(): SssmView {
     return this.view;
@@ -313,10 +318,16 @@ export class HeatmapView {
       ctx.strokeStyle = o.cross;
       ctx.stroke();
     }
-    if (this.hover && v.scale >= 4) {
+    if (this.hover) {
+      // The hovered cell: outlined when cells are large, else a ring of at least 9 px about it.
+      const size = Math.max(v.scale, 9);
+      const cx = xOfCol(v, this.hover.j + 0.5), cy = yOfRow(v, this.hover.i + 0.5);
+      ctx.lineWidth = 3;
+      ctx.strokeStyle = 'rgba(0,0,0,0.7)';
+      ctx.strokeRect(cx - size / 2, cy - size / 2, size, size);
       ctx.lineWidth = 1.5;
       ctx.strokeStyle = o.cross;
-      ctx.strokeRect(xOfCol(v, this.hover.j), yOfRow(v, this.hover.i), v.scale, v.scale);
+      ctx.strokeRect(cx - size / 2, cy - size / 2, size, size);
     }
   }
 

@@ -28,6 +28,17 @@ export function shortName(id: string): string {
   return id.replace(/\.txt$/i, '');
 }
 
+/**
+ * `name` as text with a line-break opportunity after each `-` and `_`, so a long trial name
+ * wraps in its column (trials that share a long prefix stay told apart) instead of being cut.
+ */
+export function breakable(name: string): (string | HTMLElement)[] {
+  const out: (string | HTMLElement)[] = [];
+  for (const part of name.split(/(?<=[-_])/)) out.push(part, h('wbr'));
+  out.pop();
+  return out;
+}
+
 export class LibraryView {
   readonly root: HTMLElement;
   private readonly tbody: HTMLTableSectionElement;
@@ -88,7 +99,8 @@ export class LibraryView {
 
   private row(e: TrialEntry, selected: boolean): HTMLTableRowElement {
     const m = e.summary.meta;
-    const open = h('button', { type: 'button', class: 'open', title: e.id, 'aria-label': `Open ${e.id}`, 'aria-pressed': selected ? 'true' : 'false' }, shortName(e.id));
+    const open = h('button', { type: 'button', class: 'open', title: e.id, 'aria-label': `Open ${e.id}`, 'aria-pressed': selected ? 'true' : 'false' },
+      ...breakable(shortName(e.id)));
     open.addEventListener('click', () => this.actions.select(e.id));
     const del = h('button', { type: 'button', class: 'icon delete', 'aria-label': `Delete ${e.id}`, title: 'Delete' }, '✕');
     del.addEventListener('click', () => this.actions.remove(e.id));

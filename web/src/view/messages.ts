@@ -1,5 +1,6 @@
 // The visible, dismissible list of reader errors, and short notices (with an optional
 // action such as Undo) that fade on their own.
+import { ExpiringText, STATUS_MS } from '../model/expiring';
 import { formatReaderError, type ReaderError } from '../model/trial';
 import { h } from './dom';
 
@@ -65,5 +66,34 @@ export class Notices {
   clear(): void {
     clearTimeout(this.timer);
     this.root.replaceChildren();
+  }
+}
+
+/**
+ * The header's status line: one short message (reading progress, what a batch added) that
+ * expires back to the idle text (the core's version), cut with an ellipsis when long (the
+ * whole text in its tooltip) so it never pushes the header's buttons onto two lines.
+ */
+export class StatusLine {
+  readonly root: HTMLElement;
+  private readonly text: ExpiringText;
+
+  constructor(initial: string) {
+    this.root = h('span', { class: 'status', 'aria-live': 'polite' });
+    this.text = new ExpiringText({
+      show: (t) => { this.root.textContent = t; this.root.title = t; },
+      setTimer: (fn, ms) => window.setTimeout(fn, ms),
+      clearTimer: (id) => window.clearTimeout(id),
+    }, initial);
+  }
+
+  /** The text shown when no message is. */
+  idle(text: string): void {
+    this.text.idle(text);
+  }
+
+  /** Shows `text` for `ms` (0: until the next message). */
+  say(text: string, ms = STATUS_MS): void {
+    this.text.say(text, ms);
   }
 }

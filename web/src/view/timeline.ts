@@ -49,6 +49,12 @@ export interface TimelineSegments {
 /** A computed segment's own fill (e.g. its cluster colour), or null for the default. */
 export type SegmentFill = (seg: { startFrame: number; endFrame: number }) => string | null;
 
+/** One entry of a colour key: a swatch and what it means. */
+export interface KeyItem {
+  colour: string;
+  label: string;
+}
+
 export class TimelineView {
   readonly root: HTMLElement;
   private readonly track: HTMLElement;
@@ -63,6 +69,8 @@ export class TimelineView {
   private segFill: SegmentFill | null = null;
   private readonly segLabel: HTMLElement;
   private readonly refLabel: HTMLElement;
+  private readonly segKey: HTMLElement;
+  private segKeyItems: { text: string; items: readonly KeyItem[] } | null = null;
   /** The set drawn in the reference lane (undefined: the trial's own annotation; null intervals: the trial has no such set). */
   private reference: { name: string; intervals: Interval[] | null } | undefined;
   private pendingFrame = -1;
@@ -79,6 +87,9 @@ export class TimelineView {
     this.speedSelect = h('select', { 'aria-label': 'Playback speed (− / + / 0)' },
       ...SPEEDS.map((s) => h('option', { value: String(s) }, formatSpeed(s))));
     this.speedSelect.addEventListener('change', () => actions.setSpeed(Number(this.speedSelect.value)));
+    // Real time until a trial is open (the select is disabled without one).
+    this.speedSelect.value = '1';
+    this.speedSelect.disabled = true;
     this.readout = h('output', { class: 'readout', 'aria-live': 'off' }, 'no trial');
     const transport = h('div', { class: 'transport' },
       button('First frame (Home)', 'first', () => actions.first()),
@@ -99,7 +110,9 @@ export class TimelineView {
     this.refLabel = h('span', { class: 'lane-label ref' }, 'reference');
     const labels = h('div', { class: 'lane-labels', 'aria-hidden': 'true' },
       h('span', { class: 'lane-label ruler' }, 'time'), this.refLabel, this.segLabel);
-    this.root = h('section', { class: 'timeline', 'aria-label': 'Timeline' }, transport, h('div', { class: 'track-row' }, labels, this.track));
+    this.segKey = h('p', { class: 'segment-key swatches', 'aria-label': 'Colours of the computed segments' });
+    this.root = h('section', { class: 'timeline', 'aria-label': 'Timeline' }, transport, h('div', { class: 'track-row' }, labels, this.track), this.segKey);
+    this.renderSegKey();
 
     this.track.addEventListener('pointerdown', (e) => {
       if (!this.trial || e.button !== 0) return;
@@ -119,7 +132,19 @@ export class TimelineView {
     this.track.addEventListener('pointerup', end);
     this.track.addEventListener('pointercancel', end);
     new ResizeObserver(() => this.draw()).observe(this.track);
-    onPaletteChange(() => this.draw());
+    onPaletteChange(() => { this.renderSegKey(); this.draw(); });
+  }
+
+  /** The key of the segment lane's colours: the default alternation, or the colouring's own key (e.g. clusters). */
+  private renderSegKey(): void {
+    const item = (colour: string, label: string) => h('span', { class: 'key-item' }, h('span', { class: 'sw', style: `background: ${colour}`, 'aria-hidden': 'true' }), label);
+    const k = this.segKeyItems;
+    if (k) {
+      this.segKey.replaceChildren(h('span', { class: 'muted' }, k.text), ...k.items.map((x) => item(x.colour, x.label)));
+      return;
+    }
+    const [a, b] = colours().segmentFill;
+    this.segKey.replaceChildren(h('span', { class: 'muted' }, 'Computed segments'), item(a, ''), item(b ?? a, 'alternate, numbered as the SSSM’s squares; blank: transitions'));
   }
 
   private scrubTo(clientX: number): void {
@@ -172,9 +197,18 @@ export class TimelineView {
   }
 
   /** Fills the computed segments by `fill` (null: the default alternating slate). */
-  setSegmentFill(fill: SegmentFill | null): void {
+  setSegmentFill(fill: SegmentFill | null, key: { text: string; items: readonly KeyItem[] } | null = null): void {
     this.segFill = fill;
+    this.segKeyItems = fill ? key : null;
+    this.renderSegKey();
     this.draw();
+  }
+
+  /** The key of the current segment colouring (for another open trial). */
+  setSegmentKey(key: { text: string; items: readonly KeyItem[] } | null): void {
+    if (!this.segFill) return;
+    this.segKeyItems = key;
+    this.renderSegKey();
   }
 
   /** Moves the playhead and refreshes the readout (cheap when nothing changed). */
@@ -271,16 +305,22 @@ export class TimelineView {
       return;
     }
     ctx.save();
-    if (s.stale) ctx.globalAlpha = 0.45;
     const fills = colours().segmentFill;
+    ctx.font = '600 11px system-ui, sans-serif';
     s.segments.forEach((iv, k) => {
       const x0 = xOfFrameEdge(iv.startFrame, w, nFrames), x1 = xOfFrameEdge(iv.endFrame, w, nFrames);
       const fill = swatchOf(this.segFill?.(iv) ?? fills[k % 2] ?? fills[0]);
+      ctx.globalAlpha = s.stale ? 0.45 : 1;
       ctx.fillStyle = fill.fill;
       ctx.fillRect(x0, y, Math.max(1, x1 - x0 - 1), hgt);
-      if (x1 - x0 > 16) {
-        ctx.fillStyle = fill.text;
-        ctx.fillText(String(k + 1), x0 + 5, y + hgt / 2);
+      // The number on a dark label of its own (white on ≥ 72 % black: readable on any fill, dimmed or not).
+      ctx.globalAlpha = 1;
+      const label = String(k + 1), tw = ctx.measureText(label).width;
+      if (x1 - x0 > tw + 8) {
+        ctx.fillStyle = 'rgba(0,0,0,0.72)';
+        ctx.fillRect(x0 + 2, y + 3, tw + 6, hgt - 6);
+        ctx.fillStyle = '#ffffff';
+        ctx.fillText(label, x0 + 5, y + hgt / 2);
       }
     });
     ctx.restore();

@@ -9,7 +9,7 @@ import type { LibraryStore } from '../../store/db';
 import { ingest, type Readers, type TextFile } from '../../store/ingest';
 import { h } from '../../view/dom';
 import { GenerateDialog } from '../../view/generate-dialog';
-import type { ErrorList, Notices } from '../../view/messages';
+import type { ErrorList, Notices, StatusLine } from '../../view/messages';
 import type { ComputeClient } from '../../worker/client';
 import { demoFiles } from './demo';
 
@@ -26,7 +26,7 @@ export interface FileInputDeps {
   errors: ErrorList;
   notices: Notices;
   /** The status line in the header (reading progress, what a batch added). */
-  status: HTMLElement;
+  status: StatusLine;
   /** Hands annotation set files to the annotation editor. */
   importSets(files: TextFile[]): Promise<void>;
   /** Tells the other tabs that trials were stored. */
@@ -66,11 +66,12 @@ export class FileInput {
 
   /**
    * Reads and adds files (picked, dropped or demo). With `open`, the first trial the batch
-   * stored is opened; a replaced open trial is always reopened.
+   * stored is opened; a replaced open trial is always reopened. Answers the trials stored;
+   * `quiet` leaves the status line to the caller (the generator counts its own batches).
    */
-  async addFiles(files: readonly (File | TextFile)[], open = true): Promise<void> {
+  async addFiles(files: readonly (File | TextFile)[], open = true, quiet = false): Promise<number> {
     const { errors, status } = this.deps;
-    if (files.length === 0) return;
+    if (files.length === 0) return 0;
     const all: TextFile[] = [];
     const tooBig: string[] = [];
     for (const f of files) {
@@ -83,20 +84,21 @@ export class FileInput {
     const texts = all.filter((f) => !isSetFile(f.name));
     const setFiles = all.filter((f) => isSetFile(f.name));
     if (setFiles.length) await this.deps.importSets(setFiles);
-    if (texts.length === 0) return;
-    status.textContent = `reading ${texts.length} file${texts.length === 1 ? '' : 's'}…`;
+    if (texts.length === 0) return 0;
+    if (!quiet) status.say(`reading ${texts.length} file${texts.length === 1 ? '' : 's'}…`, 0);
     const result = await ingest(texts, this.deps.store, this.readers(), (done, total) => {
-      status.textContent = `reading ${done} of ${total}…`;
+      if (!quiet) status.say(`reading ${done} of ${total}…`, 0);
     });
     errors.add(result.errors);
     if (result.stored.length) this.deps.trialsChanged();
     await this.deps.refresh();
     const n = result.stored.length, a = result.annotated.length, bad = result.errors.length;
-    status.textContent = `added ${n} trial${n === 1 ? '' : 's'}${a ? `, ${a} annotation${a === 1 ? '' : 's'}` : ''}${bad ? `, ${bad} not read` : ''}`;
+    if (!quiet) status.say(`added ${n} trial${n === 1 ? '' : 's'}${a ? `, ${a} annotation${a === 1 ? '' : 's'}` : ''}${bad ? `, ${bad} not read` : ''}`);
     const selected = this.deps.selectedId();
     const reopen = selected && result.stored.includes(selected) ? selected : null;
     const target = reopen ?? (open || !selected ? result.stored[0] ?? null : null);
     if (target) await this.deps.select(target);
+    return n;
   }
 
   /** Adds the demo trials (`data/demo/`); `explicit`: the user asked (opens the first, says when there are none). */
@@ -126,13 +128,15 @@ export class FileInput {
   private async generate(config: SynthPlanConfig, progress: (done: number, total: number) => void, stopped: () => boolean): Promise<number> {
     let total = Infinity;
     let added = 0;
+    const status = this.deps.status;
     for (let start = 0; start < total && !stopped(); start += GENERATE_CHUNK) {
       const r = await this.deps.client.request('generateTrials', { plan: config, start, count: GENERATE_CHUNK });
       total = r.total;
-      await this.addFiles(r.files, false);
-      added += r.files.length / 2;
+      added += await this.addFiles(r.files, false, true);
       progress(Math.min(start + GENERATE_CHUNK, total), total);
+      status.say(`generating: added ${added} of ${total} trials…`, 0);
     }
+    status.say(`${stopped() && added < total ? 'generation stopped: ' : ''}added ${added} generated trial${added === 1 ? '' : 's'}`);
     return added;
   }
 

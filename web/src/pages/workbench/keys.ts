@@ -29,7 +29,8 @@ export function installKeys(t: KeyTargets): void {
 function onKey(t: KeyTargets, e: KeyboardEvent): void {
   if (isTypingTarget(e.target as HTMLElement | null) || e.defaultPrevented) return;
   if (t.help.isOpen && e.key !== '?' && e.key !== 'Escape') return;
-  if (document.querySelector('dialog.ask[open]')) return; // a prompt of the annotation editor has the keys
+  // Another open dialog (a prompt, Generate…) has the keys: Esc closes it natively from any control.
+  if ([...document.querySelectorAll('dialog[open]')].some((d) => d !== t.help.root)) return;
   const a = actionFor(e);
   if (!a) return;
   // Enter on a button, link or tab activates it; it is the boundary key elsewhere.

@@ -45,7 +45,7 @@ export interface TestHooks {
   /** Counts the SSSM canvas' pixels by colour class (css px of the matrix area). */
   sssmPixels(): { blue: number; grey: number; other: number; total: number };
   /** The SSSM view: css px per cell and the cell at its top left. */
-  sssmView(): { scale: number; left: number; top: number; width: number; height: number; n: number };
+  sssmView(): { scale: number; left: number; top: number; width: number; height: number; n: number; hover: { i: number; j: number } | null };
   /** The annotation editor: sets of the open trial, the active one, selection, pending writes. */
   annotations(): AnnotationTestState;
 }
@@ -86,7 +86,7 @@ export function testHooks(w: HookSource): TestHooks {
     sssmPixels: () => countPixels(w.views.heatmap.canvas),
     sssmView: () => {
       const v = w.views.heatmap.currentView;
-      return { scale: v.scale, left: v.left, top: v.top, width: v.width, height: v.height, n: v.n };
+      return { scale: v.scale, left: v.left, top: v.top, width: v.width, height: v.height, n: v.n, hover: w.views.heatmap.hoverCell };
     },
     seek: (f) => w.playback.seek(f),
     annotations: () => w.annotations.testState(),

@@ -15,11 +15,11 @@ import { toReaderError } from '../../store/ingest';
 import { h } from '../../view/dom';
 import { HelpOverlay } from '../../view/help';
 import { LibraryView } from '../../view/library-view';
-import { ErrorList, type Notices } from '../../view/messages';
+import { ErrorList, StatusLine, type Notices } from '../../view/messages';
 import { SegPanel } from '../../view/seg-panel';
 import { TimelineView } from '../../view/timeline';
 import { ComputeError, restartNotice, type ComputeClient } from '../../worker/client';
-import type { Page, PageHost } from '../page';
+import type { Page, PageHost, SegmentColourKey } from '../page';
 import { ScoreAgainst } from '../score-against';
 import { SetChoice } from '../set-choice';
 import { Annotations } from './annotations';
@@ -51,7 +51,7 @@ export class Workbench implements Page {
   /** The header's help button. */
   readonly helpButton: HTMLButtonElement;
   /** The header's status line. */
-  readonly status: HTMLElement;
+  readonly status = new StatusLine('starting…');
   /** The left column: library, segmentation panel, reader errors. */
   readonly side: HTMLElement[];
   /** Dialogs and overlays appended to the page. */
@@ -83,6 +83,8 @@ export class Workbench implements Page {
   private readonly annotations: Annotations;
   /** The set every page scores against; the reference track and the measures show it. */
   readonly scoreAgainst: ScoreAgainst;
+  /** The key of the segment colouring (clusters), for the trial open. */
+  private segmentKey: SegmentColourKey | null = null;
   /** The open trial's sets as the editor shows them. */
   private shownSets: readonly AnnotationSet[] = [];
 
@@ -114,7 +116,6 @@ export class Workbench implements Page {
       changed: (trialId) => this.channel.changed(['annotations'], [trialId]),
       setsShown: (sets) => { this.shownSets = sets; this.updateReference(); },
     });
-    this.status = h('span', { class: 'status', 'aria-live': 'polite' }, 'starting…');
     this.files = new FileInput({
       store, client, errors: this.errors, notices, status: this.status,
       importSets: (files) => this.annotations.importFiles(files),
@@ -175,7 +176,7 @@ export class Workbench implements Page {
    * first start) and the trial open last time.
    */
   async start(core: { version: string; skeleton: Skeleton }): Promise<void> {
-    this.status.textContent = `core ${core.version}`;
+    this.status.idle(`core ${core.version}`);
     this.views.createHand(core.skeleton);
     requestAnimationFrame((t) => this.tick(t));
     await this.refresh();
@@ -185,6 +186,11 @@ export class Workbench implements Page {
     const last = await this.store.setting<string>('selectedId');
     const first = last && this.entries.some((e) => e.id === last) ? last : this.entries[0]?.id;
     if (first) await this.select(first);
+  }
+
+  /** Where the help's *Take the tour* goes. */
+  onTour(open: () => void): void {
+    this.help.tour = open;
   }
 
   /** What the other pages may use of the workbench (see `PageHost`). */
@@ -211,9 +217,10 @@ export class Workbench implements Page {
       filteredEntries: () => queryLibrary(this.entries, this.query),
       seek: (f) => this.playback.pauseAt(f),
       frame: () => this.playback.frame,
-      setSegmentColour: (colour) => {
+      setSegmentColour: (colour, key) => {
         const bound = colour && ((seg: { startFrame: number; endFrame: number }) => (this.selectedId ? colour(this.selectedId, seg) : null));
-        this.timeline.setSegmentFill(bound);
+        this.segmentKey = key ?? null;
+        this.timeline.setSegmentFill(bound, key && this.selectedId ? key(this.selectedId) : null);
         this.views.heatmap.setSquareColour(bound);
       },
     };
@@ -263,6 +270,7 @@ export class Workbench implements Page {
       this.playback.pause();
       this.views.hand?.frameTrial(opened.positionsMm, opened.nJoints);
       this.timeline.setTrial(opened);
+      if (this.segmentKey) this.timeline.setSegmentKey(this.segmentKey(id));
       this.segmentation.setReference({ name: this.scoreAgainst.value, intervals: null });
       void this.annotations.setTrial(id, opened.nFrames);
       this.setGhost(null);
