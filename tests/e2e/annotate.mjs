@@ -208,6 +208,7 @@ const tiles = (a, n) => a.sets.every((s) => s.intervals.every((iv, i) => iv.star
   && s.intervals[s.intervals.length - 1]?.endFrame === n);
 
 test('two tabs edit the same trial’s sets: live updates, a stale write re-applied on top, a clashing one kept as a copy', async ({ page, context, url }) => {
+  // The edits of the read-only reference go to its copy "reference (edited)", which both tabs then edit.
   await openApp(page, url);
   await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', [file(ID, graspTrialText(N)), file(ID.replace('.txt', '_annot.txt'), annotText(N))]);
   await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
@@ -227,17 +228,19 @@ test('two tabs edit the same trial’s sets: live updates, a stale write re-appl
   await openApp(other, url);
   await other.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
   for (const p of [page, other]) await p.evaluate(() => document.activeElement instanceof HTMLElement && document.activeElement.blur());
-  const starts = (a) => a.sets.find((s) => s.name === 'reference')?.intervals.map((iv) => iv.startFrame).join();
+  const EDITED = 'reference (edited)';
+  const starts = (a) => a.sets.find((s) => s.name === EDITED)?.intervals.map((iv) => iv.startFrame).join();
+  const fileRows = rowsOf(await annot(page), 'reference');
 
   // Live: a boundary in each tab shows up in the other without a reload.
   await goTo(page, 20);
   await page.keyboard.press('Enter');
   await saved(page);
-  await other.waitForFunction(() => window.__handseg.annotations().sets[0].intervals.some((iv) => iv.startFrame === 20));
+  await other.waitForFunction((n) => window.__handseg.annotations().sets.find((s) => s.name === n)?.intervals.some((iv) => iv.startFrame === 20), EDITED);
   await goTo(other, 120);
   await other.keyboard.press('Enter');
   await saved(other);
-  await page.waitForFunction(() => window.__handseg.annotations().sets[0].intervals.some((iv) => iv.startFrame === 120));
+  await page.waitForFunction((n) => window.__handseg.annotations().sets.find((s) => s.name === n)?.intervals.some((iv) => iv.startFrame === 120), EDITED);
   assert(starts(await annot(page)) === '0,20,36,84,120,156,204', `live ${starts(await annot(page))}`);
 
   // Stale, not touching: the deaf tab's boundary is re-applied on top of the other tab's.
@@ -251,7 +254,7 @@ test('two tabs edit the same trial’s sets: live updates, a stale write re-appl
   let b = await annot(other);
   assert(b.conflicts.merged === 1 && b.conflicts.copied === 0, `merged ${JSON.stringify(b.conflicts)}`);
   assert(starts(b) === '0,20,36,60,84,120,156,180,204', `merged in the stale tab ${starts(b)}`);
-  await page.waitForFunction(() => window.__handseg.annotations().sets[0].intervals.some((iv) => iv.startFrame === 180));
+  await page.waitForFunction((n) => window.__handseg.annotations().sets.find((s) => s.name === n)?.intervals.some((iv) => iv.startFrame === 180), EDITED);
 
   // Stale and touching: both label the segment 60–84; the first write wins, the stale one becomes a copy.
   await goTo(page, 70);
@@ -262,22 +265,24 @@ test('two tabs edit the same trial’s sets: live updates, a stale write re-appl
   await saved(other);
   b = await annot(other);
   assert(b.conflicts.copied === 1, `copied ${JSON.stringify(b.conflicts)}`);
-  const copy = b.sets.find((s) => /^reference \(conflict \d\d:\d\d:\d\d\)$/.test(s.name));
-  assert(copy && copy.intervals.find((iv) => iv.startFrame === 60)?.label === 'retraction', `copy ${JSON.stringify(b.sets.map((s) => s.name))}`);
-  assert(b.sets.find((s) => s.name === 'reference').intervals.find((iv) => iv.startFrame === 60)?.label === '.grasp', 'the stale tab shows the stored version');
-  await page.waitForFunction(() => window.__handseg.annotations().sets.length === 2);
+  const copy = b.sets.find((s) => /^reference \(edited\) \(conflict \d\d:\d\d:\d\d\)$/.test(s.name));
+  // Key 4 sets the trial's own retraction label (its reference's `retract-opening`).
+  assert(copy && copy.intervals.find((iv) => iv.startFrame === 60)?.label === 'retract-opening', `copy ${JSON.stringify(b.sets.map((s) => s.name))}`);
+  assert(b.sets.find((s) => s.name === EDITED).intervals.find((iv) => iv.startFrame === 60)?.label === '.grasp', 'the stale tab shows the stored version');
+  await page.waitForFunction(() => window.__handseg.annotations().sets.length === 3);
 
   // Reload both: both tabs' edits are there, the same in each, and every set tiles the trial.
   for (const p of [page, other]) {
     await p.reload();
     await p.waitForSelector('body[data-ready="true"]');
-    await p.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 2, ID);
+    await p.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 3, ID);
   }
   const [x, y] = [await annot(page), await annot(other)];
   assert(starts(x) === '0,20,36,60,84,120,156,180,204', `after reload ${starts(x)}`);
   assert(JSON.stringify(x.sets) === JSON.stringify(y.sets), 'both tabs show the same sets');
   assert(tiles(x, N) && tiles(y, N), 'no set corrupted');
   assert(rowsOf(x, copy.name) === JSON.stringify(copy.intervals.map((iv) => [iv.startFrame, iv.endFrame, iv.label])), 'the copy is stored');
+  assert(rowsOf(x, 'reference') === fileRows && rowsOf(y, 'reference') === fileRows, 'the reference read from the file is unchanged in both tabs');
   assert(otherErrors.length === 0, `second tab errors: ${otherErrors.join('; ')}`);
   await other.close();
 });
@@ -302,7 +307,8 @@ test('drag a boundary with the mouse: snaps to an automatic cut within 6 px and 
     await page.mouse.up();
     await saved(page);
   };
-  const ref = async () => (await annot(page)).sets[0].intervals;
+  // The active set: the read-only reference until the first drag, then its copy "reference (edited)".
+  const ref = async () => { const a = await annot(page); return a.sets.find((s) => s.id === a.activeId).intervals; };
   const before = await ref();
 
   // 1. To 4 px right of a cut (more than half a frame, so rounding alone would miss it): lands on the cut.
@@ -333,7 +339,7 @@ test('drag a boundary with the mouse: snaps to an automatic cut within 6 px and 
   assert(now[j].startFrame === was && now[k].startFrame === cut, `undo: ${now[j].startFrame} (was ${was}), ${now[k].startFrame}`);
   await page.reload();
   await page.waitForSelector('body[data-ready="true"]');
-  await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 1, ID);
+  await page.waitForFunction((id) => window.__handseg.annotations().trialId === id && window.__handseg.annotations().sets.length === 2, ID);
   now = await ref();
   assert(now[k].startFrame === cut && now[j].startFrame === was, `after reload ${JSON.stringify(now.map((iv) => iv.startFrame))}`);
 

@@ -184,7 +184,7 @@ test('compare page: a track per method and reference on the open trial; clicking
   const agree = await second.locator('td.num').allTextContents();
   assert(agree[2] === '3.00' && agree[3] === '4 / 4', `agreement ${agree}`);
   assert(await page.locator('#compare-ref').isVisible(), 'set choice shown');
-  await page.selectOption('#compare-ref', { label: 'annotator-2' });
+  await page.selectOption('#compare-ref', 'annotator-2');
   const back = await page.locator('tr.reference[data-reference=reference] td.num').allTextContents();
   assert(back[2] === '3.00', `reference against annotator-2 ${back}`);
   await tabTo(page, 'Evaluate');

@@ -23,6 +23,9 @@ test('Generate… adds a synthetic database with progress, annotated, and Stop h
     null, { timeout: 120_000 });
   const s = await page.evaluate(() => window.__handseg.state());
   assert(s.trials === 75, `library holds ${s.trials}`);
+  // The header counts the whole run, not its last batch of 10.
+  const headerStatus = await page.textContent('header .status');
+  assert(/^added 75 generated trials$/.test(headerStatus ?? ''), `header status ${headerStatus}`);
   const annotated = await page.locator('table.trials tbody tr td:nth-child(8)').allInnerTexts();
   assert(annotated.length === 75 && annotated.every((a) => a === 'yes'), `annotated ${annotated.filter((a) => a !== 'yes').length} not`);
   const names = await page.locator('table.trials tbody tr td:first-child').allInnerTexts();

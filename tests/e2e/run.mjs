@@ -9,6 +9,7 @@ import './security.mjs';
 import './robustness.mjs';
 import './accessibility.mjs';
 import './annotate.mjs';
+import './reference.mjs';
 import './live.mjs';
 import './faults.mjs';
 

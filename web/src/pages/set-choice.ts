@@ -19,13 +19,18 @@ export class SetChoice {
   readonly select: HTMLSelectElement;
   readonly root: HTMLElement;
   private visible = false;
+  /** The names and counts last read. */
+  private names: readonly { name: string; trials: number }[] = [];
 
   /** `always`: refilled on every library change, shown or not (the workbench's, which is always on screen). */
   constructor(private readonly host: PageHost, id: string, always = false) {
     this.select = h('select', { id, title: TITLE }, h('option', { value: host.scoreAgainst.value }, host.scoreAgainst.value));
     this.root = h('label', { class: 'field score-against', title: TITLE }, 'Score against ', this.select);
     this.select.addEventListener('change', () => host.scoreAgainst.set(this.select.value));
-    host.scoreAgainst.onChange(() => { if (this.visible || always) void this.refresh(); });
+    host.scoreAgainst.onChange((name) => {
+      if (this.visible || always) void this.refresh();
+      else fillSetChoice(this.select, this.names, name); // at once; the counts are read again when shown
+    });
     host.onLibraryChange(() => { if (this.visible || always) void this.refresh(); });
     if (always) { this.visible = true; void this.refresh(); }
   }
@@ -46,6 +51,7 @@ export class SetChoice {
 
   /** Re-reads the library's set names. */
   async refresh(): Promise<void> {
-    fillSetChoice(this.select, await setNames(this.host), this.host.scoreAgainst.value);
+    this.names = await setNames(this.host);
+    fillSetChoice(this.select, this.names, this.host.scoreAgainst.value);
   }
 }

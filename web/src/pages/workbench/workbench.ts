@@ -87,6 +87,7 @@ export class Workbench implements Page {
   private segmentKey: SegmentColourKey | null = null;
   /** The open trial's sets as the editor shows them. */
   private shownSets: readonly AnnotationSet[] = [];
+  private readonly scoreChoice: SetChoice;
 
   constructor(private readonly deps: WorkbenchDeps) {
     const { store, client, notices } = deps;
@@ -113,7 +114,7 @@ export class Workbench implements Page {
       store, client, entries: () => this.entries, seek: (f) => playback.seek(f),
       notify: (message, tone = 'info', action) => notices.notify(message, { tone, action, ms: action ? 10000 : undefined }),
       errors: (list) => this.errors.add(list),
-      changed: (trialId) => this.channel.changed(['annotations'], [trialId]),
+      changed: (trialId) => { this.channel.changed(['annotations'], [trialId]); void this.scoreChoice.refresh(); },
       setsShown: (sets) => { this.shownSets = sets; this.updateReference(); },
     });
     this.files = new FileInput({
@@ -148,7 +149,8 @@ export class Workbench implements Page {
       ...libraryFileControls({ store, channel: this.channel, notify: (t, o) => notices.notify(t, o), refresh: () => this.refresh() })];
     this.side = [this.library.root, this.panel.root, this.errors.root];
     this.overlays = [this.help.root, ...this.files.overlays];
-    this.panel.setScoreChoice(new SetChoice(this.host(), 'workbench-score', true).root);
+    this.scoreChoice = new SetChoice(this.host(), 'workbench-score', true);
+    this.panel.setScoreChoice(this.scoreChoice.root);
     this.scoreAgainst.onChange(() => this.updateReference());
     installKeys({
       playback, help: this.help, annotations: this.annotations,
