@@ -140,7 +140,7 @@ test('a new user: hints, tour, Esc and Tab in dialogs, names, key labels, colour
   // Every dialog: Esc from its ✕ (where focus lands) closes it; Tab never leaves it.
   const dialogs = [
     ['Generate…', 'dialog.generate', async () => page.getByRole('button', { name: 'Generate…' }).click()],
-    ['help', 'dialog.help:not(.tour)', async () => page.getByRole('button', { name: 'Keyboard shortcuts (?)' }).click()],
+    ['help', 'dialog.help', async () => page.getByRole('button', { name: 'Keyboard shortcuts (?)' }).click()],
   ];
   for (const [name, sel, open] of dialogs) {
     await open();

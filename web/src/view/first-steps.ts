@@ -9,7 +9,7 @@ export class TourDialog {
   constructor(steps: readonly TourStep[]) {
     const close = h('button', { type: 'button', class: 'icon', 'aria-label': 'Close the tour' }, '✕');
     close.addEventListener('click', () => this.root.close());
-    this.root = h('dialog', { class: 'help tour', 'aria-labelledby': 'tour-title' },
+    this.root = h('dialog', { class: 'tour', 'aria-labelledby': 'tour-title' },
       h('header', {}, h('h2', { id: 'tour-title' }, 'A tour of handseg'), close),
       h('ol', { class: 'tour-steps' }, ...steps.map((s) => h('li', {}, s.title ? h('strong', {}, s.title) : null, s.title ? ' ' : null, s.text))),
       h('p', { class: 'hint' }, 'The same steps are in the documentation: docs/workbench.md, “A tour”. Press ? for every key.'));
