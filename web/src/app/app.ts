@@ -45,7 +45,7 @@ export class App {
         h('div', { class: 'actions' }, ...w.actions, colourSelect, w.helpButton), w.status.root),
       h('main', { class: 'layout' },
         h('aside', { class: 'side' }, ...w.side),
-        h('div', { class: 'centre' }, this.pages.bar, this.hints.root, this.pages.root)),
+        h('div', { class: 'centre' }, this.hints.root, this.pages.bar, this.pages.root)),
       this.notices.root, ...w.overlays, this.tour.root);
     this.pages.add(w);
     const host = w.host();
