@@ -91,6 +91,9 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
 
     // The segments lane shows cluster colours once the segmentation is drawn.
     await timelineShows(page, SEG_LANE_Y, CLUSTER_COLOURS);
+    // The timeline's colour key names the clusters of the open trial's segments.
+    const key = await page.textContent('.segment-key');
+    assert(/segment cluster/.test(key ?? '') && /cluster \d+ \(\d+ segments\)|not clustered/.test(key ?? '') && /similar to no other segment/.test(key ?? ''), `segment key ${key}`);
 
     // The colour-blind-safe palette, chosen by keyboard in the header, applies at once to the
     // timeline (clusters and phases) and the Fig. 7 matrix, and is remembered.

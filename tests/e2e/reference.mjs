@@ -88,6 +88,7 @@ test('the reference is read-only: an edit starts "reference (edited)"; one Score
   await page.waitForSelector('.sweep[data-status=done]', { timeout: 60000 });
   const cell = page.locator('figure.sweep-map[data-measure=overlapUnion] button.cell[data-radius="4.25"][data-ignoreband="4"][data-reproject=on]');
   const sweepOu = Number(await cell.getAttribute('data-ou'));
+  assert(/worst/.test(await page.textContent('.sweep-key')), 'the sweep has a colour key');
   assert(Math.abs(sweepOu - edited.overlapUnionMean) < 1e-9, `Sweep ${sweepOu} vs workbench ${edited.overlapUnionMean}`);
 
   // After a reload every view still scores against the copy, with the same numbers.

@@ -187,7 +187,17 @@ export class SweepPage implements Page {
             h('tbody', {}, ...rows))));
       }
     }
-    this.maps.replaceChildren(...maps, h('p', { class: 'muted' }, `over ${trialsDone} trial${trialsDone === 1 ? '' : 's'}; outlined: the best cell of each measure.`));
+    // The colour key: the scale from the worst to the best value of each measure (per map pair).
+    const stops = [0, 0.25, 0.5, 0.75, 1].map((t) => hex(scale(t))).join(', ');
+    const key = h('p', { class: 'sweep-key swatches' }, h('span', { class: 'muted' }, 'Colours, per measure:'),
+      h('span', { class: 'key-item' }, 'worst', h('span', { class: 'sw wide', style: `background: linear-gradient(90deg, ${stops})`, 'aria-hidden': 'true' }), 'best'),
+      ...MEASURES.map((m) => {
+        const values = this.cells.map((c) => c[m.key]);
+        const lo = Math.min(...values), hi = Math.max(...values);
+        const [worst, best] = m.lowerIsBetter ? [hi, lo] : [lo, hi];
+        return h('span', { class: 'muted' }, `${m.title}: ${worst.toFixed(m.digits)} … ${best.toFixed(m.digits)}`);
+      }));
+    this.maps.replaceChildren(...maps, key, h('p', { class: 'muted' }, `over ${trialsDone} trial${trialsDone === 1 ? '' : 's'}; outlined: the best cell of each measure.`));
   }
 
   /** Applies a cell's R, B and reprojection to the panel (which re-segments the open trial). */
