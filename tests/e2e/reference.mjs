@@ -181,6 +181,23 @@ test('a new user: hints, tour, Esc and Tab in dialogs, names, key labels, colour
   const a = await annot(page);
   assert(a.sets.find((s) => s.id === a.activeId).intervals[0].label === 'reach-closing', 'key 2 sets the data’s label');
 
+  // Segment numbers sit on a dark label of their own: white text on near-black, whatever the fill.
+  const labels = await page.evaluate(() => {
+    const c = document.querySelector('.timeline canvas.track-canvas'), s = window.__handseg.seg(), n = window.__handseg.state().nFrames;
+    const dpr = c.width / c.getBoundingClientRect().width, y = Math.round(60 * dpr);
+    return s.segments.map((g) => {
+      const x0 = Math.round((g.startFrame / n) * c.width);
+      const d = c.getContext('2d').getImageData(x0 + Math.round(2 * dpr), y - Math.round(3 * dpr), Math.round(10 * dpr), Math.round(6 * dpr)).data;
+      let dark = 0, white = 0;
+      for (let k = 0; k < d.length; k += 4) {
+        const l = 0.2126 * d[k] + 0.7152 * d[k + 1] + 0.0722 * d[k + 2];
+        if (l < 70) dark++; else if (l > 200) white++;
+      }
+      return { wide: (g.endFrame - g.startFrame) / n * c.width > 20 * dpr, dark, white };
+    });
+  });
+  assert(labels.filter((l) => l.wide).every((l) => l.dark > 10 && l.white > 2), `segment number labels ${JSON.stringify(labels)}`);
+
   // Colour keys and explained counts.
   assert(/Computed segments/.test(await page.textContent('.segment-key')), 'segment colour key');
   assert(/Cuts:/.test(await page.getAttribute('.seg-result .cuts', 'title')), 'cuts explained');
