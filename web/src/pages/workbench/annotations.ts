@@ -17,7 +17,7 @@ import type { TrialEntry } from '../../model/library';
 import { displayLabel, keyLabels } from '../../model/phases';
 import type { Interval, ReaderError } from '../../model/trial';
 import { ConflictError } from '../../store/backup';
-import { isReadOnly, newSetId, REFERENCE_SET, SetNameTaken, type AnnotationSet, type LibraryStore, type SetHistory } from '../../store/db';
+import { isReadOnly, newSetId, ReadOnlySet, REFERENCE_SET, SetNameTaken, type AnnotationSet, type LibraryStore, type SetHistory } from '../../store/db';
 import { editedName, uniqueSetName } from '../../store/migrate';
 import { AnnotationLane, askText } from '../../view/annotation-lane';
 import type { ComputeClient } from '../../worker/client';
@@ -353,7 +353,7 @@ export class Annotations {
       const [written] = await this.host.store.putAnnotationSets([mine], new Map([[id, base?.updatedAt]]), this.historyOf(mine));
       if (written) this.known.set(id, written);
     } catch (e) {
-      if (!(e instanceof ConflictError || e instanceof SetNameTaken)) throw e;
+      if (!(e instanceof ConflictError || e instanceof SetNameTaken || e instanceof ReadOnlySet)) throw e;
       await this.resolveConflict(mine, base);
     } finally {
       // Kept until written (a re-read meanwhile shows it); a newer version waits for the next write.
@@ -370,7 +370,8 @@ export class Annotations {
   private async resolveConflict(mine: AnnotationSet, base: AnnotationSet | undefined): Promise<void> {
     const store = this.host.store;
     const theirs = await store.annotationSet(mine.id);
-    const merged = theirs && base ? mergePartitions(base.intervals, mine.intervals, theirs.intervals) : null;
+    // A set another tab replaced by a file's (an import) is never merged into: this tab's version becomes a copy.
+    const merged = theirs && base && !isReadOnly(theirs) ? mergePartitions(base.intervals, mine.intervals, theirs.intervals) : null;
     if (theirs && base && merged) {
       const name = mine.name !== base.name ? mine.name : theirs.name;
       try {
