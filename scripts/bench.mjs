@@ -1,7 +1,7 @@
 #!/usr/bin/env node
 // `npm run bench`: the segmentation pipeline timed stage by stage, natively
 // (`handseg bench --json`, release build) and in WASM under Node (the same `bench::bench_run`
-// through api.rs `BenchTrial.run`, with `performance.now()` as its clock; one fresh Node
+// through wasm/src/api/bench.rs `BenchTrial.run`, with `performance.now()` as its clock; one fresh Node
 // process per row, scripts/bench-wasm.mjs). Long trials are the real GraspDB14 trials in
 // ../shared concatenated (`bench::long_trial_angles`). Prints the machine, one table and the
 // performance goals with what was reached.
@@ -55,8 +55,8 @@ console.log(`machine: ${nproc} cores (nproc), ${model}, ${(totalmem() / 2 ** 30)
 console.log(`native: ${rustc}, release (lto); WASM: Node ${process.version} (V8 ${process.versions.v8}), wasm32-unknown-unknown release`);
 
 // --- builds --------------------------------------------------------------------------------
-console.log('building: cargo build --release --bin handseg; node wasm/build-wasm.mjs');
-sh('cargo', ['build', '--release', '--bin', 'handseg', '--quiet'], { cwd: crate, stdio: ['ignore', 'inherit', 'inherit'] });
+console.log('building: cargo build --release --features tools --bin handseg; node wasm/build-wasm.mjs');
+sh('cargo', ['build', '--release', '--features', 'tools', '--bin', 'handseg', '--quiet'], { cwd: crate, stdio: ['ignore', 'inherit', 'inherit'] });
 sh('node', ['wasm/build-wasm.mjs'], { stdio: ['ignore', 'ignore', 'inherit'] });
 const bin = join(crate, 'target', 'release', 'handseg');
 

@@ -1,17 +1,18 @@
-//! Clustering (paper §5) on the database's real recordings, read from
-//! `../shared/data/graspdb14/` (never copied into the repository; absent in a user's clone,
-//! where these tests print `skipped:` and return).
+//! Clustering (paper §5) on the database's real recordings, kept beside
+//! the repository (never copied into it; absent in a user's clone, where these tests
+//! print `skipped:` and return).
 //!
 //! Known truth from real data: the annotated trial, an exact copy and a copy slowed down
 //! by 1.4 (every frame resampled) are one motion, so their segments must match (and, by
 //! path coverage, the three trials form one cluster), whatever the other trials do.
-use handseg::cluster::input::{prepare_trial, ClassKey, SegmentSource};
+use handseg::base::interval::Interval;
+use handseg::cluster::input::{prepare_trial, SegmentSource};
 use handseg::cluster::measures::score_set;
+use handseg::cluster::sets::ClassKey;
 use handseg::cluster::{cluster_set, ClusterParams, Criterion, SegmentedTrial};
-use handseg::features::{DEFAULT_OFFSETS, POINT_DIM};
-use handseg::graspdb14::{parse_annotation, parse_trial, Trial};
-use handseg::hand_model::HandModel;
-use handseg::interval::Interval;
+use handseg::io::graspdb14::{parse_annotation, parse_trial, Trial};
+use handseg::kinematics::features::{DEFAULT_OFFSETS, POINT_DIM};
+use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::{trial_points_mm, Params, Wrist};
 use std::path::PathBuf;
 

@@ -1,8 +1,8 @@
 //! The CyberGlove as the database recorded it: quantised, dead-banded sensor values, the
 //! database's derived columns, and timestamps from a coarse clock.
 //!
-//! Everything here is measured on the real files in `../shared/data/graspdb14/` (the
-//! integration test `synth_realism` re-measures it):
+//! Everything here is measured on the database's real recordings (kept beside the
+//! repository, not in it; the integration test `synth_realism` re-measures it):
 //! - **Grid**: each measured sensor's value is an exact multiple of a per-sensor step
 //!   ([`GRID_STEP_RAD`], e.g. T-TMCJ 0.01584 rad: `-0.68112 = −43 × 0.01584`).
 //! - **Dead band**: between consecutive frames a value changes by 4 grid steps (≈ 75 % of
@@ -23,7 +23,7 @@
 //!   losses are rarer ([`DROP_P`]).
 use super::postures::{dip_from_pip, col, Posture, ABDUCTION_COUPLING};
 use super::rng::Rng;
-use crate::graspdb14::N_SENSORS;
+use crate::io::graspdb14::N_SENSORS;
 
 /// Grid step per column (rad) measured on the real files; 0 for the columns that are not
 /// on a grid of their own (DIPs, the four abductions).

@@ -1,12 +1,15 @@
-// Start-up and routing: lays out the page (header, the tab bar, the library column beside
-// the page shown), adds the pages to the router (the Workbench first, then Compare, Evaluate,
-// Sweep, Clustering and Live, which use the workbench through its `PageHost`), applies the
-// saved colour palette and loads the core. Everything a page does lives in `pages/`.
+// Start-up and routing: lays out the page (header, the first-steps hint line, the tab bar,
+// the library column beside the page shown), adds the pages to the router (the Workbench
+// first, then Compare, Evaluate, Sweep, Clustering and Live, which use the workbench through
+// its `PageHost`), applies the saved colour palette and loads the core. Everything a page
+// does lives in `pages/`.
 // The library column (library and segmentation panel) belongs to the Workbench: it is open
 // there and folded away on the other pages, which use the whole width; the *Library* button
 // at the start of the tab bar opens or folds it on any page, remembered per page
 // (docs/workbench.md).
+import { HINTS_SETTING, PAGE_HINTS, tourSteps } from '../model/first-steps';
 import { isPalette, setPalette as applyPalette, type Palette } from '../model/palette';
+import tourMarkdown from '../../../docs/workbench.md?raw';
 import type { LibraryStore } from '../store/db';
 import { ClusterPage } from '../pages/cluster';
 import { ComparePage } from '../pages/compare';
@@ -16,6 +19,7 @@ import { SweepPage } from '../pages/sweep';
 import type { TestHooks } from '../pages/workbench/test-hooks';
 import { Workbench } from '../pages/workbench/workbench';
 import { h } from '../view/dom';
+import { HintBar, TourDialog } from '../view/first-steps';
 import { Notices } from '../view/messages';
 import { paletteSelect } from '../view/palette-select';
 import type { ComputeClient } from '../worker/client';
@@ -30,6 +34,8 @@ export class App {
   private readonly sideToggle: HTMLButtonElement;
   /** Per page: the library column open (true) or folded; pages not named take SIDE_OPEN's default. */
   private readonly sideOpen = new Map<string, boolean>();
+  private readonly tour = new TourDialog(tourSteps(tourMarkdown));
+  private readonly hints: HintBar;
 
   constructor(root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
     const w: Workbench = new Workbench({
@@ -49,15 +55,21 @@ export class App {
       if (id) this.sideOpen.set(id, !this.isSideOpen(id));
       this.applySide();
     });
+    this.hints = new HintBar(PAGE_HINTS, () => this.tour.open(), () => void store.setSetting(HINTS_SETTING, true));
+    this.hints.root.hidden = true;
+    this.pages.onShow = (id) => this.hints.show(id);
+    w.onTour(() => this.tour.open());
+    // The hint line above the tab bar, so Tab from the tabs goes on into the page.
     this.layout = h('main', { class: 'layout' },
+      this.hints.root,
       h('div', { class: 'tabs-row' }, this.sideToggle, this.pages.bar),
       side,
       h('div', { class: 'centre' }, this.pages.root));
     root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
-        h('div', { class: 'actions' }, ...w.actions, colourSelect, w.helpButton), w.status),
+        h('div', { class: 'actions' }, ...w.actions, colourSelect, w.helpButton), w.status.root),
       this.layout,
-      this.notices.root, ...w.overlays);
+      this.notices.root, ...w.overlays, this.tour.root);
     this.pages.onChange = () => this.applySide();
     this.pages.add(w);
     const host = w.host();
@@ -72,6 +84,8 @@ export class App {
   async start(): Promise<void> {
     await this.workbench.restore();
     const palette = await this.store.setting<Palette>('palette');
+    this.hints.show(this.pages.shownId() ?? 'workbench');
+    this.hints.root.hidden = (await this.store.setting<boolean>(HINTS_SETTING)) === true;
     if (isPalette(palette)) this.setPalette(palette, false);
     const hello = await this.client.request('hello', {});
     await this.workbench.start(hello);

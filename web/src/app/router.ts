@@ -72,7 +72,11 @@ export class Pages {
     previous?.hidden?.();
     this.onChange(page.id);
     page.shown?.();
+    this.onShow?.(page.id);
   }
+
+  /** Called after another page was shown, with its id. */
+  onShow: ((id: string) => void) | null = null;
 
   private fromHash(): void {
     const id = hashPage();

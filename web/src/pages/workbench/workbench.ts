@@ -10,16 +10,18 @@ import { DEFAULT_QUERY, queryLibrary, type LibraryQuery, type TrialEntry } from 
 import { DEFAULT_PARAMS, type SegParams } from '../../model/seg-params';
 import type { OpenedTrial, Skeleton, WristMode } from '../../model/trial';
 import { LibraryChannel, type LibraryChange } from '../../store/backup';
-import type { LibraryStore } from '../../store/db';
+import type { AnnotationSet, LibraryStore } from '../../store/db';
 import { toReaderError } from '../../store/ingest';
 import { h } from '../../view/dom';
 import { HelpOverlay } from '../../view/help';
 import { LibraryView } from '../../view/library-view';
-import { ErrorList, type Notices } from '../../view/messages';
+import { ErrorList, StatusLine, type Notices } from '../../view/messages';
 import { SegPanel } from '../../view/seg-panel';
 import { TimelineView } from '../../view/timeline';
 import { ComputeError, restartNotice, type ComputeClient } from '../../worker/client';
-import type { Page, PageHost } from '../page';
+import type { Page, PageHost, SegmentColourKey } from '../page';
+import { ScoreAgainst } from '../score-against';
+import { SetChoice } from '../set-choice';
 import { Annotations } from './annotations';
 import { FileInput } from './file-input';
 import { installKeys } from './keys';
@@ -49,7 +51,7 @@ export class Workbench implements Page {
   /** The header's help button. */
   readonly helpButton: HTMLButtonElement;
   /** The header's status line. */
-  readonly status: HTMLElement;
+  readonly status = new StatusLine('starting…');
   /** The left column: library, segmentation panel, reader errors. */
   readonly side: HTMLElement[];
   /** Dialogs and overlays appended to the page. */
@@ -79,12 +81,20 @@ export class Workbench implements Page {
   private readonly channel = new LibraryChannel();
   /** The annotation editor under the timeline. */
   private readonly annotations: Annotations;
+  /** The set every page scores against; the reference track and the measures show it. */
+  readonly scoreAgainst: ScoreAgainst;
+  /** The key of the segment colouring (clusters), for the trial open. */
+  private segmentKey: SegmentColourKey | null = null;
+  /** The open trial's sets as the editor shows them. */
+  private shownSets: readonly AnnotationSet[] = [];
+  private readonly scoreChoice: SetChoice;
 
   constructor(private readonly deps: WorkbenchDeps) {
     const { store, client, notices } = deps;
     this.store = store;
     this.client = client;
     this.notices = notices;
+    this.scoreAgainst = new ScoreAgainst(store);
     const playback = this.playback;
     this.library = new LibraryView({
       select: (id) => void this.select(id),
@@ -104,9 +114,9 @@ export class Workbench implements Page {
       store, client, entries: () => this.entries, seek: (f) => playback.seek(f),
       notify: (message, tone = 'info', action) => notices.notify(message, { tone, action, ms: action ? 10000 : undefined }),
       errors: (list) => this.errors.add(list),
-      changed: (trialId) => this.channel.changed(['annotations'], [trialId]),
+      changed: (trialId) => { this.channel.changed(['annotations'], [trialId]); void this.scoreChoice.refresh(); },
+      setsShown: (sets) => { this.shownSets = sets; this.updateReference(); },
     });
-    this.status = h('span', { class: 'status', 'aria-live': 'polite' }, 'starting…');
     this.files = new FileInput({
       store, client, errors: this.errors, notices, status: this.status,
       importSets: (files) => this.annotations.importFiles(files),
@@ -140,6 +150,9 @@ export class Workbench implements Page {
       ...libraryFileControls({ store, channel: this.channel, notify: (t, o) => notices.notify(t, o), refresh: () => this.refresh() })];
     this.side = [this.library.root, this.panel.root, this.errors.root];
     this.overlays = [this.help.root, ...this.files.overlays];
+    this.scoreChoice = new SetChoice(this.host(), 'workbench-score', true);
+    this.panel.setScoreChoice(this.scoreChoice.root);
+    this.scoreAgainst.onChange(() => this.updateReference());
     installKeys({
       playback, help: this.help, annotations: this.annotations,
       resetCamera: () => this.views.hand?.resetCamera(),
@@ -152,6 +165,7 @@ export class Workbench implements Page {
   async restore(): Promise<void> {
     this.client.onRestart = (message, lost) => void this.onWorkerRestart(message, lost);
     this.channel.onChange = (c) => void this.onOtherTab(c);
+    await this.scoreAgainst.restore();
     const saved = await this.store.setting<SegParams>('segParams');
     if (saved && typeof saved === 'object' && Array.isArray(saved.offsets)) {
       this.segmentation.params = { ...DEFAULT_PARAMS, ...saved };
@@ -165,7 +179,7 @@ export class Workbench implements Page {
    * first start) and the trial open last time.
    */
   async start(core: { version: string; skeleton: Skeleton }): Promise<void> {
-    this.status.textContent = `core ${core.version}`;
+    this.status.idle(`core ${core.version}`);
     this.views.createHand(core.skeleton);
     requestAnimationFrame((t) => this.tick(t));
     await this.refresh();
@@ -177,11 +191,17 @@ export class Workbench implements Page {
     if (first) await this.select(first);
   }
 
+  /** Where the help's *Take the tour* goes. */
+  onTour(open: () => void): void {
+    this.help.tour = open;
+  }
+
   /** What the other pages may use of the workbench (see `PageHost`). */
   host(): PageHost {
     return {
       store: this.store,
       client: this.client,
+      scoreAgainst: this.scoreAgainst,
       entries: () => this.entries,
       onLibraryChange: (l) => { this.libraryListeners.push(l); },
       selectedId: () => this.selectedId,
@@ -200,9 +220,10 @@ export class Workbench implements Page {
       filteredEntries: () => queryLibrary(this.entries, this.query),
       seek: (f) => this.playback.pauseAt(f),
       frame: () => this.playback.frame,
-      setSegmentColour: (colour) => {
+      setSegmentColour: (colour, key) => {
         const bound = colour && ((seg: { startFrame: number; endFrame: number }) => (this.selectedId ? colour(this.selectedId, seg) : null));
-        this.timeline.setSegmentFill(bound);
+        this.segmentKey = key ?? null;
+        this.timeline.setSegmentFill(bound, key && this.selectedId ? key(this.selectedId) : null);
         this.views.heatmap.setSquareColour(bound);
       },
     };
@@ -220,6 +241,7 @@ export class Workbench implements Page {
       segmentation: this.segmentation,
       views: this.views,
       annotations: this.annotations,
+      scoreAgainst: () => this.scoreAgainst.value,
     });
   }
 
@@ -251,6 +273,8 @@ export class Workbench implements Page {
       this.playback.pause();
       this.views.hand?.frameTrial(opened.positionsMm, opened.nJoints);
       this.timeline.setTrial(opened);
+      if (this.segmentKey) this.timeline.setSegmentKey(this.segmentKey(id));
+      this.segmentation.setReference({ name: this.scoreAgainst.value, intervals: null });
       void this.annotations.setTrial(id, opened.nFrames);
       this.setGhost(null);
       this.playback.seek(0);
@@ -377,6 +401,16 @@ export class Workbench implements Page {
   private async onWorkerRestart(message: string, lost: string[]): Promise<void> {
     this.notices.notify(restartNotice('compute worker', message, lost, this.selectedId), { tone: 'warn', ms: 0 });
     if (this.selectedId) await this.select(this.selectedId);
+  }
+
+  /** The reference track and the measures follow the "Score against" set of the open trial. */
+  private updateReference(): void {
+    if (!this.opened || !this.selectedId) return;
+    const name = this.scoreAgainst.value, id = this.selectedId;
+    const set = this.shownSets.find((s) => s.trialId === id && s.name === name);
+    const intervals = set && set.intervals.length ? set.intervals : null;
+    this.timeline.setReference(name, intervals);
+    this.segmentation.setReference({ name, intervals });
   }
 
   private setGhost(col: number | null): void {
