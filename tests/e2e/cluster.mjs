@@ -62,6 +62,12 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     assert(measures.length === 13 && measures.some((r) => /^F1\s/.test(r)), `measures rows ${measures.length}`);
     const trialsRow = measures.find((r) => /^# trials/.test(r)) ?? '';
     assert(trialsRow.trim().endsWith(String(controlled.length)), `# trials row: ${trialsRow}`);
+    // The demo has several repetitions of several grasps per person: the paper's defaults find
+    // clusters (Fig. 7 has columns besides "alone") that hold one object each.
+    const total = (label) => Number((measures.find((r) => r.startsWith(label)) ?? '').trim().split(/\s+/).pop());
+    console.log(`    demo clustering: ${total('# clusters')} clusters, purity ${total('purity')}, F1 ${total('F1')}`);
+    assert(total('# clusters') >= 3 && total('purity') > 0.9 && total('F1') > 0.6, `the demo clusters: ${measures.join(' | ')}`);
+    assert(await page.locator('table.cluster-matrix thead th').count() > 2, 'Fig. 7 has cluster columns');
     const bg = await cells.first().evaluate((b) => getComputedStyle(b).backgroundColor);
     assert(/^rgb/.test(bg) && bg !== 'rgba(0, 0, 0, 0)', `cell colour ${bg}`);
     await assertAxeClean(page, 'clustering page with results');

@@ -98,19 +98,27 @@ pub fn plan_database(config: &SynthConfig) -> DatabasePlan {
 /// Uncontrolled transports per person in the demo subset.
 pub const DEMO_UNCONTROLLED: usize = 2;
 
-/// The demo subset (a few MB): subjects 1 and 2 share the 25 grasp types of Table 1 —
-/// subject 1 the odd positions of the table, subject 2 the even ones — with the first of
-/// the five repetitions each (25 trials), plus each one's first [`DEMO_UNCONTROLLED`]
-/// uncontrolled transports. The trials are byte for byte those of the full database of
-/// the same seed.
+/// People in the demo subset.
+pub const DEMO_SUBJECTS: u32 = 2;
+
+/// Grasps (Feix ids) of the demo's controlled transports, one object each (paper Table 1):
+/// large diameter (bottle 8 cm), power sphere (tennis ball), writing tripod (pen), palmar
+/// pinch (business card), extension type (notebook) — a power, an intermediate-like and
+/// precision grasps, so the classes are told apart.
+pub const DEMO_GRASPS: [u32; 5] = [1, 11, 20, 9, 18];
+
+/// The demo subset (a few MB), chosen so every page has something to show, clustering
+/// (paper §5, Fig. 7) included: subjects 1 and 2 each perform the five [`DEMO_GRASPS`] with
+/// all five repetitions (25 controlled transports a person, in the order of their session),
+/// plus each one's first [`DEMO_UNCONTROLLED`] uncontrolled transports: 54 trials. Clustered
+/// as the paper does (controlled transport, one set per person, objects as classes), each
+/// set has five classes of five trials. The trials are byte for byte those of the full
+/// database of the same seed.
 pub fn demo_plan(seed: u64) -> DatabasePlan {
     let mut trials = Vec::new();
-    for subject in 1..=2u32 {
+    for subject in 1..=DEMO_SUBJECTS {
         trials.extend(session(seed, subject, SynthSetup::Uncontrolled).into_iter().take(DEMO_UNCONTROLLED));
-        let mine = |t: &TrialSpec| {
-            protocol::CONTROLLED_GRASPS.iter().position(|g| g.feix_id == t.grasp_id).is_some_and(|i| i % 2 == (subject as usize - 1))
-        };
-        trials.extend(session(seed, subject, SynthSetup::Controlled).into_iter().filter(|t| t.repetition == 1 && mine(t)));
+        trials.extend(session(seed, subject, SynthSetup::Controlled).into_iter().filter(|t| DEMO_GRASPS.contains(&t.grasp_id)));
     }
     DatabasePlan { seed, trials }
 }
@@ -249,17 +257,29 @@ mod tests {
     #[test]
     fn demo_is_a_subset_of_the_database() {
         let demo = demo_plan(1);
-        assert_eq!(demo.len(), 25 + 2 * DEMO_UNCONTROLLED);
-        let full = plan_database(&SynthConfig { subjects: 2, setup: SetupChoice::Both, seed: 1 });
+        let per_person = DEMO_GRASPS.len() * protocol::REPETITIONS as usize + DEMO_UNCONTROLLED;
+        assert_eq!(demo.len(), DEMO_SUBJECTS as usize * per_person);
+        assert_eq!(demo.len(), 54);
+        let full = plan_database(&SynthConfig { subjects: DEMO_SUBJECTS, setup: SetupChoice::Both, seed: 1 });
         for t in &demo.trials {
             assert!(full.trials.contains(t));
         }
-        let mut grasps: Vec<u32> = demo.trials.iter().filter(|t| t.setup == SynthSetup::Controlled).map(|t| t.grasp_id).collect();
-        assert_eq!(grasps.len(), 25);
-        grasps.sort_unstable();
-        grasps.dedup();
-        assert_eq!(grasps.len(), 25, "every grasp type once");
-        assert!(demo.trials.iter().any(|t| t.subject == 2 && t.setup == SynthSetup::Controlled));
+        // Every person: each demo grasp with all its repetitions, on distinct objects (the
+        // paper's classes), so the default clustering has classes of five trials.
+        for subject in 1..=DEMO_SUBJECTS {
+            let mine: Vec<&TrialSpec> = demo.trials.iter().filter(|t| t.subject == subject && t.setup == SynthSetup::Controlled).collect();
+            assert_eq!(mine.len(), DEMO_GRASPS.len() * protocol::REPETITIONS as usize);
+            for g in DEMO_GRASPS {
+                let mut reps: Vec<u32> = mine.iter().filter(|t| t.grasp_id == g).map(|t| t.repetition).collect();
+                reps.sort_unstable();
+                assert_eq!(reps, (1..=protocol::REPETITIONS).collect::<Vec<_>>(), "subject {subject} grasp {g}");
+            }
+            let mut objects: Vec<u32> = mine.iter().map(|t| t.object_id).collect();
+            objects.sort_unstable();
+            objects.dedup();
+            assert_eq!(objects.len(), DEMO_GRASPS.len(), "one object per grasp");
+            assert_eq!(demo.trials.iter().filter(|t| t.subject == subject && t.setup == SynthSetup::Uncontrolled).count(), DEMO_UNCONTROLLED);
+        }
     }
 
     #[test]
