@@ -137,8 +137,8 @@ test('every page at 1024 × 700, 1280 × 720 and 1440 × 900: no sideways scroll
       for (const p of await page.evaluate(layoutProblems)) problems.push(`${w} × ${h} ${id}: ${p}`);
       const v = await page.evaluate(viewSizes);
       if (id === 'workbench') {
-        // Both views keep a useful size: the SSSM at least 230 px square, the hand wider still.
-        if (Math.min(...v.sssm) < 230) problems.push(`${w} × ${h} workbench: the SSSM is ${v.sssm.join(' × ')} px`);
+        // Both views keep a useful size: the SSSM at least 220 px square, the hand wider still.
+        if (Math.min(...v.sssm) < 220) problems.push(`${w} × ${h} workbench: the SSSM is ${v.sssm.join(' × ')} px`);
         if (v.hand[0] < 300 || v.hand[1] < 200) problems.push(`${w} × ${h} workbench: the hand is ${v.hand.join(' × ')} px`);
         if (v.side[0] === 0) problems.push(`${w} × ${h} workbench: no library column`);
       } else {

@@ -30,6 +30,8 @@ export interface ViewsActions {
 
 /** The hand view's least width beside the SSSM (css px). */
 const HAND_LEAST = 320;
+/** Share of the SSSM's square given up for a narrower panel (`size`). */
+const SQUARE_SLACK = 0.07;
 
 const WRIST_BUTTONS = [
   ['full', 'Full wrist', 'apply wrist flexion and abduction'],
@@ -116,22 +118,23 @@ export class WorkbenchViews {
    * Sizes the SSSM panel: as wide as its matrix area is high, so the matrix is a square that
    * leaves the hand the rest. Its other rows (tools, readout, legend) wrap on a narrow panel
    * and take height from the matrix, so widths from the widest (58 % of the views, leaving the
-   * hand at least HAND_LEAST) down are tried and the one giving the largest square kept (the
-   * narrowest of equals).
+   * hand at least HAND_LEAST) down are tried and the narrowest whose square is within
+   * SQUARE_SLACK of the largest kept (a few per cent of matrix for a much wider hand).
    */
   private size(): void {
     const w = this.root.clientWidth, hgt = this.root.clientHeight;
     const panel = this.heatmap.root, wrap = panel.querySelector<HTMLElement>('.sssm-wrap');
     const least = 230, widest = Math.max(least, Math.min(Math.round(w * 0.58), w - HAND_LEAST));
-    let best = { width: widest, side: -1 };
+    const tried: { width: number; side: number }[] = [];
     for (let width = widest; ; width = Math.max(least, width - 16)) {
       this.root.style.setProperty('--sssm-w', `${width}px`);
       const chrome = wrap && panel.offsetHeight > 0 ? Math.max(60, panel.offsetHeight - wrap.offsetHeight) : 96;
-      const side = Math.min(width, hgt - chrome);
-      if (side >= best.side) best = { width, side };
+      tried.push({ width, side: Math.min(width, hgt - chrome) });
       if (width === least) break;
     }
-    this.root.style.setProperty('--sssm-w', `${best.width}px`);
+    const largest = Math.max(...tried.map((t) => t.side));
+    const pick = tried.filter((t) => t.side >= largest * (1 - SQUARE_SLACK)).pop() ?? { width: widest };
+    this.root.style.setProperty('--sssm-w', `${pick.width}px`);
   }
 
 }
@@ -151,7 +154,7 @@ export function keepViewsHeight(page: HTMLElement, views: HTMLElement, below: HT
     }
     const tall = (el: Element | null): number => el?.getBoundingClientRect().height ?? 0;
     const extra = open.reduce((sum, d) => sum + tall(d) - tall(d.querySelector('summary')), 0);
-    const height = Math.max(330, page.clientHeight - (tall(below) - extra));
+    const height = Math.max(360, page.clientHeight - (tall(below) - extra));
     views.style.flex = 'none';
     views.style.height = `${height}px`;
   };
