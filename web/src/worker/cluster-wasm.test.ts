@@ -99,6 +99,19 @@ describe.skipIf(files.length === 0)('clustering the demo database in WASM', () =
   }
 
   const cli = nativeCli();
+
+/**
+ * Counts equal exactly; measures to 1e-12 (docs/architecture.md): NMI takes logarithms,
+ * which the native build gets from the platform's libm and the WASM build from its own, so
+ * they may differ in the last bit.
+ */
+function expectSameMeasure(ours: unknown, theirs: unknown, what: string): void {
+  if (typeof ours === 'number' && typeof theirs === 'number' && !Number.isInteger(ours)) {
+    expect(Math.abs(ours - theirs), what).toBeLessThanOrEqual(1e-12 * Math.max(1, Math.abs(theirs)));
+  } else {
+    expect(ours, what).toBe(theirs);
+  }
+}
   it.skipIf(!cli)('equals handseg cluster --json (assignments, scores, summary)', async () => {
     for (const criterion of ['area', 'path'] as const) {
       for (const cls of ['object', 'grasp'] as const) {
@@ -117,10 +130,11 @@ describe.skipIf(files.length === 0)('clustering the demo database in WASM', () =
           expect(ours?.result.sequences).toEqual(s.assignments.map((a) => a.sequence));
           expect(ours?.result.n_segment_clusters).toBe(s.segment_clusters);
           expect(ours?.result.n_edges).toBe(s.segment_edges);
-          for (const [key, v] of Object.entries(ours?.result.scores ?? {})) expect(v, `${criterion} ${cls} set ${s.set} ${key}`).toBe(s[key]);
+          for (const [key, v] of Object.entries(ours?.result.scores ?? {})) expectSameMeasure(v, s[key], `${criterion} ${cls} set ${s.set} ${key}`);
           expect(ours?.result.matrix).toEqual(s.matrix);
         });
-        expect(run.summary).toEqual(out.summary);
+        expect(Object.keys(run.summary).sort()).toEqual(Object.keys(out.summary).sort());
+        for (const [key, v] of Object.entries(run.summary)) expectSameMeasure(v, out.summary[key], `${criterion} ${cls} summary ${key}`);
       }
     }
   }, 120_000);
