@@ -298,8 +298,13 @@ test('drag a boundary with the mouse: snaps to an automatic cut within 6 px and 
   assert(lane && lane.width > 0, 'lane drawn');
   const pxPerFrame = lane.width / N;
   const xOf = (f) => lane.x + (f / N) * lane.width;
-  const y = lane.y + lane.height / 2;
+  // The lane can move down when a notice opens above it (the first edit of the reference):
+  // each drag measures where it is now (the page scrolls rather than squeezing the views).
+  let y = lane.y + lane.height / 2;
   const drag = async (fromFrame, toX) => {
+    await page.locator('.annot-lane').scrollIntoViewIfNeeded();
+    const box = await page.locator('.annot-lane').boundingBox();
+    if (box) y = box.y + box.height / 2;
     await page.mouse.move(xOf(fromFrame), y);
     await page.mouse.down();
     await page.mouse.move((xOf(fromFrame) + toX) / 2, y, { steps: 3 });

@@ -20,6 +20,11 @@ function nativeCli() {
   return bins[0] ?? null;
 }
 
+/** Opens the library column (folded on the pages other than the Workbench) when it is folded. */
+async function openLibrary(page) {
+  if (!(await page.locator('aside.side').isVisible())) await page.getByRole('button', { name: 'Library', exact: true }).click();
+}
+
 /** Opens the app with the demo library and waits until every demo trial is listed. */
 async function openDemo(page, url) {
   await openApp(page, url, { demo: true });
@@ -110,6 +115,7 @@ test('evaluation view: Table 2 of the demo database equals the CLI; CSV, PNG and
   await assertAxeClean(page, 'evaluate page');
   // Only the trials the library filter shows.
   const su01 = demoTrials.filter((n) => n.includes('-su01')).length;
+  await openLibrary(page); // folded on the pages other than the Workbench
   await page.fill('input[type=search]', 'su01');
   await page.selectOption('#evaluate-scope', 'filter');
   await page.locator('.evaluate button.primary').click();
@@ -158,6 +164,7 @@ test('compare page: a track per method and reference on the open trial; clicking
   await page.waitForFunction((f) => window.__handseg.state().frame === f, refStart);
   await assertAxeClean(page, 'compare page');
   // Another trial opened in the workbench is compared in turn.
+  await openLibrary(page);
   await page.locator(`tr[data-id="${demoTrials[1]}"] button.open`).click();
   await tabTo(page, 'Compare');
   await page.waitForFunction((id) => document.querySelector('.compare h2')?.textContent?.includes(id.slice(0, 12)) && document.querySelector('.compare')?.getAttribute('data-status') === 'done', demoTrials[1], { timeout: 60000 });

@@ -328,15 +328,19 @@ test('live: the simulated glove replays a trial at its recorded rate: 60 Hz read
   await page.waitForFunction(() => window.__handsegLive.state().connected);
   await page.getByRole('button', { name: 'Start stream' }).click();
   await page.waitForFunction(() => window.__handsegLive.state().nFrames > 0);
-  const readings = [];
+  const readings = [], shown = [];
   for (const ms of [2200, 2700, 3200, 3700]) {
     await page.waitForTimeout(ms - (readings.length ? [2200, 2700, 3200, 3700][readings.length - 1] : 0));
-    readings.push((await liveState(page)).rateHz);
+    const [s, text] = await Promise.all([liveState(page), page.locator('.live-counters').textContent()]);
+    if (s.connected) { readings.push(s.rateHz); shown.push(text ?? ''); }
   }
-  readings.sort((a, b) => a - b);
-  const measured = (readings[1] + readings[2]) / 2;
+  assert(readings.length >= 2, `${readings.length} readings while the trial streamed`);
+  const sorted = [...readings].sort((a, b) => a - b);
+  const measured = sorted.length > 2 ? (sorted[1] + sorted[sorted.length - 2]) / 2 : (sorted[0] + sorted[1]) / 2;
   console.log(`    live rate: ${readings.map((r) => r.toFixed(1)).join(', ')} Hz (trial ${mean.toFixed(2)} Hz, median step ${median.toFixed(1)} Hz)`);
   assert(Math.abs(measured - mean) < 1.5, `measured ${measured.toFixed(2)} Hz for a ${mean.toFixed(2)} Hz trial`);
-  const shown = await page.locator('.live-counters').textContent();
-  assert(/rate\s*(59|60|61)\.\d Hz/.test(shown ?? ''), `the counters show ${shown}`);
+  assert(shown.some((t) => /rate\s*(59|60|61)\.\d Hz/.test(t)), `the counters show ${shown.join(' | ')}`);
+  // Once the trial has been sent the stream ends, and the rate reads 0 (not the last window's).
+  await page.waitForFunction(() => !window.__handsegLive.state().connected, null, { timeout: 30000 });
+  assert((await liveState(page)).rateHz === 0 && /rate\s*0\.0 Hz/.test(await page.locator('.live-counters').textContent() ?? ''), 'the rate after the end');
 });
