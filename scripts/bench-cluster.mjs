@@ -31,8 +31,9 @@ async function bundle() {
   mkdirSync(bundleDir, { recursive: true });
   await esbuild.build({
     entryPoints: { pool: join(root, 'web/src/worker/cluster-pool.ts'), exec: join(root, 'web/src/worker/cluster-exec.ts'),
-      view: join(root, 'web/src/model/cluster-view.ts'), seg: join(root, 'web/src/model/seg-params.ts') },
-    bundle: true, format: 'esm', platform: 'node', outdir: bundleDir, logLevel: 'error',
+      view: join(root, 'web/src/model/cluster-view.ts'), seg: join(root, 'web/src/model/seg-params.ts'), presets: join(root, 'web/src/model/presets.ts') },
+    // Split: seg.js and presets.js share the one presets holder that row() installs.
+    bundle: true, splitting: true, format: 'esm', platform: 'node', outdir: bundleDir, logLevel: 'error',
   });
 }
 
@@ -71,8 +72,13 @@ function sets(db, input) {
 /** One WASM row in this process: `--row {"db","input","criterion","workers"}`. */
 async function row(spec) {
   const { runClustering, PortExecutor } = await import(pathToFileURL(join(bundleDir, 'pool.js')).href);
-  const { DEFAULT_PARAMS, coreParamsJson } = await import(pathToFileURL(join(bundleDir, 'seg.js')).href);
+  const { defaultParams, coreParamsJson } = await import(pathToFileURL(join(bundleDir, 'seg.js')).href);
+  const { installPresets, parseMethodPresets } = await import(pathToFileURL(join(bundleDir, 'presets.js')).href);
   const pkg = process.env.HANDSEG_PKG ?? join(root, 'web', 'src', 'wasm', 'pkg');
+  // The panel's defaults come from the core's presets, as in the app.
+  const glue = await import(pathToFileURL(join(pkg, 'handseg.js')).href);
+  glue.initSync({ module: readFileSync(join(pkg, 'handseg_bg.wasm')) });
+  installPresets(parseMethodPresets(glue.method_presets_json()));
   const source = `
     import { parentPort } from 'node:worker_threads';
     import { readFileSync } from 'node:fs';
@@ -103,9 +109,10 @@ async function row(spec) {
     return { w, ex };
   });
   const input = sets(spec.db, spec.input);
-  // As the Clustering page with the default segmentation panel (handseg preset, ±8 stacking),
+  // As the Clustering page with the default segmentation panel (the core's default preset),
   // which is also what the native `handseg bench-cluster` uses.
-  const job = { sets: input, segParamsJson: coreParamsJson(DEFAULT_PARAMS), offsets: [...DEFAULT_PARAMS.offsets], source: 'computed', paramsJson: JSON.stringify({ criterion: spec.criterion }) };
+  const seg = defaultParams();
+  const job = { sets: input, segParamsJson: coreParamsJson(seg), offsets: [...seg.offsets], source: 'computed', paramsJson: JSON.stringify({ criterion: spec.criterion }) };
   for (const { ex } of workers) await ex.call('heap', { reset: true });
   const cpu0 = process.cpuUsage();
   const run = await runClustering(workers.map((w) => w.ex), job);

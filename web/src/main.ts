@@ -15,7 +15,7 @@ declare global {
 async function main(): Promise<void> {
   const root = document.getElementById('app');
   if (!root) return;
-  const app = new App(root, await LibraryStore.open(), new ComputeClient());
+  const app = await App.create(root, await LibraryStore.open(), new ComputeClient());
   window.__handseg = app.testHooks();
   await app.start();
   document.body.dataset.ready = 'true';

@@ -1,8 +1,12 @@
 // Start-up and routing: lays out the page (header, library column, tab bar over the centre
 // column), adds the pages to the router (the Workbench first, then Compare, Evaluate, Sweep,
 // Clustering and Live, which use the workbench through its `PageHost`), applies the saved
-// colour palette and loads the core. Everything a page does lives in `pages/`.
+// colour palette and loads the core. The core is loaded first ({@link App.create}): its method
+// presets are installed before anything is built, as the panel's defaults come from them.
+// Everything a page does lives in `pages/`.
 import { isPalette, setPalette as applyPalette, type Palette } from '../model/palette';
+import { installPresets } from '../model/presets';
+import type { Skeleton } from '../model/trial';
 import type { LibraryStore } from '../store/db';
 import { ClusterPage } from '../pages/cluster';
 import { ComparePage } from '../pages/compare';
@@ -23,7 +27,18 @@ export class App {
   private readonly notices = new Notices();
   private readonly workbench: Workbench;
 
-  constructor(root: HTMLElement, private readonly store: LibraryStore, private readonly client: ComputeClient) {
+  /**
+   * Loads the core through the compute worker (its version, skeleton and method presets),
+   * installs the presets, then builds the app. Throws when the core cannot be loaded.
+   */
+  static async create(root: HTMLElement, store: LibraryStore, client: ComputeClient): Promise<App> {
+    const core = await client.request('hello', {});
+    installPresets(await client.methodPresets());
+    return new App(root, store, client, core);
+  }
+
+  private constructor(root: HTMLElement, private readonly store: LibraryStore, client: ComputeClient,
+    private readonly core: { version: string; skeleton: Skeleton }) {
     const w: Workbench = new Workbench({
       store, client, notices: this.notices,
       show: () => this.pages.show(w.id),
@@ -47,13 +62,12 @@ export class App {
     this.pages.add(new LivePage(host));
   }
 
-  /** Restores the settings, loads the core, then the workbench's library and last trial. */
+  /** Restores the settings, then the workbench's library and last trial. */
   async start(): Promise<void> {
     await this.workbench.restore();
     const palette = await this.store.setting<Palette>('palette');
     if (isPalette(palette)) this.setPalette(palette, false);
-    const hello = await this.client.request('hello', {});
-    await this.workbench.start(hello);
+    await this.workbench.start(this.core);
   }
 
   /** The hooks the end-to-end tests use (window.__handseg). */

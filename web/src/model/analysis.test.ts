@@ -1,8 +1,13 @@
-import { describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
 import {
-  bestMatch, csvField, csvText, cutsToIntervals, DEFAULT_SWEEP_GRID, histogram, matchColour, meanStd, methodParamsJson,
-  overlapRatio, range, scalePosition, segmentsToCuts, table2Csv, table2Row,
+  bestMatch, csvField, csvText, cutsToIntervals, DEFAULT_SWEEP_GRID, histogram, matchColour, methodParamsJson,
+  overlapRatio, range, scalePosition, segmentsToCuts, table2Csv, type Table2Row,
 } from './analysis';
+import { FAKE_HANDSEG_OFFSETS, FAKE_PAPER_OFFSETS, installFakePresets } from './test-presets';
+
+beforeAll(() => {
+  installFakePresets();
+});
 import { colours, hex, interpolate, textOn, VIRIDIS } from './palette';
 
 const scaleColour = (t: number) => interpolate(VIRIDIS, t);
@@ -37,17 +42,12 @@ describe('cuts and intervals (metrics.rs semantics)', () => {
   });
 });
 
-describe('Table 2 pooling', () => {
-  it('mean and population std as the core (metrics::summarise test values)', () => {
-    const a = { overlapUnion: [1, 0.5], overlapUnionLiteral: [1, 0.5], cutLocalisationFrames: [0, 2], numberOfCuts: 4, referenceNumberOfCuts: 4 };
-    const b = { overlapUnion: [0, 0.5], overlapUnionLiteral: [0, 0], cutLocalisationFrames: [4, 2], numberOfCuts: 6, referenceNumberOfCuts: 4 };
-    const r = table2Row('paper', [a, b]);
-    expect(r.trials).toBe(2);
-    expect(r.overlapUnion).toEqual({ mean: 0.5, std: Math.sqrt(0.125) });
-    expect(r.overlapUnionLiteral.mean).toBeCloseTo(0.375, 12);
-    expect(r.cutLocalisation).toEqual({ mean: 2, std: Math.sqrt(2) });
-    expect(r.numberOfCuts).toEqual({ mean: 5, std: 1 });
-    expect(meanStd([])).toEqual({ mean: 0, std: 0 });
+describe('Table 2 (pooled by the core: web/src/wasm/analysis-core.test.ts)', () => {
+  it('as CSV at full precision', () => {
+    const r: Table2Row = {
+      method: 'paper', trials: 2, overlapUnion: { mean: 0.5, std: Math.sqrt(0.125) }, overlapUnionLiteral: { mean: 0.375, std: 0.25 },
+      cutLocalisation: { mean: 2, std: Math.sqrt(2) }, numberOfCuts: { mean: 5, std: 1 },
+    };
     const csv = table2Csv([r]);
     const lines = csv.trimEnd().split('\n');
     expect(lines[0]).toBe('method,trials,overlap_union_mean,overlap_union_std,overlap_union_literal_mean,overlap_union_literal_std,cut_localisation_mean,cut_localisation_std,number_of_cuts_mean,number_of_cuts_std');
@@ -97,10 +97,12 @@ describe('sweep colour scale', () => {
     expect(range(0, 1e6, 1)).toEqual([]);
   });
 
-  it('method parameters leave reprojection to the preset', () => {
-    const p = { radiusConstMm: 4.5, ignorebandFrames: 3, offsets: [-6, -1, 0, 1, 6], wrist: 'full' as const, search: 'band' as const };
+  it('method parameters leave reprojection, and untouched default offsets, to the preset', () => {
+    const p = { radiusConstMm: 4.5, ignorebandFrames: 3, offsets: [...FAKE_PAPER_OFFSETS], wrist: 'full' as const, search: 'band' as const };
     const j = JSON.parse(methodParamsJson('paper-nr', p));
-    expect(j).toEqual({ method: 'paper-nr', radius_const_mm: 4.5, ignoreband_frames: 3, offsets: [-6, -1, 0, 1, 6], wrist: 'full', search: 'band' });
+    expect(j).toEqual({ method: 'paper-nr', radius_const_mm: 4.5, ignoreband_frames: 3, offsets: FAKE_PAPER_OFFSETS, wrist: 'full', search: 'band' });
     expect('reprojection' in j).toBe(false);
+    // The panel's default offsets: every method takes its own preset's (null: the core decides).
+    for (const m of ['paper', 'handseg', 'speed']) expect(JSON.parse(methodParamsJson(m, { ...p, offsets: [...FAKE_HANDSEG_OFFSETS] })).offsets).toBeNull();
   });
 });

@@ -1,9 +1,9 @@
 // Pure maths of the analysis views (Compare, Evaluate, Sweep): the methods compared, cuts and the
 // intervals between them (paper §6.2, as `metrics.rs` defines them), best-matched reference
-// colouring (paper Fig. 5), Table 2 pooling (mean ± population std, the core's order of
-// summation so the numbers equal `handseg evaluate`), Fig. 6 histograms, the sweep's colour
+// colouring (paper Fig. 5), the shape of a Table 2 row (the pooling itself is the core's,
+// `table2_row_json`, through the analysis worker), Fig. 6 histograms, the sweep's colour
 // scale and the CSV text. Tested in web/src/model/analysis.test.ts.
-import { DEFAULT_PARAMS, methodOffsets, type Method } from './seg-params';
+import { defaultParams } from './seg-params';
 import { colours } from './palette';
 import type { Interval } from './trial';
 
@@ -42,6 +42,8 @@ export interface TrialMeasures {
   numberOfCuts: number;
   /** Cuts of the reference. */
   referenceNumberOfCuts: number;
+  /** The trial's means of the lists above, as the core computes them (`MeanStd::of`; 0 for an empty list). */
+  mean: { overlapUnion: number; overlapUnionLiteral: number; cutLocalisationFrames: number };
 }
 
 /** Mean and population standard deviation. */
@@ -100,18 +102,7 @@ export function matchColour(k: number): string {
   return k < 0 ? c.noMatch : c.matches[k % c.matches.length] ?? c.noMatch;
 }
 
-/** Mean and population std, summed in order (as the core's `MeanStd::of`); 0, 0 when empty. */
-export function meanStd(values: readonly number[]): MeanStd {
-  if (values.length === 0) return { mean: 0, std: 0 };
-  let sum = 0;
-  for (const v of values) sum += v;
-  const mean = sum / values.length;
-  let sq = 0;
-  for (const v of values) sq += (v - mean) * (v - mean);
-  return { mean, std: Math.sqrt(sq / values.length) };
-}
-
-/** One method's line of paper Table 2 over a set of trials (values pooled as `metrics::summarise`). */
+/** One method's line of paper Table 2 over a set of trials, as the core pools it (`measures::table2_row`). */
 export interface Table2Row {
   method: string;
   trials: number;
@@ -119,21 +110,6 @@ export interface Table2Row {
   overlapUnionLiteral: MeanStd;
   cutLocalisation: MeanStd;
   numberOfCuts: MeanStd;
-}
-
-/**
- * Pools trials' measures (in the order given): overlap union over all reference intervals,
- * cut localisation over all reference cuts, number of cuts over trials.
- */
-export function table2Row(method: string, trials: readonly TrialMeasures[]): Table2Row {
-  return {
-    method,
-    trials: trials.length,
-    overlapUnion: meanStd(trials.flatMap((t) => t.overlapUnion)),
-    overlapUnionLiteral: meanStd(trials.flatMap((t) => t.overlapUnionLiteral)),
-    cutLocalisation: meanStd(trials.flatMap((t) => t.cutLocalisationFrames)),
-    numberOfCuts: meanStd(trials.map((t) => t.numberOfCuts)),
-  };
 }
 
 /** Counts per bin: bin `k` holds values in `[k·width, (k+1)·width)`; the last bin also takes everything above. */
@@ -210,9 +186,9 @@ export interface AnalysisParams {
  * `paper-nr` is without reprojection), as `handseg evaluate --method M` runs it.
  */
 export function methodParamsJson(method: string, p: AnalysisParams): string {
-  // Untouched default offsets: each method takes its own preset (the core's
-  // `Params::offsets`: handseg ±8, every other method the paper's ±6), as `handseg evaluate` does.
-  const offsets = p.offsets.join(',') === DEFAULT_PARAMS.offsets.join(',') ? methodOffsets(method as Method) : p.offsets;
+  // Untouched default offsets: each method takes its own preset's (left to the core, as
+  // `handseg evaluate --method M` does); offsets the user changed apply to every method.
+  const offsets = p.offsets.join(',') === defaultParams().offsets.join(',') ? null : p.offsets;
   return JSON.stringify({
     method, radius_const_mm: p.radiusConstMm, ignoreband_frames: p.ignorebandFrames, offsets, wrist: p.wrist, search: p.search,
   });

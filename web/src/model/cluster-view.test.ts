@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
-  agreement, cellTrials, chooseSets, DEFAULT_CHOICE, matchSegment, matrixView, segmentClusterColour, segmentColouring,
+  agreement, cellTrials, chosenSets, coreSetChoice, DEFAULT_CHOICE, matchSegment, matrixView, segmentClusterColour, segmentColouring, setCandidates,
 } from './cluster-view';
 import type { TrialEntry } from './library';
 import { colours, PALETTES } from './palette';
@@ -17,30 +17,28 @@ function entry(id: string, subject: number | null, objectId: number | null, gras
   };
 }
 
-describe('chooseSets', () => {
+// The selection itself is the core's (`choose_cluster_sets_json`): web/src/worker/cluster-wasm.test.ts.
+describe('the set choice handed to the core and its answer', () => {
   const lib = [
     entry('b_su01.txt', 1, 2, 5), entry('a_su01.txt', 1, 1, 9), entry('c_su02.txt', 2, 1, 3), entry('d_su02.txt', 2, 1, 4),
-    entry('e_nosubject.txt', null, 1, 3), entry('f_noobject.txt', 1, null, null), entry('g_su01.txt', 1, 1, 2, 'uncontrolled'),
+    entry('e_nosubject.txt', null, 1, 3), entry('g_su01.txt', 1, 1, 2, 'uncontrolled'),
   ];
-  it('groups by person, sorted by name, leaving out trials without person or class', () => {
-    const { sets, left } = chooseSets(lib, { ...DEFAULT_CHOICE });
-    expect(sets.map((s) => [s.key, s.label, s.ids, s.classes])).toEqual([
-      ['su01', 'set 01', ['a_su01.txt', 'b_su01.txt'], [1, 2]],
-      ['su02', 'set 02', ['c_su02.txt', 'd_su02.txt'], [1, 1]],
+  it('hands the core the ids the text filter passes, sorted by name, and the rest of the choice', () => {
+    expect(setCandidates(lib, { ...DEFAULT_CHOICE })).toEqual(['a_su01.txt', 'b_su01.txt', 'c_su02.txt', 'd_su02.txt', 'e_nosubject.txt', 'g_su01.txt']);
+    expect(setCandidates(lib, { ...DEFAULT_CHOICE, text: 'su02' })).toEqual(['c_su02.txt', 'd_su02.txt']);
+    expect(coreSetChoice({ ...DEFAULT_CHOICE, text: 'x', subject: 3, excerpt: true, classKey: 'grasp' })).toEqual({
+      setup: 'controlled', subject: 3, object: null, excerpt: true, grouping: 'person', class: 'grasp',
+    });
+  });
+  it('keys and labels the sets the core chose by person, or one set of all', () => {
+    const ids = ['a_su01.txt', 'b_su01.txt', 'c_su02.txt'];
+    expect(chosenSets(ids, { sets: [{ subject: 1, members: [0, 1], classes: [1, 2] }, { subject: 12, members: [2], classes: [1] }], left: 1 })).toEqual([
+      { key: 'su01', label: 'set 01', ids: ['a_su01.txt', 'b_su01.txt'], classes: [1, 2] },
+      { key: 'su12', label: 'set 12', ids: ['c_su02.txt'], classes: [1] },
     ]);
-    expect(left).toBe(2);
-  });
-  it('filters by set-up, person, object and text; one set; grasp classes', () => {
-    expect(chooseSets(lib, { ...DEFAULT_CHOICE, setup: 'all' }).sets[0]?.ids).toEqual(['a_su01.txt', 'b_su01.txt', 'g_su01.txt']);
-    expect(chooseSets(lib, { ...DEFAULT_CHOICE, subject: 2 }).sets.map((s) => s.key)).toEqual(['su02']);
-    expect(chooseSets(lib, { ...DEFAULT_CHOICE, object: 1 }).sets.flatMap((s) => s.ids)).toEqual(['a_su01.txt', 'c_su02.txt', 'd_su02.txt']);
-    expect(chooseSets(lib, { ...DEFAULT_CHOICE, text: 'su02' }).sets.flatMap((s) => s.ids)).toEqual(['c_su02.txt', 'd_su02.txt']);
-    const one = chooseSets(lib, { ...DEFAULT_CHOICE, grouping: 'one', classKey: 'grasp' }).sets;
-    expect(one.map((s) => [s.key, s.ids.length, s.classes])).toEqual([['all', 4, [9, 5, 3, 4]]]);
-  });
-  it('the excerpt keeps per person and object the smallest grasp id (handseg cluster --excerpt)', () => {
-    const { sets } = chooseSets(lib, { ...DEFAULT_CHOICE, excerpt: true });
-    expect(sets.flatMap((s) => s.ids)).toEqual(['a_su01.txt', 'b_su01.txt', 'c_su02.txt']);
+    expect(chosenSets(ids, { sets: [{ subject: null, members: [2, 0], classes: [7, 8] }], left: 0 })).toEqual([
+      { key: 'all', label: 'all trials', ids: ['c_su02.txt', 'a_su01.txt'], classes: [7, 8] },
+    ]);
   });
 });
 

@@ -1,6 +1,8 @@
-// Pure logic of the clustering page (paper §5): which trials form which sets (paper §6.3:
-// one set per person), the Fig. 7 matrix as the page draws it (colour by agreement), the
-// trials of a cell, and the colour of each segment's cluster on the workbench.
+// Pure logic of the clustering page (paper §5): the trials a choice hands to the core's set
+// selection (paper §6.3: one set per person; `choose_cluster_sets_json`, through a pool
+// worker) and the sets it answers as the page lists them, the Fig. 7 matrix as the page
+// draws it (colour by agreement), the trials of a cell, and the colour of each segment's
+// cluster on the workbench.
 // Tested in web/src/model/cluster-view.test.ts.
 import type { ClassClusterMatrix, SetClustering } from './cluster';
 import { queryLibrary, type TrialEntry } from './library';
@@ -38,51 +40,48 @@ export interface ChosenSet {
   classes: number[];
 }
 
-/** The class of an entry, or null when its name carries none. */
-export function classOf(e: TrialEntry, key: ClassKey): number | null {
-  return key === 'object' ? e.summary.meta.objectId : e.summary.meta.graspId;
+/** The core's set choice (`cluster::sets::SetChoice`, serde form). */
+export interface CoreSetChoice {
+  setup: Setup | 'all';
+  subject: number | null;
+  object: number | null;
+  excerpt: boolean;
+  grouping: 'person' | 'one';
+  class: ClassKey;
+}
+
+/** The core's chosen sets (`cluster::sets::ChosenSets`): members are indices into the names given. */
+export interface CoreChosenSets {
+  sets: { subject: number | null; members: number[]; classes: number[] }[];
+  left: number;
 }
 
 /**
- * The sets of `choice` over the library, as `handseg cluster` forms them: trials without a
- * person or a class are left out (counted in `left`), sets are by person (ascending), each
- * set's trials sorted by name.
+ * The trials `c`'s text filter passes (the library list's matching), as the core's set
+ * selection takes them: ids (file names) sorted by name, as `handseg cluster` reads a
+ * directory. Set-up, person, object, excerpt and grouping are the core's to apply.
  */
-export function chooseSets(entries: readonly TrialEntry[], c: TrialChoice): { sets: ChosenSet[]; left: number } {
-  const listed = queryLibrary(entries, { text: c.text, setup: c.setup, sort: 'name', descending: false });
-  let left = 0;
-  let picked = listed.filter((e) => {
-    const m = e.summary.meta;
-    if (c.subject !== null && m.subject !== c.subject) return false;
-    if (c.object !== null && m.objectId !== c.object) return false;
-    if (m.subject === null || classOf(e, c.classKey) === null) {
-      left++;
-      return false;
-    }
-    return true;
+export function setCandidates(entries: readonly TrialEntry[], c: TrialChoice): string[] {
+  return queryLibrary(entries, { text: c.text, setup: 'all', sort: 'name', descending: false }).map((e) => e.id)
+    .sort((a, b) => (a < b ? -1 : a > b ? 1 : 0));
+}
+
+/** The core's form of `c` (everything but the text filter, which {@link setCandidates} applies). */
+export function coreSetChoice(c: TrialChoice): CoreSetChoice {
+  return { setup: c.setup, subject: c.subject, object: c.object, excerpt: c.excerpt, grouping: c.grouping, class: c.classKey };
+}
+
+/** The sets the core chose among `ids` (the names it was given), keyed and labelled as the page lists them. */
+export function chosenSets(ids: readonly string[], chosen: CoreChosenSets): ChosenSet[] {
+  return chosen.sets.map((s) => {
+    const person = s.subject === null ? null : String(s.subject).padStart(2, '0');
+    return {
+      key: person === null ? 'all' : `su${person}`,
+      label: person === null ? 'all trials' : `set ${person}`,
+      ids: s.members.map((k) => ids[k] ?? ''),
+      classes: s.classes,
+    };
   });
-  if (c.excerpt) {
-    const first = new Map<string, number>();
-    for (const e of picked) {
-      const k = `${e.summary.meta.subject}/${e.summary.meta.objectId}`;
-      const g = e.summary.meta.graspId ?? -1;
-      first.set(k, Math.min(first.get(k) ?? Infinity, g));
-    }
-    picked = picked.filter((e) => first.get(`${e.summary.meta.subject}/${e.summary.meta.objectId}`) === (e.summary.meta.graspId ?? -1));
-  }
-  picked.sort((a, b) => (a.id < b.id ? -1 : a.id > b.id ? 1 : 0));
-  const bySubject = new Map<number, TrialEntry[]>();
-  for (const e of picked) {
-    const s = c.grouping === 'person' ? e.summary.meta.subject ?? 0 : 0;
-    bySubject.set(s, [...(bySubject.get(s) ?? []), e]);
-  }
-  const sets = [...bySubject.entries()].sort(([a], [b]) => a - b).map(([s, list]) => ({
-    key: c.grouping === 'person' ? `su${String(s).padStart(2, '0')}` : 'all',
-    label: c.grouping === 'person' ? `set ${String(s).padStart(2, '0')}` : 'all trials',
-    ids: list.map((e) => e.id),
-    classes: list.map((e) => classOf(e, c.classKey) ?? 0),
-  }));
-  return { sets, left };
 }
 
 /**

@@ -1,18 +1,50 @@
 // Segmentation parameters as the panel edits them: defaults, validation of what the user
 // typed (with messages that say what is wrong and what is allowed), the JSON the core's
-// `pipeline::Params` reads, and the cache key. Pure; tested in web/src/model/seg-params.test.ts.
+// `pipeline::Params` reads, and the cache key. The defaults and each method's preset come from
+// the core (model/presets.ts), never from copies here. Pure; tested in
+// web/src/model/seg-params.test.ts.
+import { methodPreset, presets } from './presets';
 import type { WristMode } from './trial';
 
-/** Method presets of the core (`pipeline::Method`). */
+/** Method presets of the core (`pipeline::Method`) the panel offers. */
 export type Method = 'paper' | 'paper-nr' | 'handseg';
 /** How the SSSM is built (`pipeline::Search`): band (linear) or full lists (O(n²)). */
 export type Search = 'band' | 'kd-tree' | 'brute-force';
 
-export const METHODS: readonly { value: Method; label: string; title: string }[] = [
-  { value: 'handseg', label: 'handseg', title: 'the paper plus a wider stacking (±8 frames), inner contours and the neighbour merge (our default)' },
-  { value: 'paper', label: 'paper', title: 'the paper’s method with the reprojection test (§4.3)' },
-  { value: 'paper-nr', label: 'paper-nr', title: 'the paper’s method without reprojection' },
-];
+/** The panel's methods, in the order it lists them. */
+const PANEL_METHODS: readonly Method[] = ['handseg', 'paper', 'paper-nr'];
+
+/** `a`, `a and b`, `a, b and c`. */
+function andList(parts: readonly string[]): string {
+  return parts.length <= 1 ? parts.join('') : `${parts.slice(0, -1).join(', ')} and ${parts[parts.length - 1] ?? ''}`;
+}
+
+/**
+ * What a method does, in words, with the numbers read from its preset: the paper's
+ * methods by their reprojection, others by how they differ from the paper's (stacking,
+ * contours, the neighbour merge).
+ */
+function methodTitle(method: Method): string {
+  const p = methodPreset(method), paper = methodPreset('paper');
+  const ours = presets().defaultMethod === method ? ' (our default)' : '';
+  if (formatOffsets(p.offsets) === formatOffsets(paper.offsets) && p.resolved.monotone === paper.resolved.monotone && p.mergeNeighboursDensity === null) {
+    return `the paper’s method ${p.reprojection ? 'with the reprojection test (§4.3)' : 'without reprojection'}${ours}`;
+  }
+  const reach = (o: readonly number[]) => Math.max(...o.map((x) => Math.abs(x)));
+  const extras: string[] = [];
+  if (formatOffsets(p.offsets) !== formatOffsets(paper.offsets)) {
+    extras.push(reach(p.offsets) > reach(paper.offsets) ? `a wider stacking (±${reach(p.offsets)} frames)` : `the stacking ${formatOffsets(p.offsets)}`);
+  }
+  if (p.resolved.monotone !== paper.resolved.monotone) extras.push(`${p.resolved.monotone} contours`);
+  if (p.mergeNeighboursDensity !== null) extras.push('the neighbour merge');
+  if (p.reprojection !== paper.reprojection) extras.push(p.reprojection ? 'reprojection' : 'no reprojection');
+  return `the paper plus ${andList(extras)}${ours}`;
+}
+
+/** The panel's method choices, each titled from its preset (read the presets first). */
+export function methodChoices(): { value: Method; label: string; title: string }[] {
+  return PANEL_METHODS.map((m) => ({ value: m, label: m, title: methodTitle(m) }));
+}
 
 export const SEARCHES: readonly { value: Search; label: string; title: string }[] = [
   { value: 'band', label: 'band (fast)', title: 'only the runs around the diagonal, computed on demand; linear in the length' },
@@ -37,40 +69,63 @@ export interface SegParams {
   search: Search;
 }
 
-/** The time-stacking default of each method (the core's presets, `Params::offsets`): the
- * paper's −6,−1,0,1,6 (§6.2), and −8,−1,0,1,8 for `handseg` (beyond the paper, docs/method.md). */
+/** The time-stacking default of each method: its preset's offsets (the core's `Params::offsets`). */
 export function methodOffsets(method: Method): number[] {
-  return method === 'handseg' ? [-8, -1, 0, 1, 8] : [-6, -1, 0, 1, 6];
+  return [...methodPreset(method).offsets];
 }
 
-/** The reprojection default of each method (the core's presets). */
+/** The reprojection default of each method (its preset's). */
 export function methodReprojection(method: Method): boolean {
-  return method !== 'paper-nr';
+  return methodPreset(method).reprojection;
 }
 
-export const DEFAULT_PARAMS: Readonly<SegParams> = Object.freeze({
-  method: 'handseg',
-  radiusConstMm: 4.25,
-  ignorebandFrames: 4,
-  offsets: methodOffsets('handseg'),
-  reprojection: methodReprojection('handseg'),
-  reprojectionThreshold: 0.95,
-  wrist: 'full',
-  search: 'band',
-});
+function unknown(what: string, value: string): never {
+  throw new Error(`the core's default ${what} “${value}” is unknown to the panel`);
+}
 
-/** Dimension of one frame's feature point (5 joints × 3, mm). */
-export const POINT_DIM = 15;
-/** The kd-tree takes 1–9 offsets (15…135 dimensions, kiddo's const generics). */
-export const KD_TREE_MAX_OFFSETS = 9;
+/** True for a method the panel offers. */
+function isPanelMethod(m: string): m is Method {
+  return (PANEL_METHODS as readonly string[]).includes(m);
+}
+
+/**
+ * The panel's defaults: the core's `Params::default()` with the fields it leaves to the
+ * method (offsets, reprojection) taken from the default method's preset.
+ */
+export function defaultParams(): SegParams {
+  const d = presets().defaults;
+  if (!isPanelMethod(d.method)) throw new Error(`the core's default method “${d.method}” is none of the panel's (${PANEL_METHODS.join(', ')})`);
+  return {
+    method: d.method,
+    radiusConstMm: d.radiusConstMm,
+    ignorebandFrames: d.ignorebandFrames,
+    offsets: [...(d.offsets ?? methodPreset(d.method).offsets)],
+    reprojection: d.reprojection ?? methodPreset(d.method).reprojection,
+    reprojectionThreshold: d.reprojectionThreshold,
+    wrist: d.wrist === 'fixed-root' || d.wrist === 'full' ? d.wrist : unknown('wrist mode', d.wrist),
+    search: SEARCHES.find((s) => s.value === d.search)?.value ?? unknown('search', d.search),
+  };
+}
+
+/** Dimension of one frame's feature point (the core's `point_dim`: 5 joints × 3, mm). */
+export function pointDim(): number {
+  return presets().pointDim;
+}
+
+/** The most offsets the kd-tree takes (its largest stacked dimension over the point dimension). */
+export function kdTreeMaxOffsets(): number {
+  const p = presets();
+  return Math.floor(Math.max(...p.kdTreeDims) / p.pointDim);
+}
+
 /** Full neighbour lists hold O(n²) entries: refused above this many frames. */
 export const FULL_LISTS_MAX_FRAMES = 20000;
 const MAX_OFFSETS = 25;
 const MAX_ABS_OFFSET = 600;
 
-/** The stacked dimension N = 15 × number of offsets. */
+/** The stacked dimension N = point dimension × number of offsets. */
 export function stackedDim(offsets: readonly number[]): number {
-  return POINT_DIM * offsets.length;
+  return pointDim() * offsets.length;
 }
 
 /** The search radius r = R·√N in mm (paper §4.2; R and r in mm, docs/method.md). */
@@ -104,7 +159,7 @@ export function formOf(p: SegParams): ParamForm {
   };
 }
 
-/** `-6, -1, 0, 1, 6` → `-6,-1,0,1,6`. */
+/** `[-2, 0, 2]` → `-2,0,2`. */
 export function formatOffsets(offsets: readonly number[]): string {
   return offsets.join(',');
 }
@@ -120,7 +175,7 @@ function number(text: string): number | null {
 /** Parses the offsets field: whole numbers of frames separated by commas. */
 export function parseOffsets(text: string): { offsets: number[] } | { error: string } {
   const parts = text.split(',').map((s) => s.trim());
-  if (parts.length === 1 && parts[0] === '') return { error: 'enter at least one offset, e.g. -6,-1,0,1,6' };
+  if (parts.length === 1 && parts[0] === '') return { error: `enter at least one offset, e.g. ${formatOffsets(methodPreset('paper').offsets)}` };
   const offsets: number[] = [];
   for (const p of parts) {
     if (p === '') return { error: 'an offset is missing between two commas' };
@@ -140,25 +195,29 @@ export function parseOffsets(text: string): { offsets: number[] } | { error: str
  */
 export function validateForm(form: ParamForm, nFrames: number): { params: SegParams } | { errors: FieldError[] } {
   const errors: FieldError[] = [];
+  const paper = methodPreset('paper');
   const r = number(form.radius);
-  if (r === null || r <= 0 || r > 100) errors.push({ field: 'radius', message: 'R must be a number of millimetres above 0 and at most 100 (the paper finds 3.5–5.5 and uses 4.25)' });
+  if (r === null || r <= 0 || r > 100) errors.push({ field: 'radius', message: `R must be a number of millimetres above 0 and at most 100 (the paper finds 3.5–5.5 and uses ${paper.radiusConstMm})` });
   const b = number(form.ignoreband);
-  if (b === null || !Number.isInteger(b) || b < 0 || b > 1000) errors.push({ field: 'ignoreband', message: 'B must be a whole number of frames from 0 to 1000 (the paper uses 4)' });
+  if (b === null || !Number.isInteger(b) || b < 0 || b > 1000) errors.push({ field: 'ignoreband', message: `B must be a whole number of frames from 0 to 1000 (the paper uses ${paper.ignorebandFrames})` });
   const o = parseOffsets(form.offsets);
   if ('error' in o) errors.push({ field: 'offsets', message: `Offsets: ${o.error}` });
   const t = number(form.threshold);
-  if (form.reprojection && (t === null || t <= 0 || t > 1)) errors.push({ field: 'threshold', message: 'The reprojection threshold must be a number above 0 and at most 1 (the paper uses 0.95)' });
+  if (form.reprojection && (t === null || t <= 0 || t > 1)) errors.push({ field: 'threshold', message: `The reprojection threshold must be a number above 0 and at most 1 (the paper uses ${paper.reprojectionThreshold})` });
   if (form.search !== 'band' && nFrames > FULL_LISTS_MAX_FRAMES) {
     errors.push({ field: 'search', message: `Full lists need O(n²) memory: at most ${FULL_LISTS_MAX_FRAMES.toLocaleString('en-US')} frames (this trial has ${nFrames.toLocaleString('en-US')}); use band` });
   }
-  if (form.search === 'kd-tree' && 'offsets' in o && o.offsets.length > KD_TREE_MAX_OFFSETS) {
-    errors.push({ field: 'search', message: `The kd-tree takes at most ${KD_TREE_MAX_OFFSETS} offsets (${o.offsets.length} given); use band or brute force` });
+  const kdMax = kdTreeMaxOffsets();
+  if (form.search === 'kd-tree' && 'offsets' in o && o.offsets.length > kdMax) {
+    errors.push({ field: 'search', message: `The kd-tree takes at most ${kdMax} offsets (${o.offsets.length} given); use band or brute force` });
   }
   if (errors.length) return { errors };
+  // With reprojection off the threshold is kept when valid, else the default's.
+  const fallback = presets().defaults.reprojectionThreshold;
   return {
     params: {
       method: form.method, radiusConstMm: r ?? 0, ignorebandFrames: b ?? 0, offsets: 'offsets' in o ? o.offsets : [],
-      reprojection: form.reprojection, reprojectionThreshold: form.reprojection ? (t ?? 0.95) : (t !== null && t > 0 && t <= 1 ? t : 0.95),
+      reprojection: form.reprojection, reprojectionThreshold: form.reprojection ? (t ?? fallback) : (t !== null && t > 0 && t <= 1 ? t : fallback),
       wrist: form.wrist, search: form.search,
     },
   };

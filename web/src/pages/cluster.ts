@@ -1,12 +1,13 @@
 // The clustering page (paper §5, §6.3): choose trials (by person as the paper's
-// sets, by set-up and object, or the library's text filter), the similarity criterion and
+// sets, by set-up and object, or the library's text filter; the core chooses the sets, on a
+// pool worker), the similarity criterion and
 // its parameters; run on a pool of workers (one WASM core each) with progress and Cancel;
 // then Fig. 7's classes × clusters matrix of a set (coloured by agreement; a cell lists its
 // trials, each opens in the workbench), Table 3's measures per set and mean/total, and the
 // segment clusters as colours on the workbench's timeline and SSSM squares.
 import {
-  cellTrials, chooseSets, DEFAULT_CHOICE, matchSegment, matrixView, segmentClusterColour, segmentColouring,
-  type ClassKey, type ColouredSegments, type TrialChoice,
+  cellTrials, chosenSets, coreSetChoice, DEFAULT_CHOICE, matchSegment, matrixView, segmentClusterColour, segmentColouring, setCandidates,
+  type ChosenSet, type ClassKey, type ColouredSegments, type TrialChoice,
 } from '../model/cluster-view';
 import { colours, onPaletteChange } from '../model/palette';
 import { coreParamsJson } from '../model/seg-params';
@@ -69,6 +70,12 @@ export class ClusterPage implements Page {
   private runSeq = 0;
   /** Cancel was pressed during this run (also while the trials were still being read). */
   private cancelled = false;
+  /** True while the page is shown (the chosen sets are asked for then). */
+  private visible = false;
+  /** The last set selection asked of the core: its input, its answer and whether that has arrived. */
+  private chosen: { key: string; sets: Promise<{ sets: ChosenSet[]; left: number }>; settled: boolean } | null = null;
+  /** Number of the latest update of the chosen line (an older answer is not shown). */
+  private chosenSeq = 0;
 
   constructor(private readonly host: PageHost) {
     onPaletteChange(() => this.showSet());
@@ -99,6 +106,7 @@ export class ClusterPage implements Page {
     this.cancelButton = h('button', { type: 'button', disabled: true }, 'Cancel');
     this.cancelButton.addEventListener('click', () => {
       this.cancelled = true;
+      if (this.chosen && !this.chosen.settled) this.chosen = null; // its worker is stopped too: ask again
       this.pool.cancel();
     });
     this.progress = h('progress', { max: 1, value: 0, 'aria-label': 'Clustering progress' });
@@ -128,11 +136,16 @@ export class ClusterPage implements Page {
       h('div', { class: 'cluster-matrix-col' }, h('h2', {}, 'Classes × clusters (Fig. 7)'), h('label', { class: 'field' }, h('span', { class: 'name' }, 'Set'), this.setSelect), this.matrixBox, this.cellBox),
       h('div', { class: 'cluster-measures-col' }, h('h2', {}, 'Measures (Table 3)'), this.measuresBox));
     this.root = h('section', { class: 'cluster-page', 'aria-label': 'Clustering' }, form, this.results);
-    host.onLibraryChange(() => this.updateChoices());
+    host.onLibraryChange(() => { if (this.visible) this.updateChoices(); });
   }
 
   shown(): void {
+    this.visible = true;
     this.updateChoices();
+  }
+
+  hidden(): void {
+    this.visible = false;
   }
 
   /** The person and object lists from the library. */
@@ -167,12 +180,34 @@ export class ClusterPage implements Page {
     };
   }
 
+  /**
+   * The sets of `choice` over the library (paper §6.3), chosen by the core on a pool worker;
+   * the last answer is kept, so asking again for the same trials and choice costs nothing.
+   */
+  private chooseSets(choice: TrialChoice): Promise<{ sets: ChosenSet[]; left: number }> {
+    const ids = setCandidates(this.poolEntries(), choice);
+    const core = coreSetChoice(choice);
+    const key = JSON.stringify([ids, core]);
+    if (this.chosen?.key !== key) {
+      const entry = { key, sets: this.pool.chooseSets(ids, core).then((r) => ({ sets: chosenSets(ids, r), left: r.left })), settled: false };
+      entry.sets.then(() => { entry.settled = true; }, () => { if (this.chosen === entry) this.chosen = null; }); // a failure is asked again
+      this.chosen = entry;
+    }
+    return this.chosen.sets;
+  }
+
   private updateChosen(): void {
-    const { sets, left } = chooseSets(this.poolEntries(), this.choice());
-    const n = sets.reduce((k, s) => k + s.ids.length, 0);
-    this.chosenLine.textContent = `${n} trials in ${sets.length} set${sets.length === 1 ? '' : 's'}` +
-      (left ? ` (${left} without a person or class left out)` : '');
-    if (!this.running) this.runButton.disabled = n < 2;
+    const seq = ++this.chosenSeq;
+    this.chooseSets(this.choice()).then(({ sets, left }) => {
+      if (seq !== this.chosenSeq) return;
+      const n = sets.reduce((k, s) => k + s.ids.length, 0);
+      this.chosenLine.textContent = `${n} trials in ${sets.length} set${sets.length === 1 ? '' : 's'}` +
+        (left ? ` (${left} without a person or class left out)` : '');
+      if (!this.running) this.runButton.disabled = n < 2;
+    }, (e: unknown) => {
+      if (seq !== this.chosenSeq || (e instanceof ClusterError && e.cancelled)) return; // a cancelled run asks again when it ends
+      this.chosenLine.textContent = `The sets could not be chosen: ${e instanceof Error ? e.message : String(e)}`;
+    });
   }
 
   /** The clustering parameters as `cluster::ClusterParams` JSON, or the first problem. */
@@ -199,7 +234,6 @@ export class ClusterPage implements Page {
       return;
     }
     const choice = this.choice();
-    const { sets } = chooseSets(this.poolEntries(), choice);
     const workers = Math.max(1, Math.min(16, Math.floor(Number(this.workers.value)) || defaultWorkers()));
     this.running = true;
     const seq = ++this.runSeq;
@@ -208,7 +242,9 @@ export class ClusterPage implements Page {
     this.cancelButton.disabled = false;
     this.progress.value = 0;
     this.status.textContent = 'reading trials…';
+    let sets: ChosenSet[] = [];
     try {
+      sets = (await this.chooseSets(choice)).sets;
       const specSets = [];
       for (const s of sets) {
         const trials = [];

@@ -4,7 +4,7 @@
 // chosen reference, with the paper §6.2 measures beside it. Clicking an interval seeks the
 // workbench's playhead there. Everything is computed in the analysis worker.
 import {
-  ANALYSIS_METHODS, bestMatch, cutsToIntervals, matchColour, meanStd, METHOD_LABEL, methodParamsJson, segmentsToCuts,
+  ANALYSIS_METHODS, bestMatch, cutsToIntervals, matchColour, METHOD_LABEL, methodParamsJson, segmentsToCuts,
   type AnalysisMethod, type Span, type TrialMeasures,
 } from '../model/analysis';
 import { onPaletteChange } from '../model/palette';
@@ -209,9 +209,9 @@ export class ComparePage implements Page {
         ? [h('td', { colspan: 4, class: 'error-text' }, run.error)]
         : measures
           ? [
-            h('td', { class: 'num' }, meanStd(measures.overlapUnion).mean.toFixed(3)),
-            h('td', { class: 'num' }, meanStd(measures.overlapUnionLiteral).mean.toFixed(3)),
-            h('td', { class: 'num' }, meanStd(measures.cutLocalisationFrames).mean.toFixed(2)),
+            h('td', { class: 'num' }, measures.mean.overlapUnion.toFixed(3)),
+            h('td', { class: 'num' }, measures.mean.overlapUnionLiteral.toFixed(3)),
+            h('td', { class: 'num' }, measures.mean.cutLocalisationFrames.toFixed(2)),
             h('td', { class: 'num' }, `${measures.numberOfCuts} / ${measures.referenceNumberOfCuts}`),
           ]
           : [h('td', { class: 'num' }, '—'), h('td', { class: 'num' }, '—'), h('td', { class: 'num' }, '—'), h('td', { class: 'num' }, String(run.cuts.length))];
@@ -227,8 +227,8 @@ export class ComparePage implements Page {
       const cells = r === k || !vs
         ? [h('td', { class: 'num muted' }, r === k ? '1.000' : '—'), h('td', { class: 'num muted' }, r === k ? '1.000' : '—'),
           h('td', { class: 'num muted' }, r === k ? '0.00' : '—'), h('td', { class: 'num' }, `${nCuts}`)]
-        : [h('td', { class: 'num' }, meanStd(vs.overlapUnion).mean.toFixed(3)), h('td', { class: 'num' }, meanStd(vs.overlapUnionLiteral).mean.toFixed(3)),
-          h('td', { class: 'num' }, meanStd(vs.cutLocalisationFrames).mean.toFixed(2)), h('td', { class: 'num' }, `${vs.numberOfCuts} / ${vs.referenceNumberOfCuts}`)];
+        : [h('td', { class: 'num' }, vs.mean.overlapUnion.toFixed(3)), h('td', { class: 'num' }, vs.mean.overlapUnionLiteral.toFixed(3)),
+          h('td', { class: 'num' }, vs.mean.cutLocalisationFrames.toFixed(2)), h('td', { class: 'num' }, `${vs.numberOfCuts} / ${vs.referenceNumberOfCuts}`)];
       rows.push(h('tr', { class: 'reference', 'data-reference': ref.name }, h('th', { scope: 'row' }, ref.name === PAIRED_SET ? 'reference' : `${ref.name} (reference)`),
         h('td', { class: 'strip-cell' }, strip), ...cells, h('td', {})));
     });

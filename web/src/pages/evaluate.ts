@@ -1,11 +1,12 @@
 // The evaluation page: over the annotated trials of the
 // library (or of the library filter's view), paper Table 2 (mean ± std of each measure per
 // method) and Fig. 6 (histograms of cut offsets and of the number of cuts per method),
-// computed in the analysis worker a few trials per request with progress and Cancel;
+// computed in the analysis worker a few trials per request with progress and Cancel (the
+// Table 2 pooling too: the core's, `table2Rows`);
 // exported as CSV and PNG. A peer comparison table (`handseg score --json`,
 // docs/benchmarks.md) can be loaded and is listed beside ours.
 import {
-  ANALYSIS_METHODS, histogram, METHOD_LABEL, methodParamsJson, table2Csv, table2Row, type AnalysisMethod, type Histogram,
+  ANALYSIS_METHODS, histogram, METHOD_LABEL, methodParamsJson, table2Csv, type AnalysisMethod, type Histogram,
   type Table2Row, type TrialMeasures,
 } from '../model/analysis';
 import { parsePeerScores, type PeerTable } from '../model/peer-scores';
@@ -35,7 +36,7 @@ interface Gathered {
   set: string;
 }
 
-/** `R 4.25 mm, B 4 frames, offsets −6,−1,0,1,6, full wrist, band` */
+/** e.g. `R 5 mm, B 3 frames, offsets -2,0,2, full wrist, band search` */
 function paramsText(p: { radiusConstMm: number; ignorebandFrames: number; offsets: number[]; wrist: string; search: string }): string {
   return `R ${p.radiusConstMm} mm, B ${p.ignorebandFrames} frames, offsets ${p.offsets.join(',')}, ${p.wrist} wrist, ${p.search} search`;
 }
@@ -162,9 +163,11 @@ export class EvaluatePage implements Page {
           }
         }
       }
+      const rows = await this.worker.get().request('table2Rows', { rows: ANALYSIS_METHODS.map((m) => ({ method: m, trials: g.perMethod.get(m) ?? [] })) });
+      if (seq !== this.seq) return;
       g.elapsedMs = performance.now() - t0;
       this.progress.hide();
-      this.show(g);
+      this.show(g, rows);
     } catch (e) {
       if (seq !== this.seq) return;
       this.progress.hide();
@@ -183,8 +186,8 @@ export class EvaluatePage implements Page {
     this.setStatus('cancelled', 'Cancelled.');
   }
 
-  private show(g: Gathered): void {
-    this.rows = ANALYSIS_METHODS.map((m) => ({ ...table2Row(m, g.perMethod.get(m) ?? []) }));
+  private show(g: Gathered, rows: Table2Row[]): void {
+    this.rows = rows;
     this.caption.textContent = `${g.trials.length} trials against the set “${g.set}”, ${g.params}; mean ± population std (overlap union and cut localisation pooled over the reference intervals and cuts, cuts over trials).`;
     this.tableBody.replaceChildren(...this.rows.map((r) => h('tr', { 'data-method': r.method },
       h('th', { scope: 'row' }, METHOD_LABEL[r.method as AnalysisMethod] ?? r.method), h('td', { class: 'num' }, String(r.trials)),

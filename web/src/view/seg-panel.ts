@@ -3,8 +3,9 @@
 // after a short pause; a progress bar with Cancel while the worker computes; the result
 // (segments, cuts, populated fraction) and, with a reference annotation, the paper §6.2
 // measures the core computed.
+import { methodPreset } from '../model/presets';
 import {
-  formatOffsets, formOf, METHODS, methodOffsets, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
+  formatOffsets, formOf, methodChoices, methodOffsets, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
   type FieldError, type Method, type ParamForm, type Search, type SegParams,
 } from '../model/seg-params';
 import type { SegResult } from '../model/segmentation';
@@ -57,15 +58,16 @@ export class SegPanel {
       h('select', { 'aria-label': label, name }, ...options.map((o) => h('option', { value: o.value, title: o.title ?? null }, o.label)));
     const field = (label: string, control: HTMLElement, unit: string | null = null, extra: Node | null = null) =>
       h('label', { class: 'field' }, h('span', { class: 'name' }, label), control, unit ? h('span', { class: 'unit' }, unit) : null, extra);
-    this.method = select('Method', METHODS, 'method');
+    this.method = select('Method', methodChoices(), 'method');
     this.search = select('SSSM search', SEARCHES, 'search');
     this.wrist = select('Wrist mode', [{ value: 'full', label: 'full wrist' }, { value: 'fixed-root', label: 'fixed root' }], 'wrist');
     const input = (name: string, title: string, size: number) =>
       h('input', { type: 'text', name, title, size, spellcheck: 'false', autocomplete: 'off', inputmode: name === 'offsets' ? 'text' : 'decimal' });
-    this.radius = input('radius', 'R in millimetres; the search radius is r = R·√N (paper: 3.5–5.5, 4.25)', 5);
-    this.ignoreband = input('ignoreband', 'Ignoreband B: contour jumps of at most B frames are ignored (paper: 4)', 3);
-    this.offsets = input('offsets', 'Time-stacking offsets in frames, comma separated (paper: -6,-1,0,1,6)', 14);
-    this.threshold = input('threshold', 'A merged square must be at least this populated (paper: 0.95)', 4);
+    const paper = methodPreset('paper');
+    this.radius = input('radius', `R in millimetres; the search radius is r = R·√N (paper: 3.5–5.5, ${paper.radiusConstMm})`, 5);
+    this.ignoreband = input('ignoreband', `Ignoreband B: contour jumps of at most B frames are ignored (paper: ${paper.ignorebandFrames})`, 3);
+    this.offsets = input('offsets', `Time-stacking offsets in frames, comma separated (paper: ${formatOffsets(paper.offsets)})`, 14);
+    this.threshold = input('threshold', `A merged square must be at least this populated (paper: ${paper.reprojectionThreshold})`, 4);
     this.reprojection = h('input', { type: 'checkbox', name: 'reprojection' });
     this.radiusNote = h('span', { class: 'note' });
     this.errorsBox = h('ul', { class: 'field-errors', role: 'alert', hidden: true });
@@ -95,7 +97,7 @@ export class SegPanel {
 
     this.setParams(initial);
     this.method.addEventListener('change', () => {
-      // A method brings its own reprojection (paper-nr: off) and offsets (handseg ±8).
+      // A method brings its own reprojection and offsets (its preset's, from the core).
       this.reprojection.checked = methodReprojection(this.method.value as Method);
       this.offsets.value = formatOffsets(methodOffsets(this.method.value as Method));
       this.apply(0);

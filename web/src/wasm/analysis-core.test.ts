@@ -5,9 +5,10 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { CoreSweep, CoreTrial, loadCoreSync, parseAnnotation, scoreSegments } from './core';
-import { ANALYSIS_METHODS, methodParamsJson, segmentsToCuts, table2Row, type TrialMeasures } from '../model/analysis';
-import { DEFAULT_PARAMS } from '../model/seg-params';
+import { CoreSweep, CoreTrial, loadCoreSync, meanStd, methodPresets, parseAnnotation, scoreSegments, table2Row } from './core';
+import { ANALYSIS_METHODS, methodParamsJson, segmentsToCuts, table2Csv, type TrialMeasures } from '../model/analysis';
+import { installPresets } from '../model/presets';
+import { defaultParams, type SegParams } from '../model/seg-params';
 import type { Interval } from '../model/trial';
 
 const DEMO = new URL('../../../data/demo/', import.meta.url);
@@ -26,6 +27,8 @@ let demo: Demo[] = [];
 
 beforeAll(() => {
   loadCoreSync(readFileSync(new URL('./pkg/handseg_bg.wasm', import.meta.url)));
+  installPresets(methodPresets());
+  params = defaultParams();
   demo = names.map((name) => {
     const text = readFileSync(new URL(name, DEMO), 'utf8');
     const annot = name.replace(/\.txt$/, '_annot.txt');
@@ -36,7 +39,7 @@ beforeAll(() => {
   });
 });
 
-const params = { ...DEFAULT_PARAMS };
+let params: SegParams;
 
 describe.skipIf(names.length === 0)('analysis on the demo database', () => {
   it('Table 2 of every method equals `handseg evaluate --json`', () => {
@@ -114,5 +117,36 @@ describe.skipIf(names.length === 0)('analysis on the demo database', () => {
       [{ startFrame: 0, endFrame: 12 }, { startFrame: 28, endFrame: 40 }], 40);
     expect(s.cutLocalisationFrames).toEqual([2, 2]);
     expect(s.referenceNumberOfCuts).toBe(2);
+  });
+});
+
+describe('Table 2 pooling by the core', () => {
+  const measures = (overlapUnion: number[], overlapUnionLiteral: number[], cutLocalisationFrames: number[], numberOfCuts: number): TrialMeasures => ({
+    overlapUnion, overlapUnionLiteral, cutLocalisationFrames, numberOfCuts, referenceNumberOfCuts: 4,
+    mean: { overlapUnion: meanStd(overlapUnion).mean, overlapUnionLiteral: meanStd(overlapUnionLiteral).mean, cutLocalisationFrames: meanStd(cutLocalisationFrames).mean },
+  });
+
+  it('is mean and population std over intervals, cuts and trials (metrics::summarise test values)', () => {
+    const r = table2Row('paper', [measures([1, 0.5], [1, 0.5], [0, 2], 4), measures([0, 0.5], [0, 0], [4, 2], 6)]);
+    expect(r.method).toBe('paper');
+    expect(r.trials).toBe(2);
+    expect(r.overlapUnion).toEqual({ mean: 0.5, std: Math.sqrt(0.125) });
+    expect(r.overlapUnionLiteral.mean).toBeCloseTo(0.375, 12);
+    expect(r.cutLocalisation).toEqual({ mean: 2, std: Math.sqrt(2) });
+    expect(r.numberOfCuts).toEqual({ mean: 5, std: 1 });
+    expect(table2Row('speed', [])).toEqual({
+      method: 'speed', trials: 0, overlapUnion: { mean: 0, std: 0 }, overlapUnionLiteral: { mean: 0, std: 0 },
+      cutLocalisation: { mean: 0, std: 0 }, numberOfCuts: { mean: 0, std: 0 },
+    });
+    const lines = table2Csv([r]).trimEnd().split('\n');
+    expect(lines[1]?.split(',').map(Number).slice(1)).toEqual([2, 0.5, Math.sqrt(0.125), 0.375, r.overlapUnionLiteral.std, 2, Math.sqrt(2), 5, 1]);
+  });
+
+  it('mean_std sums in order; a trial\'s scores carry the core\'s means', () => {
+    expect(meanStd([])).toEqual({ mean: 0, std: 0 });
+    expect(meanStd([1, 2, 3])).toEqual({ mean: 2, std: Math.sqrt(2 / 3) });
+    const s = scoreSegments([{ startFrame: 0, endFrame: 10, label: '.rest' }, { startFrame: 10, endFrame: 30, label: 'reach' }, { startFrame: 30, endFrame: 40, label: '.grasp' }],
+      [{ startFrame: 0, endFrame: 12 }, { startFrame: 28, endFrame: 40 }], 40);
+    expect(s.mean).toEqual({ overlapUnion: meanStd(s.overlapUnion).mean, overlapUnionLiteral: meanStd(s.overlapUnionLiteral).mean, cutLocalisationFrames: 2 });
   });
 });

@@ -3,10 +3,10 @@
 // errors into the app's types; it computes nothing itself.
 import init, {
   AnnotationIntervals, ClusterPartJob, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, debug_exhaust_memory, export_annotations,
-  feature_joints, cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, import_annotations, initSync, joint_names, parse_annotation,
-  score_segments_json, skeleton_parents, version,
+  feature_joints, choose_cluster_sets_json, cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, import_annotations, initSync, joint_names,
+  mean_std, method_presets_json, parse_annotation, score_segments_json, skeleton_parents, table2_row_json, version,
 } from './pkg/handseg.js';
-import type { Span, SweepCellResult, SweepGridSpec, TrialMeasures } from '../model/analysis';
+import type { MeanStd, Span, SweepCellResult, SweepGridSpec, Table2Row, TrialMeasures } from '../model/analysis';
 import { fromHandsegJson, toHandsegJson, type AnnotationFormat, type TrialAnnotations } from '../model/annotation-io';
 import type { Interval, ReaderError, Setup, Skeleton, TrialSummary, WristMode } from '../model/trial';
 import type { SegStage } from '../model/seg-params';
@@ -14,6 +14,8 @@ import type { Palette } from '../model/palette';
 import type { SegResult, SegScores } from '../model/segmentation';
 import type { SynthPlanConfig } from '../model/synth';
 import type { ClusterSummary, FlatSet, MergeRequest, PartResult, SegmentSource, SetClustering, SetScores } from '../model/cluster';
+import type { CoreChosenSets, CoreSetChoice } from '../model/cluster-view';
+import { parseMethodPresets, type MethodPresets } from '../model/presets';
 
 /** The instance's linear memory (for the benchmark's memory figures). */
 let memory: WebAssembly.Memory | null = null;
@@ -31,6 +33,15 @@ export function loadCoreSync(wasmBytes: BufferSource): void {
 /** The crate version. */
 export function coreVersion(): string {
   return version();
+}
+
+/**
+ * The method presets and parameter defaults (`method_presets_json`, the document
+ * `handseg-method-presets/1` of `pipeline::presets`), parsed and checked
+ * ({@link parseMethodPresets} throws a `PresetsError` naming the field).
+ */
+export function methodPresets(): MethodPresets {
+  return parseMethodPresets(method_presets_json());
 }
 
 /** The skeleton the core computes positions for. */
@@ -374,6 +385,43 @@ export function scoreSegments(reference: readonly Interval[], segments: readonly
     overlapUnion: j.best_iou.overlap_union, overlapUnionLiteral: j.literal.overlap_union,
     cutLocalisationFrames: j.best_iou.cut_localisation_frames, numberOfCuts: j.best_iou.number_of_cuts,
     referenceNumberOfCuts: j.best_iou.reference_number_of_cuts,
+    mean: {
+      overlapUnion: meanStd(j.best_iou.overlap_union).mean, overlapUnionLiteral: meanStd(j.literal.overlap_union).mean,
+      cutLocalisationFrames: meanStd(j.best_iou.cut_localisation_frames).mean,
+    },
+  };
+}
+
+/** Mean and population standard deviation of `values`, summed in order (`mean_std`, `measures::MeanStd::of`); 0, 0 when empty. */
+export function meanStd(values: readonly number[]): MeanStd {
+  const [mean = 0, std = 0] = mean_std(Float64Array.from(values));
+  return { mean, std };
+}
+
+/**
+ * One method's line of paper Table 2 (`table2_row_json`, `measures::table2_row`): the
+ * trials' measures pooled in the order given, mean ± population std over all reference
+ * intervals (overlap union, both readings), all reference cuts (cut localisation, frames)
+ * and all trials (number of cuts); all 0 for no trials. The binding reads the trials as
+ * `score_segments_json` returned them, `[{"best_iou": TrialScores, "literal": TrialScores}, …]`
+ * (the cut measures are the same in both readings), and answers
+ * `{"trials", "overlap_union": {"mean", "std"}, "overlap_union_literal", "cut_localisation", "number_of_cuts"}`.
+ */
+export function table2Row(method: string, trials: readonly TrialMeasures[]): Table2Row {
+  const scores = trials.map((t) => {
+    const cuts = { cut_localisation_frames: t.cutLocalisationFrames, number_of_cuts: t.numberOfCuts, reference_number_of_cuts: t.referenceNumberOfCuts };
+    return { best_iou: { overlap_union: t.overlapUnion, ...cuts }, literal: { overlap_union: t.overlapUnionLiteral, ...cuts } };
+  });
+  let text: string;
+  try {
+    text = table2_row_json(JSON.stringify(scores));
+  } catch (e) {
+    throw new CoreError(readerError('table 2', e));
+  }
+  const r = JSON.parse(text) as { trials: number; overlap_union: MeanStd; overlap_union_literal: MeanStd; cut_localisation: MeanStd; number_of_cuts: MeanStd };
+  return {
+    method, trials: r.trials, overlapUnion: r.overlap_union, overlapUnionLiteral: r.overlap_union_literal,
+    cutLocalisation: r.cut_localisation, numberOfCuts: r.number_of_cuts,
   };
 }
 
@@ -485,7 +533,7 @@ function concat<T extends Uint32Array | Float64Array>(parts: readonly T[], make:
   return out;
 }
 
-/** The clusters and Table 3 measures of one set from all its parts (api.rs `cluster_merge`). */
+/** The clusters and Table 3 measures of one set from all its parts (`cluster_merge`, wasm/src/api/clustering.rs). */
 export function clusterMerge(req: MergeRequest): SetClustering {
   try {
     const json = cluster_merge(req.segments, req.segmentCounts, req.paramsJson,
@@ -503,6 +551,22 @@ export function clusterMerge(req: MergeRequest): SetClustering {
 export function clusterSummary(scores: readonly SetScores[]): ClusterSummary {
   try {
     return JSON.parse(cluster_summary(JSON.stringify(scores))) as ClusterSummary;
+  } catch (e) {
+    throw clusterError(e);
+  }
+}
+
+/**
+ * Which trials form which sets (paper §6.3, `choose_cluster_sets_json`, the selection
+ * `handseg cluster` makes): `names` are the trials' file names (they carry the metadata),
+ * sorted by name as the command line reads a directory; `choice` is `cluster::sets::SetChoice`.
+ * Answers the sets by person ascending (one set with `subject` null for grouping `one`),
+ * each with its members (indices into `names`, in the order given) and their classes, and
+ * `left`: the trials that passed the filters but have no person or no class.
+ */
+export function chooseClusterSets(names: readonly string[], choice: CoreSetChoice): CoreChosenSets {
+  try {
+    return JSON.parse(choose_cluster_sets_json([...names], JSON.stringify(choice))) as CoreChosenSets;
   } catch (e) {
     throw clusterError(e);
   }

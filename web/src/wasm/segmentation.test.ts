@@ -5,8 +5,9 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, readFileSync, statSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { CoreError, CoreTrial, loadCoreSync, type CoreSegmentation } from './core';
-import { coreParamsJson, DEFAULT_PARAMS, methodOffsets, type SegParams } from '../model/seg-params';
+import { CoreError, CoreTrial, loadCoreSync, methodPresets, type CoreSegmentation } from './core';
+import { installPresets } from '../model/presets';
+import { coreParamsJson, defaultParams, methodOffsets, type SegParams } from '../model/seg-params';
 
 const REAL = new URL('../../../../shared/data/graspdb14/', import.meta.url);
 const TRIAL = '01_11_ex03-rad-004-grasp-su04.txt';
@@ -24,7 +25,8 @@ function nativeCli(): string | null {
 /** Segments in small steps as the worker does (the method's own offsets unless `p` gives
  * some, as the panel does), then counts the populated cells (unless `count` is false). */
 function segment(t: CoreTrial, p: Partial<SegParams> = {}, count = true, rows = 37): { seg: CoreSegmentation; stages: string[] } {
-  const job = t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, offsets: methodOffsets(p.method ?? DEFAULT_PARAMS.method), ...p }));
+  const d = defaultParams();
+  const job = t.segmentJob(coreParamsJson({ ...d, offsets: methodOffsets(p.method ?? d.method), ...p }));
   const stages: string[] = [];
   for (;;) {
     const done = job.step(rows);
@@ -46,6 +48,7 @@ function segment(t: CoreTrial, p: Partial<SegParams> = {}, count = true, rows = 
 
 beforeAll(() => {
   loadCoreSync(readFileSync(new URL('./pkg/handseg_bg.wasm', import.meta.url)));
+  installPresets(methodPresets());
 });
 
 describe.skipIf(!haveReal)('segmentation of the real annotated trial', () => {
@@ -140,7 +143,7 @@ describe('segmentation errors', () => {
   it('name the problem in the parameters', () => {
     const text = Array.from({ length: 40 }, (_, i) => `2014 09 15 08 02 ${(9 + i / 60).toFixed(5).padStart(8, '0')} 1 ${Array(23).fill('0.00000').join(' ')}`).join('\n');
     const t = CoreTrial.parse('03_ex01-rad-001-grasp-su02.txt', text);
-    expect(() => t.segmentJob(coreParamsJson({ ...DEFAULT_PARAMS, radiusConstMm: -1 }))).toThrow(CoreError);
+    expect(() => t.segmentJob(coreParamsJson({ ...defaultParams(), radiusConstMm: -1 }))).toThrow(CoreError);
     expect(() => t.segmentJob('{"method":"nope"}')).toThrow(/parameters/);
     const r = segment(t).seg.summary('z');
     expect(r.segments).toEqual([{ startFrame: 0, endFrame: 40 }]); // one rest

@@ -1,6 +1,7 @@
 // The main thread's side of the compute worker: typed requests, one module worker at a
 // time, and replacement of a worker that crashed (pending requests are rejected and the
 // app is told, so it can say so and re-open what it showed).
+import type { MethodPresets } from '../model/presets';
 import type { ReaderError } from '../model/trial';
 import type { Api, Kind, Request, Response } from './protocol';
 
@@ -36,6 +37,8 @@ const JOB: { [K in Kind]?: (req: Api[K]['req']) => string } = {
   sssmCell: () => 'reading an SSSM cell',
   analyseTrials: (r) => `analysing ${r.trials.length === 1 ? r.trials[0]?.name ?? '1 trial' : `${r.trials.length} trials`}`,
   scoreAgainst: () => 'scoring one reference set against another',
+  methodPresets: () => 'reading the method presets',
+  table2Rows: (r) => `pooling Table 2 (${r.rows.length} methods)`,
   sweepStart: () => 'starting the parameter sweep',
   sweepTrials: (r) => `the parameter sweep (${r.trials.length} trials)`,
   importAnnotations: (r) => `importing ${r.name}`,
@@ -138,6 +141,11 @@ export class ComputeClient {
       this.pending.set(id, { resolve: resolve as (v: unknown) => void, reject, onProgress, job: jobLabel(kind, payload) });
       this.worker.postMessage({ ...payload, id, kind } as Request, transfer);
     });
+  }
+
+  /** The core's method presets and parameter defaults (checked by the core's facade). */
+  methodPresets(): Promise<MethodPresets> {
+    return this.request('methodPresets', {});
   }
 
   /** Stops the worker for good. */

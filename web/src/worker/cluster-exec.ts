@@ -1,7 +1,7 @@
 // What a clustering pool worker computes (paper §5), over the WASM facade: the same
 // functions run in the browser's pool workers (cluster.worker.ts), in-process in the unit
 // tests and in the Node benchmark's worker threads. The core must be loaded first.
-import { CoreClusterPart, CoreTrial, clusterMerge, clusterSummary, coreHeap } from '../wasm/core';
+import { CoreClusterPart, CoreTrial, chooseClusterSets, clusterMerge, clusterSummary, coreHeap } from '../wasm/core';
 import type { ClusterApi } from './cluster-protocol';
 import type { PartResult, PreparedTrial } from '../model/cluster';
 
@@ -55,6 +55,11 @@ export function summary(req: ClusterApi['summary']['req']): ClusterApi['summary'
   return clusterSummary(req.scores);
 }
 
+/** The sets of a choice (paper §6.3). */
+export function sets(req: ClusterApi['sets']['req']): ClusterApi['sets']['res'] {
+  return chooseClusterSets(req.names, req.choice);
+}
+
 /** The core's heap figures. */
 export function heap(req: ClusterApi['heap']['req']): ClusterApi['heap']['res'] {
   return coreHeap(req.reset);
@@ -71,6 +76,7 @@ export function localExecutor(): { call<K extends keyof ClusterApi>(kind: K, req
         case 'part': return await runPart(r as ClusterApi['part']['req'], (d, t) => onProgress?.(d, t)) as Any['res'];
         case 'merge': return merge(r as ClusterApi['merge']['req']) as Any['res'];
         case 'summary': return summary(r as ClusterApi['summary']['req']) as Any['res'];
+        case 'sets': return sets(r as ClusterApi['sets']['req']) as Any['res'];
         default: return heap(r as ClusterApi['heap']['req']) as Any['res'];
       }
     },

@@ -10,6 +10,7 @@
 import type { ReaderError } from '../model/trial';
 import type { ClusterApi, ClusterKind, ClusterRequest, ClusterResponse } from './cluster-protocol';
 import type { ClusterSummary, ClusterTrialFile, FlatSet, PartResult, PreparedTrial, SegmentSource, SetClustering } from '../model/cluster';
+import type { CoreChosenSets, CoreSetChoice } from '../model/cluster-view';
 
 /** Runs pool requests somewhere (a worker, a thread, this thread), one at a time. */
 export interface ClusterExecutor {
@@ -315,6 +316,15 @@ export class ClusterPool {
   /** Runs `spec` on `workers` workers. */
   run(spec: ClusterJobSpec, workers: number, onProgress?: ClusterProgress): Promise<ClusterRun> {
     return runClustering(this.ensure(Math.max(1, workers)), spec, onProgress);
+  }
+
+  /**
+   * The core's sets of `choice` among `names` (paper §6.3), answered by the pool's first
+   * worker (started if the pool has none; a run keeps it).
+   */
+  chooseSets(names: readonly string[], choice: CoreSetChoice): Promise<CoreChosenSets> {
+    const [ex] = this.ensure(Math.max(1, this.workers.length));
+    return (ex as PortExecutor).call('sets', { names: [...names], choice });
   }
 
   /** Stops every worker (a running WASM call cannot be interrupted); the run rejects as cancelled. */

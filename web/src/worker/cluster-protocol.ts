@@ -1,11 +1,13 @@
 // Messages of the clustering pool (paper §5): each pool worker loads its own WASM core and
 // answers `prepare` (segment trials, give their feature points), `part` (one part of
 // a set's segment pairs, `cluster::Partition`), `merge` (the set's clusters and Table 3
-// measures from all its parts' edges) and `summary` (the mean/total column). Every request
-// carries an id and is answered by one `result` or `error`, `part` also posts `progress`.
+// measures from all its parts' edges), `summary` (the mean/total column) and `sets` (which
+// trials form which sets, paper §6.3). Every request carries an id and is answered by one
+// `result` or `error`, `part` also posts `progress`.
 import type {
   ClusterSummary, ClusterTrialFile, FlatSet, MergeRequest, PartResult, PreparedTrial, SegmentSource, SetClustering, SetScores,
 } from '../model/cluster';
+import type { CoreChosenSets, CoreSetChoice } from '../model/cluster-view';
 import type { ReaderError } from '../model/trial';
 
 /** Every request kind of a pool worker with its payload and result. */
@@ -14,6 +16,8 @@ export interface ClusterApi {
   part: { req: { set: FlatSet; offsets: number[]; paramsJson: string; part: number; parts: number }; res: PartResult };
   merge: { req: MergeRequest; res: SetClustering };
   summary: { req: { scores: SetScores[] }; res: ClusterSummary };
+  /** The sets of `choice` among the trials `names` (file names, sorted by name): the core's selection (`choose_cluster_sets_json`). */
+  sets: { req: { names: string[]; choice: CoreSetChoice }; res: CoreChosenSets };
   /** Heap of this worker's core: live and peak bytes since the last reset (`reset` resets it). */
   heap: { req: { reset: boolean }; res: { live: number; peak: number; memoryBytes: number } };
 }

@@ -5,11 +5,12 @@ import { execFileSync } from 'node:child_process';
 import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { CoreError, CoreTrial, loadCoreSync } from '../wasm/core';
+import { chooseClusterSets, CoreError, CoreTrial, loadCoreSync, methodPresets } from '../wasm/core';
 import { localExecutor } from './cluster-exec';
 import { autoParts, crossTrialFramePairs, crossTrialPairs, runClustering, type ClusterJobSpec, type ClusterRun } from './cluster-pool';
-import { chooseSets, DEFAULT_CHOICE, type ClassKey } from '../model/cluster-view';
-import { coreParamsJson, DEFAULT_PARAMS } from '../model/seg-params';
+import { chosenSets, coreSetChoice, DEFAULT_CHOICE, setCandidates, type ClassKey } from '../model/cluster-view';
+import { installPresets } from '../model/presets';
+import { coreParamsJson, defaultParams } from '../model/seg-params';
 import type { TrialEntry } from '../model/library';
 
 const DEMO = fileURLToPath(new URL('../../../data/demo/', import.meta.url));
@@ -24,6 +25,7 @@ function nativeCli(): string | null {
 
 beforeAll(() => {
   loadCoreSync(readFileSync(new URL('../wasm/pkg/handseg_bg.wasm', import.meta.url)));
+  installPresets(methodPresets());
 });
 
 /** The demo library as entries and texts. */
@@ -45,7 +47,10 @@ function demo(): { entries: TrialEntry[]; text: Map<string, { trial: string; ann
 
 function spec(criterion: 'area' | 'path', classKey: ClassKey = 'object', parts?: number): ClusterJobSpec {
   const { entries, text } = demo();
-  const { sets } = chooseSets(entries, { ...DEFAULT_CHOICE, setup: 'all', classKey });
+  const choice = { ...DEFAULT_CHOICE, setup: 'all' as const, classKey };
+  const ids = setCandidates(entries, choice);
+  const sets = chosenSets(ids, chooseClusterSets(ids, coreSetChoice(choice)));
+  const seg = defaultParams();
   return {
     sets: sets.map((s) => ({
       key: s.key, label: s.label, classes: s.classes,
@@ -54,7 +59,7 @@ function spec(criterion: 'area' | 'path', classKey: ClassKey = 'object', parts?:
         return { name: id, text: t?.trial ?? '', annotation: t?.annot ? { name: id.replace(/\.txt$/, '_annot.txt'), text: t.annot } : null };
       }),
     })),
-    segParamsJson: coreParamsJson(DEFAULT_PARAMS), offsets: [...DEFAULT_PARAMS.offsets], source: 'computed',
+    segParamsJson: coreParamsJson(seg), offsets: [...seg.offsets], source: 'computed',
     paramsJson: JSON.stringify({ criterion }), parts,
   };
 }
@@ -130,4 +135,42 @@ describe.skipIf(files.length === 0)('clustering the demo database in WASM', () =
     await expect(runClustering([localExecutor()], bad)).rejects.toThrow(CoreError);
     await expect(runClustering([localExecutor()], bad)).rejects.toThrow(/coverage_threshold = 2/);
   }, 60_000);
+});
+
+describe('the set selection (paper §6.3) is the core\'s, through a pool worker\'s request', () => {
+  // The core reads the metadata from the names; the page's text filter matches the ids.
+  const entry = (id: string): TrialEntry => ({
+    id, annotation: null, addedAt: 0,
+    summary: { meta: { setup: 'unknown', objectId: null, objectName: null, graspId: null, graspName: null, subject: null, trial: null }, nFrames: 0, durationS: 0, rateHz: 0, droppedSamples: 0, rawCounts: false },
+  });
+  // Controlled trials of persons 1 and 2 (object_grasp_…), an uncontrolled one, a calibration stream (no object) and a name without a person.
+  const names = ['02_05_ex03-rad-001-grasp-su01.txt', '01_09_ex03-rad-002-grasp-su01.txt', '01_03_ex03-rad-001-grasp-su02.txt',
+    '01_04_ex03-rad-002-grasp-su02.txt', 'free-motion.txt', '00_calib-rad-su01.txt', '01_ex01-rad-002-grasp-su01.txt'];
+  const choose = async (over: Partial<typeof DEFAULT_CHOICE>, list = names) => {
+    const entries = list.map(entry);
+    const choice = { ...DEFAULT_CHOICE, ...over };
+    const ids = setCandidates(entries, choice);
+    const r = await localExecutor().call('sets', { names: ids, choice: coreSetChoice(choice) });
+    return { sets: chosenSets(ids, r), left: r.left };
+  };
+
+  it('groups by person, sorted by name, leaving out trials without person or class', async () => {
+    const { sets, left } = await choose({ setup: 'all' });
+    expect(sets.map((s) => [s.key, s.label, s.ids, s.classes])).toEqual([
+      ['su01', 'set 01', ['01_09_ex03-rad-002-grasp-su01.txt', '01_ex01-rad-002-grasp-su01.txt', '02_05_ex03-rad-001-grasp-su01.txt'], [1, 1, 2]],
+      ['su02', 'set 02', ['01_03_ex03-rad-001-grasp-su02.txt', '01_04_ex03-rad-002-grasp-su02.txt'], [1, 1]],
+    ]);
+    expect(left).toBe(2);
+  });
+
+  it('filters by set-up, person, object and text; one set; grasp classes; the excerpt', async () => {
+    expect((await choose({})).sets.flatMap((s) => s.ids)).not.toContain('01_ex01-rad-002-grasp-su01.txt');
+    expect((await choose({ subject: 2 })).sets.map((s) => s.key)).toEqual(['su02']);
+    expect((await choose({ object: 2 })).sets.flatMap((s) => s.ids)).toEqual(['02_05_ex03-rad-001-grasp-su01.txt']);
+    expect((await choose({ text: 'su02' })).sets.flatMap((s) => s.ids)).toEqual(['01_03_ex03-rad-001-grasp-su02.txt', '01_04_ex03-rad-002-grasp-su02.txt']);
+    const one = (await choose({ grouping: 'one', classKey: 'grasp' })).sets;
+    expect(one.map((s) => [s.key, s.label, s.classes])).toEqual([['all', 'all trials', [9, 5, 3, 4]]]);
+    expect((await choose({ excerpt: true })).sets.flatMap((s) => s.ids)).toEqual(['01_09_ex03-rad-002-grasp-su01.txt', '02_05_ex03-rad-001-grasp-su01.txt', '01_03_ex03-rad-001-grasp-su02.txt']);
+    expect(await choose({ subject: 7 })).toEqual({ sets: [], left: 0 });
+  });
 });

@@ -2,7 +2,7 @@
 // A clustering pool worker (paper §5): its own WASM core, answering the requests of
 // cluster-protocol.ts one at a time. Cancel terminates it (the pool starts fresh ones).
 import { CoreError, debugHook, fatalError, loadCore } from '../wasm/core';
-import { heap, merge, prepare, runPart, summary } from './cluster-exec';
+import { heap, merge, prepare, runPart, sets, summary } from './cluster-exec';
 import type { ClusterRequest, ClusterResponse } from './cluster-protocol';
 import type { PartResult } from '../model/cluster';
 
@@ -41,6 +41,7 @@ self.onmessage = async (ev: MessageEvent<ClusterRequest>) => {
       }
       case 'merge': result = merge(req); break;
       case 'summary': result = summary(req); break;
+      case 'sets': result = sets(req); break;
       case 'heap': result = heap(req); break;
     }
     self.postMessage({ id: req.id, kind: 'result', result } as ClusterResponse, transfer);

@@ -10,7 +10,7 @@
 // this worker (a chunk cannot be interrupted) and starts a fresh one.
 import {
   CoreError, CoreSegmentation, CoreSweep, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, exportAnnotations, importAnnotations, loadCore,
-  debugHook, fatalError, parseAnnotation, scoreSegments,
+  debugHook, fatalError, methodPresets, parseAnnotation, scoreSegments, table2Row,
 } from '../wasm/core';
 import { segmentsToCuts } from '../model/analysis';
 import type { Api, Kind, Request, Response } from './protocol';
@@ -111,6 +111,7 @@ type Handlers = { [K in Kind]: (req: Extract<Request, { kind: K }>) => Out<K> | 
 
 const handlers: Handlers = {
   hello: () => ({ result: { version: coreVersion(), skeleton: coreSkeleton() }, transfer: [] }),
+  methodPresets: () => ({ result: methodPresets(), transfer: [] }),
   summarizeTrial: ({ name, text }) => {
     const t = CoreTrial.parse(name, text);
     try {
@@ -240,6 +241,7 @@ const handlers: Handlers = {
     return { result: out, transfer: [] };
   },
   scoreAgainst: ({ reference, segments, nFrames }) => ({ result: scoreSegments(reference, segments, nFrames), transfer: [] }),
+  table2Rows: ({ rows }) => ({ result: rows.map((r) => table2Row(r.method, r.trials)), transfer: [] }),
   sweepStart: ({ paramsJson, radiiMm, ignorebandsFrames, reproject }) => {
     sweep?.free();
     sweep = null;

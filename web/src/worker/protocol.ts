@@ -2,9 +2,10 @@
 // Every request carries an id; the worker answers it with exactly one `result` or `error`
 // (and any number of `progress` messages before). `fatal` means the WASM instance is
 // unusable (a Rust panic or trap): the client replaces the worker.
-import type { AnalysisTrial, Span, SweepCellResult, TrialAnalysis, TrialMeasures } from '../model/analysis';
+import type { AnalysisTrial, Span, SweepCellResult, Table2Row, TrialAnalysis, TrialMeasures } from '../model/analysis';
 import type { AnnotationFormat, TrialAnnotations } from '../model/annotation-io';
 import type { Palette } from '../model/palette';
+import type { MethodPresets } from '../model/presets';
 import type { SegResult, SssmImage } from '../model/segmentation';
 import type { SynthPlanConfig } from '../model/synth';
 import type { Interval, OpenedTrial, ReaderError, Skeleton, TrialSummary, WristMode } from '../model/trial';
@@ -13,6 +14,8 @@ import type { Interval, OpenedTrial, ReaderError, Skeleton, TrialSummary, WristM
 export interface Api {
   /** Loads the core; answers its version and skeleton. */
   hello: { req: Record<string, never>; res: { version: string; skeleton: Skeleton } };
+  /** The core's method presets and parameter defaults (the main thread installs them once at start-up). */
+  methodPresets: { req: Record<string, never>; res: MethodPresets };
   /** Parses a trial file and reports its summary. */
   summarizeTrial: { req: { name: string; text: string }; res: TrialSummary };
   /** Parses an annotation file against a trial of `nFrames` frames. */
@@ -58,6 +61,11 @@ export interface Api {
    * against another's) on a trial of `nFrames` frames.
    */
   scoreAgainst: { req: { reference: Interval[]; segments: Span[]; nFrames: number }; res: TrialMeasures };
+  /**
+   * Paper Table 2 by the core (`table2_row_json`): one row per method, its trials' measures
+   * pooled in the order given.
+   */
+  table2Rows: { req: { rows: { method: string; trials: TrialMeasures[] }[] }; res: Table2Row[] };
   /** Starts a parameter sweep (paper §6.1) around `paramsJson`; replaces one already started. */
   sweepStart: { req: { paramsJson: string; radiiMm: number[]; ignorebandsFrames: number[]; reproject: boolean[] }; res: { cells: number } };
   /**

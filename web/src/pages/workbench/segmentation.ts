@@ -4,7 +4,7 @@
 // shows them at once; the worker keeps the SSSMs the images are drawn from. A banded SSSM's
 // populated fraction is counted afterwards (O(n²), in steps) while its segments are shown.
 import {
-  COUNT_PLAN, coreParamsJson, DEFAULT_PARAMS, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
+  COUNT_PLAN, coreParamsJson, defaultParams, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
 } from '../../model/seg-params';
 import type { Palette } from '../../model/palette';
 import type { SegResult } from '../../model/segmentation';
@@ -37,7 +37,7 @@ export interface SegmentationDeps {
 
 export class Segmentation {
   /** The parameters of the panel (the open trial is segmented with them). */
-  params: SegParams = { ...DEFAULT_PARAMS, offsets: [...DEFAULT_PARAMS.offsets] };
+  params: SegParams = defaultParams();
   /** The segmentation shown (its SSSM lives in the worker under its key). */
   shown: SegResult | null = null;
   status: SegStatus = 'idle';

@@ -7,7 +7,7 @@
 // Views render what they are given; the worker computes; the workbench decides. The other
 // pages use it through `PageHost`.
 import { DEFAULT_QUERY, queryLibrary, type LibraryQuery, type TrialEntry } from '../../model/library';
-import { DEFAULT_PARAMS, type SegParams } from '../../model/seg-params';
+import { defaultParams, type SegParams } from '../../model/seg-params';
 import type { OpenedTrial, Skeleton, WristMode } from '../../model/trial';
 import { LibraryChannel, type LibraryChange } from '../../store/backup';
 import type { LibraryStore } from '../../store/db';
@@ -127,7 +127,7 @@ export class Workbench implements Page {
       change: (p) => void this.setSegParams(p),
       cancel: () => this.cancelSegmentation(),
       retry: () => void this.segmentation.segmentOpen(),
-    }, DEFAULT_PARAMS);
+    }, defaultParams());
     this.segmentation = new Segmentation({
       client, panel: this.panel, heatmap: this.views.heatmap, timeline: this.timeline,
       setCuts: (cuts) => this.annotations.setCuts(cuts),
@@ -153,7 +153,7 @@ export class Workbench implements Page {
     this.channel.onChange = (c) => void this.onOtherTab(c);
     const saved = await this.store.setting<SegParams>('segParams');
     if (saved && typeof saved === 'object' && Array.isArray(saved.offsets)) {
-      this.segmentation.params = { ...DEFAULT_PARAMS, ...saved };
+      this.segmentation.params = { ...defaultParams(), ...saved };
       this.panel.setParams(this.segmentation.params);
       this.applyWrist(this.segmentation.params.wrist);
     }
