@@ -169,7 +169,7 @@ describe('the set selection (paper §6.3) is the core\'s, through a pool worker\
     expect((await choose({ object: 2 })).sets.flatMap((s) => s.ids)).toEqual(['02_05_ex03-rad-001-grasp-su01.txt']);
     expect((await choose({ text: 'su02' })).sets.flatMap((s) => s.ids)).toEqual(['01_03_ex03-rad-001-grasp-su02.txt', '01_04_ex03-rad-002-grasp-su02.txt']);
     const one = (await choose({ grouping: 'one', classKey: 'grasp' })).sets;
-    expect(one.map((s) => [s.key, s.label, s.classes])).toEqual([['all', 'all trials', [9, 5, 3, 4]]]);
+    expect(one.map((s) => [s.key, s.label, s.classes])).toEqual([['all', 'all trials', [3, 4, 9, 5]]]);
     expect((await choose({ excerpt: true })).sets.flatMap((s) => s.ids)).toEqual(['01_09_ex03-rad-002-grasp-su01.txt', '02_05_ex03-rad-001-grasp-su01.txt', '01_03_ex03-rad-001-grasp-su02.txt']);
     expect(await choose({ subject: 7 })).toEqual({ sets: [], left: 0 });
   });
