@@ -34,7 +34,7 @@ export interface FlatSet {
   segmentCounts: Uint32Array;
 }
 
-/** The edges one part found (flat, see api.rs `ClusterPartResult`). */
+/** The edges one part found (flat, see `ClusterPartResult` in wasm/src/api/clustering.rs). */
 export interface PartResult {
   /** `[a, b]` segment index pairs, `2 × nEdges`. */
   edgePairs: Uint32Array;
@@ -71,7 +71,7 @@ export interface ClassClusterMatrix {
   counts: number[];
 }
 
-/** The clustering of one set (api.rs `cluster_merge`). */
+/** The clustering of one set (`cluster_merge` in wasm/src/api/clustering.rs). */
 export interface SetClustering {
   /** Segment-cluster id per segment, trials in set order. */
   segment_cluster: number[];
