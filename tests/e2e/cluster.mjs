@@ -41,6 +41,8 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     await openApp(page, url, { demo: true });
     await page.waitForFunction((n) => window.__handseg.state().trials === n, demoTrials.length);
     await page.getByRole('tab', { name: 'Clustering' }).click();
+    // The core chooses the sets on a pool worker (started when the page is first shown).
+    await page.waitForFunction(() => /trials in/.test(document.querySelector('.cluster-chosen')?.textContent ?? ''), null, { timeout: 30_000 });
     const chosen = await page.locator('.cluster-chosen').textContent();
     assert(new RegExp(`^${controlled.length} trials in 2 sets`).test(chosen ?? ''), `chosen: ${chosen}`);
     await assertAxeClean(page, 'clustering page before a run');

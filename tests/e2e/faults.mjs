@@ -77,8 +77,9 @@ test('out of memory in the Compare page’s worker: replaced, the lost analysis 
 test('out of memory in a clustering worker: replaced, the lost run named, the next run completes', async ({ page, url }) => {
   await openApp(page, url, { demo: true });
   await page.waitForFunction(() => window.__handseg.state().trials > 20, null, { timeout: 60_000 });
-  await page.getByRole('tab', { name: 'Clustering' }).click();
+  // Before the page is shown: showing it starts the pool's first worker (it chooses the sets).
   const before = new Set(page.workers());
+  await page.getByRole('tab', { name: 'Clustering' }).click();
   const run = async () => {
     await page.getByRole('button', { name: 'Cluster', exact: true }).click();
     await page.waitForFunction(() => /clustered in|failed/.test(document.querySelector('.cluster-status')?.textContent ?? ''), null, { timeout: 180_000 });
