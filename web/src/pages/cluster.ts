@@ -1,7 +1,7 @@
 // The clustering page (paper §5, §6.3): choose trials (by person as the paper's
 // sets, by set-up and object, or the library's text filter; the core chooses the sets, on a
-// pool worker), the similarity criterion and
-// its parameters; run on a pool of workers (one WASM core each) with progress and Cancel;
+// pool worker), the similarity criterion and its parameters; run on a pool of workers (one
+// WASM core each) with progress and Cancel;
 // then Fig. 7's classes × clusters matrix of a set (coloured by agreement; a cell lists its
 // trials, each opens in the workbench), Table 3's measures per set and mean/total, and the
 // segment clusters as colours on the workbench's timeline and SSSM squares.
