@@ -6,10 +6,10 @@
 // The measures are scored in the worker against the set chosen under "Score against"
 // (pages/score-against.ts), so they equal Compare's and Evaluate's for that set.
 import {
-  COUNT_PLAN, coreParamsJson, DEFAULT_PARAMS, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
+  COUNT_PLAN, coreParamsJson, defaultParams, overallProgress, segmentationKey, STAGE_LABEL, stagePlan, type SegParams, type SegStage,
 } from '../../model/seg-params';
 import type { Palette } from '../../model/palette';
-import { meanStd, type TrialMeasures } from '../../model/analysis';
+import type { TrialMeasures } from '../../model/analysis';
 import type { SegResult, SegScores } from '../../model/segmentation';
 import type { ImageRequest } from '../../model/sssm-view-math';
 import type { Interval, OpenedTrial } from '../../model/trial';
@@ -25,10 +25,9 @@ const RESULT_CACHE = 32;
 
 /** The paper §6.2 measures of one trial (as the worker scores them) as the panel shows them. */
 export function segScores(m: TrialMeasures): SegScores {
-  const ou = meanStd(m.overlapUnion), cl = meanStd(m.cutLocalisationFrames);
   return {
-    overlapUnion: m.overlapUnion, overlapUnionMean: ou.mean, overlapUnionStd: ou.std,
-    cutLocalisationFrames: m.cutLocalisationFrames, cutLocalisationMean: cl.mean, cutLocalisationStd: cl.std,
+    overlapUnion: m.overlapUnion, overlapUnionMean: m.mean.overlapUnion, overlapUnionStd: m.std.overlapUnion,
+    cutLocalisationFrames: m.cutLocalisationFrames, cutLocalisationMean: m.mean.cutLocalisationFrames, cutLocalisationStd: m.std.cutLocalisationFrames,
     numberOfCuts: m.numberOfCuts, referenceNumberOfCuts: m.referenceNumberOfCuts,
   };
 }
@@ -56,7 +55,7 @@ export interface SegmentationDeps {
 
 export class Segmentation {
   /** The parameters of the panel (the open trial is segmented with them). */
-  params: SegParams = { ...DEFAULT_PARAMS, offsets: [...DEFAULT_PARAMS.offsets] };
+  params: SegParams = defaultParams();
   /** The segmentation shown (its SSSM lives in the worker under its key). */
   shown: SegResult | null = null;
   status: SegStatus = 'idle';
