@@ -69,7 +69,7 @@ export class ComparePage implements Page {
     this.refChoice = new SetChoice(host, 'compare-ref');
     host.scoreAgainst.onChange(() => this.render());
     onPaletteChange(() => this.render());
-    this.legend = h('div', { class: 'compare-legend swatches', 'aria-label': 'What the colours mean' });
+    this.legend = h('div', { class: 'compare-legend swatches', role: 'group', 'aria-label': 'What the colours mean' });
     this.message = h('p', { class: 'muted', role: 'status' });
     this.body = h('tbody');
     this.table = h('table', { class: 'compare-tracks' },
