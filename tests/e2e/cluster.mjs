@@ -41,6 +41,8 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     await openApp(page, url, { demo: true });
     await page.waitForFunction((n) => window.__handseg.state().trials === n, demoTrials.length);
     await page.getByRole('tab', { name: 'Clustering' }).click();
+    // The core chooses the sets on a pool worker (started when the page is first shown).
+    await page.waitForFunction(() => /trials in/.test(document.querySelector('.cluster-chosen')?.textContent ?? ''), null, { timeout: 30_000 });
     const chosen = await page.locator('.cluster-chosen').textContent();
     assert(new RegExp(`^${controlled.length} trials in 2 sets`).test(chosen ?? ''), `chosen: ${chosen}`);
     await assertAxeClean(page, 'clustering page before a run');
@@ -62,6 +64,12 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     assert(measures.length === 13 && measures.some((r) => /^F1\s/.test(r)), `measures rows ${measures.length}`);
     const trialsRow = measures.find((r) => /^# trials/.test(r)) ?? '';
     assert(trialsRow.trim().endsWith(String(controlled.length)), `# trials row: ${trialsRow}`);
+    // The demo has several repetitions of several grasps per person: the paper's defaults find
+    // clusters (Fig. 7 has columns besides "alone") that hold one object each.
+    const total = (label) => Number((measures.find((r) => r.startsWith(label)) ?? '').trim().split(/\s+/).pop());
+    console.log(`    demo clustering: ${total('# clusters')} clusters, purity ${total('purity')}, F1 ${total('F1')}`);
+    assert(total('# clusters') >= 3 && total('purity') > 0.9 && total('F1') > 0.6, `the demo clusters: ${measures.join(' | ')}`);
+    assert(await page.locator('table.cluster-matrix thead th').count() > 2, 'Fig. 7 has cluster columns');
     const bg = await cells.first().evaluate((b) => getComputedStyle(b).backgroundColor);
     assert(/^rgb/.test(bg) && bg !== 'rgba(0, 0, 0, 0)', `cell colour ${bg}`);
     await assertAxeClean(page, 'clustering page with results');
@@ -91,6 +99,9 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
 
     // The segments lane shows cluster colours once the segmentation is drawn.
     await timelineShows(page, SEG_LANE_Y, CLUSTER_COLOURS);
+    // The timeline's colour key names the clusters of the open trial's segments.
+    const key = await page.textContent('.segment-key');
+    assert(/segment cluster/.test(key ?? '') && /cluster \d+ \(\d+ segments\)|not clustered/.test(key ?? '') && /similar to no other segment/.test(key ?? ''), `segment key ${key}`);
 
     // The colour-blind-safe palette, chosen by keyboard in the header, applies at once to the
     // timeline (clusters and phases) and the Fig. 7 matrix, and is remembered.
