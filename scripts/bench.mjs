@@ -6,7 +6,10 @@
 // ../shared concatenated (`bench::long_trial_angles`). Prints the machine, one table and the
 // performance goals with what was reached.
 //
-//   npm run bench [-- --quick] [-- --frames 300,1000 --search band]
+//   npm run bench [-- --quick] [-- --frames 300,1000 --search band] [-- --compare]
+// --compare: also the `handseg` preset without border candidates and border refinement (the
+// earlier preset, docs/method.md §8) on the band search, measured in turn with the default in the
+// same run, and the ratio of their times.
 // Each row is the fastest of K runs (K falls with the trial length) after a warm-up: V8
 // compiles WASM in tiers, so the first calls of a new instance are slower than later ones.
 import { execFileSync, spawnSync } from 'node:child_process';
@@ -23,6 +26,9 @@ const FRAMES = opt('--frames', quick ? '300,1000,10000' : '300,1000,2000,10000,2
 const SEARCHES = opt('--search', 'band,kd-tree,brute-force').split(',');
 /** Full neighbour lists are O(n²) in time and memory: not beyond this length. */
 const MAX_FULL = Number(opt('--max-full-frames', quick ? '2000' : '10000'));
+const COMPARE = argv.includes('--compare');
+/** The earlier `handseg` preset: as the CLI's options (native) and as `Params` JSON (WASM). */
+const EARLIER = { args: ['--border-candidates', 'off', '--refine', '0'], params: '{"border_candidates":false,"refine_frames":0}' };
 
 const REAL = join(root, '..', 'shared', 'data', 'graspdb14');
 const SOURCES = ['01_11_ex03-rad-004-grasp-su04.txt', '01_ex01-rad-002-grasp-su01.txt', '04_ex01-rad-045-grasp-su03.txt',
@@ -61,18 +67,29 @@ sh('node', ['wasm/build-wasm.mjs'], { stdio: ['ignore', 'ignore', 'inherit'] });
 const bin = join(crate, 'target', 'release', 'handseg');
 
 // --- measurements --------------------------------------------------------------------------
+/** One row natively and in WASM; `variant` = EARLIER or null for the default parameters. */
+function measure(frames, search, k, variant) {
+  const native = JSON.parse(sh(bin, ['bench', '--json', '--frames', String(frames), '--search', search,
+    '--repeat', String(k), '--max-full-frames', String(frames), ...(variant?.args ?? []), ...SOURCES]))[0];
+  const wasm = JSON.parse(sh('node', [join(root, 'scripts', 'bench-wasm.mjs'), '--frames', String(frames),
+    '--search', search, '--repeat', String(k), ...(variant ? ['--params', variant.params] : []), ...SOURCES]).trim().split('\n').at(-1));
+  if (native.segments !== wasm.segments) throw new Error(`${frames} ${search}: native ${native.segments} segments, WASM ${wasm.segments}`);
+  return { native, wasm };
+}
 const rows = [];
+const compared = [];
 for (const frames of FRAMES) {
   for (const search of SEARCHES) {
     if (search !== 'band' && frames > MAX_FULL) continue;
     const k = repeats(frames, search);
-    const native = JSON.parse(sh(bin, ['bench', '--json', '--frames', String(frames), '--search', search,
-      '--repeat', String(k), '--max-full-frames', String(frames), ...SOURCES]))[0];
-    const wasm = JSON.parse(sh('node', [join(root, 'scripts', 'bench-wasm.mjs'), '--frames', String(frames),
-      '--search', search, '--repeat', String(k), ...SOURCES]).trim().split('\n').at(-1));
-    if (native.segments !== wasm.segments) throw new Error(`${frames} ${search}: native ${native.segments} segments, WASM ${wasm.segments}`);
+    const { native, wasm } = measure(frames, search, k, null);
     rows.push({ frames, search, k, native, wasm });
     process.stderr.write(`  ${frames} ${search}: native ${native.total_ms.toFixed(1)} ms, WASM ${wasm.total_ms.toFixed(1)} ms\n`);
+    if (COMPARE && search === 'band') {
+      const earlier = measure(frames, search, k, EARLIER);
+      compared.push({ frames, k, now: { native, wasm }, earlier });
+      process.stderr.write(`  ${frames} ${search}, earlier preset: native ${earlier.native.total_ms.toFixed(1)} ms, WASM ${earlier.wasm.total_ms.toFixed(1)} ms\n`);
+    }
   }
 }
 
@@ -124,3 +141,18 @@ for (const f of full) {
   if (b) notes.push(`${f.frames} frames: ${f.search} ${ms(f.native.total_ms)} ms native vs band ${ms(b.native.total_ms)} ms (${(f.native.total_ms / b.native.total_ms).toFixed(0)}× slower), same ${b.native.segments} segments`);
 }
 for (const n of notes) console.log(`- ${n}`);
+
+// --- the default against the earlier preset (--compare) ------------------------------------
+if (compared.length) {
+  console.log('');
+  console.log('`handseg` (border candidates, refinement 10 frames) against the earlier preset (both off), band search, total ms:');
+  console.log('');
+  console.log('| frames | runs | default N | earlier N | ratio N | default W | earlier W | ratio W | segs default / earlier |');
+  console.log('|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
+  for (const c of compared) {
+    const rn = c.now.native.total_ms / c.earlier.native.total_ms;
+    const rw = c.now.wasm.total_ms / c.earlier.wasm.total_ms;
+    console.log(`| ${c.frames.toLocaleString('en-US').replace(/,/g, ' ')} | ${c.k} | ${ms(c.now.native.total_ms)} | ${ms(c.earlier.native.total_ms)} | ${rn.toFixed(2)} | `
+      + `${ms(c.now.wasm.total_ms)} | ${ms(c.earlier.wasm.total_ms)} | ${rw.toFixed(2)} | ${c.now.native.segments} / ${c.earlier.native.segments} |`);
+  }
+}

@@ -362,6 +362,31 @@ def sweep_rows(sources, mat, ev, candidates, seconds):
 
 # --- leave one person out -------------------------------------------------------------------
 
+def rounded(v, digits=4):
+    """`v` with every float rounded to `digits` decimals (the JSON's figures; the tables print fewer)."""
+    if isinstance(v, float):
+        return round(v, digits)
+    if isinstance(v, dict):
+        return {k: rounded(x, digits) for k, x in v.items()}
+    if isinstance(v, list):
+        return [rounded(x, digits) for x in v]
+    return v
+
+
+def compact_json(doc):
+    """The results document, floats rounded, one top-level key per line and one line per item
+    of a list (summaries, failure-class rows): small enough to keep in git, still diffable."""
+    one = lambda v: json.dumps(rounded(v), separators=(',', ':'), ensure_ascii=False)
+    lines = []
+    for k, v in doc.items():
+        if isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            body = ',\n  '.join(one(x) for x in v)
+            lines.append(f'{json.dumps(k)}: [\n  {body}\n]')
+        else:
+            lines.append(f'{json.dumps(k)}: {one(v)}')
+    return '{\n' + ',\n'.join(lines) + '\n}\n'
+
+
 def lopo(rows, candidates, pool_sets, default_name, weight='trial'):
     """For each person of `pool_sets`: the candidate with the best mean selection score on the
     other people (all perturbations pooled), and its score on the held-out person. `weight`:
@@ -536,7 +561,7 @@ def main():
     }
     stem = a.stem or ('lopo' if a.lopo else 'accuracy')
     with open(os.path.join(out_dir, f'{stem}.json'), 'w') as fh:
-        json.dump(doc, fh, indent=1)
+        fh.write(compact_json(doc))
     if not a.no_per_trial:
         text = ''.join(json.dumps({k: (round(v, 5) if isinstance(v, float) else v) for k, v in r.items()},
                                   separators=(',', ':')) + '\n' for r in rows)
