@@ -5,4 +5,5 @@
 //! naming file, line and problem, never a panic.
 pub mod annotation_io;
 pub mod graspdb14;
+pub mod mat;
 pub(crate) mod xml;
