@@ -26,6 +26,7 @@ use std::fmt;
 pub mod calibration;
 pub mod cyber16;
 pub mod cyber8;
+pub mod import;
 pub mod layout;
 pub mod live;
 pub mod opengloves;

@@ -6,4 +6,5 @@
 pub mod annotation_io;
 pub mod graspdb14;
 pub mod mat;
+pub mod recording;
 pub(crate) mod xml;

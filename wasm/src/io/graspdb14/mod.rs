@@ -34,6 +34,7 @@ mod write;
 pub use annotation::{parse_annotation, reference_segments, AnnotatedInterval, Annotation};
 pub use names::{annotation_file_name, parse_file_name, Ex02Action, Hand, Setup, TrialMeta, FEIX_GRASP_NAMES, OBJECT_NAMES};
 pub use trial::{parse_trial, RecordingStart};
+pub(crate) use trial::estimate_timing;
 pub use write::{write_annotation, write_trial};
 
 /// GraspDB14 sensor columns after the switch column (CyberGlove byte order, docs/method.md §1).

@@ -242,7 +242,7 @@ const PERIOD_SPAN_FRAMES: usize = 60;
 
 /// (rate_hz, dropped_samples) from monotone timestamps; see [`Trial::rate_hz`] and
 /// [`Trial::dropped_samples`].
-fn estimate_timing(time_s: &[f64]) -> (f64, usize) {
+pub(crate) fn estimate_timing(time_s: &[f64]) -> (f64, usize) {
     let n = time_s.len();
     let duration = time_s.last().copied().unwrap_or(0.0);
     if n < 2 || duration <= 0.0 {
