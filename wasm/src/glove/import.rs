@@ -164,10 +164,36 @@ fn check_calibration(name: &str, cal: &Calibration) -> Result<(), ParseError> {
 /// Opens the file `name` (its bytes) as trials (module docs). Errors are the readers':
 /// `file: variable: problem` or `file:line: problem`; nothing is returned half-read.
 pub fn import_recording(name: &str, bytes: &[u8], options: &ImportOptions) -> Result<Import, ParseError> {
+    import_recording_with(name, bytes, &[], options)
+}
+
+/// True when MAT file `other` may hold the times of `name`: the same file name but for its
+/// first `_`-separated word (`X_R2G_raw.mat` and `t_R2G_raw.mat`, how exports that keep
+/// data and times in two files name them).
+pub fn is_companion(name: &str, other: &str) -> bool {
+    let base = |n: &str| n.rsplit(['/', '\\']).next().unwrap_or(n).to_string();
+    let (a, b) = (base(name), base(other));
+    let rest = |n: &str| n.split_once('_').map(|(_, r)| r.to_ascii_lowercase());
+    a != b && b.to_ascii_lowercase().ends_with(".mat") && rest(&a).is_some() && rest(&a) == rest(&b)
+}
+
+/// [`import_recording`] with companion MAT files (name, bytes) whose variables may hold the
+/// times of a MATLAB layout (see [`is_companion`]): their variables join the file's where
+/// the names are new.
+pub fn import_recording_with(name: &str, bytes: &[u8], companions: &[(&str, &[u8])], options: &ImportOptions) -> Result<Import, ParseError> {
     let fail = |message: String| ParseError { file: name.to_string(), line: None, message };
     let format = source_format(name, bytes);
     if format == SourceFormat::Mat {
-        let file = parse_mat(name, bytes)?;
+        let mut file = parse_mat(name, bytes)?;
+        if !is_ninapro(&file) {
+            for (other, other_bytes) in companions {
+                for v in parse_mat(other, other_bytes)?.variables {
+                    if file.get(&v.name).is_none() {
+                        file.variables.push(v);
+                    }
+                }
+            }
+        }
         if is_ninapro(&file) && options.layout.variable.is_none() {
             let session = read_ninapro(name, &file, options.rate_hz)?;
             let cal = match &options.calibration {

@@ -9,13 +9,25 @@ use handseg::base::cuts::segments_to_cuts;
 use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
 use handseg::evaluation::measures::MeanStd;
 use handseg::kinematics::hand_model::HandModel;
+use handseg::io::recording::SourceFormat;
 use handseg::pipeline::Params;
 use serde_json::json;
 
-pub fn evaluate_one(path: &str, model: &HandModel, params: &Params) -> Result<TrialEvaluation, String> {
-    let trial = load::read_trial(path).map_err(|e| e.to_string())?;
-    let annotation = load::require_annotation(path, &trial).map_err(|e| e.to_string())?.annotation;
-    evaluate_trial(&trial, &annotation, model, params).map_err(|e| format!("{path}: {e}"))
+/// Every trial of the file `path` (GraspDB14 text or a recording) scored against its
+/// annotation: the `_annot.txt` beside it or the file's own labels.
+pub fn evaluate_file(path: &str, import: &load::ImportArgs, model: &HandModel, params: &Params) -> Result<Vec<TrialEvaluation>, String> {
+    let file = load::read_trials(path, import).map_err(|e| e.to_string())?;
+    file.trials
+        .iter()
+        .map(|t| {
+            let annotation = match &t.annotation {
+                Some(a) => &a.annotation,
+                None if t.format == SourceFormat::Graspdb14 => return Err(load::require_annotation(path, &t.trial).err().map(|e| e.to_string()).unwrap_or_default()),
+                None => return Err(format!("{}: no annotation: the file has no labels and no {} beside it", t.trial.name, "<stem>_annot.txt")),
+            };
+            evaluate_trial(&t.trial, annotation, model, params).map_err(|e| format!("{}: {e}", t.trial.name))
+        })
+        .collect()
 }
 
 pub fn mean_std(m: &MeanStd) -> serde_json::Value {
@@ -24,12 +36,16 @@ pub fn mean_std(m: &MeanStd) -> serde_json::Value {
 
 /// `handseg evaluate TRIAL.txt… [options]` (annotations beside each trial).
 pub fn evaluate(args: &[String]) -> Result<(), String> {
-    let o = parse_options(args)?;
+    let (import, args) = load::import_options(args)?;
+    let o = parse_options(&args)?;
     if o.files.is_empty() {
-        return Err(format!("evaluate takes trial files\nusage: handseg evaluate TRIAL.txt… [options]\n{SEGMENTATION_OPTIONS}"));
+        return Err(format!("evaluate takes trial files\nusage: handseg evaluate FILE… [options]\n{SEGMENTATION_OPTIONS}\n{}", load::IMPORT_HELP));
     }
     let model = HandModel::graspdb14_default();
-    let evals = o.files.iter().map(|f| evaluate_one(f, &model, &o.params)).collect::<Result<Vec<_>, _>>()?;
+    let mut evals = Vec::new();
+    for f in &o.files {
+        evals.extend(evaluate_file(f, &import, &model, &o.params)?);
+    }
     let summary = summarise(&evals);
     if o.json {
         let trials: Vec<serde_json::Value> = evals

@@ -5,9 +5,10 @@ pub fn usage() -> String {
     format!(
         "usage: handseg <command> [args]\n\n\
          commands:\n  \
-         info [--json] TRIAL.txt…   frames, duration, sample rate, metadata and annotation\n  \
-         segment TRIAL.txt          segments (rests, grasps) and cuts (paper §4)\n  \
-         evaluate TRIAL.txt…        measures against the annotations beside the trials (paper §6.2)\n  \
+         info [--json] FILE…        frames, duration, sample rate, metadata and annotation\n  \
+         segment FILE               segments (rests, grasps) and cuts (paper §4)\n  \
+         evaluate FILE…             measures against the annotations beside the trials (paper §6.2)\n                             \
+         (FILE: a GraspDB14 .txt trial, or a .mat, .csv or .tsv recording: see below)\n  \
          bench TRIAL.txt…           per-stage timings and peak heap on long trials made from these\n                             \
          [--frames 300,1000,10000,100000] [--search kd-tree,brute-force,band] [--max-full-frames N] [--repeat K]\n  \
          generate --out DIR [--subjects N] [--setup controlled|uncontrolled|both] [--seed S] [--demo]\n                             \
@@ -17,12 +18,14 @@ pub fn usage() -> String {
          generated vs real trials side by side: ranges, steps, speeds, phases, sampling,\n                             \
          and the paper §6.2 measures of the speed baseline and the paper's method\n\n\
          segmentation options (segment, evaluate, bench, predict):\n{}\n\
+         {}\n\
          clustering:\n{}\n\
          annotations and the parameter sweep:\n{}\n\
          baselines and peers (bench/):\n{}\n\
          data gloves and online segmentation:\n{}\n\
          robustness:\n{}",
         SEGMENTATION_OPTIONS,
+        super::load::IMPORT_HELP.trim_start(),
         CLUSTER,
         ANNOTATIONS,
         PEERS,

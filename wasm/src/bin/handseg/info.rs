@@ -1,5 +1,6 @@
-//! `handseg info [--json] TRIAL.txt…`: frames, duration, sample rate, metadata and the
-//! annotation beside each trial (docs/formats.md).
+//! `handseg info [--json] FILE…`: frames, duration, sample rate, metadata and the
+//! annotation beside each trial (docs/formats.md), for GraspDB14 text, MATLAB and CSV/TSV
+//! recordings.
 use super::args::Args;
 use super::help::usage;
 use super::load;
@@ -30,10 +31,13 @@ pub fn recorded_text(t: &Trial) -> Option<String> {
     })
 }
 
-/// `handseg info [--json] TRIAL.txt…`: frames, duration, rate, dropped samples, units,
-/// file-name metadata and the `<stem>_annot.txt` beside each trial (1-based inclusive frames).
+/// `handseg info [--json] FILE…`: frames, duration, rate, dropped samples, units,
+/// file-name metadata and the `<stem>_annot.txt` beside each trial (1-based inclusive
+/// frames); for MATLAB and CSV/TSV recordings every trial of the file, its source, its own
+/// labels and the calibration raw counts went through.
 pub fn cmd_info(raw: &[String]) -> Result<ExitCode, String> {
-    let args = Args::parse(raw, &[])?;
+    let (import, raw) = load::import_options(raw)?;
+    let args = Args::parse(&raw, &[])?;
     args.only(&["json"])?;
     if args.positional.is_empty() {
         return Err(format!("info needs at least one trial file\n{}", usage()));
@@ -43,8 +47,8 @@ pub fn cmd_info(raw: &[String]) -> Result<ExitCode, String> {
     let mut reports = Vec::new();
     for path in &args.positional {
         // Named by the path as given: the output names each file as the user did.
-        let trial = match load::read_trial_as(path, path) {
-            Ok(t) => t,
+        let file = match load::read_trials_as(path, path, &import) {
+            Ok(f) => f,
             Err(e) => {
                 eprintln!("{e}");
                 failed = true;
@@ -52,24 +56,46 @@ pub fn cmd_info(raw: &[String]) -> Result<ExitCode, String> {
                 continue;
             }
         };
-        let annotation = match load::read_annotation(path, &trial) {
-            Ok(a) => a,
-            Err(e) => {
-                eprintln!("{e}");
-                failed = true;
-                None
+        for t in &file.trials {
+            let annotation = t.annotation.as_ref().map(|a| (a.path.as_str(), &a.annotation));
+            if json {
+                let mut v = info_json(&t.trial, annotation);
+                v["format"] = json!(t.format.label());
+                v["source"] = json!(t.detail);
+                v["clock_restarts"] = json!(t.clock_restarts);
+                if let Some(c) = &file.calibration {
+                    v["calibration"] = serde_json::to_value(c).unwrap_or_default();
+                }
+                reports.push(v);
+            } else {
+                print_info(&t.trial, annotation);
+                println!("  format:          {} ({})", t.format.label(), t.detail);
+                if t.clock_restarts > 0 {
+                    println!("  clock restarts:  {} (joined, one sampling period apart)", t.clock_restarts);
+                }
             }
-        };
-        if json {
-            reports.push(info_json(&trial, annotation.as_ref().map(|a| (a.path.as_str(), &a.annotation))));
-        } else {
-            print_info(&trial, annotation.as_ref().map(|a| (a.path.as_str(), &a.annotation)));
+        }
+        if !json {
+            if let Some(c) = &file.calibration {
+                print_calibration(c);
+            }
         }
     }
     if json {
         println!("{}", serde_json::to_string_pretty(&Value::Array(reports)).unwrap_or_default());
     }
     Ok(if failed { ExitCode::FAILURE } else { ExitCode::SUCCESS })
+}
+
+/// The gains and offsets raw counts went through (edit them in the `calibration` object of
+/// `info --json`, saved as a file, and pass it back with `--calibration FILE.json`).
+fn print_calibration(c: &handseg::glove::calibration::Calibration) {
+    println!("  calibration:     {} (angle = gain·count + offset; --calibration FILE.json replaces it)", if c.glove.is_empty() { "CyberGlove default" } else { &c.glove });
+    for (k, name) in handseg::io::graspdb14::SENSOR_NAMES.iter().enumerate() {
+        if c.gain_rad_per_count[k] != 0.0 {
+            println!("    {name:<7} gain {:>8.4} rad/count  offset {:>8.4} rad", c.gain_rad_per_count[k], c.offset_rad[k]);
+        }
+    }
 }
 
 pub fn print_info(t: &Trial, annotation: Option<(&str, &Annotation)>) {

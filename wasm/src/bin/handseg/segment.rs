@@ -21,13 +21,15 @@ pub fn one_based_cuts(cuts: &[usize]) -> Vec<usize> {
     cuts.to_vec()
 }
 
-/// `handseg segment TRIAL.txt [options]`.
+/// `handseg segment FILE [options]` (a GraspDB14 trial, or one trial of a MATLAB or CSV/TSV
+/// recording).
 pub fn segment(args: &[String]) -> Result<(), String> {
-    let o = parse_options(args)?;
+    let (import, args) = load::import_options(args)?;
+    let o = parse_options(&args)?;
     let [path] = o.files.as_slice() else {
-        return Err(format!("segment takes one trial file\nusage: handseg segment TRIAL.txt [options]\n{SEGMENTATION_OPTIONS}"));
+        return Err(format!("segment takes one trial file\nusage: handseg segment FILE [options]\n{SEGMENTATION_OPTIONS}\n{}", load::IMPORT_HELP));
     };
-    let trial = load::read_trial(path).map_err(|e| e.to_string())?;
+    let trial = load::read_one(path, &import)?.trial;
     let model = HandModel::graspdb14_default();
     let seg = segment_trial(&trial, &model, &o.params).map_err(|e| format!("{path}: {e}"))?;
     let cuts = seg.cuts();

@@ -25,6 +25,8 @@ pub enum CellPick {
     All,
     /// One cell, by its 0-based column-major index.
     Index(usize),
+    /// One cell of a 2-D cell array, by its 0-based row and column.
+    At(usize, usize),
 }
 
 /// The choices for a MATLAB layout (module docs); `None` = guess.
@@ -158,7 +160,16 @@ pub fn read_mat_layout(name: &str, file: &MatFile, layout: &MatLayout) -> Result
         MatValue::Cell(c) => Some(CellArray { dims: c.dims.clone(), cells: Vec::new() }),
         _ => None,
     };
-    let picked: Vec<usize> = match (layout.cell, &shell) {
+    let pick = match (layout.cell, &shell) {
+        (CellPick::At(r, c), Some(s)) => {
+            if s.dims.len() != 2 || r >= s.dims[0] || c >= s.dims[1] {
+                return Err(fail(name, format!("{}: cell {{{},{}}} is outside its {} cells", var.name, r + 1, c + 1, var.describe)));
+            }
+            CellPick::Index(c * s.dims[0] + r)
+        }
+        (p, _) => p,
+    };
+    let picked: Vec<usize> = match (pick, &shell) {
         (CellPick::Index(k), Some(s)) => {
             if k >= data.len() {
                 return Err(fail(name, format!("{}: cell {} is outside its {} cells", var.name, k + 1, data.len())));
