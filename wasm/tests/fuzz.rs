@@ -60,6 +60,16 @@ fn all_seeds() -> Vec<Seed> {
     } else {
         println!("skipped: real GraspDB14 seeds ({} is absent)", shared.display());
     }
+    // The hand-made recordings: MAT files of every kind the reader takes or refuses, and CSV logs.
+    if let Ok(entries) = std::fs::read_dir(manifest().join("../tests/fixtures/recordings")) {
+        let mut paths: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+        paths.sort();
+        for p in paths {
+            let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string();
+            let target = if name.ends_with(".mat") { Target::Mat } else if name.ends_with(".csv") { Target::RecordingCsv } else { continue };
+            seeds.push(Seed { target, origin: p.display().to_string(), bytes: std::fs::read(&p).expect("fixture reads") });
+        }
+    }
     seeds.extend(corpus());
     seeds
 }
@@ -86,9 +96,9 @@ fn corpus_replays_cleanly() {
 fn a_short_campaign_finds_nothing() {
     let seeds = all_seeds();
     let t0 = Instant::now();
-    let report = campaign(&seeds, 1300, 9, &|| t0.elapsed().as_secs_f64());
+    let report = campaign(&seeds, 1500, 9, &|| t0.elapsed().as_secs_f64());
     assert_clean(&report);
-    assert_eq!(report.total(), seeds.len() + 1300);
+    assert_eq!(report.total(), seeds.len() + 1500);
     for t in TARGETS {
         let c = &report.counts.iter().find(|(x, _)| *x == t).expect("every target ran").1;
         assert!(c.tried >= 100, "{}: {} inputs", t.name(), c.tried);

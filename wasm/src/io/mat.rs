@@ -456,6 +456,58 @@ impl Reader<'_> {
     }
 }
 
+/// Writes `variables` (name, numeric array) as a MAT v5 file that MATLAB, Octave and
+/// [`parse_mat`] read: doubles (logical and integer classes keep their class), each variable
+/// zlib-compressed when `compress` (MATLAB's default since v7). For tests, fuzz seeds and
+/// exporting recordings.
+pub fn write_mat(variables: &[(&str, &NumericArray)], compress: bool) -> Vec<u8> {
+    fn element(out: &mut Vec<u8>, typ: u32, data: &[u8]) {
+        out.extend_from_slice(&typ.to_le_bytes());
+        out.extend_from_slice(&(data.len() as u32).to_le_bytes());
+        out.extend_from_slice(data);
+        out.resize(out.len() + pad8(data.len()), 0);
+    }
+    let mut b = b"MATLAB 5.0 MAT-file, written by handseg".to_vec();
+    b.resize(116, b' ');
+    b.extend_from_slice(&[0; 8]);
+    b.extend_from_slice(&0x0100u16.to_le_bytes());
+    b.extend_from_slice(b"IM");
+    for (name, a) in variables {
+        let (class, logical) = match a.class {
+            "single" => (7u32, false),
+            "int8" => (8, false),
+            "uint8" => (9, false),
+            "int16" => (10, false),
+            "uint16" => (11, false),
+            "int32" => (12, false),
+            "uint32" => (13, false),
+            "int64" => (14, false),
+            "uint64" => (15, false),
+            "logical" => (9, true),
+            _ => (6, false),
+        };
+        let mut m = Vec::new();
+        let flags = class | if logical { 0x0200 } else { 0 };
+        element(&mut m, MI_UINT32, &[flags.to_le_bytes(), [0; 4]].concat());
+        let dims: Vec<u8> = a.dims.iter().flat_map(|&d| (d as i32).to_le_bytes()).collect();
+        element(&mut m, MI_INT32, &dims);
+        element(&mut m, MI_INT8, name.as_bytes());
+        let values: Vec<u8> = a.data.iter().flat_map(|v| v.to_le_bytes()).collect();
+        element(&mut m, MI_DOUBLE, &values);
+        let mut whole = Vec::with_capacity(m.len() + 8);
+        element(&mut whole, MI_MATRIX, &m);
+        if compress {
+            let z = miniz_oxide::deflate::compress_to_vec_zlib(&whole, 6);
+            b.extend_from_slice(&MI_COMPRESSED.to_le_bytes());
+            b.extend_from_slice(&(z.len() as u32).to_le_bytes());
+            b.extend_from_slice(&z);
+        } else {
+            b.extend_from_slice(&whole);
+        }
+    }
+    b
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -508,6 +560,17 @@ mod tests {
         let MatValue::Numeric(a) = f.get("labels").unwrap() else { panic!() };
         assert_eq!(a.data, vec![0.0, 7.0, 255.0]);
         assert_eq!(a.class, "double");
+    }
+
+    #[test]
+    fn written_files_read_back() {
+        let a = NumericArray { class: "double", dims: vec![3, 2], data: vec![1.0, -2.5, 3.0, 4.0, 5.0, f64::MAX] };
+        let l = NumericArray { class: "uint8", dims: vec![3, 1], data: vec![0.0, 1.0, 12.0] };
+        for compress in [false, true] {
+            let f = parse_mat("w.mat", &write_mat(&[("a", &a), ("labels", &l)], compress)).unwrap();
+            assert_eq!(f.get("a"), Some(&MatValue::Numeric(a.clone())));
+            assert_eq!(f.get("labels"), Some(&MatValue::Numeric(l.clone())));
+        }
     }
 
     #[test]

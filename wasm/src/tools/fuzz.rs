@@ -1,6 +1,7 @@
 //! Seeded mutation fuzzing of every parser and importer (docs/formats.md, "Limits"): GraspDB14 trials and
 //! `_annot.txt` files, annotation JSON, CSV and ELAN `.eaf`, `.xmlskel` skeletons, the
-//! three glove byte framings, calibration JSON and tables, and peer-score JSON lines.
+//! three glove byte framings, calibration JSON and tables, peer-score JSON lines, and
+//! recordings (MATLAB files and CSV logs through `glove::import`).
 //!
 //! Deterministic and dependency-free: a [`Seed`] (a real, demo, generated or corpus file)
 //! is mutated by a seeded mutator — bit flips, byte and token inserts (huge numbers, NaN,
@@ -60,10 +61,14 @@ pub enum Target {
     CalibrationCsv,
     /// `scoreboard::score_jsonl` (and `markdown`).
     ScoresJsonl,
+    /// `glove::import::import_recording` of a MATLAB file (`io::mat`, NinaPro and other layouts).
+    Mat,
+    /// `glove::import::import_recording` of a CSV recording (`io::recording::table`).
+    RecordingCsv,
 }
 
 /// Every target, in report order.
-pub const TARGETS: [Target; 13] = [
+pub const TARGETS: [Target; 15] = [
     Target::Trial,
     Target::Annotation,
     Target::AnnotationJson,
@@ -77,6 +82,8 @@ pub const TARGETS: [Target; 13] = [
     Target::CalibrationJson,
     Target::CalibrationCsv,
     Target::ScoresJsonl,
+    Target::Mat,
+    Target::RecordingCsv,
 ];
 
 /// What a target made of one input.
@@ -105,6 +112,8 @@ impl Target {
             Target::CalibrationJson => "calibration-json",
             Target::CalibrationCsv => "calibration-csv",
             Target::ScoresJsonl => "scores-jsonl",
+            Target::Mat => "mat",
+            Target::RecordingCsv => "recording-csv",
         }
     }
 
@@ -129,6 +138,8 @@ impl Target {
             Some(Target::AnnotationCsv)
         } else if lower.ends_with(".json") {
             Some(Target::AnnotationJson)
+        } else if lower.ends_with(".mat") {
+            Some(Target::Mat)
         } else {
             None
         }
@@ -145,6 +156,8 @@ impl Target {
             Target::Xmlskel => "fuzz.xmlskel",
             Target::CalibrationJson => "calibration.json",
             Target::CalibrationCsv => "calibration.csv",
+            Target::Mat => "fuzz.mat",
+            Target::RecordingCsv => "recording.csv",
             _ => "stream",
         }
     }
@@ -164,6 +177,9 @@ impl Target {
     pub fn check(self, input: &[u8]) -> Result<Outcome, String> {
         if let Some(protocol) = self.protocol() {
             return check_stream(&protocol, input);
+        }
+        if matches!(self, Target::Mat | Target::RecordingCsv) {
+            return check_recording(self.file_name(), input);
         }
         let text = String::from_utf8_lossy(input);
         let file = self.file_name();
@@ -271,6 +287,38 @@ impl Target {
                 }
             },
             _ => Err("no check for this target".into()),
+        }
+    }
+}
+
+/// A recording (MAT or CSV): refused with a well-formed error, or read into trials whose
+/// lengths agree and whose rates, times and angles are finite, with annotations inside.
+fn check_recording(file: &str, input: &[u8]) -> Result<Outcome, String> {
+    let n_lines = input.split(|&b| b == b'\n').count();
+    match glove::import::import_recording(file, input, &glove::import::ImportOptions::default()) {
+        Err(e) => check_parse_error(&e, file, n_lines).map(|()| Outcome::Rejected(e.to_string())),
+        Ok(import) => {
+            if import.trials.is_empty() {
+                return Err("accepted a file with no trial".into());
+            }
+            for t in &import.trials {
+                let (tr, n) = (&t.trial, t.trial.n_frames());
+                if n == 0 || tr.angles_rad.len() != n * N_SENSORS || tr.switch.len() != n {
+                    return Err(format!("{n} frames but {} angles, {} switches", tr.angles_rad.len(), tr.switch.len()));
+                }
+                if !tr.rate_hz.is_finite() || tr.time_s.iter().chain(&tr.angles_rad).any(|v| !v.is_finite()) {
+                    return Err("accepted a recording with non-finite rate, times or angles".into());
+                }
+                if tr.time_s.windows(2).any(|w| w[1] < w[0]) {
+                    return Err("accepted a recording whose times go back".into());
+                }
+                if let Some(a) = &t.annotation {
+                    if a.intervals.iter().any(|iv| iv.start_frame >= iv.end_frame || iv.end_frame > n) {
+                        return Err("the file's labels give an interval outside the trial".into());
+                    }
+                }
+            }
+            Ok(Outcome::Accepted)
         }
     }
 }
@@ -405,12 +453,57 @@ pub fn builtin_seeds() -> Vec<Seed> {
         add(Target::ScoresJsonl, "scores", jsonl.into_bytes());
     }
     add(Target::Xmlskel, "default.xmlskel", default_xmlskel().into_bytes());
+    for (origin, bytes) in recording_seeds() {
+        let target = if origin.ends_with(".csv") { Target::RecordingCsv } else { Target::Mat };
+        add(target, origin, bytes);
+    }
     let mut cal = Calibration::default_for(Protocol::Cyber8 { sensors: 18, status_byte: false });
     cal.glove = "CyberGlove \"II\" #1".into();
     cal.person = "Zoë".into();
     add(Target::CalibrationJson, "calibration", cal.to_json().into_bytes());
     add(Target::CalibrationCsv, "table", b"sensor,raw_a,angle_a_rad,raw_b,angle_b_rad\n# thumb\nT-MCPJ,40,0,200,1.2\nI-PIPJ,30,0.1,220,1.6\n7,10,0,250,1.5\n".to_vec());
     seeds
+}
+
+/// Small recordings: a NinaPro-like session (compressed), an n × 23 matrix with its times
+/// (uncompressed), and a generated trial as CSV.
+fn recording_seeds() -> Vec<(&'static str, Vec<u8>)> {
+    use crate::io::mat::{write_mat, NumericArray};
+    let n = 120;
+    let mut glove = vec![0.0; n * 22];
+    for c in 0..22 {
+        for r in 0..n {
+            glove[c * n + r] = 100.0 + ((r as f64 / 9.0).sin() * 40.0).round() * if c % 3 == 0 { 1.0 } else { 0.0 };
+        }
+    }
+    let labels: Vec<f64> = (0..n).map(|r| if (30..70).contains(&r) { 1.0 } else { 0.0 }).collect();
+    let reps: Vec<f64> = labels.iter().map(|&v| v * 2.0).collect();
+    let col = |data: Vec<f64>, class: &'static str| NumericArray { class, dims: vec![n, 1], data };
+    let ninapro = write_mat(
+        &[
+            ("glove", &NumericArray { class: "double", dims: vec![n, 22], data: glove }),
+            ("restimulus", &col(labels, "uint8")),
+            ("rerepetition", &col(reps, "uint8")),
+        ],
+        true,
+    );
+    let mut out = vec![("ninapro.mat", ninapro)];
+    let plan = synth::demo_plan(7);
+    if let Some(s) = synth::generate_trial(&plan, 1) {
+        let k = s.trial.n_frames().min(80);
+        let mut angles = vec![0.0; k * N_SENSORS];
+        for r in 0..k {
+            for c in 0..N_SENSORS {
+                angles[c * k + r] = s.trial.frame(r)[c];
+            }
+        }
+        let t = NumericArray { class: "double", dims: vec![k, 1], data: s.trial.time_s[..k].to_vec() };
+        let m = write_mat(&[("angles", &NumericArray { class: "double", dims: vec![k, N_SENSORS], data: angles }), ("t", &t)], false);
+        out.push(("angles.mat", m));
+        let csv: String = crate::io::recording::table::write_table(&s.trial).lines().take(60).flat_map(|l| [l, "\n"]).collect();
+        out.push(("trial.csv", csv.into_bytes()));
+    }
+    out
 }
 
 /// Tokens the mutator inserts: number edge cases, separators, markup and odd text.

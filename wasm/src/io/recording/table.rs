@@ -286,3 +286,24 @@ pub fn read_table(name: &str, text: &str, mapping: Option<&Mapping>, rate_hz: Op
         annotation: None,
     })
 }
+
+/// Writes `trial` as CSV in the layout read with no questions: `time_s` then the 23
+/// GraspDB14 sensor names, values with 5 decimals (the database's), times with 6.
+pub fn write_table(trial: &crate::io::graspdb14::Trial) -> String {
+    use std::fmt::Write;
+    let mut out = String::with_capacity(trial.n_frames() * 200);
+    out.push_str("time_s");
+    for n in crate::io::graspdb14::SENSOR_NAMES {
+        out.push(',');
+        out.push_str(n);
+    }
+    out.push('\n');
+    for (i, t) in trial.time_s.iter().enumerate() {
+        let _ = write!(out, "{t:.6}");
+        for v in trial.frame(i) {
+            let _ = write!(out, ",{v:.5}");
+        }
+        out.push('\n');
+    }
+    out
+}
