@@ -11,6 +11,7 @@ import './accessibility.mjs';
 import './annotate.mjs';
 import './live.mjs';
 import './faults.mjs';
+import './recordings.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

@@ -1,6 +1,6 @@
 //! The browser face: a thin skin over the pure core for the browser's compute worker, one
 //! file per area as web/src/wasm/core.ts groups them (trial, segmentation, synthesis,
-//! glove, analysis, clustering, bench). The only module that uses `wasm-bindgen`; compiled
+//! glove, analysis, clustering, bench; recordings from other formats). The only module that uses `wasm-bindgen`; compiled
 //! for `wasm32` alone. Arrays cross as flat, copied typed arrays; every function documents
 //! the layout and units of what it returns. Errors are `JsError`s whose message is the
 //! reader's own `file:line: message`.
@@ -11,6 +11,7 @@ mod analysis;
 mod bench;
 mod clustering;
 mod glove;
+mod recording;
 mod segmentation;
 mod synthesis;
 mod trial;

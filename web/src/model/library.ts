@@ -99,6 +99,7 @@ export function searchText(e: TrialEntry): string {
     m.objectName ?? '', m.objectId !== null ? `object ${m.objectId}` : '',
     m.graspName ?? '', m.graspId !== null ? `grasp ${m.graspId}` : '',
     e.annotation ? 'annotated' : 'no-annotation',
+    e.summary.sourceFormat ?? '',
   ].join(' ').toLowerCase();
 }
 

@@ -40,6 +40,8 @@ export interface TrialSummary {
   droppedSamples: number;
   /** True when the file holds raw sensor counts instead of radians. */
   rawCounts: boolean;
+  /** Where an imported trial came from (`NinaPro MAT`, `MAT`, `CSV`, `TSV`); absent for GraspDB14 text. */
+  sourceFormat?: string;
 }
 
 /** One annotated interval: half-open `[startFrame, endFrame)`, 0-based frames. */

@@ -124,3 +124,43 @@ export async function ingest(files: readonly TextFile[], store: IngestStore, rea
   result.annotated = [...annotatedNow];
   return result;
 }
+
+/** A trial the core converted from a recording (MAT, CSV/TSV): GraspDB14 text, its own labels, its source. */
+export interface ConvertedTrial {
+  name: string;
+  text: string;
+  /** The file's labels as a GraspDB14 annotation, or null. */
+  annotation: TextFile | null;
+  /** `NinaPro MAT`, `MAT`, `CSV`, `TSV`. */
+  format: string;
+}
+
+/**
+ * Stores converted trials (each replacing a stored trial of its name, with the file's own
+ * labels as its reference annotation). Each is parsed by the same readers as a dropped
+ * GraspDB14 file; one that does not parse is an error and the others are still stored.
+ */
+export async function ingestConverted(trials: readonly ConvertedTrial[], store: IngestStore, readers: Readers,
+  onProgress: (done: number, total: number) => void = () => {}, now: () => number = Date.now): Promise<IngestResult> {
+  const result: IngestResult = { stored: [], annotated: [], errors: [] };
+  let done = 0;
+  for (const t of trials) {
+    try {
+      const summary = { ...(await readers.summarizeTrial(t.name, t.text)), sourceFormat: t.format };
+      const intervals = t.annotation ? await readers.parseAnnotation(t.annotation.name, t.annotation.text, summary.nFrames) : null;
+      const entry: TrialEntry = { id: t.name, summary, annotation: t.annotation && intervals ? { name: t.annotation.name, intervals } : null, addedAt: now() };
+      try {
+        await store.put(entry, { id: t.name, trialText: t.text, annotation: t.annotation });
+      } catch (e) {
+        result.errors.push({ file: t.name, line: null, message: storageError(e, 'this trial').message });
+        continue;
+      }
+      result.stored.push(t.name);
+      if (t.annotation) result.annotated.push(t.name);
+    } catch (e) {
+      result.errors.push(toReaderError(t.name, e));
+    }
+    onProgress(++done, trials.length);
+  }
+  return result;
+}

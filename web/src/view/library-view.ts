@@ -94,7 +94,9 @@ export class LibraryView {
     del.addEventListener('click', () => this.actions.remove(e.id));
     const tr = h('tr', { class: selected ? 'selected' : '', 'data-id': e.id },
       h('td', { class: 'name' }, open),
-      h('td', { title: SETUP_LABEL[m.setup] }, SETUP_LABEL[m.setup]),
+      e.summary.sourceFormat
+        ? h('td', { class: 'source', title: `imported from ${e.summary.sourceFormat}, ${e.summary.rateHz.toFixed(2)} Hz` }, `${e.summary.sourceFormat} · ${Math.round(e.summary.rateHz)} Hz`)
+        : h('td', { title: `${SETUP_LABEL[m.setup]}, GraspDB14, ${e.summary.rateHz.toFixed(2)} Hz` }, SETUP_LABEL[m.setup]),
       h('td', { class: 'num' }, m.subject ?? '–'),
       h('td', { title: m.objectId !== null ? `object ${m.objectId} ${m.objectName ?? ''}` : '' }, m.objectName ?? (m.objectId !== null ? String(m.objectId) : '–')),
       h('td', { class: 'grasp', title: m.graspId !== null ? `Feix grasp ${m.graspId} ${m.graspName ?? ''}` : '' }, m.graspId !== null ? `${m.graspId} ${m.graspName ?? ''}`.trim() : '–'),

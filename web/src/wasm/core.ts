@@ -3,7 +3,7 @@
 // errors into the app's types; it computes nothing itself.
 import init, {
   AnnotationIntervals, ClusterPartJob, SegmentJob, SegmentationResult, SweepRun, SynthPlan, TrialHandle, WristMode as PkgWristMode, debug_exhaust_memory, export_annotations,
-  feature_joints, cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, import_annotations, initSync, joint_names, parse_annotation,
+  feature_joints, cluster_merge, cluster_summary, heap_bytes, heap_reset_peak, import_annotations, import_recording, initSync, inspect_recording, joint_names, parse_annotation,
   score_segments_json, skeleton_parents, version,
 } from './pkg/handseg.js';
 import type { Span, SweepCellResult, SweepGridSpec, TrialMeasures } from '../model/analysis';
@@ -13,6 +13,7 @@ import type { SegStage } from '../model/seg-params';
 import type { Palette } from '../model/palette';
 import type { SegResult, SegScores } from '../model/segmentation';
 import type { SynthPlanConfig } from '../model/synth';
+import type { ImportedRecording, ImportOptions, RecordingInspection } from '../model/recording';
 import type { ClusterSummary, FlatSet, MergeRequest, PartResult, SegmentSource, SetClustering, SetScores } from '../model/cluster';
 
 /** The instance's linear memory (for the benchmark's memory figures). */
@@ -535,5 +536,27 @@ export function exportAnnotations(trials: readonly TrialAnnotations[], format: A
     return export_annotations(toHandsegJson(trials), format);
   } catch (e) {
     throw new CoreError(readerError('export', e));
+  }
+}
+
+/**
+ * Opens a MATLAB or CSV/TSV recording with `options` (the core's import options; `{}` =
+ * guess), `companion` a second MAT file holding its times. Each trial comes back as
+ * GraspDB14 text with its labels as an annotation. Throws a {@link CoreError}.
+ */
+export function importRecording(name: string, bytes: Uint8Array, companion: { name: string; bytes: Uint8Array } | null, options: ImportOptions): ImportedRecording {
+  try {
+    return JSON.parse(import_recording(name, bytes, companion?.name ?? '', companion?.bytes ?? new Uint8Array(0), JSON.stringify(options))) as ImportedRecording;
+  } catch (e) {
+    throw new CoreError(readerError(name, e));
+  }
+}
+
+/** What a recording holds before it is opened (MAT variables; a CSV header). Throws a {@link CoreError}. */
+export function inspectRecording(name: string, bytes: Uint8Array): RecordingInspection {
+  try {
+    return JSON.parse(inspect_recording(name, bytes)) as RecordingInspection;
+  } catch (e) {
+    throw new CoreError(readerError(name, e));
   }
 }

@@ -27,6 +27,8 @@ interface Pending {
 const JOB: { [K in Kind]?: (req: Api[K]['req']) => string } = {
   summarizeTrial: (r) => `reading ${r.name}`,
   parseAnnotation: (r) => `reading ${r.name}`,
+  importRecording: (r) => `importing ${r.name}`,
+  inspectRecording: (r) => `reading ${r.name}`,
   openTrial: (r) => `opening ${r.name}`,
   generateTrials: (r) => `generating trials ${r.start + 1}–${r.start + r.count}`,
   setWristMode: () => 'changing the wrist mode',

@@ -10,7 +10,7 @@
 // this worker (a chunk cannot be interrupted) and starts a fresh one.
 import {
   CoreError, CoreSegmentation, CoreSweep, CoreSynthPlan, CoreTrial, coreSkeleton, coreVersion, exportAnnotations, importAnnotations, loadCore,
-  debugHook, fatalError, parseAnnotation, scoreSegments,
+  debugHook, fatalError, importRecording, inspectRecording, parseAnnotation, scoreSegments,
 } from '../wasm/core';
 import { segmentsToCuts } from '../model/analysis';
 import type { Api, Kind, Request, Response } from './protocol';
@@ -120,6 +120,8 @@ const handlers: Handlers = {
     }
   },
   parseAnnotation: ({ name, text, nFrames }) => ({ result: parseAnnotation(name, text, nFrames), transfer: [] }),
+  importRecording: ({ name, bytes, companion, options }) => ({ result: importRecording(name, bytes, companion, options), transfer: [] }),
+  inspectRecording: ({ name, bytes }) => ({ result: inspectRecording(name, bytes), transfer: [] }),
   openTrial: ({ name, text, annotation, wrist }) => {
     const t = CoreTrial.parse(name, text);
     try {

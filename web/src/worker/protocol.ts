@@ -7,6 +7,7 @@ import type { AnnotationFormat, TrialAnnotations } from '../model/annotation-io'
 import type { Palette } from '../model/palette';
 import type { SegResult, SssmImage } from '../model/segmentation';
 import type { SynthPlanConfig } from '../model/synth';
+import type { ImportedRecording, ImportOptions, RecordingInspection } from '../model/recording';
 import type { Interval, OpenedTrial, ReaderError, Skeleton, TrialSummary, WristMode } from '../model/trial';
 
 /** Every request kind with its payload (`req`) and the payload of its result (`res`). */
@@ -15,6 +16,13 @@ export interface Api {
   hello: { req: Record<string, never>; res: { version: string; skeleton: Skeleton } };
   /** Parses a trial file and reports its summary. */
   summarizeTrial: { req: { name: string; text: string }; res: TrialSummary };
+  /** Opens a MATLAB or CSV/TSV recording (docs/formats.md): its trials as GraspDB14 text. */
+  importRecording: {
+    req: { name: string; bytes: Uint8Array; companion: { name: string; bytes: Uint8Array } | null; options: ImportOptions };
+    res: ImportedRecording;
+  };
+  /** What a recording holds before it is opened (MAT variables, a CSV header). */
+  inspectRecording: { req: { name: string; bytes: Uint8Array }; res: RecordingInspection };
   /** Parses an annotation file against a trial of `nFrames` frames. */
   parseAnnotation: { req: { name: string; text: string; nFrames: number }; res: Interval[] };
   /** Parses a trial (and its annotation) and computes the joint positions of every frame. */

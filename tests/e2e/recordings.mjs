@@ -1,0 +1,118 @@
+// End-to-end tests of recordings other than GraspDB14 text: a MATLAB file dropped on the page
+// (NinaPro session → one trial with its labels), the mapping dialog for a CSV log with its own
+// header (remembered per header), a CSV the core reads by itself, and a 17-minute NinaPro
+// session that opens, plays and segments without freezing the page.
+import { existsSync, readFileSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { assert, test } from './harness.mjs';
+import { openApp, row, state } from './fixtures.mjs';
+
+const FIX = resolve('tests', 'fixtures', 'recordings');
+const S1 = resolve('..', 'shared', 'data', 'ninapro-db1', 'raw', 'S1_A1_E1.mat');
+const NO_S1 = existsSync(S1) ? null : `${S1} is absent`;
+
+/** Drops the files `paths` on the page as a real drag and drop does (DataTransfer with File objects). */
+async function drop(page, paths) {
+  const files = paths.map((p) => ({ name: p.split('/').pop(), b64: readFileSync(p).toString('base64') }));
+  await page.evaluate((files) => {
+    const dt = new DataTransfer();
+    for (const f of files) {
+      const bin = atob(f.b64);
+      const bytes = new Uint8Array(bin.length);
+      for (let i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+      dt.items.add(new File([bytes], f.name));
+    }
+    window.dispatchEvent(new DragEvent('dragenter', { dataTransfer: dt }));
+    window.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, cancelable: true }));
+  }, files);
+}
+
+test('a NinaPro MAT file dropped on the page opens as one trial with its labels', async ({ page, url }) => {
+  await openApp(page, url);
+  await drop(page, [resolve(FIX, 'ninapro-small.mat')]);
+  const dialog = page.locator('dialog.recording');
+  await dialog.waitFor({ state: 'visible' });
+  assert(/NinaPro session/.test(await dialog.innerText()), 'the dialog says what the file is');
+  // The calibration is shown and editable: the default gain of I-MCPJ.
+  assert(await page.inputValue('input[aria-label="gain of I-MCPJ"]') === '-0.0155', 'gain shown');
+  await dialog.locator('button.primary').click();
+  const r = row(page, 'ninapro-small.mat');
+  await r.waitFor();
+  const cells = await r.locator('td').allInnerTexts();
+  assert(cells[1] === 'NinaPro MAT · 100 Hz', `source cell ${cells[1]}`);
+  assert(cells[5] === '900', `frames ${cells[5]}`);
+  assert(cells[7] === 'yes', `annotated ${cells[7]}`);
+  await page.waitForFunction(() => window.__handseg.state().selectedId === 'ninapro-small.mat' && window.__handseg.state().nFrames === 900);
+  const a = await page.evaluate(() => window.__handseg.opened()?.intervals.map((i) => i.label));
+  assert(a?.[1] === 'move-index-flexion-r01', `labels ${JSON.stringify(a)}`);
+  // Split into repetitions: three trials.
+  await drop(page, [resolve(FIX, 'ninapro-small.mat')]);
+  await dialog.waitFor({ state: 'visible' });
+  await page.check('#rec-split');
+  await dialog.locator('button.primary').click();
+  await row(page, 'ninapro-small_m03_r01.mat').waitFor();
+  assert((await state(page)).trials === 4, `trials ${(await state(page)).trials}`);
+});
+
+test('a CSV log with its own header goes through the mapping dialog, remembered per header', async ({ page, url }) => {
+  await openApp(page, url);
+  await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', resolve(FIX, 'glove-log.csv'));
+  const dialog = page.locator('dialog.recording');
+  await dialog.waitFor({ state: 'visible' });
+  // Nothing is guessed for this header: importing without a sensor is refused.
+  await dialog.locator('button.primary').click();
+  assert(/at least one column/.test(await dialog.locator('.rec-message').innerText()), 'empty mapping refused');
+  for (const [col, sensor] of [['index_mcp', '4'], ['index_pip', '5'], ['middle_mcp', '8'], ['middle_pip', '9'], ['thumb_mcp', '1']]) {
+    await page.selectOption(`select[aria-label="sensor of column ${col}"]`, sensor);
+    await page.check(`input[aria-label="flip the sign of column ${col}"]`);
+  }
+  await page.selectOption('#rec-units', 'degrees');
+  await dialog.locator('button.primary').click();
+  const r = row(page, 'glove-log.csv');
+  await r.waitFor();
+  const cells = await r.locator('td').allInnerTexts();
+  assert(/^CSV · (59|60|61|62|63) Hz$/.test(cells[1]), `source cell ${cells[1]}`);
+  await page.waitForFunction(() => window.__handseg.state().selectedId === 'glove-log.csv' && window.__handseg.state().nFrames === 307);
+  // The same header again: the dialog comes back filled in with the mapping it was given.
+  await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', resolve(FIX, 'glove-log.csv'));
+  await dialog.waitFor({ state: 'visible' });
+  assert(await page.inputValue('select[aria-label="sensor of column middle_pip"]') === '9', 'mapping remembered');
+  assert(await page.isChecked('input[aria-label="flip the sign of column middle_pip"]'), 'sign remembered');
+  assert(await page.inputValue('#rec-units') === 'degrees', 'unit remembered');
+  await dialog.locator('button', { hasText: 'Cancel' }).click();
+  // A CSV in GraspDB14's names needs no question.
+  await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', resolve(FIX, 'demo-trial.csv'));
+  await row(page, 'demo-trial.csv').waitFor();
+  assert(!(await dialog.isVisible()), 'no dialog for GraspDB14 names');
+});
+
+test('a bad MAT file is refused with file, variable and problem, and nothing is stored', async ({ page, url }) => {
+  await openApp(page, url);
+  await drop(page, [resolve(FIX, 'ninapro-short-labels.mat'), resolve(FIX, 'v73.mat')]);
+  await page.waitForFunction(() => document.body.innerText.includes('restimulus: 899 labels for the 900 frames') && document.body.innerText.includes("save(f, '-v7')"));
+  assert((await state(page)).trials === 0, 'nothing stored');
+});
+
+test('a 17-minute NinaPro session opens, plays and segments without freezing the page', async ({ page, url }) => {
+  await openApp(page, url);
+  // The longest pause of the main thread while the session is imported, opened and segmented.
+  await page.evaluate(() => {
+    window.__longest = 0;
+    let last = performance.now();
+    const tick = () => { const now = performance.now(); window.__longest = Math.max(window.__longest, now - last); last = now; requestAnimationFrame(tick); };
+    requestAnimationFrame(tick);
+  });
+  await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', S1);
+  const dialog = page.locator('dialog.recording');
+  await dialog.waitFor({ state: 'visible', timeout: 30000 });
+  await dialog.locator('button.primary').click();
+  await page.waitForFunction(() => window.__handseg.state().selectedId === 'S1_A1_E1.mat' && window.__handseg.state().nFrames === 101014, null, { timeout: 120000 });
+  await page.waitForFunction(() => window.__handseg.seg().status === 'done', null, { timeout: 180000 });
+  const seg = await page.evaluate(() => window.__handseg.seg());
+  assert(seg.segments.length > 100, `${seg.segments.length} segments`);
+  await page.evaluate(() => { window.__longest = 0; });
+  await page.keyboard.press('Space');
+  await page.waitForFunction(() => window.__handseg.state().frame >= 100, null, { timeout: 10000 });
+  const longest = await page.evaluate(() => window.__longest);
+  assert(longest < 500, `the page froze for ${longest.toFixed(0)} ms while playing`);
+}, { skip: NO_S1 });
