@@ -43,7 +43,8 @@ test('a NinaPro MAT file dropped on the page opens as one trial with its labels'
   assert(cells[5] === '900', `frames ${cells[5]}`);
   assert(cells[7] === 'yes', `annotated ${cells[7]}`);
   await page.waitForFunction(() => window.__handseg.state().selectedId === 'ninapro-small.mat' && window.__handseg.state().nFrames === 900);
-  const a = await page.evaluate(() => window.__handseg.opened()?.intervals.map((i) => i.label));
+  await page.waitForFunction(() => window.__handseg.annotations().sets.length > 0);
+  const a = await page.evaluate(() => window.__handseg.annotations().sets[0].intervals.map((i) => i.label));
   assert(a?.[1] === 'move-index-flexion-r01', `labels ${JSON.stringify(a)}`);
   // Split into repetitions: three trials.
   await drop(page, [resolve(FIX, 'ninapro-small.mat')]);
@@ -95,24 +96,28 @@ test('a bad MAT file is refused with file, variable and problem, and nothing is 
 
 test('a 17-minute NinaPro session opens, plays and segments without freezing the page', async ({ page, url }) => {
   await openApp(page, url);
-  // The longest pause of the main thread while the session is imported, opened and segmented.
+  // The main thread's long tasks (over 50 ms) while the session is imported, opened, segmented and played.
   await page.evaluate(() => {
-    window.__longest = 0;
-    let last = performance.now();
-    const tick = () => { const now = performance.now(); window.__longest = Math.max(window.__longest, now - last); last = now; requestAnimationFrame(tick); };
-    requestAnimationFrame(tick);
+    window.__long = [];
+    new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push(e.duration); }).observe({ type: 'longtask', buffered: true });
   });
   await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', S1);
   const dialog = page.locator('dialog.recording');
   await dialog.waitFor({ state: 'visible', timeout: 30000 });
   await dialog.locator('button.primary').click();
   await page.waitForFunction(() => window.__handseg.state().selectedId === 'S1_A1_E1.mat' && window.__handseg.state().nFrames === 101014, null, { timeout: 120000 });
+  const cells = await row(page, 'S1_A1_E1.mat').locator('td').allInnerTexts();
+  assert(cells[1] === 'NinaPro MAT · 100 Hz' && cells[7] === 'yes', `row ${cells.join(' | ')}`);
   await page.waitForFunction(() => window.__handseg.seg().status === 'done', null, { timeout: 180000 });
   const seg = await page.evaluate(() => window.__handseg.seg());
   assert(seg.segments.length > 100, `${seg.segments.length} segments`);
-  await page.evaluate(() => { window.__longest = 0; });
   await page.keyboard.press('Space');
-  await page.waitForFunction(() => window.__handseg.state().frame >= 100, null, { timeout: 10000 });
-  const longest = await page.evaluate(() => window.__longest);
-  assert(longest < 500, `the page froze for ${longest.toFixed(0)} ms while playing`);
+  await page.waitForFunction(() => window.__handseg.state().frame >= 100, null, { timeout: 20000 });
+  // Seeking to the end answers at once (the page is live).
+  await page.evaluate(() => window.__handseg.seek(100000));
+  await page.waitForFunction(() => window.__handseg.state().frame === 100000, null, { timeout: 2000 });
+  // The machine the tests run on may be shared: a long task is allowed, a frozen page is not.
+  const longest = await page.evaluate(() => Math.max(0, ...window.__long));
+  console.log(`    longest main-thread task ${longest.toFixed(0)} ms`);
+  assert(longest < 2000, `the main thread was blocked for ${longest.toFixed(0)} ms`);
 }, { skip: NO_S1 });
