@@ -10,6 +10,8 @@ import { openApp, row, state } from './fixtures.mjs';
 const FIX = resolve('tests', 'fixtures', 'recordings');
 const S1 = resolve('..', 'shared', 'data', 'ninapro-db1', 'raw', 'S1_A1_E1.mat');
 const NO_S1 = existsSync(S1) ? null : `${S1} is absent`;
+const WEST = resolve('..', 'shared', 'data', 'west-r2g', 'raw');
+const NO_WEST = existsSync(resolve(WEST, 't_R2G_SUBJECTbyOBJECT_raw.mat')) ? null : `${WEST} is absent`;
 
 /** Drops the files `paths` on the page as a real drag and drop does (DataTransfer with File objects). */
 async function drop(page, paths) {
@@ -39,7 +41,7 @@ test('a NinaPro MAT file dropped on the page opens as one trial with its labels'
   const r = row(page, 'ninapro-small.mat');
   await r.waitFor();
   const cells = await r.locator('td').allInnerTexts();
-  assert(cells[1] === 'NinaPro MAT · 100 Hz', `source cell ${cells[1]}`);
+  assert(cells[1] === 'NinaPro 100 Hz', `source cell ${cells[1]}`);
   assert(cells[5] === '900', `frames ${cells[5]}`);
   assert(cells[7] === 'yes', `annotated ${cells[7]}`);
   await page.waitForFunction(() => window.__handseg.state().selectedId === 'ninapro-small.mat' && window.__handseg.state().nFrames === 900);
@@ -72,7 +74,7 @@ test('a CSV log with its own header goes through the mapping dialog, remembered 
   const r = row(page, 'glove-log.csv');
   await r.waitFor();
   const cells = await r.locator('td').allInnerTexts();
-  assert(/^CSV · (59|60|61|62|63) Hz$/.test(cells[1]), `source cell ${cells[1]}`);
+  assert(/^CSV (59|60|61|62|63) Hz$/.test(cells[1]), `source cell ${cells[1]}`);
   await page.waitForFunction(() => window.__handseg.state().selectedId === 'glove-log.csv' && window.__handseg.state().nFrames === 307);
   // The same header again: the dialog comes back filled in with the mapping it was given.
   await page.setInputFiles('input[aria-label="GraspDB14 files to add"]', resolve(FIX, 'glove-log.csv'));
@@ -86,6 +88,36 @@ test('a CSV log with its own header goes through the mapping dialog, remembered 
   await row(page, 'demo-trial.csv').waitFor();
   assert(!(await dialog.isVisible()), 'no dialog for GraspDB14 names');
 });
+
+test('the MAT picker opens one cell or every cell, each at its own rate', async ({ page, url }) => {
+  await openApp(page, url);
+  await drop(page, [resolve(FIX, 'cells.mat')]);
+  const dialog = page.locator('dialog.recording');
+  await dialog.waitFor({ state: 'visible' });
+  assert(await page.inputValue('#rec-variable') === 'X_takes', 'the recording variable is preselected');
+  await page.selectOption('#rec-cell', '2');
+  await dialog.locator('button.primary').click();
+  const r = row(page, 'cells.mat{1,2}');
+  await r.waitFor();
+  const cells = await r.locator('td').allInnerTexts();
+  assert(/^MAT 1(69|70|71) Hz$/.test(cells[1]) && cells[5] === '500', `row ${cells.join(' | ')}`);
+  assert((await state(page)).trials === 1, 'one cell');
+  await drop(page, [resolve(FIX, 'cells.mat')]);
+  await dialog.waitFor({ state: 'visible' });
+  await dialog.locator('button.primary').click();
+  await page.waitForFunction(() => window.__handseg.state().trials === 4);
+});
+
+test('the West export and its times file, dropped together, open as 35 trials', async ({ page, url }) => {
+  await openApp(page, url);
+  await drop(page, [resolve(WEST, 'X_R2G_SUBJECTbyOBJECT_raw.mat'), resolve(WEST, 't_R2G_SUBJECTbyOBJECT_raw.mat')]);
+  const dialog = page.locator('dialog.recording');
+  await dialog.waitFor({ state: 'visible', timeout: 30000 });
+  await dialog.locator('button.primary').click();
+  await page.waitForFunction(() => window.__handseg.state().trials === 35, null, { timeout: 120000 });
+  const rates = await page.locator('tbody tr td.source').allInnerTexts();
+  assert(rates.some((t) => /^MAT 3\d Hz$/.test(t)) && rates.some((t) => /^MAT 1[67]\d Hz$/.test(t)), `rates ${rates.join(', ')}`);
+}, { skip: NO_WEST });
 
 test('a bad MAT file is refused with file, variable and problem, and nothing is stored', async ({ page, url }) => {
   await openApp(page, url);
@@ -107,7 +139,7 @@ test('a 17-minute NinaPro session opens, plays and segments without freezing the
   await dialog.locator('button.primary').click();
   await page.waitForFunction(() => window.__handseg.state().selectedId === 'S1_A1_E1.mat' && window.__handseg.state().nFrames === 101014, null, { timeout: 120000 });
   const cells = await row(page, 'S1_A1_E1.mat').locator('td').allInnerTexts();
-  assert(cells[1] === 'NinaPro MAT · 100 Hz' && cells[7] === 'yes', `row ${cells.join(' | ')}`);
+  assert(cells[1] === 'NinaPro 100 Hz' && cells[7] === 'yes', `row ${cells.join(' | ')}`);
   await page.waitForFunction(() => window.__handseg.seg().status === 'done', null, { timeout: 180000 });
   const seg = await page.evaluate(() => window.__handseg.seg());
   assert(seg.segments.length > 100, `${seg.segments.length} segments`);

@@ -95,7 +95,7 @@ export class LibraryView {
     const tr = h('tr', { class: selected ? 'selected' : '', 'data-id': e.id },
       h('td', { class: 'name' }, open),
       e.summary.sourceFormat
-        ? h('td', { class: 'source', title: `imported from ${e.summary.sourceFormat}, ${e.summary.rateHz.toFixed(2)} Hz` }, `${e.summary.sourceFormat} · ${Math.round(e.summary.rateHz)} Hz`)
+        ? h('td', { class: 'source', title: `imported from ${e.summary.sourceFormat}, ${e.summary.rateHz.toFixed(2)} Hz` }, `${e.summary.sourceFormat.replace(' MAT', '')} ${Math.round(e.summary.rateHz)} Hz`)
         : h('td', { title: `${SETUP_LABEL[m.setup]}, GraspDB14, ${e.summary.rateHz.toFixed(2)} Hz` }, SETUP_LABEL[m.setup]),
       h('td', { class: 'num' }, m.subject ?? '–'),
       h('td', { title: m.objectId !== null ? `object ${m.objectId} ${m.objectName ?? ''}` : '' }, m.objectName ?? (m.objectId !== null ? String(m.objectId) : '–')),

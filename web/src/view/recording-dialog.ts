@@ -184,11 +184,9 @@ export class RecordingDialog {
     refresh();
     this.body.replaceChildren(
       h('p', { class: 'hint' }, data.length ? 'Pick the variable that holds the recording (n × 23 joint angles, GraspDB14 order, radians), its times and the cells to open.' : 'No variable of this file looks like a recording.'),
-      h('div', { class: 'gen-fields' },
-        h('label', { for: 'rec-variable' }, 'Variable ', variable),
-        h('label', { for: 'rec-time' }, 'Times ', time),
-        h('label', { for: 'rec-rate' }, 'or rate (Hz) ', rate),
-        h('label', { for: 'rec-cell' }, 'Cells ', cell)),
+      h('p', {}, h('label', { for: 'rec-variable' }, 'Variable ', variable)),
+      h('p', {}, h('label', { for: 'rec-time' }, 'Times ', time), ' ', h('label', { for: 'rec-rate' }, 'or rate (Hz) ', rate)),
+      h('p', {}, h('label', { for: 'rec-cell' }, 'Cells ', cell)),
       mapBox);
     this.read = () => {
       if (!variable.value) return 'the file has no variable to import';
