@@ -4,7 +4,7 @@
 mod common;
 
 use handseg::glove::import::{import_recording, import_recording_with, ImportOptions};
-use handseg::io::graspdb14::{parse_trial, N_SENSORS};
+use handseg::io::graspdb14::parse_trial;
 use handseg::io::recording::SourceFormat;
 use std::path::PathBuf;
 
@@ -65,9 +65,8 @@ fn the_ninapro_calibration_reproduces_the_shipped_trials() {
         let shipped = parse_trial(file, &std::fs::read_to_string(trials.join(file)).unwrap()).unwrap();
         for i in (0..shipped.n_frames()).step_by(3) {
             let ours = session.frame(native_start + i * 100 / 60);
-            for c in 0..N_SENSORS {
-                let d = (ours[c] - shipped.frame(i)[c]).abs();
-                assert!(d < 2e-5, "{file} frame {i} sensor {c}: {} vs {}", ours[c], shipped.frame(i)[c]);
+            for (c, (a, b)) in ours.iter().zip(shipped.frame(i)).enumerate() {
+                assert!((a - b).abs() < 2e-5, "{file} frame {i} sensor {c}: {a} vs {b}");
             }
             compared += 1;
         }

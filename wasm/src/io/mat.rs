@@ -201,7 +201,7 @@ pub fn parse_mat(name: &str, bytes: &[u8]) -> Result<MatFile, ParseError> {
         b"MI" => true,
         other => return Err(fail(format!("bad endian indicator {:?} at byte 126 (expected 'IM' or 'MI')", String::from_utf8_lossy(other)))),
     };
-    let mut reader = Reader { file: name, big_endian, inflated: 0 };
+    let mut reader = Reader { big_endian, inflated: 0 };
     let mut file = MatFile::default();
     let mut pos = 128usize;
     let mut index = 0usize;
@@ -269,14 +269,12 @@ impl std::fmt::Display for VarError {
     }
 }
 
-struct Reader<'a> {
-    #[allow(dead_code)]
-    file: &'a str,
+struct Reader {
     big_endian: bool,
     inflated: usize,
 }
 
-impl Reader<'_> {
+impl Reader {
     fn u32_at(&self, b: &[u8], pos: usize) -> Option<u32> {
         let s: [u8; 4] = b.get(pos..pos.checked_add(4)?)?.try_into().ok()?;
         Some(if self.big_endian { u32::from_be_bytes(s) } else { u32::from_le_bytes(s) })

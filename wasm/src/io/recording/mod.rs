@@ -281,14 +281,16 @@ pub fn time_axis(timing: &Timing, n: usize, what: &str) -> Result<(Vec<f64>, usi
     }
 }
 
+/// Resolves a [`ColumnMap::source`] to (column, label for errors).
+pub(crate) type ColumnOf<'a> = &'a dyn Fn(&str) -> Result<(usize, String), String>;
+
 /// The frames of a matrix of `rows` rows (`value(row, column)`) through `mapping`, into a
 /// [`Recording`]. `column_of` resolves a [`ColumnMap::source`] to a column; `row_name`
 /// names a row in errors (`row 17`, `line 18`).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn map_frames(
     rows: usize,
     value: &dyn Fn(usize, usize) -> f64,
-    column_of: &dyn Fn(&str) -> Result<(usize, String), String>,
+    column_of: ColumnOf<'_>,
     column_label: &str,
     row_name: &dyn Fn(usize) -> String,
     mapping: &Mapping,

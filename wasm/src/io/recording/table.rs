@@ -183,7 +183,7 @@ pub fn parse_table(name: &str, text: &str) -> Result<Table, ParseError> {
         let row = table.lines.len();
         for (c, f) in fields.iter().enumerate() {
             let v = f.parse::<f64>().unwrap_or_else(|_| {
-                if table.bad.len() < 1 || !table.bad.iter().any(|(_, bc, _)| *bc == c) {
+                if !table.bad.iter().any(|(_, bc, _)| *bc == c) {
                     table.bad.push((row, c, f.clone()));
                 }
                 f64::NAN
