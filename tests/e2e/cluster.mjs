@@ -41,6 +41,8 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
     await openApp(page, url, { demo: true });
     await page.waitForFunction((n) => window.__handseg.state().trials === n, demoTrials.length);
     await page.getByRole('tab', { name: 'Clustering' }).click();
+    // The core chooses the sets on a pool worker (started when the page is first shown).
+    await page.waitForFunction(() => /trials in/.test(document.querySelector('.cluster-chosen')?.textContent ?? ''), null, { timeout: 30_000 });
     const chosen = await page.locator('.cluster-chosen').textContent();
     assert(new RegExp(`^${controlled.length} trials in 2 sets`).test(chosen ?? ''), `chosen: ${chosen}`);
     await assertAxeClean(page, 'clustering page before a run');
@@ -91,6 +93,9 @@ test('clustering page: the demo database clusters on the pool; matrix, measures,
 
     // The segments lane shows cluster colours once the segmentation is drawn.
     await timelineShows(page, SEG_LANE_Y, CLUSTER_COLOURS);
+    // The timeline's colour key names the clusters of the open trial's segments.
+    const key = await page.textContent('.segment-key');
+    assert(/segment cluster/.test(key ?? '') && /cluster \d+ \(\d+ segments\)|not clustered/.test(key ?? '') && /similar to no other segment/.test(key ?? ''), `segment key ${key}`);
 
     // The colour-blind-safe palette, chosen by keyboard in the header, applies at once to the
     // timeline (clusters and phases) and the Fig. 7 matrix, and is remembered.

@@ -12,7 +12,7 @@ import { ingest, ingestConverted, toReaderError, type IngestResult, type Readers
 import { h } from '../../view/dom';
 import { GenerateDialog } from '../../view/generate-dialog';
 import { RecordingDialog } from '../../view/recording-dialog';
-import type { ErrorList, Notices } from '../../view/messages';
+import type { ErrorList, Notices, StatusLine } from '../../view/messages';
 import type { ComputeClient } from '../../worker/client';
 import { demoFiles } from './demo';
 
@@ -32,7 +32,7 @@ export interface FileInputDeps {
   errors: ErrorList;
   notices: Notices;
   /** The status line in the header (reading progress, what a batch added). */
-  status: HTMLElement;
+  status: StatusLine;
   /** Hands annotation set files to the annotation editor. */
   importSets(files: TextFile[]): Promise<void>;
   /** Tells the other tabs that trials were stored. */
@@ -73,11 +73,12 @@ export class FileInput {
 
   /**
    * Reads and adds files (picked, dropped or demo). With `open`, the first trial the batch
-   * stored is opened; a replaced open trial is always reopened.
+   * stored is opened; a replaced open trial is always reopened. Answers the trials stored;
+   * `quiet` leaves the status line to the caller (the generator counts its own batches).
    */
-  async addFiles(files: readonly (File | TextFile)[], open = true): Promise<void> {
+  async addFiles(files: readonly (File | TextFile)[], open = true, quiet = false): Promise<number> {
     const { errors, status } = this.deps;
-    if (files.length === 0) return;
+    if (files.length === 0) return 0;
     const all: TextFile[] = [];
     const recordings: File[] = [];
     const tooBig: string[] = [];
@@ -91,24 +92,25 @@ export class FileInput {
       } else all.push(f);
     }
     errors.add(tooBig.map((file) => ({ file, line: null, message: `larger than ${(file.toLowerCase().endsWith('.mat') ? MAX_MAT_BYTES : MAX_FILE_BYTES) >> 20} MiB; not read` })));
-    if (recordings.length) await this.addRecordings(recordings, open);
+    const imported = recordings.length ? await this.addRecordings(recordings, open) : 0;
     const texts = all.filter((f) => !isSetFile(f.name));
     const setFiles = all.filter((f) => isSetFile(f.name));
     if (setFiles.length) await this.deps.importSets(setFiles);
-    if (texts.length === 0) return;
-    status.textContent = `reading ${texts.length} file${texts.length === 1 ? '' : 's'}…`;
+    if (texts.length === 0) return imported;
+    if (!quiet) status.say(`reading ${texts.length} file${texts.length === 1 ? '' : 's'}…`, 0);
     const result = await ingest(texts, this.deps.store, this.readers(), (done, total) => {
-      status.textContent = `reading ${done} of ${total}…`;
+      if (!quiet) status.say(`reading ${done} of ${total}…`, 0);
     });
     errors.add(result.errors);
     if (result.stored.length) this.deps.trialsChanged();
     await this.deps.refresh();
     const n = result.stored.length, a = result.annotated.length, bad = result.errors.length;
-    status.textContent = `added ${n} trial${n === 1 ? '' : 's'}${a ? `, ${a} annotation${a === 1 ? '' : 's'}` : ''}${bad ? `, ${bad} not read` : ''}`;
+    if (!quiet) status.say(`added ${n} trial${n === 1 ? '' : 's'}${a ? `, ${a} annotation${a === 1 ? '' : 's'}` : ''}${bad ? `, ${bad} not read` : ''}`);
     const selected = this.deps.selectedId();
     const reopen = selected && result.stored.includes(selected) ? selected : null;
     const target = reopen ?? (open || !selected ? result.stored[0] ?? null : null);
     if (target) await this.deps.select(target);
+    return imported + n;
   }
 
   /**
@@ -116,7 +118,7 @@ export class FileInput {
    * CSV header the core reads by itself needs no question, a mapping is remembered per
    * header), converts them in the worker and stores their trials with their own labels.
    */
-  private async addRecordings(files: readonly File[], open: boolean): Promise<void> {
+  private async addRecordings(files: readonly File[], open: boolean): Promise<number> {
     const { client, store, errors, status } = this.deps;
     const names = files.map((f) => f.name);
     const companions = new Map<string, File>();
@@ -129,7 +131,7 @@ export class FileInput {
     const total: IngestResult = { stored: [], annotated: [], errors: [] };
     for (const f of files) {
       try {
-        status.textContent = `reading ${f.name}…`;
+        status.say(`reading ${f.name}…`, 0);
         const bytes = new Uint8Array(await f.arrayBuffer());
         const info = await client.request('inspectRecording', { name: f.name, bytes });
         if (info.kind === 'mat' && !info.ninapro && !info.variables.some((v) => v.data) && [...companions.values()].some((c) => c.name === f.name)) continue; // a file of times only, read with its data file
@@ -149,13 +151,13 @@ export class FileInput {
         }
         const cf = companions.get(f.name);
         const companion = cf && cf.size <= MAX_MAT_BYTES ? { name: cf.name, bytes: new Uint8Array(await cf.arrayBuffer()) } : null;
-        status.textContent = `importing ${f.name}…`;
+        status.say(`importing ${f.name}…`, 0);
         const rec = await client.request('importRecording', { name: f.name, bytes, companion, options });
         const converted = rec.trials.map((t) => ({
           name: t.name, text: t.trialText, format: t.formatLabel,
           annotation: t.annotationText ? { name: `${t.name.replace(/\.(mat|csv|tsv)$/i, '')}_annot.txt`, text: t.annotationText } : null,
         }));
-        const r = await ingestConverted(converted, store, this.readers(), (done, n) => { status.textContent = `storing ${done} of ${n} trials of ${f.name}…`; });
+        const r = await ingestConverted(converted, store, this.readers(), (done, n) => status.say(`storing ${done} of ${n} trials of ${f.name}…`, 0));
         total.stored.push(...r.stored);
         total.annotated.push(...r.annotated);
         total.errors.push(...r.errors);
@@ -167,9 +169,10 @@ export class FileInput {
     if (total.stored.length) this.deps.trialsChanged();
     await this.deps.refresh();
     const n = total.stored.length;
-    status.textContent = `imported ${n} trial${n === 1 ? '' : 's'}${total.errors.length ? `, ${total.errors.length} not read` : ''}`;
+    status.say(`imported ${n} trial${n === 1 ? '' : 's'}${total.errors.length ? `, ${total.errors.length} not read` : ''}`);
     const first = total.stored[0];
     if (first && (open || !this.deps.selectedId())) await this.deps.select(first);
+    return n;
   }
 
   /** Adds the demo trials (`data/demo/`); `explicit`: the user asked (opens the first, says when there are none). */
@@ -199,13 +202,15 @@ export class FileInput {
   private async generate(config: SynthPlanConfig, progress: (done: number, total: number) => void, stopped: () => boolean): Promise<number> {
     let total = Infinity;
     let added = 0;
+    const status = this.deps.status;
     for (let start = 0; start < total && !stopped(); start += GENERATE_CHUNK) {
       const r = await this.deps.client.request('generateTrials', { plan: config, start, count: GENERATE_CHUNK });
       total = r.total;
-      await this.addFiles(r.files, false);
-      added += r.files.length / 2;
+      added += await this.addFiles(r.files, false, true);
       progress(Math.min(start + GENERATE_CHUNK, total), total);
+      status.say(`generating: added ${added} of ${total} trials…`, 0);
     }
+    status.say(`${stopped() && added < total ? 'generation stopped: ' : ''}added ${added} generated trial${added === 1 ? '' : 's'}`);
     return added;
   }
 
