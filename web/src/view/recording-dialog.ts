@@ -44,7 +44,7 @@ export class RecordingDialog {
   private read: () => ImportOptions | string = () => ({});
 
   constructor() {
-    this.root = h('dialog', { class: 'generate recording', 'aria-labelledby': 'rec-title' },
+    this.root = h('dialog', { class: 'recording', 'aria-labelledby': 'rec-title' },
       h('header', {}, this.title),
       this.body, this.message,
       h('div', { class: 'gen-buttons' }, this.ok, this.cancel));
