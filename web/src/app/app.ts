@@ -1,9 +1,13 @@
-// Start-up and routing: lays out the page (header, library column, tab bar over the centre
-// column), adds the pages to the router (the Workbench first, then Compare, Evaluate, Sweep,
-// Clustering and Live, which use the workbench through its `PageHost`), applies the saved
-// colour palette and loads the core. The core is loaded first ({@link App.create}): its method
-// presets are installed before anything is built, as the panel's defaults come from them.
-// Everything a page does lives in `pages/`.
+// Start-up and routing: lays out the page (header, the first-steps hint line, the tab bar,
+// the library column beside the page shown), adds the pages to the router (the Workbench
+// first, then Compare, Evaluate, Sweep, Clustering and Live, which use the workbench through
+// its `PageHost`), applies the saved colour palette and loads the core. The core is loaded
+// first ({@link App.create}): its method presets are installed before anything is built, as
+// the panel's defaults come from them. Everything a page does lives in `pages/`.
+// The library column (library and segmentation panel) belongs to the Workbench: it is open
+// there and folded away on the other pages, which use the whole width; the *Library* button
+// at the start of the tab bar opens or folds it on any page, remembered per page
+// (docs/workbench.md).
 import { HINTS_SETTING, PAGE_HINTS, tourSteps } from '../model/first-steps';
 import { isPalette, setPalette as applyPalette, type Palette } from '../model/palette';
 import { installPresets } from '../model/presets';
@@ -29,6 +33,10 @@ export class App {
   readonly pages = new Pages();
   private readonly notices = new Notices();
   private readonly workbench: Workbench;
+  private readonly layout: HTMLElement;
+  private readonly sideToggle: HTMLButtonElement;
+  /** Per page: the library column open (true) or folded, as chosen; other pages take `isSideOpen`'s default. */
+  private readonly sideOpen = new Map<string, boolean>();
   private readonly tour = new TourDialog(tourSteps(tourMarkdown));
   private readonly hints: HintBar;
 
@@ -51,17 +59,32 @@ export class App {
     });
     this.workbench = w;
     const colourSelect = paletteSelect((p) => this.setPalette(p, true));
+    const side = h('aside', { class: 'side', id: 'library-column', 'aria-label': 'Library and segmentation' }, ...w.side);
+    this.sideToggle = h('button', {
+      type: 'button', class: 'side-toggle', 'aria-controls': side.id, 'aria-expanded': 'true',
+      title: 'Show or hide the library and the segmentation panel',
+    }, h('span', { class: 'side-arrow', 'aria-hidden': 'true' }), 'Library');
+    this.sideToggle.addEventListener('click', () => {
+      const id = this.pages.shownId();
+      if (id) this.sideOpen.set(id, !this.isSideOpen(id));
+      this.applySide();
+    });
     this.hints = new HintBar(PAGE_HINTS, () => this.tour.open(), () => void store.setSetting(HINTS_SETTING, true));
     this.hints.root.hidden = true;
     this.pages.onShow = (id) => this.hints.show(id);
     w.onTour(() => this.tour.open());
+    // The hint line above the tab bar, so Tab from the tabs goes on into the page.
+    this.layout = h('main', { class: 'layout' },
+      this.hints.root,
+      h('div', { class: 'tabs-row' }, this.sideToggle, this.pages.bar),
+      side,
+      h('div', { class: 'centre' }, this.pages.root));
     root.replaceChildren(
       h('header', { class: 'top' }, h('h1', {}, 'handseg'), h('span', { class: 'tagline' }, 'hand motion segmentation workbench'),
         h('div', { class: 'actions' }, ...w.actions, colourSelect, w.helpButton), w.status.root),
-      h('main', { class: 'layout' },
-        h('aside', { class: 'side' }, ...w.side),
-        h('div', { class: 'centre' }, this.hints.root, this.pages.bar, this.pages.root)),
+      this.layout,
       this.notices.root, ...w.overlays, this.tour.root);
+    this.pages.onChange = () => this.applySide();
     this.pages.add(w);
     const host = w.host();
     this.pages.add(new ComparePage(host));
@@ -84,6 +107,19 @@ export class App {
   /** The hooks the end-to-end tests use (window.__handseg). */
   testHooks(): TestHooks {
     return this.workbench.testHooks();
+  }
+
+  /** Whether the library column is open on page `id`: on the Workbench by default, folded elsewhere. */
+  private isSideOpen(id: string): boolean {
+    return this.sideOpen.get(id) ?? id === this.workbench.id;
+  }
+
+  /** Opens or folds the library column for the page shown. */
+  private applySide(): void {
+    const id = this.pages.shownId();
+    const open = id !== null && this.isSideOpen(id);
+    this.layout.classList.toggle('side-folded', !open);
+    this.sideToggle.setAttribute('aria-expanded', open ? 'true' : 'false');
   }
 
   /** Applies palette `p` to every view (live); with `save`, remembers it. */
