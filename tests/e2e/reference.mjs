@@ -166,6 +166,12 @@ test('a new user: hints, tour, Esc and Tab in dialogs, names, key labels, colour
   }
   // The status line says what was added, then goes back to the core's version; the header's buttons stay on one line.
   assert(/^added 2 trials/.test(await page.textContent('header .status')), 'status says what was added');
+  // At 1024 × 700 the message is read whole: in its place or dropped below the header, in the window.
+  const st = await page.locator('header .status').evaluate((el) => {
+    const r = el.getBoundingClientRect();
+    return { cut: el.scrollWidth > el.clientWidth + 1 || el.scrollHeight > el.clientHeight + 1, left: r.left, right: r.right, w: innerWidth, spill: el.classList.contains('spill') };
+  });
+  assert(!st.cut && st.left >= 0 && st.right <= st.w, `the status message is shown whole at 1024 px: ${JSON.stringify(st)}`);
   const tops = await page.locator('header.top .actions button').evaluateAll((bs) => bs.map((b) => Math.round(b.getBoundingClientRect().height)));
   assert(tops.every((hgt) => hgt < 40), `header buttons on one line: heights ${tops}`);
   await page.waitForFunction(() => /^core /.test(document.querySelector('header .status')?.textContent ?? ''), null, { timeout: 15000 });

@@ -71,24 +71,36 @@ export class Notices {
 
 /**
  * The header's status line: one short message (reading progress, what a batch added) that
- * expires back to the idle text (the core's version), cut with an ellipsis when long (the
- * whole text in its tooltip) so it never pushes the header's buttons onto two lines.
+ * expires back to the idle text (the core's version). It never pushes the header's buttons
+ * onto two lines: a message longer than the room left beside them (a narrow window) drops
+ * below the header's right end, whole, until it expires (docs/workbench.md).
  */
 export class StatusLine {
   readonly root: HTMLElement;
   private readonly text: ExpiringText;
+  private idleText: string;
 
   constructor(initial: string) {
+    this.idleText = initial;
     this.root = h('span', { class: 'status', 'aria-live': 'polite' });
     this.text = new ExpiringText({
-      show: (t) => { this.root.textContent = t; this.root.title = t; },
+      show: (t) => this.show(t),
       setTimer: (fn, ms) => window.setTimeout(fn, ms),
       clearTimer: (id) => window.clearTimeout(id),
     }, initial);
   }
 
+  private show(text: string): void {
+    this.root.textContent = text;
+    this.root.title = text;
+    // A message (not the idle text) measured in its place in the header: does it fit there?
+    this.root.classList.remove('spill');
+    if (text !== this.idleText && this.root.scrollWidth > this.root.clientWidth + 1) this.root.classList.add('spill');
+  }
+
   /** The text shown when no message is. */
   idle(text: string): void {
+    this.idleText = text;
     this.text.idle(text);
   }
 
