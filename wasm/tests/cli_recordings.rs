@@ -79,6 +79,20 @@ fn import_options_pick_cells_map_columns_and_split_repetitions() {
 }
 
 #[test]
+fn evaluate_reads_cut_localisation_in_time_at_the_trials_rate() {
+    let (ok, out, err) = common::handseg(&["evaluate", "--json", &fixture("ninapro-small.mat")]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let t = &v["trials"][0];
+    assert!((t["rate_hz"].as_f64().unwrap() - 100.0).abs() < 0.5, "{t}");
+    // 100 Hz: a frame is 10 ms.
+    let frames = t["cut_localisation"].as_f64().unwrap();
+    let ms = t["cut_localisation_ms"].as_f64().unwrap();
+    assert!((ms - frames * 1000.0 / t["rate_hz"].as_f64().unwrap()).abs() < 1e-9, "{t}");
+    assert!(v["summary"]["cut_localisation_ms"]["mean"].is_number(), "{v}");
+}
+
+#[test]
 fn bad_recordings_are_refused_with_file_variable_or_line_and_problem() {
     let cases = [
         ("seven-columns.mat", "seven-columns.mat: no variable is an n × 23"),

@@ -6,7 +6,7 @@ use super::load;
 use super::options::parse_options;
 use super::segment::{one_based, one_based_cuts};
 use handseg::base::cuts::segments_to_cuts;
-use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
+use handseg::evaluation::evaluate::{cut_localisation_ms, evaluate_trial, summarise, TrialEvaluation};
 use handseg::evaluation::measures::MeanStd;
 use handseg::kinematics::hand_model::HandModel;
 use handseg::io::recording::SourceFormat;
@@ -47,6 +47,7 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
         evals.extend(evaluate_file(f, &import, &model, &o.params)?);
     }
     let summary = summarise(&evals);
+    let loc_ms = cut_localisation_ms(&evals);
     if o.json {
         let trials: Vec<serde_json::Value> = evals
             .iter()
@@ -54,10 +55,12 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
                 json!({
                     "name": e.name,
                     "frames": e.frames,
+                    "rate_hz": e.rate_hz,
                     "segments": one_based(&e.segments),
                     "cuts": one_based_cuts(&segments_to_cuts(&e.segments, e.frames)),
                     "overlap_union": e.scores.mean_overlap_union(),
                     "cut_localisation": e.scores.mean_cut_localisation_frames(),
+                    "cut_localisation_ms": MeanStd::of(&e.cut_localisation_ms()).mean,
                     "number_of_cuts": e.scores.number_of_cuts,
                 })
             })
@@ -68,6 +71,7 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
             "summary": {
                 "overlap_union": mean_std(&summary.overlap_union),
                 "cut_localisation": mean_std(&summary.cut_localisation),
+                "cut_localisation_ms": mean_std(&loc_ms),
                 "number_of_cuts": mean_std(&summary.number_of_cuts),
             }
         });
@@ -75,21 +79,23 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
         return Ok(());
     }
     println!("method {}", o.params.method.name());
-    println!("{:<44} {:>6} {:>8} {:>9} {:>5}", "trial", "frames", "overlap", "cut loc", "cuts");
+    println!("{:<44} {:>6} {:>7} {:>8} {:>9} {:>8} {:>5}", "trial", "frames", "Hz", "overlap", "cut loc", "cut ms", "cuts");
     for e in &evals {
         println!(
-            "{:<44} {:>6} {:>8.3} {:>9.2} {:>5}",
+            "{:<44} {:>6} {:>7.2} {:>8.3} {:>9.2} {:>8.1} {:>5}",
             e.name,
             e.frames,
+            e.rate_hz,
             e.scores.mean_overlap_union(),
             e.scores.mean_cut_localisation_frames(),
+            MeanStd::of(&e.cut_localisation_ms()).mean,
             e.scores.number_of_cuts
         );
     }
     let s = &summary;
     println!(
-        "mean ± std: overlap union {:.3} ± {:.3}, cut localisation {:.2} ± {:.2} frames, cuts {:.2} ± {:.2}",
-        s.overlap_union.mean, s.overlap_union.std, s.cut_localisation.mean, s.cut_localisation.std, s.number_of_cuts.mean, s.number_of_cuts.std
+        "mean ± std: overlap union {:.3} ± {:.3}, cut localisation {:.2} ± {:.2} frames ({:.1} ± {:.1} ms), cuts {:.2} ± {:.2}",
+        s.overlap_union.mean, s.overlap_union.std, s.cut_localisation.mean, s.cut_localisation.std, loc_ms.mean, loc_ms.std, s.number_of_cuts.mean, s.number_of_cuts.std
     );
     Ok(())
 }
