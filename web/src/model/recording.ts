@@ -21,7 +21,7 @@ export interface ImportedTrial {
 }
 
 /** A CyberGlove calibration as the core writes it (glove::calibration::Calibration). */
-export interface RecordingCalibration {
+export interface GloveCalibration {
   glove: string;
   person: string;
   protocol: unknown;
@@ -36,7 +36,7 @@ export interface RecordingCalibration {
 export interface ImportedRecording {
   trials: ImportedTrial[];
   /** The calibration raw counts went through (NinaPro), or null. */
-  calibration: RecordingCalibration | null;
+  calibration: GloveCalibration | null;
 }
 
 /** One column of a mapping: source column (header name or 0-based number) → GraspDB14 sensor 0…22, sign ±1. */
@@ -61,7 +61,7 @@ export interface ImportOptions {
   rate_hz?: number | null;
   split_repetitions?: boolean;
   rest_pad_s?: number;
-  calibration?: RecordingCalibration | null;
+  calibration?: GloveCalibration | null;
 }
 
 /** A MATLAB variable as the picker lists it. */
@@ -76,7 +76,7 @@ export interface MatVariable {
 
 /** What the core tells of a recording before opening it. */
 export type RecordingInspection =
-  | { kind: 'mat'; ninapro: boolean; variables: MatVariable[]; calibration: RecordingCalibration | null }
+  | { kind: 'mat'; ninapro: boolean; variables: MatVariable[]; calibration: GloveCalibration | null }
   | { kind: 'table'; header: string[]; signature: string; automatic: boolean; tsv: boolean; time: string | null };
 
 /** The 23 GraspDB14 sensor names in column order. */

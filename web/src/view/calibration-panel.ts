@@ -3,25 +3,8 @@
 // (flat hand on the table, then a fist; one second of raw values each), import of a
 // two-point table (`sensor,raw_a,angle_a_rad,raw_b,angle_b_rad`), saved per glove and person.
 // The numbers come from and go to the core's `Calibration` JSON; this view only edits them.
+import { SENSOR_NAMES, type GloveCalibration as CalibrationJson } from '../model/recording';
 import { h } from './dom';
-
-/** The 23 GraspDB14 sensor names in column order (docs/formats.md). */
-export const SENSOR_NAMES: readonly string[] = [
-  'T-TMCJ', 'T-MCPJ', 'T-IPJ', 'TI-AA', 'I-MCPJ', 'I-PIPJ', 'I-DIPJ', 'I-AA', 'M-MCPJ', 'M-PIPJ', 'M-DIPJ', 'MI-AA',
-  'R-MCPJ', 'R-PIPJ', 'R-DIPJ', 'RM-AA', 'L-MCPJ', 'L-PIPJ', 'L-DIPJ', 'LR-AA', 'P-Arch', 'W-FE', 'W-AA',
-];
-
-/** The fields of the core's `Calibration` JSON the panel edits. */
-export interface CalibrationJson {
-  glove: string;
-  person: string;
-  protocol: unknown;
-  gain_rad_per_count: number[];
-  offset_rad: number[];
-  estimate_dip: boolean;
-  derive_index_abduction: boolean;
-  missing_rad: number[];
-}
 
 /** What the panel asks its owner to do. */
 export interface CalibrationActions {

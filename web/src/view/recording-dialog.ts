@@ -5,7 +5,7 @@
 // column is which sensor, the unit and the sign. It answers the core's import options, or
 // null when the user cancels.
 import {
-  SENSOR_NAMES, type ColumnMap, type ImportOptions, type RecordingCalibration, type RecordingInspection, type RecordingMapping, type RecordingUnits,
+  SENSOR_NAMES, type ColumnMap, type ImportOptions, type GloveCalibration, type RecordingInspection, type RecordingMapping, type RecordingUnits,
 } from '../model/recording';
 import { h } from './dom';
 
@@ -65,7 +65,7 @@ export class RecordingDialog {
   }
 
   /** Asks how to open `name`; `remembered` is the mapping last used for this CSV header. */
-  ask(name: string, info: RecordingInspection, remembered: RecordingMapping | null = null, calibration: RecordingCalibration | null = null): Promise<ImportOptions | null> {
+  ask(name: string, info: RecordingInspection, remembered: RecordingMapping | null = null, calibration: GloveCalibration | null = null): Promise<ImportOptions | null> {
     this.title.textContent = `Import ${name}`;
     this.message.textContent = '';
     if (info.kind === 'table') this.tableForm(info.header, info.time, remembered);
@@ -119,7 +119,7 @@ export class RecordingDialog {
     };
   }
 
-  private ninaproForm(cal: RecordingCalibration | null): void {
+  private ninaproForm(cal: GloveCalibration | null): void {
     const split = h('input', { type: 'checkbox', id: 'rec-split' });
     const pad = h('input', { type: 'number', min: 0, step: 0.1, value: 1, id: 'rec-pad' });
     const inputs: { gain: HTMLInputElement; offset: HTMLInputElement; k: number }[] = [];
@@ -138,7 +138,7 @@ export class RecordingDialog {
     this.read = () => {
       const o: ImportOptions = { split_repetitions: split.checked, rest_pad_s: Number(pad.value) || 0 };
       if (cal) {
-        const c: RecordingCalibration = { ...cal, gain_rad_per_count: [...cal.gain_rad_per_count], offset_rad: [...cal.offset_rad] };
+        const c: GloveCalibration = { ...cal, gain_rad_per_count: [...cal.gain_rad_per_count], offset_rad: [...cal.offset_rad] };
         for (const { gain, offset, k } of inputs) {
           const g = Number(gain.value), f = Number(offset.value);
           if (!Number.isFinite(g) || g === 0 || !Number.isFinite(f)) return `${SENSOR_NAMES[k]}: gain and offset must be numbers (gain not 0)`;
