@@ -15,6 +15,7 @@
 //! on every platform and trial `k` of a plan can be generated alone ([`generate_trial`]),
 //! which is what a caller with a progress bar needs.
 pub mod annotation;
+pub mod drift;
 pub mod motion;
 pub mod person;
 pub mod postures;

@@ -19,6 +19,7 @@
 //!
 //! The generator's own phase boundaries ([`PhaseTimes`]) are exact; the reference
 //! annotation is placed from them the way a person would (see `annotation.rs`).
+use super::drift::{Drift, DriftShape};
 use super::person::Person;
 use super::postures::{self, col, is_free, Posture, REST_TRIAL_SD_RAD};
 use super::protocol::{plausible_grasps, SynthSetup, TrialSpec};
@@ -132,11 +133,24 @@ pub struct MotionPlan {
     pub overopens: bool,
     /// The grasp actually held (a regrasp in uncontrolled transport changes it).
     pub grasp_ids: Vec<u32>,
+    /// The small random motion on top of the submovements ([`Drift`]); not watched by
+    /// the annotator and not part of any phase.
+    pub drift: Drift,
 }
 
 impl MotionPlan {
-    /// Noise-free posture at time `t_s` (derived columns completed).
+    /// Noise-free posture at time `t_s` (derived columns completed): the planned
+    /// submovements plus the drift.
     pub fn posture_at(&self, t_s: f64) -> Posture {
+        let mut p = self.planned_at(t_s);
+        self.drift.add_to(&mut p, t_s);
+        postures::complete(&mut p);
+        p
+    }
+
+    /// Posture of the submovements alone at time `t_s` (no drift; derived columns
+    /// completed).
+    pub fn planned_at(&self, t_s: f64) -> Posture {
         let mut p = self.start;
         for (_, s) in &self.submovements {
             for c in 0..N_SENSORS {
@@ -171,6 +185,34 @@ const THROUGH_COLUMNS: [usize; 8] =
 
 fn sub(profile: Profile) -> Submovement {
     Submovement { onset_s: [0.0; N_SENSORS], duration_s: [1.0; N_SENSORS], delta: [0.0; N_SENSORS], profile, watched: true }
+}
+
+/// Highest speed (rad/s) a single submovement reaches per column: the real recordings'
+/// 99th-percentile frame steps (finger MCPs ≈ 5 grid steps a frame, PIPs 7–10, the wrist
+/// 5–6). Faster joints exist, but a glove wearer moving objects does not make them.
+pub fn peak_speed_rad_s(c: usize) -> f64 {
+    match c {
+        col::I_MCPJ | col::M_MCPJ | col::R_MCPJ | col::L_MCPJ => 4.2,
+        col::I_PIPJ | col::M_PIPJ | col::R_PIPJ | col::L_PIPJ => 6.5,
+        col::T_MCPJ | col::T_IPJ => 6.0,
+        col::T_TMCJ => 4.5,
+        col::TI_AA | col::P_ARCH => 3.5,
+        col::W_FE => 2.4,
+        col::W_AA => 1.1,
+        _ => 3.0, // abductions
+    }
+}
+
+/// Lengthens each column's duration so that its minimum-jerk peak speed
+/// (1.875·|Δ|/T) stays under [`peak_speed_rad_s`].
+fn cap_speed(mut s: Submovement) -> Submovement {
+    for c in 0..N_SENSORS {
+        if s.delta[c] != 0.0 {
+            let least = 1.875 * s.delta[c].abs() / peak_speed_rad_s(c);
+            s.duration_s[c] = s.duration_s[c].max(least);
+        }
+    }
+    s
 }
 
 /// The grasp posture person `p` adopts for `feix_id` in this trial: their rest plus the
@@ -226,6 +268,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         truth: PhaseTimes { reach_s: 0.0, grasp_s: 0.0, retract_s: 0.0, rest_s: 0.0, end_s: 0.0 },
         overopens: false,
         grasp_ids: vec![spec.grasp_id],
+        drift: Drift::default(),
     };
 
     // ---- Reach: open (pre-shape, over-open) then close; thumb and palm move through.
@@ -234,7 +277,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
     let t_reach = person.rest_before_s * rng.range(0.7, 1.4);
     let reach_len = rng.range(0.85, 1.25) * (0.8 + 0.2 * aperture) / speed;
     let t_open = reach_len * rng.range(0.35, 0.5);
-    let t_close = reach_len * rng.range(0.2, 0.32);
+    let t_close = reach_len * rng.range(0.3, 0.45);
     let hesitation = if rng.chance(person.hesitation_p) { rng.range(0.15, 0.45) } else { 0.0 };
     let close_at = t_reach + reach_len - t_close + hesitation;
     let hyper = 0.45 * person.overopen * aperture * rng.range(0.7, 1.3);
@@ -270,23 +313,30 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         reach_wrist.duration_s[c] = through_len * rng.range(0.6, 1.0);
         reach_wrist.delta[c] = (grasp[c] - start[c]) + rng.gauss(0.0, 0.02);
     }
-    plan.submovements.push((Phase::Reach, open));
-    plan.submovements.push((Phase::Reach, close));
-    plan.submovements.push((Phase::Reach, through));
-    plan.submovements.push((Phase::Reach, reach_wrist));
+    plan.submovements.push((Phase::Reach, cap_speed(open)));
+    plan.submovements.push((Phase::Reach, cap_speed(close)));
+    plan.submovements.push((Phase::Reach, cap_speed(through)));
+    plan.submovements.push((Phase::Reach, cap_speed(reach_wrist)));
     // The thumb MCP extends while the hand opens and gives most of it back on closing
     // (real 01_11_ex03: T-MCPJ 0.39 → 0.66 → 0.60; 01_ex01: −0.12 → 0.47 → 0.28).
-    let thumb_ext = rng.range(0.1, 0.35) * aperture * person.overopen.min(1.0);
+    // The thumb IP opens with it and closes on the object.
+    let thumb_ext = rng.range(0.15, 0.5) * (0.4 + 0.6 * aperture) * person.overopen.min(1.2);
     let mut thumb_open = sub(Profile::MinJerk);
     thumb_open.onset_s[col::T_MCPJ] = t_reach + rng.range(0.0, 0.05);
-    thumb_open.duration_s[col::T_MCPJ] = t_open * rng.range(0.9, 1.2);
+    thumb_open.duration_s[col::T_MCPJ] = t_open * rng.range(0.5, 0.9);
     thumb_open.delta[col::T_MCPJ] = thumb_ext;
+    thumb_open.onset_s[col::T_IPJ] = t_reach + rng.range(0.0, 0.08);
+    thumb_open.duration_s[col::T_IPJ] = t_open * rng.range(0.5, 0.9);
+    thumb_open.delta[col::T_IPJ] = 0.5 * thumb_ext * rng.range(0.3, 1.2);
     let mut thumb_close = sub(Profile::MinJerk);
     thumb_close.onset_s[col::T_MCPJ] = close_at;
-    thumb_close.duration_s[col::T_MCPJ] = t_close * rng.range(0.9, 1.2);
+    thumb_close.duration_s[col::T_MCPJ] = t_close * rng.range(0.7, 1.1);
     thumb_close.delta[col::T_MCPJ] = -thumb_ext * rng.range(0.3, 1.0);
-    plan.submovements.push((Phase::Reach, thumb_open));
-    plan.submovements.push((Phase::Reach, thumb_close));
+    thumb_close.onset_s[col::T_IPJ] = close_at + rng.range(0.0, 0.05);
+    thumb_close.duration_s[col::T_IPJ] = t_close * rng.range(0.7, 1.1);
+    thumb_close.delta[col::T_IPJ] = -thumb_open.delta[col::T_IPJ];
+    plan.submovements.push((Phase::Reach, cap_speed(thumb_open)));
+    plan.submovements.push((Phase::Reach, cap_speed(thumb_close)));
     let mut contact = plan
         .submovements
         .iter()
@@ -303,6 +353,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
             fix.duration_s[c] = dur;
             fix.delta[c] += rng.gauss(0.0, 0.05);
         }
+        let fix = cap_speed(fix);
         contact = contact.max(fix.end_s());
         plan.submovements.push((Phase::Reach, fix));
     }
@@ -326,7 +377,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
             squeeze.delta[c] = -tighten * rng.range(0.5, 1.5);
         }
     }
-    plan.submovements.push((Phase::Grasp, squeeze));
+    plan.submovements.push((Phase::Grasp, cap_speed(squeeze)));
     // Regrasp (uncontrolled): the hand changes to another plausible grasp while holding.
     if uncontrolled && rng.chance(0.15) {
         let options: Vec<(u32, f64)> =
@@ -346,13 +397,16 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
                 }
             }
             hold += rng.range(0.6, 1.0);
-            plan.submovements.push((Phase::Grasp, re));
+            plan.submovements.push((Phase::Grasp, cap_speed(re)));
             plan.grasp_ids.push(g2);
         }
     }
     let release = contact + hold;
-    // Wrist during transport: lift and carry, then put down.
-    let (fe, aa) = (rng.gauss(0.0, 0.05), rng.gauss(0.0, 0.04));
+    // Wrist during transport: lift and carry, then put down. In uncontrolled transport
+    // the forearm turns the object on the way (real 01_ex01: W-FE changes 4 times a
+    // second), in controlled transport it is carried steadier (01_11_ex03: nearly still).
+    let (sd_fe, sd_aa) = if uncontrolled { (0.15, 0.06) } else { (0.05, 0.03) };
+    let (fe, aa) = (rng.gauss(0.0, sd_fe), rng.gauss(0.0, sd_aa));
     let back = rng.range(0.5, 1.0);
     for (at, k, len) in [(contact + rng.range(0.05, 0.2), 1.0, 0.45), (contact + hold * 0.5, -back, 0.4)] {
         let mut w = sub(Profile::MinJerk);
@@ -361,7 +415,19 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
             w.duration_s[c] = (hold * len).max(0.2);
             w.delta[c] = k * a;
         }
-        plan.submovements.push((Phase::Grasp, w));
+        plan.submovements.push((Phase::Grasp, cap_speed(w)));
+    }
+    if uncontrolled {
+        for _ in 0..1 + rng.below(3) {
+            let mut w = sub(Profile::MinJerk);
+            let at = rng.range(contact, (release - 0.3).max(contact + 0.05));
+            for (c, sd) in [(col::W_FE, sd_fe), (col::W_AA, sd_aa)] {
+                w.onset_s[c] = at + rng.range(0.0, 0.1);
+                w.duration_s[c] = rng.range(0.25, 0.6);
+                w.delta[c] = rng.gauss(0.0, sd);
+            }
+            plan.submovements.push((Phase::Grasp, cap_speed(w)));
+        }
     }
     // Small in-hand adjustments: the grasp is held, not frozen.
     let n_adjust = (hold * rng.range(0.0, 2.0)) as usize;
@@ -370,13 +436,20 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         let at = rng.range(contact + 0.2, (release - 0.3).max(contact + 0.25));
         let dur = rng.range(0.2, 0.5);
         for _ in 0..1 + rng.below(3) {
-            let c = [col::T_TMCJ, col::T_IPJ, col::TI_AA, col::I_MCPJ, col::I_PIPJ, col::M_PIPJ, col::R_PIPJ, col::L_PIPJ, col::P_ARCH]
-                [rng.below(9)];
+            let c = [
+                col::T_TMCJ, col::T_MCPJ, col::T_IPJ, col::TI_AA, col::I_MCPJ, col::I_PIPJ, col::M_PIPJ, col::R_PIPJ,
+                col::L_PIPJ, col::P_ARCH, col::W_FE, col::W_AA,
+            ][rng.below(12)];
+            let sd = match c {
+                col::T_MCPJ | col::T_IPJ => 0.1,
+                col::W_AA => 0.03,
+                _ => 0.05,
+            };
             a.onset_s[c] = at;
             a.duration_s[c] = dur;
-            a.delta[c] += rng.gauss(0.0, 0.05);
+            a.delta[c] += rng.gauss(0.0, sd);
         }
-        plan.submovements.push((Phase::Grasp, a));
+        plan.submovements.push((Phase::Grasp, cap_speed(a)));
     }
 
     // ---- Retract: fingers open (partly beyond rest), then relax; thumb and palm relax slowly.
@@ -414,12 +487,27 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         let target = if c == col::P_ARCH { rest_end[c] - tail } else { rest_end[c] };
         slow.delta[c] = target - now[c];
     }
+    // The thumb lets go of the object too: it extends and comes back with the slow
+    // return (real 01_11_ex03: T-MCPJ 0.60 → 0.66 → rest).
+    let mut thumb_release = sub(Profile::MinJerk);
+    let let_go = rng.range(0.05, 0.3) * (0.4 + 0.6 * aperture);
+    for (c, k) in [(col::T_MCPJ, 1.0), (col::T_IPJ, 0.5)] {
+        thumb_release.onset_s[c] = release + rng.range(0.0, 0.08);
+        thumb_release.duration_s[c] = t_ro * rng.range(0.4, 0.7);
+        thumb_release.delta[c] = k * let_go * rng.range(0.5, 1.2);
+    }
+    let ropen = cap_speed(ropen);
+    let relax = cap_speed(relax);
     // The retract ends when the fingers are back; thumb and palm may still be settling
     // (the slow relaxation to the flat hand belongs to the rest).
     let rest_s = ropen.end_s().max(relax.end_s());
+    for c in [col::T_MCPJ, col::T_IPJ] {
+        slow.delta[c] -= thumb_release.delta[c];
+    }
     plan.submovements.push((Phase::Retract, ropen));
     plan.submovements.push((Phase::Retract, relax));
-    plan.submovements.push((Phase::Retract, slow));
+    plan.submovements.push((Phase::Retract, cap_speed(thumb_release)));
+    plan.submovements.push((Phase::Retract, cap_speed(slow)));
     // ---- Rest: the palm arch settles slowly while the hand lies flat.
     let mut settle = sub(Profile::Relax);
     settle.watched = false;
@@ -430,6 +518,15 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
 
     let end_s = rest_s + person.rest_after_s * rng.range(0.6, 1.5);
     plan.truth = PhaseTimes { reach_s: reach_start.max(0.05), grasp_s: contact, retract_s: release, rest_s, end_s };
+    let shape = DriftShape {
+        reach_s: plan.truth.reach_s,
+        rest_s,
+        end_s,
+        rest_gain: rng.range(0.25, 0.6),
+        gain: person.steadiness * rng.range(0.7, 1.3),
+        wrist_gain: if uncontrolled { rng.range(0.6, 1.6) } else { rng.range(0.1, 0.9) },
+    };
+    plan.drift = Drift::draw(&shape, rng);
     plan
 }
 

@@ -34,6 +34,8 @@ pub struct Person {
     pub date: (i32, u32, u32),
     /// Session start, seconds after midnight.
     pub session_start_s: f64,
+    /// Scale of this person's small random motion ([`super::drift`]): 0.7 steady … 1.3.
+    pub steadiness: f64,
 }
 
 impl Person {
@@ -67,6 +69,7 @@ impl Person {
             rest_after_s: rng.range(0.5, 1.0),
             date: (2014, month, day),
             session_start_s: rng.range(7.5 * 3600.0, 13.0 * 3600.0),
+            steadiness: rng.range(0.7, 1.3),
         }
     }
 

@@ -44,9 +44,11 @@ pub const DEADBAND_STEPS: i64 = 4;
 /// real files' rare flicker.
 pub const NOISE_SD_STEPS: f64 = 0.45;
 
-/// Chance per frame that a sub-dead-band difference of 1–3 steps is passed through
-/// (the real files' ≈ 2.5 % of changes smaller than 4 steps).
-pub const SMALL_CHANGE_P: f64 = 0.004;
+/// Chance that a sub-dead-band difference of 1–3 steps is passed through, per crossing of
+/// a grid line by the moving signal (not per frame: a still signal next to its held value
+/// never leaks). The real files' 1–3-step changes are ≈ 1–3 % of a sensor's changes and
+/// never on the wrist, whose smallest real change is 3 grid steps.
+pub const SMALL_CHANGE_P: f64 = 0.02;
 
 /// Glove sample period (s): 60 Hz (paper §3).
 pub const SAMPLE_PERIOD_S: f64 = 1.0 / 60.0;
@@ -79,23 +81,34 @@ pub fn round5(v: f64) -> f64 {
 #[derive(Clone, Debug)]
 struct Channel {
     step: f64,
+    /// Chance of a sub-dead-band change per grid-line crossing.
+    small_p: f64,
     held: Option<i64>,
+    /// The noise-free signal's grid cell at the previous frame.
+    cell: i64,
 }
 
 impl Channel {
+    fn new(step: f64, small_p: f64) -> Channel {
+        Channel { step, small_p, held: None, cell: 0 }
+    }
+
     fn sample(&mut self, value: f64, rng: &mut Rng) -> i64 {
+        let cell = (value / self.step).round() as i64;
         let k = (value / self.step + rng.gauss(0.0, NOISE_SD_STEPS)).round() as i64;
         let held = match self.held {
             None => k,
             Some(h) => {
                 let d = (k - h).abs();
-                if d >= DEADBAND_STEPS || (d > 0 && rng.chance(SMALL_CHANGE_P)) {
+                let crossed = cell != self.cell;
+                if d >= DEADBAND_STEPS || (d > 0 && crossed && rng.chance(self.small_p)) {
                     k
                 } else {
                     h
                 }
             }
         };
+        self.cell = cell;
         self.held = Some(held);
         held
     }
@@ -105,8 +118,9 @@ impl Channel {
 /// `n_frames × 23`, rad, rounded to 5 decimals, derived columns as the database computes
 /// them.
 pub fn record(postures: &[Posture], rng: &mut Rng) -> Vec<f64> {
-    let mut direct: Vec<Channel> = DIRECT.iter().map(|&c| Channel { step: GRID_STEP_RAD[c], held: None }).collect();
-    let mut abd: Vec<Channel> = ABDUCTION_DIFF_STEP_RAD.iter().map(|&s| Channel { step: s, held: None }).collect();
+    let small = |c: usize| if c == col::W_FE || c == col::W_AA || c == col::TI_AA { 0.0 } else { SMALL_CHANGE_P };
+    let mut direct: Vec<Channel> = DIRECT.iter().map(|&c| Channel::new(GRID_STEP_RAD[c], small(c))).collect();
+    let mut abd: Vec<Channel> = ABDUCTION_DIFF_STEP_RAD.iter().map(|&s| Channel::new(s, SMALL_CHANGE_P)).collect();
     let mut out = Vec::with_capacity(postures.len() * N_SENSORS);
     for p in postures {
         let mut row = [0.0; N_SENSORS];

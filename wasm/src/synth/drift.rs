@@ -1,0 +1,190 @@
+//! The hand is never still: a small, slow random motion on top of the planned movements,
+//! in every phase, holds and rests included.
+//!
+//! A real glove wearer's thumb and wrist wander while the arm carries the hand, the
+//! fingers shift on the object, the resting hand settles: in the real GraspDB14 recordings
+//! thumb MCP and wrist flexion change value about five times a second and turn back often
+//! (a third of the changes reverse the previous one), where a sum of one-way planned
+//! movements would change them once or twice a second, always the same way. There is no
+//! tremor to model at the glove's quantisation (a 4-step dead band of 0.035–0.07 rad hides
+//! anything of physiological-tremor size); what shows is this wandering of one to two dead
+//! bands at 1–4 Hz.
+//!
+//! Per free column the drift is a random sequence of knots (time, offset) joined by
+//! minimum-jerk segments: knot spacing 0.12–0.5 s (a half-cycle of 1–4 Hz), offsets
+//! normal with a per-column sd of a fraction of that column's dead band, scaled by an
+//! envelope that is lower at rest than while the hand moves or holds. The wrist adds a
+//! slower layer (spacing 0.5–1.4 s): the forearm's drift. Only `+ − × /` (no `sin`),
+//! so the bytes stay the same on every platform.
+use super::motion::min_jerk;
+use super::postures::{col, is_free, Posture};
+use super::rng::Rng;
+use super::sensor::{ABDUCTION_DIFF_STEP_RAD, DEADBAND_STEPS, GRID_STEP_RAD};
+use crate::io::graspdb14::N_SENSORS;
+
+/// Drift sd per column in dead bands of that column (while moving or holding): thumb and
+/// wrist wander most, the fingers less, thumb roll and adduction (fine grids) least.
+pub fn drift_deadbands(c: usize) -> f64 {
+    match c {
+        col::T_MCPJ | col::T_IPJ => 0.75,
+        col::T_TMCJ => 0.45,
+        col::TI_AA => 0.45,
+        col::W_FE => 0.8,
+        col::W_AA => 0.65,
+        col::P_ARCH => 0.5,
+        col::MI_AA | col::RM_AA | col::LR_AA => 0.4,
+        _ => 0.4, // finger MCPs and PIPs
+    }
+}
+
+/// Dead band (rad) of column `c`: [`DEADBAND_STEPS`] grid steps (for the abductions, of
+/// the relative sensor that moves them).
+pub fn deadband_rad(c: usize) -> f64 {
+    let step = match c {
+        col::MI_AA => ABDUCTION_DIFF_STEP_RAD[1],
+        col::RM_AA => ABDUCTION_DIFF_STEP_RAD[1],
+        col::LR_AA => ABDUCTION_DIFF_STEP_RAD[2],
+        _ => GRID_STEP_RAD[c],
+    };
+    step * DEADBAND_STEPS as f64
+}
+
+/// One layer of knots of one column.
+#[derive(Clone, Debug, PartialEq, Default)]
+struct Knots {
+    t: Vec<f64>,
+    v: Vec<f64>,
+}
+
+impl Knots {
+    /// Knots from before 0 to past `end_s`, spacing uniform in `[lo, hi)` s, offsets
+    /// normal with sd `sd · gain(t)`.
+    fn draw(end_s: f64, lo: f64, hi: f64, sd: f64, gain: &dyn Fn(f64) -> f64, rng: &mut Rng) -> Knots {
+        let mut k = Knots::default();
+        let mut t = -rng.range(0.0, hi);
+        while t < end_s + hi {
+            k.t.push(t);
+            k.v.push(rng.gauss(0.0, sd * gain(t)));
+            t += rng.range(lo, hi);
+        }
+        k.t.push(t);
+        k.v.push(rng.gauss(0.0, sd * gain(t)));
+        k
+    }
+
+    fn at(&self, t_s: f64) -> f64 {
+        // First knot after t_s (knots are sorted and span every frame time).
+        let i = self.t.partition_point(|&x| x <= t_s);
+        if i == 0 {
+            return self.v[0];
+        }
+        if i >= self.t.len() {
+            return *self.v.last().unwrap_or(&0.0);
+        }
+        let (t0, t1) = (self.t[i - 1], self.t[i]);
+        let s = min_jerk((t_s - t0) / (t1 - t0));
+        self.v[i - 1] + (self.v[i] - self.v[i - 1]) * s
+    }
+}
+
+/// A trial's drift: offsets per free column as a function of time.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Drift {
+    layers: Vec<(usize, Knots)>,
+}
+
+/// How the drift varies over a trial: the phase boundaries (s) and the gain at rest.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriftShape {
+    /// Reach start (s).
+    pub reach_s: f64,
+    /// Final rest start (s).
+    pub rest_s: f64,
+    /// End of the recording (s).
+    pub end_s: f64,
+    /// Gain before the reach and after the retract (the hand lies on the table).
+    pub rest_gain: f64,
+    /// Overall gain of this trial (person and moment).
+    pub gain: f64,
+    /// Wrist gain of this trial (the forearm moves more when the object is carried freely).
+    pub wrist_gain: f64,
+}
+
+impl Drift {
+    /// Draws the drift of one trial.
+    pub fn draw(shape: &DriftShape, rng: &mut Rng) -> Drift {
+        let s = *shape;
+        let envelope = move |t: f64| -> f64 {
+            // 1 from shortly before the reach to shortly after the retract, rest_gain
+            // outside, linear ramps of 0.3 s.
+            let up = ((t - (s.reach_s - 0.3)) / 0.3).clamp(0.0, 1.0);
+            let down = ((s.rest_s + 0.3 - t) / 0.3).clamp(0.0, 1.0);
+            s.rest_gain + (1.0 - s.rest_gain) * up.min(down)
+        };
+        let mut layers = Vec::new();
+        for c in 0..N_SENSORS {
+            if !is_free(c) {
+                continue;
+            }
+            let wrist = c == col::W_FE || c == col::W_AA;
+            let g = s.gain * if wrist { s.wrist_gain } else { 1.0 };
+            let sd = drift_deadbands(c) * deadband_rad(c) * g;
+            let (lo, hi) = match c {
+                col::T_MCPJ | col::T_IPJ | col::W_FE | col::W_AA => (0.12, 0.4),
+                _ => (0.15, 0.5),
+            };
+            layers.push((c, Knots::draw(s.end_s, lo, hi, sd, &envelope, rng)));
+            if wrist {
+                layers.push((c, Knots::draw(s.end_s, 0.5, 1.4, 1.5 * sd, &envelope, rng)));
+            }
+        }
+        Drift { layers }
+    }
+
+    /// Adds the drift at `t_s` to the free columns of `p` (derived columns untouched).
+    pub fn add_to(&self, p: &mut Posture, t_s: f64) {
+        for (c, k) in &self.layers {
+            p[*c] += k.at(t_s);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shape() -> DriftShape {
+        DriftShape { reach_s: 0.5, rest_s: 3.5, end_s: 4.5, rest_gain: 0.4, gain: 1.0, wrist_gain: 1.0 }
+    }
+
+    #[test]
+    fn drift_is_smooth_small_and_turns_back() {
+        let d = Drift::draw(&shape(), &mut Rng::new(3));
+        let n = 270;
+        let xs: Vec<f64> = (0..n)
+            .map(|i| {
+                let mut p = [0.0; N_SENSORS];
+                d.add_to(&mut p, i as f64 / 60.0);
+                p[col::W_FE]
+            })
+            .collect();
+        // Small: within a few dead bands; smooth: no jump over a frame bigger than a
+        // fraction of a dead band.
+        let band = deadband_rad(col::W_FE);
+        assert!(xs.iter().all(|x| x.abs() < 6.0 * band), "{xs:?}");
+        assert!(xs.windows(2).all(|w| (w[1] - w[0]).abs() < 0.5 * band));
+        // It turns back: the sign of its slope changes several times in 4.5 s.
+        let turns = xs.windows(3).filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0).count();
+        assert!(turns >= 4, "{turns}");
+        // Derived columns are untouched.
+        let mut p = [0.0; N_SENSORS];
+        d.add_to(&mut p, 1.0);
+        assert_eq!(p[col::I_DIPJ], 0.0);
+        assert_eq!(p[col::I_AA], 0.0);
+    }
+
+    #[test]
+    fn same_stream_same_drift() {
+        assert_eq!(Drift::draw(&shape(), &mut Rng::new(9)), Drift::draw(&shape(), &mut Rng::new(9)));
+    }
+}
