@@ -11,7 +11,8 @@
 //! bands at 1–4 Hz.
 //!
 //! Per free column the drift is a random sequence of knots (time, offset) joined by
-//! minimum-jerk segments: knot spacing 0.12–0.5 s (a half-cycle of 1–4 Hz), offsets
+//! minimum-jerk segments: knot spacing 0.08–0.3 s on thumb and wrist, 0.1–0.4 s elsewhere (half-cycles of
+//! 1.25–6 Hz), offsets
 //! normal with a per-column sd of a fraction of that column's dead band, scaled by an
 //! envelope that is lower at rest than while the hand moves or holds. The wrist adds a
 //! slower layer (spacing 0.5–1.4 s): the forearm's drift. Only `+ − × /` (no `sin`),
@@ -22,18 +23,23 @@ use super::rng::Rng;
 use super::sensor::{ABDUCTION_DIFF_STEP_RAD, DEADBAND_STEPS, GRID_STEP_RAD};
 use crate::io::graspdb14::N_SENSORS;
 
-/// Drift sd per column in dead bands of that column (while moving or holding): thumb and
-/// wrist wander most, the fingers less, thumb roll and adduction (fine grids) least.
+/// Drift sd per column in dead bands of that column (while moving or holding), fitted on
+/// the real recordings `01_11_ex03`, `01_ex01` and `02_i_r_ex02` (docs/synthetic.md): thumb
+/// and PIPs wander most (real: thumb MCP/IP and PIPs change on 10–15 % of frame steps, a
+/// quarter to a third of the changes reversing the previous one), the palm and wrist a
+/// dead band, the MCPs and the abduction sensors little (real MCPs change less often than
+/// PIPs, LR-AA rarely more than three times a second).
 pub fn drift_deadbands(c: usize) -> f64 {
     match c {
-        col::T_MCPJ | col::T_IPJ => 0.75,
-        col::T_TMCJ => 0.45,
+        col::T_MCPJ | col::T_IPJ => 1.3,
+        col::T_TMCJ => 0.8,
         col::TI_AA => 0.45,
-        col::W_FE => 0.8,
+        col::W_FE => 0.9,
         col::W_AA => 0.65,
-        col::P_ARCH => 0.5,
-        col::MI_AA | col::RM_AA | col::LR_AA => 0.4,
-        _ => 0.4, // finger MCPs and PIPs
+        col::P_ARCH => 1.0,
+        col::MI_AA | col::RM_AA | col::LR_AA => 0.2,
+        col::I_MCPJ | col::M_MCPJ | col::R_MCPJ | col::L_MCPJ => 0.3,
+        _ => 1.0, // finger PIPs
     }
 }
 
@@ -130,8 +136,8 @@ impl Drift {
             let g = s.gain * if wrist { s.wrist_gain } else { 1.0 };
             let sd = drift_deadbands(c) * deadband_rad(c) * g;
             let (lo, hi) = match c {
-                col::T_MCPJ | col::T_IPJ | col::W_FE | col::W_AA => (0.12, 0.4),
-                _ => (0.15, 0.5),
+                col::T_MCPJ | col::T_IPJ | col::W_FE | col::W_AA => (0.08, 0.3),
+                _ => (0.1, 0.4),
             };
             layers.push((c, Knots::draw(s.end_s, lo, hi, sd, &envelope, rng)));
             if wrist {

@@ -20,6 +20,7 @@ pub mod motion;
 pub mod person;
 pub mod postures;
 pub mod protocol;
+pub mod realism;
 pub mod rng;
 pub mod sensor;
 pub mod stats;

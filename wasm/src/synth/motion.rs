@@ -176,6 +176,9 @@ impl MotionPlan {
     }
 }
 
+/// Per-trial offsets (column, sd in rad) of the whole trial's posture: wrist and spread.
+const TRIAL_OFFSET_SD_RAD: [(usize, f64); 4] = [(col::W_FE, 0.06), (col::W_AA, 0.03), (col::RM_AA, 0.05), (col::LR_AA, 0.05)];
+
 /// Columns of each finger (MCP, PIP) and their lag behind the index (s).
 const FINGER_LAG_S: [f64; 4] = [0.0, 0.015, 0.035, 0.055];
 
@@ -187,13 +190,14 @@ fn sub(profile: Profile) -> Submovement {
     Submovement { onset_s: [0.0; N_SENSORS], duration_s: [1.0; N_SENSORS], delta: [0.0; N_SENSORS], profile, watched: true }
 }
 
-/// Highest speed (rad/s) a single submovement reaches per column: the real recordings'
-/// 99th-percentile frame steps (finger MCPs ≈ 5 grid steps a frame, PIPs 7–10, the wrist
-/// 5–6). Faster joints exist, but a glove wearer moving objects does not make them.
+/// Highest speed (rad/s) a single submovement reaches per column, from the real
+/// recordings' frame steps: finger MCPs change by exactly one dead band (4 grid steps)
+/// nearly always, so they move under ≈ 2.5 steps a frame; PIPs reach 7–10 steps, the
+/// wrist 5–6. Faster joints exist, but a glove wearer moving objects does not make them.
 pub fn peak_speed_rad_s(c: usize) -> f64 {
     match c {
-        col::I_MCPJ | col::M_MCPJ | col::R_MCPJ | col::L_MCPJ => 4.2,
-        col::I_PIPJ | col::M_PIPJ | col::R_PIPJ | col::L_PIPJ => 6.5,
+        col::I_MCPJ | col::M_MCPJ | col::R_MCPJ | col::L_MCPJ => 2.2,
+        col::I_PIPJ | col::M_PIPJ | col::R_PIPJ | col::L_PIPJ => 5.5,
         col::T_MCPJ | col::T_IPJ => 6.0,
         col::T_TMCJ => 4.5,
         col::TI_AA | col::P_ARCH => 3.5,
@@ -230,6 +234,13 @@ fn grasp_target(person: &Person, feix_id: u32, seed: u64, rng: &mut Rng) -> Post
         };
         *x += style.gauss(0.0, sd_person) + rng.gauss(0.0, sd_trial);
     }
+    // Holding an object the glove reads ring and little spread and a little more wrist
+    // abduction than at rest, whatever the grasp (real 01_11_ex03 grasp: RM-AA +0.37,
+    // LR-AA +0.5, W-AA +0.06 rad from rest; 01_ex01: +0.23, +0.44, +0.02).
+    let held = style.range(5.0, 20.0);
+    d[13] += held;
+    d[14] += 1.3 * held;
+    d[17] += style.range(0.0, 4.0);
     let mut delta = postures::delta_rad(&d, 1.0);
     for c in 0..N_SENSORS {
         let a = match c {
@@ -257,9 +268,15 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
             rest_end[c] += rng.gauss(0.0, REST_TRIAL_SD_RAD[c]);
         }
     }
-    postures::complete(&mut start);
-    postures::complete(&mut rest_end);
-    let grasp = grasp_target(person, spec.grasp_id, seed, rng);
+    // How the forearm lies and the hand spreads on the table this time: wrist and ring
+    // and little spread start each trial a little elsewhere and keep that offset.
+    let mut offset = [0.0; N_SENSORS];
+    for (c, sd) in TRIAL_OFFSET_SD_RAD {
+        offset[c] = rng.gauss(0.0, sd);
+    }
+    let start = postures::add(&start, &offset);
+    let rest_end = postures::add(&rest_end, &offset);
+    let grasp = postures::add(&grasp_target(person, spec.grasp_id, seed, rng), &offset);
     let aperture = postures::aperture_need(spec.grasp_id);
 
     let mut plan = MotionPlan {
@@ -289,7 +306,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         let lag = FINGER_LAG_S[f] * rng.range(0.5, 1.5);
         let (m, p) = (col::MCP[f], col::PIP[f]);
         let open_mcp = start[m] + hyper * rng.range(0.8, 1.2);
-        let open_pip = (start[p] + 0.25 * hyper * rng.range(0.5, 1.2)).min(0.05);
+        let open_pip = (start[p] + 0.1 * hyper * rng.range(0.5, 1.2)).min(0.05);
         for (c, target) in [(m, open_mcp), (p, open_pip)] {
             open.onset_s[c] = t_reach + lag + rng.range(0.0, 0.04);
             open.duration_s[c] = t_open * rng.range(0.85, 1.15);
@@ -306,6 +323,23 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         through.onset_s[c] = t_reach - rng.range(0.0, 0.06);
         through.duration_s[c] = through_len * rng.range(0.85, 1.05);
         through.delta[c] = grasp[c] - start[c];
+    }
+    // Pre-shaping spreads ring and little beyond the grasp, closing brings them back
+    // (real 01_11_ex03: RM-AA −0.11 → +0.34 → +0.26).
+    let spread = 0.25 * rng.range(0.5, 1.3) * aperture * person.overopen.min(1.2);
+    if spread > 0.0 {
+        let mut s_open = sub(Profile::MinJerk);
+        let mut s_close = sub(Profile::MinJerk);
+        for (c, k) in [(col::RM_AA, 1.0), (col::LR_AA, 1.3), (col::MI_AA, -0.15)] {
+            s_open.onset_s[c] = t_reach + rng.range(0.0, 0.06);
+            s_open.duration_s[c] = t_open * rng.range(0.85, 1.15);
+            s_open.delta[c] = k * spread;
+            s_close.onset_s[c] = close_at + rng.range(0.0, 0.04);
+            s_close.duration_s[c] = t_close * rng.range(0.85, 1.15);
+            s_close.delta[c] = -k * spread;
+        }
+        plan.submovements.push((Phase::Reach, cap_speed(s_open)));
+        plan.submovements.push((Phase::Reach, cap_speed(s_close)));
     }
     let mut reach_wrist = sub(Profile::MinJerk);
     for c in [col::W_FE, col::W_AA] {
@@ -385,7 +419,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         if !options.is_empty() {
             let weights: Vec<f64> = options.iter().map(|&(_, w)| w).collect();
             let g2 = options[rng.weighted(&weights)].0;
-            let target = grasp_target(person, g2, seed, rng);
+            let target = postures::add(&grasp_target(person, g2, seed, rng), &offset);
             let now = plan.final_posture();
             let mut re = sub(Profile::MinJerk);
             let at = contact + hold * rng.range(0.3, 0.6);
@@ -465,7 +499,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         let lag = FINGER_LAG_S[f] * rng.range(0.5, 1.5);
         let (m, p) = (col::MCP[f], col::PIP[f]);
         let open_mcp = rest_end[m] + hyper2 * rng.range(0.8, 1.2);
-        let open_pip = (rest_end[p] + 0.2 * hyper2).min(0.05);
+        let open_pip = (rest_end[p] + 0.1 * hyper2).min(0.05);
         for (c, target) in [(m, open_mcp), (p, open_pip)] {
             ropen.onset_s[c] = release + lag + rng.range(0.0, 0.04);
             ropen.duration_s[c] = t_ro * rng.range(0.85, 1.15);
@@ -523,8 +557,11 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         rest_s,
         end_s,
         rest_gain: rng.range(0.25, 0.6),
-        gain: person.steadiness * rng.range(0.7, 1.3),
-        wrist_gain: if uncontrolled { rng.range(0.6, 1.6) } else { rng.range(0.1, 0.9) },
+        // People and moments differ: from a still hand to a restless one.
+        gain: person.steadiness * rng.range(0.5, 1.4),
+        // Uncontrolled transport: from a steady forearm to one that turns the object on
+        // the way (real 01_ex01, 02_i_r_ex02); controlled: steadier (01_11_ex03).
+        wrist_gain: if uncontrolled { rng.range(0.3, 1.6) } else { rng.range(0.1, 0.9) },
     };
     plan.drift = Drift::draw(&shape, rng);
     plan

@@ -34,7 +34,7 @@ pub struct Person {
     pub date: (i32, u32, u32),
     /// Session start, seconds after midnight.
     pub session_start_s: f64,
-    /// Scale of this person's small random motion ([`super::drift`]): 0.7 steady … 1.3.
+    /// Scale of this person's small random motion ([`super::drift`]): 0.5 steady … 1.3.
     pub steadiness: f64,
 }
 
@@ -64,12 +64,12 @@ impl Person {
             speed: rng.range(0.8, 1.25),
             overopen: rng.range(0.4, 1.5),
             hesitation_p: rng.range(0.05, 0.3),
-            hold_s: rng.range(1.0, 1.6),
+            hold_s: rng.range(0.8, 1.28),
             rest_before_s: rng.range(0.15, 0.45),
             rest_after_s: rng.range(0.5, 1.0),
             date: (2014, month, day),
             session_start_s: rng.range(7.5 * 3600.0, 13.0 * 3600.0),
-            steadiness: rng.range(0.7, 1.3),
+            steadiness: rng.range(0.5, 1.3),
         }
     }
 
