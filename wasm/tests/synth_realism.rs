@@ -236,3 +236,46 @@ fn a_speed_threshold_does_not_segment_generated_data_better_than_real_data() {
     // … yet the baseline finds the phases at all (the data is not noise).
     assert!(g.overlap_union.mean > 0.5, "{:?}", g.overlap_union);
 }
+
+/// The real recordings the realism test uses: every GraspDB14 trial but the calibration
+/// stream (four transports and the single-action `02_i_r_ex02`).
+fn realism_real() -> Option<Vec<Trial>> {
+    let dir = real_dir();
+    if !dir.is_dir() {
+        println!("skipped: {} is absent (real GraspDB14 trials)", dir.display());
+        return None;
+    }
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .ok()?
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.ends_with(".txt") && !n.ends_with("_annot.txt") && !n.contains("calib"))
+        .collect();
+    names.sort();
+    names.iter().map(|n| parse_trial(n, &std::fs::read_to_string(dir.join(n)).ok()?).ok()).collect()
+}
+
+#[test]
+fn a_random_forest_hardly_tells_generated_windows_from_real_ones() {
+    use handseg::synth::realism::{realism_test, recording_windows, FeatureSet, RealismParams, Sample};
+    let Some(real) = realism_real() else { return };
+    assert_eq!(real.len(), 5);
+    // The realism test's generated set (seed 5, two people, both set-ups), every 4th trial.
+    let plan = plan_database(&SynthConfig { subjects: 2, setup: SetupChoice::Both, seed: 5 });
+    let gen: Vec<Sample> = (0..plan.len())
+        .step_by(4)
+        .map(|k| {
+            let t = generate_trial(&plan, k).unwrap();
+            let stratum = u64::from(t.spec.subject) * 2 + u64::from(t.spec.setup == handseg::synth::SynthSetup::Controlled);
+            Sample { windows: recording_windows(&t.trial.angles_rad), stratum }
+        })
+        .collect();
+    let real: Vec<Sample> = real.iter().map(|t| Sample { windows: recording_windows(&t.angles_rad), stratum: 0 }).collect();
+    let params = RealismParams { trees: 30, ..RealismParams::default() };
+    let r = realism_test(&real, &gen, &[FeatureSet::Dynamics, FeatureSet::Both], &params);
+    println!("{r:?}");
+    // The generator before the drift, speed caps and spread gave 0.95 (dynamics) and
+    // 0.99 (both) here; bench/realism.py (200 trees) measures the same within a few
+    // hundredths (docs/synthetic.md).
+    assert!(r[0].auc < 0.8, "dynamics {r:?}");
+    assert!(r[1].auc < 0.85, "both {r:?}");
+}

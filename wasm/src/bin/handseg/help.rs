@@ -13,9 +13,10 @@ pub fn usage() -> String {
          generate --out DIR [--subjects N] [--setup controlled|uncontrolled|both] [--seed S] [--demo]\n                             \
          synthetic GraspDB14 trials with _annot.txt (default: 10 people, both, seed 1;\n                             \
          --demo: the small subset the app loads on first start)\n  \
-         synth-stats REAL_DIR GEN_DIR [--max N]\n                             \
+         synth-stats REAL_DIR GEN_DIR [--max N] [--trees N] [--realism-exclude A,B]\n                             \
          generated vs real trials side by side: ranges, steps, speeds, phases, sampling,\n                             \
-         and the paper §6.2 measures of the speed baseline and the paper's method\n\n\
+         the realism test's AUC (--trees 0 skips it), and the paper §6.2 measures of the\n                             \
+         speed baseline and the paper's method\n\n\
          segmentation options (segment, evaluate, bench, predict):\n{}\n\
          clustering:\n{}\n\
          annotations and the parameter sweep:\n{}\n\

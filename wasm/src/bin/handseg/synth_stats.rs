@@ -34,9 +34,66 @@ pub fn load_transports(dir: &str, max: usize) -> Result<Vec<LoadedTrial>, String
     Ok(out)
 }
 
-/// `handseg synth-stats REAL_DIR GEN_DIR [--max N]`: statistics of real and generated
-/// transport trials side by side, then the speed-threshold baseline's paper §6.2 measures
-/// on the annotated trials of each (docs/synthetic.md).
+/// Reads the real recordings the realism test uses: every trial of `dir` but the
+/// calibration stream (transports and single actions), without those whose name contains
+/// one of `exclude`.
+fn load_realism_real(dir: &str, exclude: &[String]) -> Result<Vec<(String, Trial)>, String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|e| format!("{dir}: cannot list: {e}"))?
+        .filter_map(|e| e.ok().and_then(|e| e.file_name().into_string().ok()))
+        .filter(|n| n.ends_with(".txt") && !n.ends_with("_annot.txt"))
+        .filter(|n| matches!(handseg::io::graspdb14::parse_file_name(n).setup, Setup::Uncontrolled | Setup::Controlled | Setup::SingleAction))
+        .filter(|n| !exclude.iter().any(|x| n.contains(x.as_str())))
+        .collect();
+    names.sort();
+    let mut out = Vec::new();
+    for name in names {
+        let path = std::path::Path::new(dir).join(&name).to_string_lossy().to_string();
+        out.push((name, load::read_trial(&path).map_err(|e| e.to_string())?));
+    }
+    Ok(out)
+}
+
+/// The realism test's section of the report (docs/synthetic.md, "The realism test").
+fn print_realism(real_dir: &str, generated: &[LoadedTrial], trees: usize, exclude: &[String]) -> Result<(), String> {
+    use handseg::synth::realism::{realism_test, recording_windows, FeatureSet, RealismParams, Sample};
+    let real = load_realism_real(real_dir, exclude)?;
+    let real_samples: Vec<Sample> = real.iter().map(|(_, t)| Sample { windows: recording_windows(&t.angles_rad), stratum: 0 }).collect();
+    let gen_samples: Vec<Sample> = generated
+        .iter()
+        .map(|l| {
+            let m = &l.trial.meta;
+            let setup = u64::from(matches!(m.setup, Setup::Controlled));
+            Sample { windows: recording_windows(&l.trial.angles_rad), stratum: u64::from(m.subject.unwrap_or(0)) * 2 + setup }
+        })
+        .collect();
+    let params = RealismParams { trees, ..RealismParams::default() };
+    println!(
+        "
+realism test: can a random forest ({trees} trees) tell generated from real 1-s windows?          leave-one-real-recording-out, pooled AUC (0.5: it cannot; 1: always)"
+    );
+    let with_windows: Vec<&str> = real.iter().zip(&real_samples).filter(|(_, s)| !s.windows.is_empty()).map(|((n, _), _)| n.as_str()).collect();
+    if with_windows.len() < 2 {
+        println!("  needs at least 2 real recordings of 1 s or more ({} found)", with_windows.len());
+        return Ok(());
+    }
+    let results = realism_test(&real_samples, &gen_samples, &FeatureSet::ALL, &params);
+    if let Some(r) = results.first() {
+        println!("  {} real recordings ({} windows), {} generated trials ({} windows)", with_windows.len(), r.windows.0, generated.len(), r.windows.1);
+    }
+    let short = |n: &str| n.split("-rad-").next().unwrap_or(n).to_string();
+    println!("  {:<10} {:>6}   per held-out recording: {}", "features", "AUC", with_windows.iter().map(|n| short(n)).collect::<Vec<_>>().join(" "));
+    for r in &results {
+        let folds: Vec<String> = r.fold_auc.iter().map(|a| format!("{a:.2}")).collect();
+        println!("  {:<10} {:>6.3}   {}", r.features.name(), r.auc, folds.join(" "));
+    }
+    Ok(())
+}
+
+/// `handseg synth-stats REAL_DIR GEN_DIR [--max N] [--trees N] [--realism-exclude A,B]`:
+/// statistics of real and generated transport trials side by side, the realism test's
+/// AUCs, then the speed-threshold baseline's paper §6.2 measures on the annotated trials
+/// of each (docs/synthetic.md).
 pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
     use handseg::io::graspdb14::reference_segments;
     use handseg::kinematics::hand_model::HandModel;
@@ -46,8 +103,8 @@ pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
     use handseg::pipeline::{segment_trial, Method, Params};
     use handseg::baselines::speed::{segment_by_speed, SpeedParams};
     use handseg::synth::stats::{median, set_stats, CHANGE_CLASSES, SPEED_PERCENTILES};
-    let args = Args::parse(raw, &["max"])?;
-    args.only(&["max"])?;
+    let args = Args::parse(raw, &["max", "trees", "realism-exclude"])?;
+    args.only(&["max", "trees", "realism-exclude"])?;
     let [real_dir, gen_dir] = &args.positional[..] else {
         return Err(format!("synth-stats needs REAL_DIR and GEN_DIR\n{}", usage()));
     };
@@ -55,6 +112,12 @@ pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
         Some(v) => v.parse().map_err(|_| format!("--max '{v}' is not a whole number"))?,
         None => 400,
     };
+    let trees: usize = match args.options.get("trees") {
+        Some(v) => v.parse().map_err(|_| format!("--trees '{v}' is not a whole number"))?,
+        None => 60,
+    };
+    let exclude: Vec<String> =
+        args.options.get("realism-exclude").map(|v| v.split(',').filter(|x| !x.is_empty()).map(str::to_string).collect()).unwrap_or_default();
     let real = load_transports(real_dir, usize::MAX)?;
     let generated = load_transports(gen_dir, max)?;
     if real.is_empty() || generated.is_empty() {
@@ -103,6 +166,10 @@ pub fn synth_stats(raw: &[String]) -> Result<ExitCode, String> {
             _ => "-".to_string(),
         };
         println!("{:<34} {:>24} {:>24}", format!("  {name}"), cell(&r.phase_frames[k]), cell(&g.phase_frames[k]));
+    }
+
+    if trees > 0 {
+        print_realism(real_dir, &generated, trees, &exclude)?;
     }
 
     // Speed-threshold baseline against the references (paper §6.2 measures).
