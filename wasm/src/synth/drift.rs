@@ -14,16 +14,17 @@
 //! minimum-jerk segments: knot spacing 0.08–0.3 s on thumb and wrist, 0.1–0.4 s elsewhere (half-cycles of
 //! 1.25–6 Hz), offsets
 //! normal with a per-column sd of a fraction of that column's dead band, scaled by an
-//! envelope that is lower at rest than while the hand moves or holds. The wrist adds a
-//! slower layer (spacing 0.5–1.4 s): the forearm's drift. Only `+ − × /` (no `sin`),
-//! so the bytes stay the same on every platform.
+//! envelope that is lower at rest and while the object is held than while the hand
+//! moves (a held grasp varies little between repetitions: the paper's real repetitions
+//! of a grasp cluster together, Table 3). Only `+ − × /` (no `sin`), so the bytes stay
+//! the same on every platform.
 use super::motion::min_jerk;
 use super::postures::{col, is_free, Posture};
 use super::rng::Rng;
 use super::sensor::{ABDUCTION_DIFF_STEP_RAD, DEADBAND_STEPS, GRID_STEP_RAD};
 use crate::io::graspdb14::N_SENSORS;
 
-/// Drift sd per column in dead bands of that column (while moving or holding), fitted on
+/// Drift sd per column in dead bands of that column (while the hand moves), fitted on
 /// the real recordings `01_11_ex03`, `01_ex01` and `02_i_r_ex02` (docs/synthetic.md): thumb
 /// and PIPs wander most (real: thumb MCP/IP and PIPs change on 10–15 % of frame steps, a
 /// quarter to a third of the changes reversing the previous one), the palm and wrist a
@@ -104,12 +105,19 @@ pub struct Drift {
 pub struct DriftShape {
     /// Reach start (s).
     pub reach_s: f64,
+    /// Grasp start (s).
+    pub grasp_s: f64,
+    /// Retract start (s).
+    pub retract_s: f64,
     /// Final rest start (s).
     pub rest_s: f64,
     /// End of the recording (s).
     pub end_s: f64,
     /// Gain before the reach and after the retract (the hand lies on the table).
     pub rest_gain: f64,
+    /// Gain while the object is held (from 0.2 s after the grasp starts to 0.1 s before
+    /// the release).
+    pub hold_gain: f64,
     /// Overall gain of this trial (person and moment).
     pub gain: f64,
     /// Wrist gain of this trial (the forearm moves more when the object is carried freely).
@@ -122,10 +130,14 @@ impl Drift {
         let s = *shape;
         let envelope = move |t: f64| -> f64 {
             // 1 from shortly before the reach to shortly after the retract, rest_gain
-            // outside, linear ramps of 0.3 s.
+            // outside, hold_gain while holding, linear ramps of 0.3 s.
             let up = ((t - (s.reach_s - 0.3)) / 0.3).clamp(0.0, 1.0);
             let down = ((s.rest_s + 0.3 - t) / 0.3).clamp(0.0, 1.0);
-            s.rest_gain + (1.0 - s.rest_gain) * up.min(down)
+            let moving = s.rest_gain + (1.0 - s.rest_gain) * up.min(down);
+            // Lower while the object is held still between lift and release.
+            let into = ((t - (s.grasp_s + 0.2)) / 0.3).clamp(0.0, 1.0);
+            let out = (((s.retract_s - 0.1) - t) / 0.3).clamp(0.0, 1.0);
+            moving * (1.0 - (1.0 - s.hold_gain) * into.min(out))
         };
         let mut layers = Vec::new();
         for c in 0..N_SENSORS {
@@ -140,9 +152,6 @@ impl Drift {
                 _ => (0.1, 0.4),
             };
             layers.push((c, Knots::draw(s.end_s, lo, hi, sd, &envelope, rng)));
-            if wrist {
-                layers.push((c, Knots::draw(s.end_s, 0.5, 1.4, 1.5 * sd, &envelope, rng)));
-            }
         }
         Drift { layers }
     }
@@ -160,7 +169,7 @@ mod tests {
     use super::*;
 
     fn shape() -> DriftShape {
-        DriftShape { reach_s: 0.5, rest_s: 3.5, end_s: 4.5, rest_gain: 0.4, gain: 1.0, wrist_gain: 1.0 }
+        DriftShape { reach_s: 0.5, grasp_s: 1.5, retract_s: 2.5, rest_s: 3.5, end_s: 4.5, rest_gain: 0.4, hold_gain: 0.5, gain: 1.0, wrist_gain: 1.0 }
     }
 
     #[test]

@@ -176,9 +176,6 @@ impl MotionPlan {
     }
 }
 
-/// Per-trial offsets (column, sd in rad) of the whole trial's posture: wrist and spread.
-const TRIAL_OFFSET_SD_RAD: [(usize, f64); 4] = [(col::W_FE, 0.06), (col::W_AA, 0.03), (col::RM_AA, 0.05), (col::LR_AA, 0.05)];
-
 /// Columns of each finger (MCP, PIP) and their lag behind the index (s).
 const FINGER_LAG_S: [f64; 4] = [0.0, 0.015, 0.035, 0.055];
 
@@ -268,15 +265,9 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
             rest_end[c] += rng.gauss(0.0, REST_TRIAL_SD_RAD[c]);
         }
     }
-    // How the forearm lies and the hand spreads on the table this time: wrist and ring
-    // and little spread start each trial a little elsewhere and keep that offset.
-    let mut offset = [0.0; N_SENSORS];
-    for (c, sd) in TRIAL_OFFSET_SD_RAD {
-        offset[c] = rng.gauss(0.0, sd);
-    }
-    let start = postures::add(&start, &offset);
-    let rest_end = postures::add(&rest_end, &offset);
-    let grasp = postures::add(&grasp_target(person, spec.grasp_id, seed, rng), &offset);
+    postures::complete(&mut start);
+    postures::complete(&mut rest_end);
+    let grasp = grasp_target(person, spec.grasp_id, seed, rng);
     let aperture = postures::aperture_need(spec.grasp_id);
 
     let mut plan = MotionPlan {
@@ -419,7 +410,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         if !options.is_empty() {
             let weights: Vec<f64> = options.iter().map(|&(_, w)| w).collect();
             let g2 = options[rng.weighted(&weights)].0;
-            let target = postures::add(&grasp_target(person, g2, seed, rng), &offset);
+            let target = grasp_target(person, g2, seed, rng);
             let now = plan.final_posture();
             let mut re = sub(Profile::MinJerk);
             let at = contact + hold * rng.range(0.3, 0.6);
@@ -554,9 +545,12 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
     plan.truth = PhaseTimes { reach_s: reach_start.max(0.05), grasp_s: contact, retract_s: release, rest_s, end_s };
     let shape = DriftShape {
         reach_s: plan.truth.reach_s,
+        grasp_s: contact,
+        retract_s: release,
         rest_s,
         end_s,
         rest_gain: rng.range(0.25, 0.6),
+        hold_gain: rng.range(0.2, 0.5),
         // People and moments differ: from a still hand to a restless one.
         gain: person.steadiness * rng.range(0.5, 1.4),
         // Uncontrolled transport: from a steady forearm to one that turns the object on

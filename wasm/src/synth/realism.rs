@@ -11,9 +11,10 @@
 //! - **Postures** (52): per sensor the window mean and range; six within-window
 //!   correlations (T-MCPJ/T-IPJ, I-MCPJ/I-PIPJ, M-MCPJ/M-PIPJ, I-MCPJ/M-MCPJ,
 //!   R-MCPJ/L-MCPJ, W-FE/W-AA).
-//! - **Classifier**: random forest (Gini, bootstrap, √p features per split, at least 2
-//!   samples per leaf, classes weighted to balance). Fold k holds out real recording k and
-//!   a 1/K share of the generated trials (whole trials, dealt within person × set-up).
+//! - **Classifier**: random forest (Gini, bootstraps of at most 2 000 windows, √p
+//!   features per split, at least 2 samples per leaf, classes weighted to balance). Fold
+//!   k holds out real recording k and a 1/K share of the generated trials (whole trials,
+//!   dealt within person × set-up).
 //! - **AUC**: pooled over every window's out-of-fold score (Mann–Whitney, ties halved),
 //!   and per fold.
 //!
@@ -93,7 +94,6 @@ fn power_spectrum(x: &[f64]) -> Vec<f64> {
     let two_pi = 2.0 * std::f64::consts::PI;
     let w: Vec<f64> = (0..n)
         .map(|i| if n > 1 { 0.5 - 0.5 * (two_pi * i as f64 / (n - 1) as f64).cos() } else { 1.0 })
-        .map(|h| h)
         .zip(x)
         .map(|(h, &v)| (v - m) * h)
         .collect();
@@ -203,13 +203,16 @@ pub struct RealismParams {
     pub trees: usize,
     /// Fewest training samples in a leaf.
     pub min_leaf: usize,
+    /// Bootstrap sample size per tree (at most the training set's size): keeps a test of
+    /// 8 000 windows to seconds; scikit-learn's `max_samples`.
+    pub max_samples: usize,
     /// Seed of the bootstrap draws, the feature choices and the dealing of folds.
     pub seed: u64,
 }
 
 impl Default for RealismParams {
     fn default() -> RealismParams {
-        RealismParams { trees: 60, min_leaf: 2, seed: 0 }
+        RealismParams { trees: 60, min_leaf: 2, max_samples: 2000, seed: 0 }
     }
 }
 
@@ -360,7 +363,7 @@ impl Forest {
         let w: Vec<f64> = y.iter().map(|&v| n as f64 / (2.0 * if v { pos } else { neg })).collect();
         let trees = (0..params.trees)
             .map(|_| {
-                let rows: Vec<usize> = (0..n).map(|_| rng.below(n)).collect();
+                let rows: Vec<usize> = (0..params.max_samples.min(n)).map(|_| rng.below(n)).collect();
                 grow(x, y, &w, rows, params.min_leaf, rng)
             })
             .collect();
