@@ -68,10 +68,8 @@ fn print_realism(real_dir: &str, generated: &[LoadedTrial], trees: usize, exclud
         })
         .collect();
     let params = RealismParams { trees, ..RealismParams::default() };
-    println!(
-        "
-realism test: can a random forest ({trees} trees) tell generated from real 1-s windows?          leave-one-real-recording-out, pooled AUC (0.5: it cannot; 1: always)"
-    );
+    println!("\nrealism test: can a random forest ({trees} trees) tell generated from real 1-s windows?");
+    println!("  leave-one-real-recording-out, pooled AUC (0.5: it cannot; 1: always)");
     let with_windows: Vec<&str> = real.iter().zip(&real_samples).filter(|(_, s)| !s.windows.is_empty()).map(|((n, _), _)| n.as_str()).collect();
     if with_windows.len() < 2 {
         println!("  needs at least 2 real recordings of 1 s or more ({} found)", with_windows.len());
