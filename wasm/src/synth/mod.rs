@@ -6,14 +6,18 @@
 //! Pieces, in the order the data flows:
 //! [`protocol`] (who does which trial) → [`person`] (anatomy, style) → [`postures`]
 //! (hand shapes per Feix grasp type, learned rest) → [`motion`] (rest, reach with
-//! pre-shaping, held grasp, retract, relaxation) → [`sensor`] (grid, dead band, derived
-//! columns, coarse clock) → [`annotation`] (reference annotation) → GraspDB14 text via
+//! pre-shaping, held grasp, retract, relaxation) plus [`drift`] (the hand is never still)
+//! → [`sensor`] (grid, dead band, derived columns, coarse clock) → [`annotation`]
+//! (reference annotation) → GraspDB14 text via
 //! [`crate::io::graspdb14::write_trial`] / [`crate::io::graspdb14::write_annotation`].
 //!
 //! Deterministic: every trial draws from its own stream derived from the seed and the
 //! trial's key ([`rng`]), using no transcendental functions, so a seed gives the same bytes
 //! on every platform and trial `k` of a plan can be generated alone ([`generate_trial`]),
 //! which is what a caller with a progress bar needs.
+//!
+//! [`stats`] and [`realism`] (a two-sample test: can a random forest tell generated
+//! windows from real ones?) measure generated against real trials for `synth-stats`.
 pub mod annotation;
 pub mod drift;
 pub mod motion;
