@@ -323,4 +323,50 @@ mod tests {
             assert_eq!(truth_from_annotation_text(&t.annotation_text()), Some(t.truth_frames));
         }
     }
+
+    /// Summed |frame step| over the columns a person moves (derived columns left out), per
+    /// frame of `trial` from `a` to `b` (mean over the steps inside; 0 when none).
+    fn mean_speed(trial: &Trial, a: usize, b: usize) -> f64 {
+        let n = graspdb14::N_SENSORS;
+        let steps: Vec<f64> = (a + 1..b)
+            .map(|f| (0..n).filter(|&c| postures::is_free(c)).map(|c| (trial.angles_rad[f * n + c] - trial.angles_rad[(f - 1) * n + c]).abs()).sum())
+            .collect();
+        if steps.is_empty() {
+            0.0
+        } else {
+            steps.iter().sum::<f64>() / steps.len() as f64
+        }
+    }
+
+    #[test]
+    fn annotation_matches_the_generated_phases() {
+        // Every trial of one person, both set-ups. The annotator (annotation.rs) marks a
+        // phase begun a little after the generator's switch (the motion must be visible)
+        // and done a little before it (the hand looks closed before the squeeze), ± 1.5
+        // frames of cursor error: each annotated boundary lies between the neighbouring
+        // switches, reach and retract starts up to 0.4 s after theirs, grasp and final-rest
+        // starts up to 0.8 s before theirs. And the recording shows the phases: though the
+        // hand drifts in every phase (drift.rs), it moves faster in reach or retract than
+        // at rest.
+        let plan = plan_database(&SynthConfig { subjects: 1, setup: SetupChoice::Both, seed: 11 });
+        for k in 0..plan.len() {
+            let t = generate_trial(&plan, k).unwrap();
+            let n = t.trial.n_frames();
+            let iv = &t.annotation.intervals;
+            let annotated = [iv[1].start_frame, iv[2].start_frame, iv[3].start_frame, iv[4].start_frame];
+            let truth = t.truth_frames;
+            assert!(truth.windows(2).all(|w| w[0] < w[1]) && truth[3] < n, "trial {k}: switches {truth:?}");
+            for i in 0..4 {
+                let lo = if i == 0 { 0 } else { truth[i - 1] };
+                let hi = if i == 3 { n } else { truth[i + 1] };
+                assert!(lo < annotated[i] && annotated[i] < hi, "trial {k}: boundary {i} at {} outside ({lo}, {hi})", annotated[i]);
+                let d = annotated[i] as i64 - truth[i] as i64;
+                let (min, max) = if i % 2 == 0 { (-5, 24) } else { (-48, 5) };
+                assert!((min..=max).contains(&d), "trial {k}: boundary {i} {d} frames from the switch");
+            }
+            let moving = mean_speed(&t.trial, truth[0], truth[1]).max(mean_speed(&t.trial, truth[2], truth[3]));
+            let rest = mean_speed(&t.trial, 0, truth[0]).max(mean_speed(&t.trial, truth[3], n));
+            assert!(moving > 2.0 * rest, "trial {k}: moving {moving:.4} vs rest {rest:.4} rad per frame");
+        }
+    }
 }
