@@ -14,6 +14,7 @@ import './annotate.mjs';
 import './reference.mjs';
 import './live.mjs';
 import './faults.mjs';
+import './recordings.mjs';
 
 test('the app boots and its worker loads the WASM core', async ({ page, url }) => {
   await page.goto(url);

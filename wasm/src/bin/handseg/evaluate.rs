@@ -6,16 +6,28 @@ use super::load;
 use super::options::parse_options;
 use super::segment::{one_based, one_based_cuts};
 use handseg::base::cuts::segments_to_cuts;
-use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
+use handseg::evaluation::evaluate::{cut_localisation_ms, evaluate_trial, summarise, TrialEvaluation};
 use handseg::evaluation::measures::MeanStd;
 use handseg::kinematics::hand_model::HandModel;
+use handseg::io::recording::SourceFormat;
 use handseg::pipeline::Params;
 use serde_json::json;
 
-pub fn evaluate_one(path: &str, model: &HandModel, params: &Params) -> Result<TrialEvaluation, String> {
-    let trial = load::read_trial(path).map_err(|e| e.to_string())?;
-    let annotation = load::require_annotation(path, &trial).map_err(|e| e.to_string())?.annotation;
-    evaluate_trial(&trial, &annotation, model, params).map_err(|e| format!("{path}: {e}"))
+/// Every trial of the file `path` (GraspDB14 text or a recording) scored against its
+/// annotation: the `_annot.txt` beside it or the file's own labels.
+pub fn evaluate_file(path: &str, import: &load::ImportArgs, model: &HandModel, params: &Params) -> Result<Vec<TrialEvaluation>, String> {
+    let file = load::read_trials(path, import).map_err(|e| e.to_string())?;
+    file.trials
+        .iter()
+        .map(|t| {
+            let annotation = match &t.annotation {
+                Some(a) => &a.annotation,
+                None if t.format == SourceFormat::Graspdb14 => return Err(load::require_annotation(path, &t.trial).err().map(|e| e.to_string()).unwrap_or_default()),
+                None => return Err(format!("{}: no annotation: the file has no labels and no {} beside it", t.trial.name, "<stem>_annot.txt")),
+            };
+            evaluate_trial(&t.trial, annotation, model, params).map_err(|e| format!("{}: {e}", t.trial.name))
+        })
+        .collect()
 }
 
 pub fn mean_std(m: &MeanStd) -> serde_json::Value {
@@ -24,13 +36,18 @@ pub fn mean_std(m: &MeanStd) -> serde_json::Value {
 
 /// `handseg evaluate TRIAL.txt… [options]` (annotations beside each trial).
 pub fn evaluate(args: &[String]) -> Result<(), String> {
-    let o = parse_options(args)?;
+    let (import, args) = load::import_options(args)?;
+    let o = parse_options(&args)?;
     if o.files.is_empty() {
-        return Err(format!("evaluate takes trial files\nusage: handseg evaluate TRIAL.txt… [options]\n{SEGMENTATION_OPTIONS}"));
+        return Err(format!("evaluate takes trial files\nusage: handseg evaluate FILE… [options]\n{SEGMENTATION_OPTIONS}\n{}", load::IMPORT_HELP));
     }
     let model = HandModel::graspdb14_default();
-    let evals = o.files.iter().map(|f| evaluate_one(f, &model, &o.params)).collect::<Result<Vec<_>, _>>()?;
+    let mut evals = Vec::new();
+    for f in &o.files {
+        evals.extend(evaluate_file(f, &import, &model, &o.params)?);
+    }
     let summary = summarise(&evals);
+    let loc_ms = cut_localisation_ms(&evals);
     if o.json {
         let trials: Vec<serde_json::Value> = evals
             .iter()
@@ -38,10 +55,12 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
                 json!({
                     "name": e.name,
                     "frames": e.frames,
+                    "rate_hz": e.rate_hz,
                     "segments": one_based(&e.segments),
                     "cuts": one_based_cuts(&segments_to_cuts(&e.segments, e.frames)),
                     "overlap_union": e.scores.mean_overlap_union(),
                     "cut_localisation": e.scores.mean_cut_localisation_frames(),
+                    "cut_localisation_ms": MeanStd::of(&e.cut_localisation_ms()).mean,
                     "number_of_cuts": e.scores.number_of_cuts,
                 })
             })
@@ -52,6 +71,7 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
             "summary": {
                 "overlap_union": mean_std(&summary.overlap_union),
                 "cut_localisation": mean_std(&summary.cut_localisation),
+                "cut_localisation_ms": mean_std(&loc_ms),
                 "number_of_cuts": mean_std(&summary.number_of_cuts),
             }
         });
@@ -59,21 +79,23 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
         return Ok(());
     }
     println!("method {}", o.params.method.name());
-    println!("{:<44} {:>6} {:>8} {:>9} {:>5}", "trial", "frames", "overlap", "cut loc", "cuts");
+    println!("{:<44} {:>6} {:>7} {:>8} {:>9} {:>8} {:>5}", "trial", "frames", "Hz", "overlap", "cut loc", "cut ms", "cuts");
     for e in &evals {
         println!(
-            "{:<44} {:>6} {:>8.3} {:>9.2} {:>5}",
+            "{:<44} {:>6} {:>7.2} {:>8.3} {:>9.2} {:>8.1} {:>5}",
             e.name,
             e.frames,
+            e.rate_hz,
             e.scores.mean_overlap_union(),
             e.scores.mean_cut_localisation_frames(),
+            MeanStd::of(&e.cut_localisation_ms()).mean,
             e.scores.number_of_cuts
         );
     }
     let s = &summary;
     println!(
-        "mean ± std: overlap union {:.3} ± {:.3}, cut localisation {:.2} ± {:.2} frames, cuts {:.2} ± {:.2}",
-        s.overlap_union.mean, s.overlap_union.std, s.cut_localisation.mean, s.cut_localisation.std, s.number_of_cuts.mean, s.number_of_cuts.std
+        "mean ± std: overlap union {:.3} ± {:.3}, cut localisation {:.2} ± {:.2} frames ({:.1} ± {:.1} ms), cuts {:.2} ± {:.2}",
+        s.overlap_union.mean, s.overlap_union.std, s.cut_localisation.mean, s.cut_localisation.std, loc_ms.mean, loc_ms.std, s.number_of_cuts.mean, s.number_of_cuts.std
     );
     Ok(())
 }
