@@ -18,7 +18,7 @@ fn segments(path: &str) -> serde_json::Value {
 
 #[test]
 fn a_graspdb14_trial_written_as_csv_segments_exactly_like_the_txt() {
-    let demo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../data/demo/01_11_ex03-rad-121-grasp-su01.txt");
+    let demo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/recordings/demo-trial.txt");
     let mut trials = vec![demo.to_string_lossy().into_owned()];
     match common::real("10_ex01-rad-003-grasp-su04.txt") {
         Some(p) => trials.push(p),

@@ -16,7 +16,7 @@ fn text(name: &str) -> String {
 }
 
 fn demo() -> crate::io::graspdb14::Trial {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../data/demo/01_11_ex03-rad-121-grasp-su01.txt");
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/fixtures/recordings/demo-trial.txt");
     parse_trial("demo.txt", &std::fs::read_to_string(p).unwrap()).unwrap()
 }
 
