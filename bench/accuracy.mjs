@@ -4,7 +4,7 @@
 //   npm run bench:accuracy                          full run → bench/results/accuracy/
 //   npm run bench:accuracy -- --smoke               a few trials of everything, < 2 min
 //   npm run bench:accuracy -- --handseg PATH        another binary (default wasm/target/release/handseg,
-//                                                   built with cargo when missing)
+//                                                   built or brought up to date by cargo)
 //   npm run bench:accuracy -- --lopo --candidates bench/accuracy/candidates.json
 //                                                   leave-one-person-out preset selection
 //
@@ -31,11 +31,10 @@ function sh(cmd, args, opts = {}) {
 let handseg = opt('--handseg', null);
 if (handseg) handseg = resolve(handseg);
 else {
+  // Always through cargo (a no-op when the binary is current), so a stale binary is never scored.
   handseg = join(root, 'wasm', 'target', 'release', 'handseg');
-  if (!existsSync(handseg)) {
-    console.log('building handseg (release)…');
-    sh('cargo', ['build', '--release', '--quiet', '--manifest-path', join(root, 'wasm', 'Cargo.toml')]);
-  }
+  console.log('building handseg (release)…');
+  sh('cargo', ['build', '--release', '--quiet', '--features', 'tools', '--bin', 'handseg', '--manifest-path', join(root, 'wasm', 'Cargo.toml')]);
 }
 if (!existsSync(handseg)) throw new Error(`${handseg} not found`);
 
