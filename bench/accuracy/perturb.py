@@ -40,6 +40,20 @@ def _bounds(ann):
     return [a for a, _, _ in ann] + [ann[-1][1]]
 
 
+def _bounds_at(annotation, t, tn):
+    """The annotation's phase boundaries on new frame times `tn` (old frame times `t`): a cut
+    between old frames p−1 and p sits at their midpoint time and goes before the first new
+    frame at or after that time; every phase keeps at least one frame."""
+    n = len(tn)
+    bounds = [0]
+    for p in _bounds(annotation)[1:-1]:
+        bounds.append(int(np.searchsorted(tn, 0.5 * (t[p - 1] + t[p]))))
+    bounds.append(n)
+    for k in range(1, len(bounds) - 1):
+        bounds[k] = min(max(bounds[k], bounds[k - 1] + 1), n - (len(bounds) - 1 - k))
+    return bounds
+
+
 def _relabel(ann, bounds):
     return [(bounds[k], bounds[k + 1], lab) for k, (_, _, lab) in enumerate(ann)]
 
@@ -87,13 +101,7 @@ def warp_smooth(tr, rng, variant=0):
     s = np.minimum(np.array(s), t[-1])
     n = len(s)
     angles = np.stack([np.interp(s, t, tr.angles[:, j]) for j in range(tr.angles.shape[1])], 1)
-    bounds = [0]
-    for p in _bounds(tr.annotation)[1:-1]:
-        tau = 0.5 * (t[p - 1] + t[p])
-        bounds.append(int(np.searchsorted(s, tau)))
-    bounds.append(n)
-    for k in range(1, len(bounds) - 1):
-        bounds[k] = min(max(bounds[k], bounds[k - 1] + 1), n - (len(bounds) - 1 - k))
+    bounds = _bounds_at(tr.annotation, t, s)
     sw = np.full(n, int(np.bincount(tr.switch - tr.switch.min()).argmax() + tr.switch.min()))
     speeds = np.diff(s) * rate
     out = tr.replace(angles=angles, time_s=np.arange(n) / rate, switch=sw, annotation=_relabel(tr.annotation, bounds))
@@ -157,16 +165,7 @@ def resample(tr, rate):
     n = int(np.floor(t[-1] * rate + 1e-9)) + 1
     tn = np.arange(n) / rate
     angles = np.stack([np.interp(tn, t, tr.angles[:, j]) for j in range(tr.angles.shape[1])], 1)
-    # A cut between old frames p−1 and p sits at their midpoint time; it goes before the first
-    # new frame at or after that time.
-    bounds = [0]
-    for p in _bounds(tr.annotation)[1:-1]:
-        tau = 0.5 * (t[p - 1] + t[p])
-        bounds.append(int(np.searchsorted(tn, tau)))
-    bounds.append(n)
-    # keep every phase at least one frame long
-    for k in range(1, len(bounds) - 1):
-        bounds[k] = min(max(bounds[k], bounds[k - 1] + 1), n - (len(bounds) - 1 - k))
+    bounds = _bounds_at(tr.annotation, t, tn)
     sw = np.interp(tn, t, tr.switch).round().astype(int)
     return tr.replace(angles=angles, time_s=tn, switch=sw, annotation=_relabel(tr.annotation, bounds)), {'rate_hz': rate}
 
