@@ -37,6 +37,9 @@ function methodTitle(method: Method): string {
   }
   if (p.resolved.monotone !== paper.resolved.monotone) extras.push(`${p.resolved.monotone} contours`);
   if (p.mergeNeighboursDensity !== null) extras.push('the neighbour merge');
+  const seg = p.resolved.segment;
+  if (seg.border_candidates === true) extras.push('border candidates');
+  if (typeof seg.refine_frames === 'number' && seg.refine_frames > 0) extras.push(`border refinement (${seg.refine_frames} frames at 60 Hz)`);
   if (p.reprojection !== paper.reprojection) extras.push(p.reprojection ? 'reprojection' : 'no reprojection');
   return `the paper plus ${andList(extras)}${ours}`;
 }
