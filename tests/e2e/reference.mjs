@@ -238,3 +238,18 @@ test('a new user: hints, tour, Esc and Tab in dialogs, names, key labels, colour
   assert(!(await page.isVisible('.page-hint')), 'hints stay hidden after a reload');
   await assertAxeClean(page, 'workbench at 1024 × 700');
 });
+
+test('the header\'s status message stays whole when the window narrows', async ({ page, url }) => {
+  await page.setViewportSize({ width: 1440, height: 900 });
+  await openApp(page, url, { demo: true });
+  await page.waitForFunction(() => /^added \d+ trials/.test(document.querySelector('header .status')?.textContent ?? ''), null, { timeout: 30000 });
+  // Shown in its place at 1440 px; then the window narrows to 1024 px while it is shown.
+  await page.setViewportSize({ width: 1024, height: 700 });
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  const st = await page.locator('header .status').evaluate((el) => {
+    const r = el.getBoundingClientRect();
+    return { text: el.textContent, cut: el.scrollWidth > el.clientWidth + 1 || el.scrollHeight > el.clientHeight + 1, left: r.left, right: r.right, w: innerWidth };
+  });
+  assert(/^added \d+ trials/.test(st.text), `still the message: ${st.text}`);
+  assert(!st.cut && st.left >= 0 && st.right <= st.w, `the status message is shown whole after the window narrowed: ${JSON.stringify(st)}`);
+});

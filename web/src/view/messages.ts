@@ -88,13 +88,22 @@ export class StatusLine {
       setTimer: (fn, ms) => window.setTimeout(fn, ms),
       clearTimer: (id) => window.clearTimeout(id),
     }, initial);
+    window.addEventListener('resize', () => this.fit());
   }
 
   private show(text: string): void {
     this.root.textContent = text;
     this.root.title = text;
-    // A message (not the idle text) measured in its place in the header: does it fit there?
+    this.fit();
+    // Measured again once laid out: a message shown while the page is still being built (or
+    // before the line is in the document) has no width to measure yet.
+    requestAnimationFrame(() => this.fit());
+  }
+
+  /** A message (not the idle text) measured in its place in the header: does it fit there? */
+  private fit(): void {
     this.root.classList.remove('spill');
+    const text = this.root.textContent ?? '';
     if (text !== this.idleText && this.root.scrollWidth > this.root.clientWidth + 1) this.root.classList.add('spill');
   }
 

@@ -62,8 +62,10 @@ export class SegPanel {
   constructor(private readonly actions: SegPanelActions, initial: SegParams) {
     const select = (label: string, options: readonly { value: string; label: string; title?: string }[], name: string) =>
       h('select', { 'aria-label': label, name }, ...options.map((o) => h('option', { value: o.value, title: o.title ?? null }, o.label)));
-    const field = (label: string, control: HTMLElement, unit: string | null = null, extra: Node | null = null) =>
-      h('label', { class: 'field' }, h('span', { class: 'name' }, label), control, unit ? h('span', { class: 'unit' }, unit) : null, extra);
+    const field = (label: string, control: HTMLElement, unit: string | null = null, extra: Node | null = null, unitTitle: string | null = null) =>
+      h('label', { class: 'field' }, h('span', { class: 'name' }, label), control, unit ? h('span', { class: 'unit', title: unitTitle }, unit) : null, extra);
+    // Every length is frames at 60 Hz, scaled to the trial's rate (docs/method.md §4).
+    const at60 = 'frames at 60 Hz: a trial at another rate uses as many seconds (at 120 Hz twice the frames)';
     this.method = select('Method', methodChoices(), 'method');
     this.search = select('SSSM search', SEARCHES, 'search');
     this.wrist = select('Wrist mode', [{ value: 'full', label: 'full wrist' }, { value: 'fixed-root', label: 'fixed root' }], 'wrist');
@@ -71,8 +73,8 @@ export class SegPanel {
       h('input', { type: 'text', name, title, size, spellcheck: 'false', autocomplete: 'off', inputmode: name === 'offsets' ? 'text' : 'decimal' });
     const paper = methodPreset('paper');
     this.radius = input('radius', `R in millimetres; the search radius is r = R·√N (paper: 3.5–5.5, ${paper.radiusConstMm})`, 5);
-    this.ignoreband = input('ignoreband', `Ignoreband B: contour jumps of at most B frames are ignored (paper: ${paper.ignorebandFrames})`, 3);
-    this.offsets = input('offsets', `Time-stacking offsets in frames, comma separated (paper: ${formatOffsets(paper.offsets)})`, 14);
+    this.ignoreband = input('ignoreband', `Ignoreband B: contour jumps of at most B frames at 60 Hz are ignored (paper: ${paper.ignorebandFrames})`, 3);
+    this.offsets = input('offsets', `Time-stacking offsets in frames at 60 Hz, comma separated (paper: ${formatOffsets(paper.offsets)})`, 14);
     this.threshold = input('threshold', `A merged square must be at least this populated (paper: ${paper.reprojectionThreshold})`, 4);
     this.reprojection = h('input', { type: 'checkbox', name: 'reprojection' });
     this.radiusNote = h('span', { class: 'note' });
@@ -96,8 +98,8 @@ export class SegPanel {
         field('Search', this.search),
         field('Wrist', this.wrist),
         field('R', this.radius, 'mm', this.radiusNote),
-        field('B', this.ignoreband, 'frames'),
-        field('Offsets', this.offsets, 'frames'),
+        field('B', this.ignoreband, 'frames @ 60 Hz', null, at60),
+        field('Offsets', this.offsets, 'frames @ 60 Hz', null, at60),
         h('label', { class: 'field check' }, this.reprojection, h('span', { class: 'name' }, 'Reprojection')),
         field('threshold', this.threshold)),
       this.errorsBox, this.resultLine, this.scoreRow, this.measures);
