@@ -27,6 +27,10 @@ import runner  # noqa: E402
 ROOT = os.path.normpath(os.path.join(HERE, '..', '..'))
 FORMAT = 'handseg-accuracy/1'
 METHODS = ['paper', 'paper-nr', 'handseg', 'speed', 'voegele']
+# The peer scored beside them where installed (bench/peers.py; docs/baselines.md): KernelCPD
+# with the peer comparison's tuned penalty. ClaSP (`--peers kcpd-pen1-15d,clasp-euclid-K-w10`)
+# is opt-in: on the long NinaPro sequences it takes far longer than the rest of the suite.
+PEERS = ['kcpd-pen1-15d']
 SETS = ['graspdb14', 'ninapro-trials', 'ninapro-seq', 'ninapro-concat', 'generated']
 
 # Variants per source trial and perturbation (kinds not listed: 1; `none` and `rate-*` are
@@ -152,12 +156,13 @@ def materialise(plan, sources, kinds, mat):
 
 # --- scoring ------------------------------------------------------------------------------
 
-def score_items(items, candidates, ev, checks):
+def score_items(items, candidates, ev, checks, peer_ev=None):
     """[{…item, method, measures…}] for every candidate × item."""
     rows = []
     for c in candidates:
         t = time.time()
-        results = ev.evaluate(c['args'], items)
+        peer = 'peer' in c
+        results = peer_ev.evaluate(c['peer'], items) if peer else ev.evaluate(c['args'], items)
         for it, r in zip(items, results):
             meta = it['meta']
             row = {'set': it['set'], 'trial': it['trial'], 'person': it['person'], 'kind': it['kind'],
@@ -169,6 +174,12 @@ def score_items(items, candidates, ev, checks):
             ann = [tuple(x) for x in meta['annotation']]
             m = measures.trial_measures(ann, r['frames'], r['segments'], r['cuts'], meta['rate_hz'])
             m['score'] = measures.selection_score(m, it['set'])
+            row.update(m)
+            if it['kind'] != 'none':
+                row['info'] = meta.get('info')
+            rows.append(row)
+            if peer:
+                continue
             # the check: our §6.2 numbers against handseg evaluate's own
             d = max(abs(m['overlap_union'] - r['overlap_union']), abs(m['cut_loc_frames'] - r['cut_localisation']),
                     abs(m['cuts'] - r['number_of_cuts']))
@@ -177,10 +188,6 @@ def score_items(items, candidates, ev, checks):
             checks[key]['max_abs_diff'] = max(checks[key]['max_abs_diff'], d)
             if r['frames'] != meta['frames']:
                 checks['frame_count_mismatch'] += 1
-            row.update(m)
-            if it['kind'] != 'none':
-                row['info'] = meta.get('info')
-            rows.append(row)
         log(f'  {c["name"]:<28} {len(items)} trial variants, {time.time() - t:.1f} s')
     return rows
 
@@ -333,7 +340,7 @@ def failure_classes(rows, sweep_rows):
     return out
 
 
-def sweep_rows(sources, mat, ev, candidates, seconds):
+def sweep_rows(sources, mat, ev, candidates, seconds, peer_ev=None):
     """The real trial with its first rest cropped to each of `seconds`."""
     src = [s for s in sources.get('graspdb14', [])]
     if not src:
@@ -344,7 +351,8 @@ def sweep_rows(sources, mat, ev, candidates, seconds):
         items.append({'set': 'graspdb14', 'trial': src[0].trial, 'person': src[0].person, 'kind': f'crop-first-{s:g}', 'variant': 0, **it})
     out = []
     for c in candidates:
-        for it, r in zip(items, ev.evaluate(c['args'], items)):
+        results = peer_ev.evaluate(c['peer'], items) if 'peer' in c else ev.evaluate(c['args'], items)
+        for it, r in zip(items, results):
             row = {'method': c['name'], 'info': it['meta']['info']}
             if 'error' in r:
                 row['error'] = r['error']
@@ -480,6 +488,9 @@ def main():
     ap.add_argument('--all-seq', action='store_true', help='all 36 raw NinaPro sequences instead of six')
     ap.add_argument('--stem', help='output file names (default accuracy, or lopo with --lopo)')
     ap.add_argument('--no-per-trial', action='store_true', help='leave per-trial rows out of the JSON')
+    ap.add_argument('--peers', default=','.join(PEERS),
+                    help=f'bench/peers.py configurations scored beside the candidates when this Python has '
+                         f'claspy and ruptures (default {",".join(PEERS)}; "none" for none)')
     a = ap.parse_args()
 
     plan = json.loads(json.dumps(SMOKE if a.smoke else FULL))
@@ -496,6 +507,13 @@ def main():
     os.makedirs(a.cache, exist_ok=True)
 
     ev = runner.Evaluator(a.handseg, a.cache, log)
+    peer_ev = None
+    peers = [p for p in a.peers.split(',') if p and p != 'none']
+    if peers and runner.PeerEvaluator.available():
+        peer_ev = runner.PeerEvaluator(a.handseg, a.cache, log)
+        candidates += [{'name': p, 'peer': p, 'note': 'bench/peers.py'} for p in peers]
+    elif peers:
+        log('the Python peers are not installed here (claspy, ruptures: `npm run bench:peers` makes bench/.venv); scored without them')
     mat = runner.Materialiser(a.cache)
     load0 = os.getloadavg()
     log(f'handseg {a.handseg} (sha256 {ev.bin_sha[:12]}); {len(candidates)} candidates; '
@@ -510,8 +528,8 @@ def main():
     log(f'scoring {len(items)} trial variants × {len(candidates)} candidates…')
     checks = {'unperturbed': {'rows': 0, 'max_abs_diff': 0.0}, 'perturbed': {'rows': 0, 'max_abs_diff': 0.0},
               'frame_count_mismatch': 0}
-    rows = score_items(items, candidates, ev, checks)
-    sw = sweep_rows(sources, mat, ev, candidates, plan['crop_sweep_s']) if 'graspdb14' in sources else []
+    rows = score_items(items, candidates, ev, checks, peer_ev)
+    sw = sweep_rows(sources, mat, ev, candidates, plan['crop_sweep_s'], peer_ev) if 'graspdb14' in sources else []
     summ = summaries(rows)
     names = [c['name'] for c in candidates]
     set_order = [s for s in SETS if s in sources]
@@ -533,7 +551,7 @@ def main():
     lopo_res = None
     if a.lopo:
         pool = [s for s in a.lopo_sets.split(',') if s]
-        lopo_res = lopo(rows, candidates, pool, a.default if a.default in names else names[0], a.lopo_weight)
+        lopo_res = lopo(rows, [c for c in candidates if 'peer' not in c], pool, a.default if a.default in names else names[0], a.lopo_weight)
         md += ['## Leave-one-person-out selection', '', lopo_markdown(lopo_res, summ, set_order, names), '']
     md += ['## Failure classes of the issue', '', failure_markdown(fc, names), '',
            f'Check: our overlap union / cut localisation / number of cuts equal `handseg evaluate`\'s on '

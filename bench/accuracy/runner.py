@@ -13,6 +13,8 @@ import os
 import subprocess
 import zlib
 
+import numpy as np
+
 import graspio
 import perturb
 
@@ -138,3 +140,81 @@ class Evaluator:
         half = len(chunk) // 2
         self._eval_chunk(args, chunk[:half], new)
         self._eval_chunk(args, chunk[half:], new)
+
+
+class PeerEvaluator:
+    """The Python peers of `bench/peers.py` (ClaSP, KernelCPD) on the same trial variants, in
+    this process (its interpreter must have them: `bench/.venv`, made by `npm run bench:peers`).
+
+    Each variant's features come from `handseg features --json [--stacked]` (15-D points or
+    75-D stacked vectors, mm). A peer only cuts: every interval between its cuts counts as a
+    segment (also for "rests found"). Results are cached like `handseg evaluate`'s, keyed by
+    peers.py's and the binary's hashes, the configuration and the variant."""
+
+    def __init__(self, handseg, cache, log=print):
+        import importlib.util
+        here = os.path.dirname(os.path.abspath(__file__))
+        path = os.path.join(here, '..', 'peers.py')
+        spec = importlib.util.spec_from_file_location('peers', path)
+        self.peers = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(self.peers)
+        self.handseg = handseg
+        self.sha = sha(file_sha(path), file_sha(handseg))
+        self.path = os.path.join(cache, 'peer-results.jsonl')
+        self.log = log
+        self.results = {}
+        if os.path.exists(self.path):
+            with open(self.path) as f:
+                for line in f:
+                    try:
+                        d = json.loads(line)
+                    except json.JSONDecodeError:
+                        continue
+                    self.results[d['k']] = d['r']
+
+    @staticmethod
+    def available():
+        """Whether this interpreter has the peers' packages (claspy, ruptures)."""
+        import importlib.util
+        return all(importlib.util.find_spec(m) is not None for m in ('claspy', 'ruptures'))
+
+    def _features(self, paths, stacked):
+        cmd = [self.handseg, 'features', '--json', *(['--stacked'] if stacked else []), *paths]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        if p.returncode != 0:
+            return None, p.stderr.strip()
+        return [json.loads(line) for line in p.stdout.splitlines() if line.strip()], None
+
+    def evaluate(self, config, items):
+        """Like `Evaluator.evaluate`: [{'frames', 'segments' (1-based inclusive), 'cuts'}] or
+        [{'error'}], in the order of `items`."""
+        dim, run = self.peers.runner_for(config)
+        keys = [sha(self.sha, config, it['key'])[:24] for it in items]
+        todo = [(k, it) for k, it in zip(keys, items) if k not in self.results]
+        for start in range(0, len(todo), CHUNK):
+            chunk = todo[start:start + CHUNK]
+            new = {}
+            feats, err = self._features([it['path'] for _, it in chunk], dim == 75)
+            if feats is None or len(feats) != len(chunk):
+                for k, _ in chunk:
+                    new[k] = {'error': err or 'features returned another number of trials'}
+                continue
+            for (k, it), feat in zip(chunk, feats):
+                x = np.asarray(feat['values'], dtype=np.float64)
+                n = x.shape[0]
+                ann = it['meta']['annotation']
+                ref_cuts = sorted({p for a, b, lab in ann if lab.startswith('.') for p in (a, b) if 0 < p < n})
+                try:
+                    cuts = sorted({int(c) for c in run(x, len(ref_cuts)) if 0 < c < n})
+                except Exception as e:  # a peer failing on a trial is a result
+                    new[k] = {'error': f'{type(e).__name__}: {e}'}
+                    continue
+                bounds = [0, *cuts, n]
+                new[k] = {'frames': n, 'cuts': cuts, 'segments': [[bounds[i] + 1, bounds[i + 1]] for i in range(len(bounds) - 1)]}
+            # Kept chunk by chunk: a slow peer's run can be stopped and resumed.
+            with open(self.path, 'a') as f:
+                for k, r in new.items():
+                    f.write(json.dumps({'k': k, 'r': r}, separators=(',', ':')) + '\n')
+            self.results.update(new)
+            self.log(f'    {config}: {min(start + CHUNK, len(todo))} / {len(todo)} new trial variants')
+        return [self.results[k] for k in keys]
