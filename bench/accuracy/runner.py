@@ -46,6 +46,28 @@ def seed_of(name):
     return zlib.crc32(name.encode()) & 0x7FFFFFFF
 
 
+def read_results(path):
+    """The cached results {key: result} of a results file (one `{"k", "r"}` object a line)."""
+    out = {}
+    if os.path.exists(path):
+        with open(path) as f:
+            for line in f:
+                try:
+                    d = json.loads(line)
+                except json.JSONDecodeError:
+                    continue  # a line cut short by an interrupted run
+                out[d['k']] = d['r']
+    return out
+
+
+def append_results(path, new):
+    """Appends {key: result} to a results file."""
+    if new:
+        with open(path, 'a') as f:
+            for k, r in new.items():
+                f.write(json.dumps({'k': k, 'r': r}, separators=(',', ':')) + '\n')
+
+
 class Materialiser:
     def __init__(self, cache):
         self.root = os.path.join(cache, 'trials')
@@ -88,17 +110,9 @@ class Evaluator:
         self.bin_sha = file_sha(handseg)
         self.path = os.path.join(cache, 'results.jsonl')
         self.log = log
-        self.results = {}
+        self.results = read_results(self.path)
         self.calls = 0
         self.cached_hits = 0
-        if os.path.exists(self.path):
-            with open(self.path) as f:
-                for line in f:
-                    try:
-                        d = json.loads(line)
-                    except json.JSONDecodeError:
-                        continue  # a line cut short by an interrupted run
-                    self.results[d['k']] = d['r']
 
     def key(self, args, trial_key):
         return sha(self.bin_sha, json.dumps(args), trial_key)[:24]
@@ -120,11 +134,8 @@ class Evaluator:
         for start in range(0, len(todo), CHUNK):
             chunk = todo[start:start + CHUNK]
             self._eval_chunk(args, chunk, new)
-        if new:
-            with open(self.path, 'a') as f:
-                for k, r in new.items():
-                    f.write(json.dumps({'k': k, 'r': r}, separators=(',', ':')) + '\n')
-            self.results.update(new)
+        append_results(self.path, new)
+        self.results.update(new)
         return [self.results[k] for k in keys]
 
     def _eval_chunk(self, args, chunk, new):
@@ -162,15 +173,7 @@ class PeerEvaluator:
         self.sha = sha(file_sha(path), file_sha(handseg))
         self.path = os.path.join(cache, 'peer-results.jsonl')
         self.log = log
-        self.results = {}
-        if os.path.exists(self.path):
-            with open(self.path) as f:
-                for line in f:
-                    try:
-                        d = json.loads(line)
-                    except json.JSONDecodeError:
-                        continue
-                    self.results[d['k']] = d['r']
+        self.results = read_results(self.path)
 
     @staticmethod
     def available():
@@ -212,9 +215,7 @@ class PeerEvaluator:
                 bounds = [0, *cuts, n]
                 new[k] = {'frames': n, 'cuts': cuts, 'segments': [[bounds[i] + 1, bounds[i + 1]] for i in range(len(bounds) - 1)]}
             # Kept chunk by chunk: a slow peer's run can be stopped and resumed.
-            with open(self.path, 'a') as f:
-                for k, r in new.items():
-                    f.write(json.dumps({'k': k, 'r': r}, separators=(',', ':')) + '\n')
+            append_results(self.path, new)
             self.results.update(new)
             self.log(f'    {config}: {min(start + CHUNK, len(todo))} / {len(todo)} new trial variants')
         return [self.results[k] for k in keys]
