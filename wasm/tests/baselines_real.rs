@@ -3,29 +3,17 @@
 //! and on generated trials with known phases.
 use handseg::baselines::voegele::{self, Growth, VoegeleParams};
 use handseg::evaluation::evaluate::{evaluate_trial, summarise};
-use handseg::io::graspdb14::{parse_annotation, parse_trial, Annotation, Trial};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::{segment_trial, trial_points_mm, BaselineTrace, Method, Params, Search, Wrist};
 use handseg::segmentation::neighbours::{neighbour_lists, search_radius_mm, SearchMethod};
-use std::path::PathBuf;
+
+mod common;
 
 const ANNOTATED: &str = "01_11_ex03-rad-004-grasp-su04.txt";
 
-fn annotated() -> Option<(Trial, Annotation)> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/graspdb14");
-    if !dir.is_dir() {
-        println!("skipped: ../shared/data/graspdb14 not found");
-        return None;
-    }
-    let trial = parse_trial(ANNOTATED, &std::fs::read_to_string(dir.join(ANNOTATED)).unwrap()).unwrap();
-    let name = "01_11_ex03-rad-004-grasp-su04_annot.txt";
-    let annotation = parse_annotation(name, &std::fs::read_to_string(dir.join(name)).unwrap(), Some(trial.n_frames())).unwrap();
-    Some((trial, annotation))
-}
-
 #[test]
 fn voegele_on_the_real_annotated_trial() {
-    let Some((trial, annotation)) = annotated() else { return };
+    let Some((trial, annotation)) = common::annotated_trial() else { return };
     let model = HandModel::graspdb14_default();
     // Reference cuts 24, 81, 164, 233 (rest 1–24, reach, grasp 82–164, retract, rest 234–282).
     // The 2014 defaults find the grasp's start and end and the last rest's start, and miss
@@ -63,7 +51,7 @@ fn voegele_on_the_real_annotated_trial() {
 
 #[test]
 fn speed_on_the_real_annotated_trial() {
-    let Some((trial, annotation)) = annotated() else { return };
+    let Some((trial, annotation)) = common::annotated_trial() else { return };
     let model = HandModel::graspdb14_default();
     // The same numbers as the synth helper's `segment_by_speed` (tests/synth_realism.rs).
     let seg = segment_trial(&trial, &model, &Params::for_method(Method::Speed)).unwrap();

@@ -5,26 +5,11 @@
 //! they are absent these tests print `skipped:` and return.
 use handseg::evaluation::evaluate::{evaluate_trial, TrialEvaluation};
 use handseg::evaluation::measures::overlap_union_ratio;
-use handseg::io::graspdb14::{parse_annotation, parse_trial, reference_segments, AnnotatedInterval, Annotation, Trial, N_SENSORS};
+use handseg::io::graspdb14::{reference_segments, AnnotatedInterval, Annotation, Trial, N_SENSORS};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::{Method, Params};
-use std::path::PathBuf;
 
-const ANNOTATED: &str = "01_11_ex03-rad-004-grasp-su04.txt";
-
-/// The real annotated trial and its annotation (rest 1–24, reach, grasp 82–164, retract,
-/// rest 234–282), or None when the data is absent.
-fn real() -> Option<(Trial, Annotation)> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/graspdb14");
-    if !dir.is_dir() {
-        println!("skipped: ../shared/data/graspdb14 not found");
-        return None;
-    }
-    let trial = parse_trial(ANNOTATED, &std::fs::read_to_string(dir.join(ANNOTATED)).unwrap()).unwrap();
-    let text = std::fs::read_to_string(dir.join("01_11_ex03-rad-004-grasp-su04_annot.txt")).unwrap();
-    let annotation = parse_annotation("annot", &text, Some(trial.n_frames())).unwrap();
-    Some((trial, annotation))
-}
+mod common;
 
 fn evaluate(trial: &Trial, annotation: &Annotation, params: &Params) -> TrialEvaluation {
     evaluate_trial(trial, annotation, &HandModel::graspdb14_default(), params).unwrap()
@@ -135,7 +120,7 @@ fn assert_rest_grasp_rest(e: &TrialEvaluation, annotation: &Annotation, what: &s
 
 #[test]
 fn a_cropped_edge_rest_is_found() {
-    let Some((trial, annotation)) = real() else { return };
+    let Some((trial, annotation)) = common::annotated_trial() else { return };
     let params = Params::default();
     // The first rest (24 frames, 0.4 s) cropped to 0.35, 0.3 and 0.25 s; the last one (49
     // frames) to 0.25 s; both at once.
@@ -154,7 +139,7 @@ fn a_cropped_edge_rest_is_found() {
 
 #[test]
 fn a_time_warped_trial_keeps_its_four_cuts() {
-    let Some((trial, annotation)) = real() else { return };
+    let Some((trial, annotation)) = common::annotated_trial() else { return };
     // Factors per phase (rest, reach, grasp, retract, rest) in perturb.py's range U(0.6, 1.6):
     // a shortened first rest (the warps that cost the old preset its first cut: 0.64–0.84 of
     // 24 frames), faster or slower transitions and grasps, and draws of a fixed LCG.
@@ -183,7 +168,7 @@ fn a_time_warped_trial_keeps_its_four_cuts() {
 
 #[test]
 fn a_resampled_trial_gives_the_same_cuts() {
-    let Some((trial, annotation)) = real() else { return };
+    let Some((trial, annotation)) = common::annotated_trial() else { return };
     for method in [Method::Handseg, Method::Paper, Method::PaperNr] {
         let params = Params::for_method(method);
         let at60 = evaluate(&trial, &annotation, &params);

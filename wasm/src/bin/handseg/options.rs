@@ -24,6 +24,15 @@ pub fn number<T: std::str::FromStr>(text: &str, name: &str) -> Result<T, String>
     text.parse().map_err(|_| format!("{name}: '{text}' is not a valid number"))
 }
 
+/// `on` or `off`, for the switches.
+fn on_off(text: &str, name: &str) -> Result<bool, String> {
+    match text {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        _ => Err(format!("{name}: '{text}' is not on or off")),
+    }
+}
+
 /// Parses the segmentation options of [`OPTIONS_HELP`]; other arguments are files.
 pub fn parse_options(args: &[String]) -> Result<Options, String> {
     let mut p = Params::default();
@@ -64,14 +73,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
                     _ => return Err(format!("--search: '{v}' is not band, kd-tree or brute-force")),
                 };
             }
-            "--reprojection" => {
-                let v = val(&mut k)?;
-                p.reprojection = Some(match v.as_str() {
-                    "on" => true,
-                    "off" => false,
-                    _ => return Err(format!("--reprojection: '{v}' is not on or off")),
-                });
-            }
+            "--reprojection" => p.reprojection = Some(on_off(&val(&mut k)?, name)?),
             "--reprojection-threshold" => p.reprojection_threshold = number(&val(&mut k)?, name)?,
             "--max-gap" => p.max_gap = Some(number(&val(&mut k)?, name)?),
             "--monotone" => {
@@ -93,14 +95,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             }
             "--merge-density" => p.merge_neighbours_density = Some(number(&val(&mut k)?, name)?),
             "--min-length" => p.min_segment_frames = Some(number(&val(&mut k)?, name)?),
-            "--border-candidates" => {
-                let v = val(&mut k)?;
-                p.border_candidates = Some(match v.as_str() {
-                    "on" => true,
-                    "off" => false,
-                    _ => return Err(format!("--border-candidates: '{v}' is not on or off")),
-                });
-            }
+            "--border-candidates" => p.border_candidates = Some(on_off(&val(&mut k)?, name)?),
             "--refine" => p.refine_frames = Some(number(&val(&mut k)?, name)?),
             "--refine-radius" => p.refine_radius = Some(number(&val(&mut k)?, name)?),
             "--voegele-growth" => {
@@ -114,14 +109,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--voegele-band" => p.voegele.band_frames = Some(number(&val(&mut k)?, name)?),
             "--voegele-stall" => p.voegele.stall_frames = Some(number(&val(&mut k)?, name)?),
             "--voegele-min-mass" => p.voegele.min_mass = Some(number(&val(&mut k)?, name)?),
-            "--voegele-primitives" => {
-                let v = val(&mut k)?;
-                p.voegele.primitives = match v.as_str() {
-                    "on" => true,
-                    "off" => false,
-                    _ => return Err(format!("--voegele-primitives: '{v}' is not on or off")),
-                };
-            }
+            "--voegele-primitives" => p.voegele.primitives = on_off(&val(&mut k)?, name)?,
             "--speed-threshold" => p.speed.threshold_mm_s = number(&val(&mut k)?, name)?,
             "--speed-smooth" => p.speed.smooth_frames = number(&val(&mut k)?, name)?,
             "--speed-min-still" => p.speed.min_still_frames = number(&val(&mut k)?, name)?,
