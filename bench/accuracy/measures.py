@@ -39,11 +39,15 @@ def iou(a, b):
     return inter / ((a[1] - a[0]) + (b[1] - b[0]) - inter)
 
 
+def reference_cuts(annotation, n):
+    """The boundaries of the annotation's segments (labels starting with '.') inside (0, n)."""
+    return sorted({p for a, b, lab in annotation if lab.startswith('.') for p in (a, b) if 0 < p < n})
+
+
 def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
     """`annotation`: [(start0, end0_excl, label)]; `seg_1based`: [[a, b]] inclusive;
     `cuts`: computed cut positions; `rate_hz`: the trial's nominal rate."""
-    ref_segments = [(a, b) for a, b, lab in annotation if lab.startswith('.')]
-    ref_cuts = sorted({p for a, b in ref_segments for p in (a, b) if 0 < p < n})
+    ref_cuts = reference_cuts(annotation, n)
     cuts = sorted(set(cuts))
     ref_iv = partition(ref_cuts, n)
     comp_iv = partition(cuts, n)

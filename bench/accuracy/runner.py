@@ -16,6 +16,7 @@ import zlib
 import numpy as np
 
 import graspio
+import measures
 import perturb
 
 CHUNK = 250
@@ -205,15 +206,13 @@ class PeerEvaluator:
             for (k, it), feat in zip(chunk, feats):
                 x = np.asarray(feat['values'], dtype=np.float64)
                 n = x.shape[0]
-                ann = it['meta']['annotation']
-                ref_cuts = sorted({p for a, b, lab in ann if lab.startswith('.') for p in (a, b) if 0 < p < n})
+                n_ref = len(measures.reference_cuts(it['meta']['annotation'], n))
                 try:
-                    cuts = sorted({int(c) for c in run(x, len(ref_cuts)) if 0 < c < n})
+                    cuts = sorted({int(c) for c in run(x, n_ref) if 0 < c < n})
                 except Exception as e:  # a peer failing on a trial is a result
                     new[k] = {'error': f'{type(e).__name__}: {e}'}
                     continue
-                bounds = [0, *cuts, n]
-                new[k] = {'frames': n, 'cuts': cuts, 'segments': [[bounds[i] + 1, bounds[i + 1]] for i in range(len(bounds) - 1)]}
+                new[k] = {'frames': n, 'cuts': cuts, 'segments': [[a + 1, b] for a, b in measures.partition(cuts, n)]}
             # Kept chunk by chunk: a slow peer's run can be stopped and resumed.
             append_results(self.path, new)
             self.results.update(new)
