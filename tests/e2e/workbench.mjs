@@ -271,6 +271,11 @@ test('axe-core finds no serious or critical accessibility problem', async ({ pag
   await page.locator('section.errors li').first().waitFor();
   const check = (where) => assertAxeClean(page, where);
   await check('main screen');
+  // axe reports an aria-label on a plain element only while the element is empty; every such
+  // element of the page (hidden or not) gets a role that may be named.
+  const unnamed = await page.evaluate(() => [...document.querySelectorAll('p[aria-label], span[aria-label], div[aria-label]')]
+    .filter((el) => !el.hasAttribute('role')).map((el) => `${el.tagName.toLowerCase()}.${el.className}`));
+  assert(unnamed.length === 0, `aria-label without a role on ${unnamed.join(', ')}`);
   await page.keyboard.press('?');
   await page.locator('dialog.help').waitFor();
   await check('help overlay');

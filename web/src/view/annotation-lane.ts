@@ -102,7 +102,7 @@ export class AnnotationLane {
       h('option', { value: 'trial' }, 'this trial'), h('option', { value: 'library' }, 'whole library'));
     this.status = h('span', { class: 'annot-status', role: 'status', 'aria-live': 'polite' });
     this.badge = h('span', { class: 'annot-readonly', hidden: true, title: 'Read from a file: kept as it is. Editing it starts the copy “… (edited)”.' }, 'read-only');
-    this.keysLegend = h('p', { class: 'annot-keys swatches', 'aria-label': 'Number keys and the labels they set' });
+    this.keysLegend = h('p', { class: 'annot-keys swatches', role: 'group', 'aria-label': 'Number keys and the labels they set' });
     this.notice = h('div', { class: 'annot-notice', role: 'status', hidden: true });
 
     this.canvas = h('canvas', { class: 'annot-canvas', 'aria-hidden': 'true' });

@@ -110,7 +110,7 @@ export class TimelineView {
     this.refLabel = h('span', { class: 'lane-label ref' }, 'reference');
     const labels = h('div', { class: 'lane-labels', 'aria-hidden': 'true' },
       h('span', { class: 'lane-label ruler' }, 'time'), this.refLabel, this.segLabel);
-    this.segKey = h('p', { class: 'segment-key swatches', 'aria-label': 'Colours of the computed segments' });
+    this.segKey = h('p', { class: 'segment-key swatches', role: 'group', 'aria-label': 'Colours of the computed segments' });
     this.root = h('section', { class: 'timeline', 'aria-label': 'Timeline' }, transport, h('div', { class: 'track-row' }, labels, this.track), this.segKey);
     this.renderSegKey();
 
