@@ -175,6 +175,9 @@ def score_items(items, candidates, ev, checks, peer_ev=None):
             m = measures.trial_measures(ann, r['frames'], r['segments'], r['cuts'], meta['rate_hz'])
             m['score'] = measures.selection_score(m, it['set'])
             row.update(m)
+            if it['kind'] == 'none' or it['kind'].startswith('rate-'):
+                # the cut times, for the rate-invariance check (a cut p lies between frames p−1 and p)
+                row['cut_s'] = [c / meta['rate_hz'] for c in r['cuts']]
             if it['kind'] != 'none':
                 row['info'] = meta.get('info')
             rows.append(row)
@@ -332,11 +335,49 @@ def failure_classes(rows, sweep_rows):
                 if cl:
                     k = str(1 + max(range(len(cl)), key=lambda i: cl[i]))
                     d['missed_cut'][k] = d['missed_cut'].get(k, 0) + 1
+    out['rate_invariance'] = rate_invariance(rows)
     out['fewer_cuts_than_reference'] = {
         s: {m: {k: {'trials': d['n'], 'fewer_cuts_pct': round(100 * d['fewer'] / d['n'], 1), 'mean_cuts': round(d['cuts'] / d['n'], 3),
                     'fewer_with_edge_rest_lost': d['edge_rest_lost'], 'fewer_interior_merge': d['interior_merge'],
                     'worst_ref_cut_of_fewer (1-based)': d['missed_cut']}
                 for k, d in ks.items()} for m, ks in ms.items()} for s, ms in tw.items()}
+    return out
+
+
+RATE_SAME_S = 0.0334  # "the same cuts": the same number, each within 33 ms (two frames at 60 Hz)
+
+
+def rate_invariance(rows):
+    """Each trial resampled to 30 / 100 / 120 Hz against itself at its own rate: the share of
+    trials with the same number of cuts, the share whose cuts are all within 33 ms of the
+    unperturbed ones, and the median |Δt| of paired cuts (trials with the same number).
+    {set: {method: {kind: {...}}}}."""
+    base = {(r['set'], r['method'], r['person'], r['trial']): r['cut_s']
+            for r in rows if r['kind'] == 'none' and 'cut_s' in r}
+    acc = {}
+    for r in rows:
+        if not r['kind'].startswith('rate-') or 'cut_s' not in r:
+            continue
+        a = base.get((r['set'], r['method'], r['person'], r['trial']))
+        if a is None:
+            continue
+        d = acc.setdefault(r['set'], {}).setdefault(r['method'], {}).setdefault(r['kind'], {'n': 0, 'count': 0, 'same': 0, 'dt': []})
+        b = r['cut_s']
+        d['n'] += 1
+        if len(a) == len(b):
+            d['count'] += 1
+            dt = [abs(x - y) for x, y in zip(a, b)]
+            d['dt'] += dt
+            d['same'] += all(x <= RATE_SAME_S for x in dt)
+    out = {}
+    for s, ms in acc.items():
+        for m, ks in ms.items():
+            for k, d in ks.items():
+                dt = sorted(d['dt'])
+                out.setdefault(s, {}).setdefault(m, {})[k] = {
+                    'trials': d['n'], 'same_count_pct': round(100 * d['count'] / d['n'], 1),
+                    'same_cuts_pct': round(100 * d['same'] / d['n'], 1),
+                    'median_abs_dt_ms': round(1000 * dt[len(dt) // 2], 1) if dt else None}
     return out
 
 
@@ -636,6 +677,22 @@ def failure_markdown(fc, names):
         lines.append('')
         lines.append('(in brackets: of the time-warped trials with fewer cuts, how many lost an edge rest — the first or last '
                      'labelled rest has no computed segment with IoU ≥ 0.5 — and how many merged an inner transition)')
+        lines.append('')
+    ri = fc.get('rate_invariance', {})
+    if ri:
+        lines.append('**Other rates** — each trial resampled against itself unperturbed: trials with the same cuts (the same '
+                     'number, each within 33 ms) % / with the same number of cuts % / median |Δt| of paired cuts (ms):')
+        lines.append('')
+        lines.append('| set × rate | ' + ' | '.join(names) + ' |')
+        lines.append('|---|' + '---|' * len(names))
+        for s, ms in ri.items():
+            for k in [k for k in perturb.KINDS if k.startswith('rate-')]:
+                cells = [ms.get(m, {}).get(k) for m in names]
+                if not any(cells):
+                    continue
+                lines.append(f'| {s} × {k} | ' + ' | '.join(
+                    '–' if c is None else f'{c["same_cuts_pct"]:.0f} / {c["same_count_pct"]:.0f} / {f(c["median_abs_dt_ms"], 0)}'
+                    for c in cells) + ' |')
         lines.append('')
     return '\n'.join(lines)
 

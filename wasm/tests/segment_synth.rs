@@ -26,3 +26,32 @@ fn handseg_beats_paper_on_generated_trials() {
     // frames for this person).
     assert!(ours.overlap_union.mean > 0.72 && ours.cut_localisation.mean < 15.0, "{ours:?}");
 }
+
+/// Keeping the agreed part of a pair reprojection refuses (docs/method.md §4 step 4): a held
+/// posture that drifts (its square populated below 95 % as a whole) is still found, where the
+/// paper's merge drops both lists' intervals and loses the grasp.
+#[test]
+fn keeping_the_agreed_part_finds_drifting_holds() {
+    use handseg::base::interval::Interval;
+    use handseg::io::graspdb14::reference_segments;
+    let plan = plan_database(&SynthConfig { subjects: 1, ..SynthConfig::default() });
+    let model = HandModel::graspdb14_default();
+    let trials: Vec<_> = (0..plan.len()).filter_map(|k| generate_trial(&plan, k)).collect();
+    let without = Params { keep_agreed_frames: Some(0), ..Params::default() };
+    let iou = |a: &Interval, b: &Interval| a.overlap(b) as f64 / (a.end_frame.max(b.end_frame) - a.start_frame.min(b.start_frame)) as f64;
+    let (mut found_default, mut found_without) = (0, 0);
+    let (mut ou_default, mut ou_without) = (0.0, 0.0);
+    for t in &trials {
+        let refs = reference_segments(&t.annotation);
+        let found = |e: &TrialEvaluation| refs.iter().filter(|r| e.segments.iter().any(|s| iou(r, s) >= 0.5)).count();
+        let d = evaluate_trial(&t.trial, &t.annotation, &model, &Params::default()).unwrap();
+        let w = evaluate_trial(&t.trial, &t.annotation, &model, &without).unwrap();
+        found_default += found(&d);
+        found_without += found(&w);
+        ou_default += d.scores.mean_overlap_union();
+        ou_without += w.scores.mean_overlap_union();
+    }
+    println!("rests and grasps found: {found_default} with, {found_without} without; overlap union {ou_default:.1} / {ou_without:.1}");
+    assert!(found_default > found_without, "{found_default} vs {found_without}");
+    assert!(ou_default > ou_without, "{ou_default} vs {ou_without}");
+}

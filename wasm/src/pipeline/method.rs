@@ -71,6 +71,7 @@ impl Method {
             border_candidates: false,
             refine_frames: 0,
             refine_radius: 1.0,
+            keep_agreed_frames: 0,
         };
         match self {
             Method::Paper | Method::Voegele | Method::Speed => paper,
@@ -86,6 +87,7 @@ impl Method {
                 border_candidates: HANDSEG_BORDER_CANDIDATES,
                 refine_frames: HANDSEG_REFINE_FRAMES,
                 refine_radius: HANDSEG_REFINE_RADIUS,
+                keep_agreed_frames: HANDSEG_KEEP_AGREED_FRAMES,
             },
         }
     }
@@ -115,6 +117,8 @@ pub struct Preset {
     pub refine_frames: usize,
     /// Border refinement radius, a multiple of R·√15.
     pub refine_radius: f64,
+    /// Least length of a refused pair's common part that is kept (0 = off).
+    pub keep_agreed_frames: usize,
 }
 
 /// The `handseg` preset (docs/method.md §8, beyond the paper): the paper's method
@@ -136,6 +140,7 @@ const HANDSEG_MIN_SEGMENT_FRAMES: usize = 0;
 const HANDSEG_BORDER_CANDIDATES: bool = true;
 const HANDSEG_REFINE_FRAMES: usize = 10;
 const HANDSEG_REFINE_RADIUS: f64 = 0.4;
+const HANDSEG_KEEP_AGREED_FRAMES: usize = 20;
 
 
 /// A method's implementation, built from the parameters: the one place that maps a

@@ -103,6 +103,9 @@ pub struct Params {
     /// Border refinement radius as a multiple of R·√15 (the one-frame radius at the
     /// segmentation's R); `None`: the preset's.
     pub refine_radius: Option<f64>,
+    /// Keep a refused pair's common part of at least this many frames (0 = off;
+    /// docs/method.md §4 step 4); `None`: the preset's.
+    pub keep_agreed_frames: Option<usize>,
     /// Overlap union reading for scores (paper §6.2).
     pub overlap_reading: OverlapReading,
     /// Parameters of the `voegele` method (defaults documented as ours there).
@@ -130,6 +133,7 @@ impl Default for Params {
             border_candidates: None,
             refine_frames: None,
             refine_radius: None,
+            keep_agreed_frames: None,
             overlap_reading: OverlapReading::BestIou,
             voegele: VoegeleParams::default(),
             speed: SpeedParams::default(),
@@ -185,6 +189,7 @@ impl Params {
                 border_candidates: self.border_candidates.unwrap_or(preset.border_candidates),
                 refine_frames: self.refine_frames.unwrap_or(preset.refine_frames),
                 refine_radius_mm: search_radius_mm(self.radius_const_mm, POINT_DIM) * self.refine_radius.unwrap_or(preset.refine_radius),
+                keep_agreed_frames: self.keep_agreed_frames.unwrap_or(preset.keep_agreed_frames),
             },
         }
     }

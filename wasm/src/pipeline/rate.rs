@@ -104,6 +104,7 @@ impl Params {
         p.max_gap = Some(frames_at(resolved.max_gap, s));
         p.min_segment_frames = Some(frames_at(seg.min_segment_frames, s));
         p.refine_frames = Some(frames_at(seg.refine_frames, s));
+        p.keep_agreed_frames = Some(frames_at(seg.keep_agreed_frames, s));
         p.voegele.band_frames = Some(frames_at(voegele.band_frames, s));
         p.voegele.stall_frames = Some(window_at(voegele.stall_frames, s));
         p.voegele.min_mass = Some(cells_at(voegele.min_mass, s));

@@ -19,6 +19,11 @@
 //!   pair (end-list interval, start-list interval) that satisfies the overlap rule yields
 //!   its hull, if reprojection accepts it (an identical pair is kept as it is); intervals
 //!   without a partner are dropped.
+//! - **Keeping the agreed part** (beyond the paper, `keep_agreed_frames`): where
+//!   reprojection refuses a pair's hull, the paper drops the pair, and with it a rest or
+//!   grasp whose posture drifts (its square is populated below 95 % as a whole, though both
+//!   lists found it). With the option the pair's common part is kept instead, when it is
+//!   at least that many frames long and its own square passes reprojection.
 //! - **Reprojection** (step 5, the "extended" merge): a merge is performed only if the hull
 //!   square `[a, b]²` is populated by at least `reprojection_threshold` (0.95),
 //!   `Σ_{i∈[a,b]} |S_i ∩ [a,b]| / (b − a + 1)²`, diagonal included.
@@ -88,6 +93,10 @@ pub struct SegmentParams {
     /// Border refinement window in frames (beyond the paper; 0 = off;
     /// [`crate::segmentation::refine`]).
     pub refine_frames: usize,
+    /// Where reprojection refuses a pair's hull in the merge across the lists, keep the
+    /// pair's common part when it is at least this many frames long and its square passes
+    /// (beyond the paper; 0 = off, the pair is dropped; module docs).
+    pub keep_agreed_frames: usize,
     /// The one-frame radius of the border refinement, mm
     /// ([`crate::segmentation::refine`]).
     pub refine_radius_mm: f64,
@@ -105,6 +114,7 @@ impl Default for SegmentParams {
             border_candidates: false,
             refine_frames: 0,
             refine_radius_mm: 0.0,
+            keep_agreed_frames: 0,
         }
     }
 }
@@ -201,8 +211,10 @@ pub fn merge_within(list: &[Interval], rule: OverlapRule, accept: &mut dyn FnMut
 }
 
 /// Merges the two (already merged) lists: every overlapping pair's hull that `accept`
-/// allows; unpaired intervals are dropped (paper §4.3, module docs).
-pub fn merge_lists(a: &[Interval], b: &[Interval], rule: OverlapRule, accept: &mut dyn FnMut(Interval) -> bool) -> Vec<Interval> {
+/// allows; unpaired intervals are dropped (paper §4.3, module docs). Where `accept`
+/// refuses the hull, the pair's common part is kept if it is at least `keep_agreed_frames`
+/// long (0: never) and `accept` allows it.
+pub fn merge_lists(a: &[Interval], b: &[Interval], rule: OverlapRule, keep_agreed_frames: usize, accept: &mut dyn FnMut(Interval) -> bool) -> Vec<Interval> {
     let mut out = Vec::new();
     for p in a {
         for q in b {
@@ -210,6 +222,11 @@ pub fn merge_lists(a: &[Interval], b: &[Interval], rule: OverlapRule, accept: &m
                 let h = p.hull(q);
                 if p == q || accept(h) {
                     out.push(h);
+                } else if keep_agreed_frames > 0 {
+                    let common = Interval { start_frame: p.start_frame.max(q.start_frame), end_frame: p.end_frame.min(q.end_frame) };
+                    if common.len() >= keep_agreed_frames && accept(common) {
+                        out.push(common);
+                    }
                 }
             }
         }
@@ -240,7 +257,8 @@ fn make_disjoint(list: Vec<Interval>) -> Vec<Interval> {
     out
 }
 
-/// The merges of paper §4.3 after the candidates: within each list, across the lists,
+/// The merges of paper §4.3 after the candidates: within each list, across the lists
+/// (keeping a refused pair's common part of at least `keep_agreed_frames`, 0 = never),
 /// once more, then disjoint (module docs). `accept(I)` allows a merge into `I` (the
 /// reprojection test, or always). Returns `(end_merged, start_merged, segments)`. Lists
 /// that fall apart at a frame no candidate crosses are merged independently on each side
@@ -249,11 +267,12 @@ pub fn merge_candidates(
     end_candidates: &[Interval],
     start_candidates: &[Interval],
     rule: OverlapRule,
+    keep_agreed_frames: usize,
     accept: &mut dyn FnMut(Interval) -> bool,
 ) -> (Vec<Interval>, Vec<Interval>, Vec<Interval>) {
     let end_merged = merge_within(end_candidates, rule, accept);
     let start_merged = merge_within(start_candidates, rule, accept);
-    let both = merge_lists(&end_merged, &start_merged, rule, accept);
+    let both = merge_lists(&end_merged, &start_merged, rule, keep_agreed_frames, accept);
     let segments = make_disjoint(merge_within(&both, rule, accept));
     (end_merged, start_merged, segments)
 }
@@ -293,7 +312,7 @@ pub fn segment_with_points(
 ) -> SegmentTrace {
     let (end_candidates, start_candidates) = candidates_with(start, end, p.ignoreband_frames, p.border_candidates);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
-    let (end_merged, start_merged, mut segments) = merge_candidates(&end_candidates, &start_candidates, p.overlap_rule, &mut accept);
+    let (end_merged, start_merged, mut segments) = merge_candidates(&end_candidates, &start_candidates, p.overlap_rule, p.keep_agreed_frames, &mut accept);
     if let Some(threshold) = p.merge_neighbours_density {
         segments = merge_neighbours(segments, populated, threshold);
     }
@@ -364,9 +383,22 @@ mod tests {
         // Across: [0,10)~[1,10) → [0,10); [20,30) has no partner; [40,50)=[40,50).
         let a = [iv(0, 10), iv(20, 30), iv(40, 50)];
         let b = [iv(1, 10), iv(40, 50), iv(60, 70)];
-        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, &mut yes), vec![iv(0, 10), iv(40, 50)]);
-        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, &mut no), vec![iv(40, 50)]);
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 0, &mut yes), vec![iv(0, 10), iv(40, 50)]);
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 0, &mut no), vec![iv(40, 50)]);
         assert_eq!(make_disjoint(vec![iv(0, 10), iv(6, 20), iv(8, 12), iv(20, 20)]), vec![iv(0, 8), iv(8, 20)]);
+    }
+
+    #[test]
+    fn a_refused_pair_keeps_its_agreed_part() {
+        // [0,30) and [6,36) overlap by 24 frames; reprojection allows only squares within [4,32).
+        let a = [iv(0, 30)];
+        let b = [iv(6, 36)];
+        let mut inside = |x: Interval| x.start_frame >= 4 && x.end_frame <= 32;
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 0, &mut inside), vec![], "the paper drops the pair");
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 24, &mut inside), vec![iv(6, 30)]);
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 25, &mut inside), vec![], "shorter than asked");
+        let mut no = |_: Interval| false;
+        assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 1, &mut no), vec![], "the part's own square must pass");
     }
 
     /// A symmetric picture: band |i − j| ≤ 1, full squares `blocks`, minus the `holes`

@@ -40,6 +40,9 @@ function methodTitle(method: Method): string {
   const seg = p.resolved.segment;
   if (seg.border_candidates === true) extras.push('border candidates');
   if (typeof seg.refine_frames === 'number' && seg.refine_frames > 0) extras.push(`border refinement (${seg.refine_frames} frames at 60 Hz)`);
+  if (typeof seg.keep_agreed_frames === 'number' && seg.keep_agreed_frames > 0) {
+    extras.push(`the common part of a pair reprojection refuses (≥ ${seg.keep_agreed_frames} frames at 60 Hz)`);
+  }
   if (p.reprojection !== paper.reprojection) extras.push(p.reprojection ? 'reprojection' : 'no reprojection');
   return `the paper plus ${andList(extras)}${ours}`;
 }

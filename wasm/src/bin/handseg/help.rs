@@ -51,6 +51,7 @@ pub const SEGMENTATION_OPTIONS: &str = "\
   --reprojection-threshold F   --max-gap G   --monotone running-max|outer|inner
   --overlap-rule each|smaller   --merge-density F (0 = off)   --min-length FRAMES
   --border-candidates on|off   --refine FRAMES (0 = off)   --refine-radius F (times R*sqrt(15))
+  --keep-agreed FRAMES (where reprojection refuses a pair, keep its common part this long; 0 = off)
  every length in frames is frames at 60 Hz, scaled to the trial's rate (docs/method.md §4)
  voegele (defaults are ours: docs/baselines.md):
   --voegele-growth square|triangle (2014 | 2017 variant)   --voegele-band FRAMES

@@ -97,6 +97,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--min-length" => p.min_segment_frames = Some(number(&val(&mut k)?, name)?),
             "--border-candidates" => p.border_candidates = Some(on_off(&val(&mut k)?, name)?),
             "--refine" => p.refine_frames = Some(number(&val(&mut k)?, name)?),
+            "--keep-agreed" => p.keep_agreed_frames = Some(number(&val(&mut k)?, name)?),
             "--refine-radius" => p.refine_radius = Some(number(&val(&mut k)?, name)?),
             "--voegele-growth" => {
                 let v = val(&mut k)?;

@@ -573,7 +573,7 @@ impl OnlineSegmenter {
         let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| self.square_at_least(iv, t));
         let part = {
             let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
-            segment::merge_candidates(ends, starts, p.overlap_rule, &mut accept).2
+            segment::merge_candidates(ends, starts, p.overlap_rule, p.keep_agreed_frames, &mut accept).2
         };
         let mut list: Vec<Interval> = tail.into_iter().chain(part.iter().copied()).collect();
         if let Some(threshold) = p.merge_neighbours_density {
