@@ -1,6 +1,7 @@
 //! Lengths in time (docs/method.md §4, "Lengths in time"): every length a method takes in
 //! frames — the stacking offsets (paper §4.1), the ignoreband (paper §4.2), the gap
-//! tolerance, the minimum segment length and the baselines' windows — is given as
+//! tolerance, the minimum segment length, the border refinement's window, the least agreed part
+//! and the baselines' windows — is given as
 //! **frames at 60 Hz** (GraspDB14's rate, where the paper chose them) and turned here into
 //! frames at the trial's rate, so a glove at 30, 100 or 120 Hz gets the same method in
 //! seconds. The radius stays in mm (docs/method.md §3), fractions stay fractions.
