@@ -164,6 +164,52 @@ impl Drift {
     }
 }
 
+/// Intermittency of voluntary movement: a planned movement does not unfold at the smooth
+/// pace of its minimum-jerk profile but in pulses of a few hundred ms (in the real
+/// recordings' moving windows the summed speed has two to four times the power share at
+/// 3–5 Hz that smooth minimum-jerk submovements give). Modelled as a
+/// small, smooth, monotone warp of the movements' time: the plan is evaluated at
+/// `t + offset(t)`, the offset a knot sequence at 0.08–0.2 s (half-cycles of 2.5–6 Hz)
+/// whose slope stays under [`WARP_MAX_SLOPE`], so time never runs backwards.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Warp {
+    knots: Option<Knots>,
+}
+
+/// Largest slope of a warp segment's straight line (the minimum-jerk joint's peak slope is
+/// 1.875 times that, under 1).
+pub const WARP_MAX_SLOPE: f64 = 0.5;
+
+impl Warp {
+    /// Draws a warp over `[0, end_s]` with offsets of sd `sd_s` seconds.
+    pub fn draw(end_s: f64, sd_s: f64, rng: &mut Rng) -> Warp {
+        let mut k = Knots::default();
+        let (lo, hi) = (0.08, 0.2);
+        let mut t = -rng.range(0.0, hi);
+        let mut v = 0.0;
+        while t < end_s + hi {
+            k.t.push(t);
+            k.v.push(v);
+            let dt = rng.range(lo, hi);
+            let lim = WARP_MAX_SLOPE * dt;
+            v = (v + rng.gauss(0.0, sd_s)).clamp(-2.0 * sd_s, 2.0 * sd_s);
+            v = v.clamp(k.v[k.v.len() - 1] - lim, k.v[k.v.len() - 1] + lim);
+            t += dt;
+        }
+        k.t.push(t);
+        k.v.push(v);
+        Warp { knots: Some(k) }
+    }
+
+    /// The movements' time at clock time `t_s`.
+    pub fn at(&self, t_s: f64) -> f64 {
+        match &self.knots {
+            Some(k) => t_s + k.at(t_s),
+            None => t_s,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -196,6 +242,15 @@ mod tests {
         d.add_to(&mut p, 1.0);
         assert_eq!(p[col::I_DIPJ], 0.0);
         assert_eq!(p[col::I_AA], 0.0);
+    }
+
+    #[test]
+    fn warp_is_small_and_monotone() {
+        let w = Warp::draw(10.0, 0.02, &mut Rng::new(4));
+        let ts: Vec<f64> = (0..6000).map(|i| w.at(i as f64 / 600.0)).collect();
+        assert!(ts.windows(2).all(|p| p[1] > p[0]));
+        assert!((0..6000).all(|i| (ts[i] - i as f64 / 600.0).abs() <= 0.04 + 1e-12));
+        assert_eq!(Warp::default().at(1.25), 1.25);
     }
 
     #[test]

@@ -209,8 +209,10 @@ pub fn generate_trial(plan: &DatabasePlan, index: usize) -> Option<SynthTrial> {
     let clock = sensor::clock(motion.truth.end_s, start_s * 1000.0, &mut rng);
     let postures: Vec<postures::Posture> = clock.sample_s.iter().map(|&t| motion.posture_at(t)).collect();
     let angles_rad = sensor::record(&postures, &mut rng);
-    let annotation = annotation::annotate(&motion, &clock.sample_s, &mut rng);
-    let truth_frames = annotation::truth_frames(&motion, &clock.sample_s);
+    // The annotator and the ground truth see the movements, which run on the warped time.
+    let movement_s: Vec<f64> = clock.sample_s.iter().map(|&t| motion.movement_time(t)).collect();
+    let annotation = annotation::annotate(&motion, &movement_s, &mut rng);
+    let truth_frames = annotation::truth_frames(&motion, &movement_s);
 
     let first_ms = clock.stamp_ms.first().copied().unwrap_or(0);
     let (year, month, day) = person.date;

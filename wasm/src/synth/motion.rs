@@ -19,7 +19,7 @@
 //!
 //! The generator's own phase boundaries ([`PhaseTimes`]) are exact; the reference
 //! annotation is placed from them the way a person would (see `annotation.rs`).
-use super::drift::{Drift, DriftShape};
+use super::drift::{Drift, DriftShape, Warp};
 use super::person::Person;
 use super::postures::{self, col, is_free, Posture, REST_TRIAL_SD_RAD};
 use super::protocol::{plausible_grasps, SynthSetup, TrialSpec};
@@ -136,20 +136,29 @@ pub struct MotionPlan {
     /// The small random motion on top of the submovements ([`Drift`]); not watched by
     /// the annotator and not part of any phase.
     pub drift: Drift,
+    /// The pulsed pace of the movements ([`Warp`]): the submovements are evaluated at
+    /// `warp.at(t)` (the annotation and the ground truth too: [`MotionPlan::movement_time`]).
+    pub warp: Warp,
 }
 
 impl MotionPlan {
     /// Noise-free posture at time `t_s` (derived columns completed): the planned
     /// submovements plus the drift.
     pub fn posture_at(&self, t_s: f64) -> Posture {
-        let mut p = self.planned_at(t_s);
+        let mut p = self.planned_at(self.warp.at(t_s));
         self.drift.add_to(&mut p, t_s);
         postures::complete(&mut p);
         p
     }
 
-    /// Posture of the submovements alone at time `t_s` (no drift; derived columns
-    /// completed).
+    /// The movements' time (the submovements' and the phase times' clock) at recording
+    /// time `t_s`.
+    pub fn movement_time(&self, t_s: f64) -> f64 {
+        self.warp.at(t_s)
+    }
+
+    /// Posture of the submovements alone at movement time `t_s` (no drift, no warp;
+    /// derived columns completed).
     pub fn planned_at(&self, t_s: f64) -> Posture {
         let mut p = self.start;
         for (_, s) in &self.submovements {
@@ -277,6 +286,7 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         overopens: false,
         grasp_ids: vec![spec.grasp_id],
         drift: Drift::default(),
+        warp: Warp::default(),
     };
 
     // ---- Reach: open (pre-shape, over-open) then close; thumb and palm move through.
@@ -558,8 +568,15 @@ pub fn plan_motion(spec: &TrialSpec, person: &Person, seed: u64, rng: &mut Rng) 
         wrist_gain: if uncontrolled { rng.range(0.3, 1.6) } else { rng.range(0.1, 0.9) },
     };
     plan.drift = Drift::draw(&shape, rng);
+    // Its own stream, so the other draws stay as they were.
+    let mut pace = Rng::for_keys(seed, &[0x5741_5250, uncontrolled as u64, u64::from(spec.subject), u64::from(spec.trial)]);
+    let sd = WARP_SD_S * pace.range(0.5, 1.5);
+    plan.warp = Warp::draw(end_s, sd, &mut pace);
     plan
 }
+
+/// Typical sd (s) of the movements' time warp ([`Warp`]).
+pub const WARP_SD_S: f64 = 0.04;
 
 #[cfg(test)]
 mod tests {
