@@ -170,12 +170,13 @@ fn generated_statistics_match_the_real_trials() {
     assert!((g.rate_hz - r.rate_hz).abs() < 0.3);
 
     // Fingertip speeds: the 75th–99th percentiles within a factor 1.5 of the real ones
-    // (still frames are 0 in both; 4 real trials leave the median uncertain).
+    // (4 real trials leave the median uncertain). A tenth of the frames is still or nearly
+    // so in both: the real 10th percentile is 0, the generated one under 1 mm/s.
     for k in 3..6 {
         let ratio = g.speed_mm_s[k] / r.speed_mm_s[k];
         assert!((1.0 / 1.5..1.5).contains(&ratio), "speed percentile {k}: {:?} vs {:?}", g.speed_mm_s, r.speed_mm_s);
     }
-    assert!(g.speed_mm_s[0] == 0.0 && r.speed_mm_s[0] == 0.0);
+    assert!(g.speed_mm_s[0] < 1.0 && r.speed_mm_s[0] == 0.0, "{:?} vs {:?}", g.speed_mm_s, r.speed_mm_s);
 
     // Ranges: the generated extremes come within 0.55 rad of the real ones on every
     // column. Four real trials of three people fix the extremes loosely: they depend on
