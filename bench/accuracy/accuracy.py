@@ -724,7 +724,8 @@ def lopo_markdown(res, summ, set_order, names):
     others = [s for s in set_order if s not in res['pool_sets']]
     lines.append('| candidate | pool score | ' + ' | '.join(others) + ' |')
     lines.append('|---|---|' + '---|' * len(others))
-    ranked = sorted(names, key=lambda c: -res['per_candidate_mean_over_people'][c])
+    ranked = sorted((c for c in names if c in res['per_candidate_mean_over_people']),  # the peers are not selected
+                    key=lambda c: -res['per_candidate_mean_over_people'][c])
     for c in ranked:
         cells = []
         for s in others:
