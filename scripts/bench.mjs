@@ -7,8 +7,8 @@
 // performance goals with what was reached.
 //
 //   npm run bench [-- --quick] [-- --frames 300,1000 --search band] [-- --compare]
-// --compare: also the `handseg` preset without border candidates and border refinement (the
-// earlier preset, docs/method.md §8) on the band search, measured in turn with the default in the
+// --compare: also the `handseg` preset without border candidates, border refinement and the
+// agreed part (the earlier preset, docs/method.md §8) on the band search, measured in turn with the default in the
 // same run, and the ratio of their times.
 // Each row is the fastest of K runs (K falls with the trial length) after a warm-up: V8
 // compiles WASM in tiers, so the first calls of a new instance are slower than later ones.
@@ -28,7 +28,10 @@ const SEARCHES = opt('--search', 'band,kd-tree,brute-force').split(',');
 const MAX_FULL = Number(opt('--max-full-frames', quick ? '2000' : '10000'));
 const COMPARE = argv.includes('--compare');
 /** The earlier `handseg` preset: as the CLI's options (native) and as `Params` JSON (WASM). */
-const EARLIER = { args: ['--border-candidates', 'off', '--refine', '0'], params: '{"border_candidates":false,"refine_frames":0}' };
+const EARLIER = {
+  args: ['--border-candidates', 'off', '--refine', '0', '--keep-agreed', '0'],
+  params: '{"border_candidates":false,"refine_frames":0,"keep_agreed_frames":0}',
+};
 
 const REAL = join(root, '..', 'shared', 'data', 'graspdb14');
 const SOURCES = ['01_11_ex03-rad-004-grasp-su04.txt', '01_ex01-rad-002-grasp-su01.txt', '04_ex01-rad-045-grasp-su03.txt',
@@ -145,7 +148,7 @@ for (const n of notes) console.log(`- ${n}`);
 // --- the default against the earlier preset (--compare) ------------------------------------
 if (compared.length) {
   console.log('');
-  console.log('`handseg` (border candidates, refinement 10 frames) against the earlier preset (both off), band search, total ms:');
+  console.log('`handseg` (border candidates, refinement 10 frames, agreed parts of 20 frames) against the earlier preset (all three off), band search, total ms:');
   console.log('');
   console.log('| frames | runs | default N | earlier N | ratio N | default W | earlier W | ratio W | segs default / earlier |');
   console.log('|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
