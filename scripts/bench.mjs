@@ -8,8 +8,8 @@
 //
 //   npm run bench [-- --quick] [-- --frames 300,1000 --search band] [-- --compare]
 // --compare: also the `handseg` preset without border candidates, border refinement and the
-// agreed part (the earlier preset, docs/method.md §8) on the band search, measured in turn with the default in the
-// same run, and the ratio of their times.
+// agreed part (the earlier preset, docs/method.md §8) on the band search, measured in turn with
+// the default in the same run, and the ratio of their times.
 // Each row is the fastest of K runs (K falls with the trial length) after a warm-up: V8
 // compiles WASM in tiers, so the first calls of a new instance are slower than later ones.
 import { execFileSync, spawnSync } from 'node:child_process';

@@ -130,9 +130,9 @@ pub struct Preset {
 /// and each border refined from the unstacked points over up to 10 frames at 0.4·R·√15
 /// (the stacking moves a square's border inwards by up to its outer offset), and where
 /// reprojection refuses a pair, the pair's common part of at least 20 frames kept (a held
-/// posture that drifts is not lost). Chosen by a
-/// leave-one-person-out selection over generated and real people with every perturbation
-/// of the accuracy suite (bench/accuracy/README.md; figures in docs/method.md §8).
+/// posture that drifts is not lost). Checked by leave-one-person-out selections over
+/// generated and real people with every perturbation of the accuracy suite
+/// (bench/accuracy/README.md; figures and the choice in docs/method.md §8).
 pub const HANDSEG_OFFSETS: [i32; 5] = [-8, -1, 0, 1, 8];
 const HANDSEG_MAX_GAP: usize = 0;
 const HANDSEG_MONOTONE: Monotone = Monotone::Inner;
