@@ -48,6 +48,15 @@ fn evaluate_json_shape() {
     let other = real("01_ex01-rad-002-grasp-su01.txt").unwrap();
     let (ok, _, stderr) = handseg(&["evaluate", &other]);
     assert!(!ok && stderr.contains("01_ex01-rad-002-grasp-su01_annot.txt"), "{stderr}");
+    // One bad file among good ones: the good ones are still scored, the bad one is named,
+    // and the command fails.
+    let (ok, stdout, stderr) = handseg(&["evaluate", &trial, &other, &trial, "--json"]);
+    assert!(!ok && stderr.contains("1 of 3 files could not be evaluated") && stderr.contains("01_ex01-rad-002-grasp-su01_annot.txt"), "{stderr}");
+    let v: serde_json::Value = serde_json::from_str(&stdout).unwrap();
+    assert_eq!(v["trials"].as_array().unwrap().len(), 2);
+    assert_eq!(v["errors"][0]["file"], other.as_str());
+    let (ok, stdout, _) = handseg(&["evaluate", &other, &trial]);
+    assert!(!ok && stdout.contains("mean ± std"), "{stdout}");
 }
 
 #[test]

@@ -34,7 +34,10 @@ pub fn mean_std(m: &MeanStd) -> serde_json::Value {
     json!({"mean": m.mean, "std": m.std})
 }
 
-/// `handseg evaluate TRIAL.txt… [options]` (annotations beside each trial).
+/// `handseg evaluate TRIAL.txt… [options]` (annotations beside each trial). A file that
+/// cannot be read or scored does not stop the others: their results are printed (in the
+/// JSON with an `errors` list of `{file, error}` added), each failure is reported, and the
+/// command fails.
 pub fn evaluate(args: &[String]) -> Result<(), String> {
     let (import, args) = load::import_options(args)?;
     let o = parse_options(&args)?;
@@ -43,9 +46,23 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
     }
     let model = HandModel::graspdb14_default();
     let mut evals = Vec::new();
+    let mut errors: Vec<(&str, String)> = Vec::new();
     for f in &o.files {
-        evals.extend(evaluate_file(f, &import, &model, &o.params)?);
+        match evaluate_file(f, &import, &model, &o.params) {
+            Ok(e) => evals.extend(e),
+            Err(e) => errors.push((f, e)),
+        }
     }
+    if evals.is_empty() && !errors.is_empty() {
+        return Err(errors.into_iter().map(|(_, e)| e).collect::<Vec<_>>().join("\n"));
+    }
+    let failed = || -> Result<(), String> {
+        if errors.is_empty() {
+            return Ok(());
+        }
+        let list: Vec<String> = errors.iter().map(|(_, e)| e.clone()).collect();
+        Err(format!("{} of {} files could not be evaluated (the others are above):\n{}", errors.len(), o.files.len(), list.join("\n")))
+    };
     let summary = summarise(&evals);
     let loc_ms = cut_localisation_ms(&evals);
     if o.json {
@@ -65,7 +82,7 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
                 })
             })
             .collect();
-        let v = json!({
+        let mut v = json!({
             "method": o.params.method.name(),
             "trials": trials,
             "summary": {
@@ -75,8 +92,11 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
                 "number_of_cuts": mean_std(&summary.number_of_cuts),
             }
         });
+        if !errors.is_empty() {
+            v["errors"] = errors.iter().map(|(f, e)| json!({"file": f, "error": e})).collect();
+        }
         println!("{v}");
-        return Ok(());
+        return failed();
     }
     println!("method {}", o.params.method.name());
     println!("{:<44} {:>6} {:>7} {:>8} {:>9} {:>8} {:>5}", "trial", "frames", "Hz", "overlap", "cut loc", "cut ms", "cuts");
@@ -97,5 +117,5 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
         "mean ± std: overlap union {:.3} ± {:.3}, cut localisation {:.2} ± {:.2} frames ({:.1} ± {:.1} ms), cuts {:.2} ± {:.2}",
         s.overlap_union.mean, s.overlap_union.std, s.cut_localisation.mean, s.cut_localisation.std, loc_ms.mean, loc_ms.std, s.number_of_cuts.mean, s.number_of_cuts.std
     );
-    Ok(())
+    failed()
 }
