@@ -57,6 +57,9 @@ fn param_variants() -> Vec<Params> {
         ..Params::for_method(Method::Paper)
     });
     v.push(Params { border_candidates: Some(true), refine_frames: Some(5), merge_neighbours_density: Some(0.0), ..Params::for_method(Method::PaperNr) });
+    // The agreed part of a refused pair (docs/method.md §4 step 4), short and long.
+    v.push(Params { keep_agreed_frames: Some(1), ..Params::for_method(Method::Paper) });
+    v.push(Params { keep_agreed_frames: Some(6), reprojection_threshold: 0.99, ..Params::default() });
     v
 }
 
