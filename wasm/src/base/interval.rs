@@ -42,9 +42,14 @@ impl Interval {
 
     /// Number of frames both intervals hold, `|self ∩ other|`.
     pub fn overlap(&self, other: &Interval) -> usize {
-        let start = self.start_frame.max(other.start_frame);
-        let end = self.end_frame.min(other.end_frame);
-        end.saturating_sub(start)
+        self.intersection(other).len()
+    }
+
+    /// The frames both intervals hold, `self ∩ other` (empty, at the later start, when they
+    /// are disjoint).
+    pub fn intersection(&self, other: &Interval) -> Interval {
+        let start_frame = self.start_frame.max(other.start_frame);
+        Interval { start_frame, end_frame: self.end_frame.min(other.end_frame).max(start_frame) }
     }
 
     /// The smallest interval holding both, `[min start, max end)`.
@@ -72,6 +77,8 @@ mod tests {
         assert_eq!(b, Interval::new(20, 31));
         assert_eq!(a.overlap(&b), 4);
         assert_eq!(b.overlap(&a), 4);
+        assert_eq!(a.intersection(&b), Interval::new(20, 24));
+        assert!(a.intersection(&Interval::new(30, 40)).is_empty());
         assert_eq!(a.overlap(&Interval::new(24, 30)), 0);
         assert_eq!(a.hull(&b), Interval::new(0, 31));
         assert_eq!(a.to_one_based_inclusive(), (1, 24));

@@ -223,7 +223,7 @@ pub fn merge_lists(a: &[Interval], b: &[Interval], rule: OverlapRule, keep_agree
                 if p == q || accept(h) {
                     out.push(h);
                 } else if keep_agreed_frames > 0 {
-                    let common = Interval { start_frame: p.start_frame.max(q.start_frame), end_frame: p.end_frame.min(q.end_frame) };
+                    let common = p.intersection(q);
                     if common.len() >= keep_agreed_frames && accept(common) {
                         out.push(common);
                     }

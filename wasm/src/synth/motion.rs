@@ -145,7 +145,7 @@ impl MotionPlan {
     /// Noise-free posture at time `t_s` (derived columns completed): the planned
     /// submovements plus the drift.
     pub fn posture_at(&self, t_s: f64) -> Posture {
-        let mut p = self.planned_at(self.warp.at(t_s));
+        let mut p = self.planned_at(self.movement_time(t_s));
         self.drift.add_to(&mut p, t_s);
         postures::complete(&mut p);
         p

@@ -53,16 +53,12 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
             Err(e) => errors.push((f, e)),
         }
     }
+    let listed = errors.iter().map(|(_, e)| e.as_str()).collect::<Vec<_>>().join("\n");
     if evals.is_empty() && !errors.is_empty() {
-        return Err(errors.into_iter().map(|(_, e)| e).collect::<Vec<_>>().join("\n"));
+        return Err(listed);
     }
-    let failed = || -> Result<(), String> {
-        if errors.is_empty() {
-            return Ok(());
-        }
-        let list: Vec<String> = errors.iter().map(|(_, e)| e.clone()).collect();
-        Err(format!("{} of {} files could not be evaluated (the others are above):\n{}", errors.len(), o.files.len(), list.join("\n")))
-    };
+    let outcome =
+        if errors.is_empty() { Ok(()) } else { Err(format!("{} of {} files could not be evaluated (the others are above):\n{listed}", errors.len(), o.files.len())) };
     let summary = summarise(&evals);
     let loc_ms = cut_localisation_ms(&evals);
     if o.json {
@@ -96,7 +92,7 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
             v["errors"] = errors.iter().map(|(f, e)| json!({"file": f, "error": e})).collect();
         }
         println!("{v}");
-        return failed();
+        return outcome;
     }
     println!("method {}", o.params.method.name());
     println!("{:<44} {:>6} {:>7} {:>8} {:>9} {:>8} {:>5}", "trial", "frames", "Hz", "overlap", "cut loc", "cut ms", "cuts");
@@ -117,5 +113,5 @@ pub fn evaluate(args: &[String]) -> Result<(), String> {
         "mean ± std: overlap union {:.3} ± {:.3}, cut localisation {:.2} ± {:.2} frames ({:.1} ± {:.1} ms), cuts {:.2} ± {:.2}",
         s.overlap_union.mean, s.overlap_union.std, s.cut_localisation.mean, s.cut_localisation.std, loc_ms.mean, loc_ms.std, s.number_of_cuts.mean, s.number_of_cuts.std
     );
-    failed()
+    outcome
 }
