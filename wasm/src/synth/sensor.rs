@@ -9,7 +9,9 @@
 //!   all changes), 5 (≈ 20 %), rarely more (fast motion) or 1–3 (≈ 2.5 %). So the
 //!   recorded value holds until the signal has moved [`DEADBAND_STEPS`] steps away; sensor
 //!   noise below that is invisible, and a ±1-step flicker (a change and back within 3
-//!   frames) is rare: 0–0.3 per 1000 sensor-frames in the real transports.
+//!   frames) is rare: 0–0.3 per 1000 sensor-frames in the real transports. A reading far
+//!   behind a fast signal follows it a band a frame, and jumps now and then
+//!   ([`JUMP_STEPS`]).
 //! - **Abductions**: MI-AA, RM-AA, LR-AA and I-AA are not on a grid themselves, but their
 //!   differences are — `I−MI`, `MI−RM`, `RM−LR` are exact multiples of
 //!   [`ABDUCTION_DIFF_STEP_RAD`] (0.00449, 0.00612, 0.00596) and change in steps of 4 like
@@ -17,10 +19,14 @@
 //!   four columns from three relative abduction sensors; we do the same.
 //! - **DIPs** are `0.32·PIP·|PIP + 0.53124|` of the recorded PIP (no DIP sensors).
 //! - **Zero** is written `-0.00000` in every real file (never `0.00000`).
-//! - **Clock**: samples come at 60 Hz but are stamped by a 15.625 ms clock (64 Hz, the
-//!   Windows timer) truncated to ms, which gives the real files' steps of 15 and 16 ms and,
-//!   every 14–15 frames, one of 31–32 ms (≈ 6.8 % of steps) without any sample lost; real
-//!   losses are rarer ([`DROP_P`]).
+//! - **Clock**: the glove is read on the ticks of a 15.625 ms clock (64 Hz, the Windows
+//!   timer), 60 times a second, and each sample is stamped with its tick truncated to ms.
+//!   That gives the real files' steps of 15 and 16 ms and, every 14–15 frames, one of
+//!   31–32 ms (≈ 6.8 % of steps). Those long steps span two ticks of motion: in the real
+//!   recordings a sensor changes by 9 or more grid steps 7–20 times as often across a
+//!   31–32 ms step as across a 15–16 ms one, and by one dead band about twice as often.
+//!   So a sample is taken at its tick, not at an even 60 Hz time. Real losses beyond that
+//!   are rarer ([`DROP_P`]).
 use super::postures::{dip_from_pip, col, Posture, ABDUCTION_COUPLING};
 use super::rng::Rng;
 use crate::io::graspdb14::N_SENSORS;
@@ -39,6 +45,19 @@ pub const ABDUCTION_DIFF_STEP_RAD: [f64; 3] = [0.00449, 0.00612, 0.00596];
 /// Grid steps a signal must move before the recorded value follows (the modal change
 /// between consecutive real frames).
 pub const DEADBAND_STEPS: i64 = 4;
+
+/// A reading more than a dead band (and a step) behind its signal mostly moves one dead
+/// band towards it; it catches up at once with chance [`CATCH_UP_P`] per frame, and always
+/// from [`JUMP_STEPS`] behind. In the real recordings a change of exactly 6 grid steps is
+/// 2 of 1 411 isolated finger-MCP changes (one with no change the frame before or after),
+/// while fast motion runs in consecutive changes of 4–5 steps broken by jumps of 9 or more.
+/// Snapping to the signal on every exceedance gives 6–8-step changes wherever a joint
+/// moves at 2–4 steps a frame (0.08–0.17 of the fingers' changes against 0.03–0.06 real).
+/// The two constants are fitted to the three fitted recordings' change sizes (docs/synthetic.md).
+pub const JUMP_STEPS: i64 = 9;
+
+/// Chance per frame that a reading behind by less than [`JUMP_STEPS`] catches up at once.
+pub const CATCH_UP_P: f64 = 0.3;
 
 /// Sensor noise before the dead band, in grid steps (sd); with the dead band it gives the
 /// real files' rare flicker.
@@ -101,7 +120,10 @@ impl Channel {
             Some(h) => {
                 let d = (k - h).abs();
                 let crossed = cell != self.cell;
-                if d >= DEADBAND_STEPS || (d > 0 && crossed && rng.chance(self.small_p)) {
+                if d > DEADBAND_STEPS + 1 && d < JUMP_STEPS && !rng.chance(CATCH_UP_P) {
+                    // Behind by more than a band: one band towards the signal.
+                    h + (k - h).signum() * DEADBAND_STEPS
+                } else if d >= DEADBAND_STEPS || (d > 0 && crossed && rng.chance(self.small_p)) {
                     k
                 } else {
                     h
@@ -157,8 +179,9 @@ pub struct Clock {
     pub stamp_ms: Vec<i64>,
 }
 
-/// Samples covering `duration_s` from `start_ms` (ms after midnight): 60 Hz with tiny
-/// jitter, a rare lost sample, stamped by the coarse clock.
+/// Samples covering `duration_s` from `start_ms` (ms after midnight): 60 a second on the
+/// ticks of the coarse clock (the first tick at or after each even 60 Hz time, with tiny
+/// jitter), a rare lost sample, each stamped with its tick.
 pub fn clock(duration_s: f64, start_ms: f64, rng: &mut Rng) -> Clock {
     let period = SAMPLE_PERIOD_S * rng.range(0.9995, 1.0005);
     let phase_ms = rng.range(0.0, CLOCK_TICK_MS);
@@ -173,14 +196,14 @@ pub fn clock(duration_s: f64, start_ms: f64, rng: &mut Rng) -> Clock {
             continue;
         }
         let abs_ms = start_ms + t.max(0.0) * 1000.0;
-        let tick = ((abs_ms - phase_ms) / CLOCK_TICK_MS).floor();
-        let stamp = (phase_ms + tick * CLOCK_TICK_MS).floor() as i64;
+        let tick_ms = phase_ms + ((abs_ms - phase_ms) / CLOCK_TICK_MS).ceil() * CLOCK_TICK_MS;
+        let stamp = tick_ms.floor() as i64;
         if let Some(&last) = stamp_ms.last() {
-            if stamp < last {
-                continue; // jitter cannot reorder stamps
+            if stamp <= last {
+                continue; // one sample per tick; jitter cannot reorder them
             }
         }
-        sample_s.push(t.max(0.0));
+        sample_s.push(((tick_ms - start_ms) / 1000.0).max(0.0));
         stamp_ms.push(stamp);
     }
     Clock { sample_s, stamp_ms }
@@ -223,6 +246,31 @@ mod tests {
     }
 
     #[test]
+    fn a_fast_joint_moves_a_band_a_frame_and_jumps_now_and_then() {
+        let mut rng = Rng::new(3);
+        let step = GRID_STEP_RAD[col::I_MCPJ];
+        // 3 grid steps a frame for 2 s and back, the speed that snapping turned into 6s.
+        let frames: Vec<Posture> = (0..240)
+            .map(|i| {
+                let mut p = REST_MEAN_RAD;
+                p[col::I_MCPJ] -= step * 3.0 * (if i < 120 { i } else { 240 - i }) as f64;
+                complete(&mut p);
+                p
+            })
+            .collect();
+        let rec = record(&frames, &mut rng);
+        let ks: Vec<i64> = rec.chunks(N_SENSORS).map(|r| (r[col::I_MCPJ] / step).round() as i64).collect();
+        let changes: Vec<i64> = ks.windows(2).map(|w| (w[1] - w[0]).abs()).filter(|&d| d > 0).collect();
+        let bands = changes.iter().filter(|&&d| d == 4 || d == 5).count();
+        let middle = changes.iter().filter(|&&d| (6..JUMP_STEPS).contains(&d)).count();
+        assert!(bands * 10 >= changes.len() * 7, "{changes:?}");
+        assert!(middle * 4 <= changes.len(), "{changes:?}");
+        // The reading never falls more than a jump behind the signal.
+        let true_k: Vec<f64> = frames.iter().map(|p| p[col::I_MCPJ] / step).collect();
+        assert!(ks.iter().zip(&true_k).all(|(&k, &t)| (k as f64 - t).abs() < (JUMP_STEPS + 3) as f64));
+    }
+
+    #[test]
     fn a_still_hand_rarely_flickers() {
         let mut rng = Rng::new(2);
         let mut p = REST_MEAN_RAD;
@@ -262,5 +310,10 @@ mod tests {
         assert!((0.055..0.08).contains(&frac), "{hist:?}");
         let mean_ms = (c.stamp_ms[n] - c.stamp_ms[0]) as f64 / n as f64;
         assert!((mean_ms - 16.67).abs() < 0.1, "{mean_ms}");
+        // Each sample is taken at its tick: a 31–32 ms step spans two ticks of motion.
+        for (&t, &stamp) in c.sample_s.iter().zip(&c.stamp_ms) {
+            let lag_ms = 8.0 * 3_600_000.0 + t * 1000.0 - stamp as f64;
+            assert!((0.0..1.0).contains(&lag_ms), "{lag_ms}");
+        }
     }
 }
