@@ -10,7 +10,7 @@ use crate::kinematics::features::{self, FeatureError, POINT_DIM};
 use crate::kinematics::hand_model::{self, HandModel};
 use crate::segmentation::method::{segment_contours_with_points, MethodInput, Needs};
 use crate::segmentation::neighbours::{search_radius_mm, NeighbourSearch, SearchMethod, KD_TREE_DIMS};
-use crate::segmentation::segment::{SegmentParams, SegmentTrace};
+use crate::segmentation::segment::{FramePoints, SegmentParams, SegmentTrace};
 use crate::segmentation::sssm::{Contours, Sssm};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -133,7 +133,8 @@ pub struct SegmentationJob {
     /// The method's implementation (the dispatch, [`Implementation::of`]).
     implementation: Implementation,
     /// The per-frame points, kept for the methods that need only them ([`Needs::Points`])
-    /// and for the border refinement (`crate::segmentation::refine`); empty otherwise.
+    /// and for the border refinement and the still merge (`crate::segmentation::refine`,
+    /// `crate::segmentation::still`); empty otherwise.
     points_mm: Vec<f64>,
     rate_hz: f64,
     resolved: Resolved,
@@ -179,8 +180,9 @@ impl SegmentationJob {
             (Search::BruteForce, _) => Some(SearchMethod::BruteForce),
         };
         let rate_hz = if rate_hz.is_finite() && rate_hz > 0.0 { rate_hz } else { NOMINAL_RATE_HZ };
-        let refines = params.method.uses_contours() && params.resolved().segment.refine_frames > 0;
-        let kept_points = if needs == Needs::Points || refines { points_mm.to_vec() } else { Vec::new() };
+        let seg = params.resolved().segment;
+        let reads_points = params.method.uses_contours() && (seg.refine_frames > 0 || seg.still_merge.is_some());
+        let kept_points = if needs == Needs::Points || reads_points { points_mm.to_vec() } else { Vec::new() };
         let state = match lists {
             // A method on the points alone needs no SSSM: the banded one (the points,
             // nothing computed) stands in for display.
@@ -300,7 +302,7 @@ impl SegmentationJob {
     pub fn segments_with(&self, p: &SegmentParams, memo: &mut HashMap<(Interval, u64), bool>) -> Option<Vec<Interval>> {
         match &self.state {
             JobState::Segments { sssm, contours } if self.method.uses_contours() => {
-                let points = (!self.points_mm.is_empty()).then_some(self.points_mm.as_slice());
+                let points = (!self.points_mm.is_empty()).then_some(FramePoints { points_mm: &self.points_mm, rate_hz: self.rate_hz });
                 Some(segment_contours_with_points(sssm, contours, p, memo, points).segments)
             }
             _ => None,

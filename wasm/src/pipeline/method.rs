@@ -9,6 +9,7 @@ use crate::kinematics::features::DEFAULT_OFFSETS;
 use crate::segmentation::method::{ContourMethod, MethodInput, Needs, SegmentMethod};
 use crate::segmentation::segment::{OverlapRule, SegmentTrace};
 use crate::segmentation::sssm::Monotone;
+use crate::segmentation::still::SpeedFrame;
 use serde::{Deserialize, Serialize};
 
 /// A preset for the open choices of the paper's method (`paper`, `paper-nr`, `handseg`),
@@ -72,6 +73,9 @@ impl Method {
             refine_frames: 0,
             refine_radius: 1.0,
             keep_agreed_frames: 0,
+            still_merge_mm_s: None,
+            still_merge_frame: SpeedFrame::Forearm,
+            still_merge_window_frames: STILL_MERGE_WINDOW_FRAMES,
         };
         match self {
             Method::Paper | Method::Voegele | Method::Speed => paper,
@@ -88,6 +92,9 @@ impl Method {
                 refine_frames: HANDSEG_REFINE_FRAMES,
                 refine_radius: HANDSEG_REFINE_RADIUS,
                 keep_agreed_frames: HANDSEG_KEEP_AGREED_FRAMES,
+                still_merge_mm_s: HANDSEG_STILL_MERGE_MM_S,
+                still_merge_frame: HANDSEG_STILL_MERGE_FRAME,
+                still_merge_window_frames: STILL_MERGE_WINDOW_FRAMES,
             },
         }
     }
@@ -119,6 +126,12 @@ pub struct Preset {
     pub refine_radius: f64,
     /// Least length of a refused pair's common part that is kept (0 = off).
     pub keep_agreed_frames: usize,
+    /// Still merge speed threshold, mm/s (`None`: off).
+    pub still_merge_mm_s: Option<f64>,
+    /// The frame the still merge measures the speed in.
+    pub still_merge_frame: SpeedFrame,
+    /// The still merge's window, frames at 60 Hz.
+    pub still_merge_window_frames: usize,
 }
 
 /// The `handseg` preset (docs/method.md §8, beyond the paper): the paper's method
@@ -143,6 +156,11 @@ const HANDSEG_BORDER_CANDIDATES: bool = true;
 const HANDSEG_REFINE_FRAMES: usize = 10;
 const HANDSEG_REFINE_RADIUS: f64 = 0.4;
 const HANDSEG_KEEP_AGREED_FRAMES: usize = 20;
+const HANDSEG_STILL_MERGE_MM_S: Option<f64> = None;
+const HANDSEG_STILL_MERGE_FRAME: SpeedFrame = SpeedFrame::Forearm;
+/// The still merge's window W at 60 Hz for every preset (0.1 s: searched on either side
+/// of the cut; smoothing over 7 frames; touching within 2 frames).
+const STILL_MERGE_WINDOW_FRAMES: usize = 6;
 
 
 /// A method's implementation, built from the parameters: the one place that maps a

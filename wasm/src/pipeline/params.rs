@@ -10,6 +10,7 @@ use crate::kinematics::hand_model::WristMode;
 use crate::segmentation::neighbours::{search_radius_mm, NeighbourError};
 use crate::segmentation::segment::{OverlapRule, SegmentParams};
 use crate::segmentation::sssm::Monotone;
+use crate::segmentation::still::{SpeedFrame, StillMerge};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -106,6 +107,16 @@ pub struct Params {
     /// Keep a refused pair's common part of at least this many frames (0 = off;
     /// docs/method.md §4 step 4); `None`: the preset's.
     pub keep_agreed_frames: Option<usize>,
+    /// Merge touching segments where the smoothed peak speed at the cut is below this,
+    /// mm/s (`Some(0.0)` or below disables it; docs/method.md §4 step 4); `None`: the
+    /// preset's.
+    pub still_merge_mm_s: Option<f64>,
+    /// The frame the still merge measures the speed in (`forearm` or `hand`); `None`: the
+    /// preset's.
+    pub still_merge_frame: Option<SpeedFrame>,
+    /// The still merge's window W, frames at 60 Hz (searched on either side of the cut,
+    /// smoothing over `2·⌈W/2⌉ + 1` frames, touching within `W / 3`); `None`: the preset's.
+    pub still_merge_window_frames: Option<usize>,
     /// Overlap union reading for scores (paper §6.2).
     pub overlap_reading: OverlapReading,
     /// Parameters of the `voegele` method (defaults documented as ours there).
@@ -134,6 +145,9 @@ impl Default for Params {
             refine_frames: None,
             refine_radius: None,
             keep_agreed_frames: None,
+            still_merge_mm_s: None,
+            still_merge_frame: None,
+            still_merge_window_frames: None,
             overlap_reading: OverlapReading::BestIou,
             voegele: VoegeleParams::default(),
             speed: SpeedParams::default(),
@@ -176,6 +190,14 @@ impl Params {
             Some(_) => None,
             None => preset.merge_neighbours_density,
         };
+        let still_merge = match self.still_merge_mm_s.or(preset.still_merge_mm_s) {
+            Some(v) if v > 0.0 => Some(StillMerge {
+                speed_mm_s: v,
+                frame: self.still_merge_frame.unwrap_or(preset.still_merge_frame),
+                window_frames: self.still_merge_window_frames.unwrap_or(preset.still_merge_window_frames),
+            }),
+            _ => None,
+        };
         Resolved {
             max_gap: self.max_gap.unwrap_or(preset.max_gap),
             monotone: self.monotone.unwrap_or(preset.monotone),
@@ -190,6 +212,7 @@ impl Params {
                 refine_frames: self.refine_frames.unwrap_or(preset.refine_frames),
                 refine_radius_mm: search_radius_mm(self.radius_const_mm, POINT_DIM) * self.refine_radius.unwrap_or(preset.refine_radius),
                 keep_agreed_frames: self.keep_agreed_frames.unwrap_or(preset.keep_agreed_frames),
+                still_merge,
             },
         }
     }
@@ -206,6 +229,14 @@ impl Params {
             if !(f.is_finite() && f > 0.0) {
                 return Err(PipelineError::Params(format!("border refinement radius factor {f} must be a positive number")));
             }
+        }
+        if let Some(v) = self.still_merge_mm_s {
+            if !v.is_finite() {
+                return Err(PipelineError::Params(format!("still merge speed {v} mm/s must be a number")));
+            }
+        }
+        if self.still_merge_window_frames == Some(0) {
+            return Err(PipelineError::Params("the still merge's window must be at least one frame".into()));
         }
         if !(0.0..=1.0).contains(&self.reprojection_threshold) {
             return Err(PipelineError::Params(format!("reprojection threshold {} is not in [0, 1]", self.reprojection_threshold)));

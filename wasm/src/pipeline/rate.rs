@@ -1,7 +1,7 @@
 //! Lengths in time (docs/method.md §4, "Lengths in time"): every length a method takes in
 //! frames — the stacking offsets (paper §4.1), the ignoreband (paper §4.2), the gap
-//! tolerance, the minimum segment length, the border refinement's window, the least agreed part
-//! and the baselines' windows — is given as
+//! tolerance, the minimum segment length, the border refinement's window, the least agreed part,
+//! the still merge's window and the baselines' windows — is given as
 //! **frames at 60 Hz** (GraspDB14's rate, where the paper chose them) and turned here into
 //! frames at the trial's rate, so a glove at 30, 100 or 120 Hz gets the same method in
 //! seconds. The radius stays in mm (docs/method.md §3), fractions stay fractions.
@@ -106,6 +106,8 @@ impl Params {
         p.min_segment_frames = Some(frames_at(seg.min_segment_frames, s));
         p.refine_frames = Some(frames_at(seg.refine_frames, s));
         p.keep_agreed_frames = Some(frames_at(seg.keep_agreed_frames, s));
+        let preset = self.method.preset();
+        p.still_merge_window_frames = Some(window_at(self.still_merge_window_frames.unwrap_or(preset.still_merge_window_frames), s));
         p.voegele.band_frames = Some(frames_at(voegele.band_frames, s));
         p.voegele.stall_frames = Some(window_at(voegele.stall_frames, s));
         p.voegele.min_mass = Some(cells_at(voegele.min_mass, s));

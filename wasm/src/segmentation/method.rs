@@ -8,7 +8,7 @@
 //! (`crate::baselines`) each in their own file, so a new method is one new file plus its
 //! arm in the pipeline's dispatch (`crate::pipeline::Method`).
 use crate::base::interval::Interval;
-use crate::segmentation::segment::{self, SegmentParams, SegmentTrace};
+use crate::segmentation::segment::{self, FramePoints, SegmentParams, SegmentTrace};
 use crate::segmentation::sssm::{Contours, Sssm};
 use std::collections::HashMap;
 
@@ -29,7 +29,8 @@ pub enum Needs {
 pub struct MethodInput<'a> {
     /// Per-frame 15-D points, frame-major `n_frames × 15`, mm, relative to the wrist
     /// (paper §4.1). Filled for [`Needs::Points`] and for a [`ContourMethod`] that refines
-    /// its borders ([`crate::segmentation::refine`]); empty otherwise.
+    /// its borders ([`crate::segmentation::refine`]) or merges where the hand is still
+    /// ([`crate::segmentation::still`]); empty otherwise.
     pub points_mm: &'a [f64],
     /// Sample rate of the points, Hz.
     pub rate_hz: f64,
@@ -77,7 +78,7 @@ impl SegmentMethod for ContourMethod {
     fn segment(&self, input: &MethodInput<'_>) -> MethodOutput<SegmentTrace> {
         // Merges ask for the same squares again; count each once.
         let mut memo: HashMap<(Interval, u64), bool> = HashMap::new();
-        let points = (!input.points_mm.is_empty()).then_some(input.points_mm);
+        let points = (!input.points_mm.is_empty()).then_some(FramePoints { points_mm: input.points_mm, rate_hz: input.rate_hz });
         let trace = segment_contours_with_points(input.sssm, input.contours, &self.params, &mut memo, points);
         MethodOutput { segments: trace.segments.clone(), trace }
     }
@@ -91,13 +92,13 @@ pub fn segment_contours(sssm: &Sssm, contours: &Contours, p: &SegmentParams, mem
 }
 
 /// [`segment_contours`] with the per-frame 15-D points for the border refinement
-/// ([`crate::segmentation::refine`]).
+/// ([`crate::segmentation::refine`]) and the still merge ([`crate::segmentation::still`]).
 pub fn segment_contours_with_points(
     sssm: &Sssm,
     contours: &Contours,
     p: &SegmentParams,
     memo: &mut HashMap<(Interval, u64), bool>,
-    points: Option<&[f64]>,
+    points: Option<FramePoints<'_>>,
 ) -> SegmentTrace {
     let mut populated = |iv: Interval, t: f64| *memo.entry((iv, t.to_bits())).or_insert_with(|| sssm.square_at_least(iv, t));
     segment::segment_with_points(&contours.start, &contours.end, &mut populated, p, points)

@@ -32,7 +32,8 @@
 //!   dropped), so segments are disjoint and sorted.
 //! - **Beyond the paper** (docs/method.md §8, all off for `paper`): `merge_neighbours_density`
 //!   merges consecutive segments whose hull square is populated at least that much (heals a
-//!   rest or grasp that a gap split); `refine_frames` moves each segment border to where the
+//!   rest or grasp that a gap split); `still_merge` then merges consecutive segments that
+//!   touch where the hand is still at the cut ([`crate::segmentation::still`]); `refine_frames` moves each segment border to where the
 //!   unstacked points leave the segment ([`crate::segmentation::refine`]);
 //!   `min_segment_frames` drops shorter segments.
 //! - **Border candidates** (beyond the paper, `border_candidates`): the virtual borders give
@@ -45,6 +46,7 @@
 //!   (each only when wider than the ignoreband), so an edge square is found as an interior
 //!   one is.
 use crate::base::interval::Interval;
+use crate::segmentation::still::{self, StillMerge};
 use serde::{Deserialize, Serialize};
 
 /// When two intervals overlap "by more than half their widths" (paper §4.3).
@@ -100,6 +102,9 @@ pub struct SegmentParams {
     /// The one-frame radius of the border refinement, mm
     /// ([`crate::segmentation::refine`]).
     pub refine_radius_mm: f64,
+    /// After the neighbour merge, merge consecutive segments that touch where the hand is
+    /// still at the cut (beyond the paper; `None` = off; [`crate::segmentation::still`]).
+    pub still_merge: Option<StillMerge>,
 }
 
 impl Default for SegmentParams {
@@ -115,6 +120,7 @@ impl Default for SegmentParams {
             refine_frames: 0,
             refine_radius_mm: 0.0,
             keep_agreed_frames: 0,
+            still_merge: None,
         }
     }
 }
@@ -301,14 +307,25 @@ pub fn segment(start: &[usize], end: &[usize], populated: &mut dyn FnMut(Interva
     segment_with_points(start, end, populated, p, None)
 }
 
-/// [`segment`], with the per-frame 15-D points (frame-major, mm) the border refinement
-/// reads ([`crate::segmentation::refine`]; without them no refinement).
+/// The per-frame 15-D points (frame-major `n × 15`, mm) and their rate (Hz), which the
+/// border refinement and the still merge read.
+#[derive(Clone, Copy, Debug)]
+pub struct FramePoints<'a> {
+    /// Frame-major `n × 15`, mm.
+    pub points_mm: &'a [f64],
+    /// Sample rate, Hz.
+    pub rate_hz: f64,
+}
+
+/// [`segment`], with the per-frame 15-D points the border refinement
+/// ([`crate::segmentation::refine`]) and the still merge ([`crate::segmentation::still`])
+/// read (without them neither runs).
 pub fn segment_with_points(
     start: &[usize],
     end: &[usize],
     populated: &mut dyn FnMut(Interval, f64) -> bool,
     p: &SegmentParams,
-    points: Option<&[f64]>,
+    points: Option<FramePoints<'_>>,
 ) -> SegmentTrace {
     let (end_candidates, start_candidates) = candidates_with(start, end, p.ignoreband_frames, p.border_candidates);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
@@ -316,9 +333,12 @@ pub fn segment_with_points(
     if let Some(threshold) = p.merge_neighbours_density {
         segments = merge_neighbours(segments, populated, threshold);
     }
+    if let (Some(sm), Some(f)) = (&p.still_merge, points) {
+        segments = still::merge_still(segments, f.points_mm, f.rate_hz, sm);
+    }
     if p.refine_frames > 0 {
-        if let Some(points) = points {
-            segments = crate::segmentation::refine::refine_borders(points, &segments, p.refine_frames, p.refine_radius_mm);
+        if let Some(f) = points {
+            segments = crate::segmentation::refine::refine_borders(f.points_mm, &segments, p.refine_frames, p.refine_radius_mm);
         }
     }
     if p.min_segment_frames > 0 {

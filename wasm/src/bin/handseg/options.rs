@@ -4,6 +4,7 @@ use handseg::baselines::voegele::Growth;
 use handseg::pipeline::{Method, Params, Search, Wrist};
 use handseg::segmentation::segment::OverlapRule;
 use handseg::segmentation::sssm::Monotone;
+use handseg::segmentation::still::SpeedFrame;
 
 /// Parsed segmentation options (shared with `predict`).
 pub struct Options {
@@ -99,6 +100,12 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--refine" => p.refine_frames = Some(number(&val(&mut k)?, name)?),
             "--keep-agreed" => p.keep_agreed_frames = Some(number(&val(&mut k)?, name)?),
             "--refine-radius" => p.refine_radius = Some(number(&val(&mut k)?, name)?),
+            "--still-merge" => p.still_merge_mm_s = Some(number(&val(&mut k)?, name)?),
+            "--still-frame" => {
+                let v = val(&mut k)?;
+                p.still_merge_frame = Some(SpeedFrame::parse(&v).ok_or(format!("--still-frame: '{v}' is not forearm or hand"))?);
+            }
+            "--still-window" => p.still_merge_window_frames = Some(number(&val(&mut k)?, name)?),
             "--voegele-growth" => {
                 let v = val(&mut k)?;
                 p.voegele.growth = match v.as_str() {

@@ -36,7 +36,13 @@
 //!    Run as a fold it stays exact, but the last segment of the merged parts can still merge
 //!    with the next one when that closes, so it is held back (not final) until then.
 //!
-//! 7. **Border candidates and refinement** (docs/method.md §4, when the parameters ask for
+//! 7. **Still merge** (docs/method.md §4 step 4, when the parameters ask for it): a second
+//!    fold over the neighbour merge's output, left to right as offline
+//!    ([`crate::segmentation::still::merge_still`]); each decision reads only the frames of
+//!    the two segments, so it is exact once the later one has left the neighbour merge,
+//!    and the fold's last segment is held back until the next one comes.
+//!
+//! 8. **Border candidates and refinement** (docs/method.md §4, when the parameters ask for
 //!    them): the start-list candidate of a square at frame 0 is row-local like the others;
 //!    the end-list one of a square at the last frame needs the stream's end and comes at
 //!    [`OnlineSegmenter::finish`] (the rows whose runs reach the last frame are still open
@@ -71,7 +77,7 @@ use crate::base::interval::Interval;
 use crate::kinematics::features::{clamp_frame, FeatureError, POINT_DIM};
 use crate::pipeline::{Params, PipelineError, Resolved};
 use crate::segmentation::neighbours::{search_radius_mm, squared_distance};
-use crate::segmentation::{refine, segment};
+use crate::segmentation::{refine, segment, still};
 use crate::segmentation::sssm::{Contours, Monotone, Sssm};
 use std::collections::HashMap;
 
@@ -141,6 +147,11 @@ pub struct OnlineSegmenter {
     raw_final: Vec<Interval>,
     refined: usize,
     tail: Option<Interval>,
+    /// With the still merge: the last segment out of the neighbour merge, which the next
+    /// one may still join (module docs, step 7).
+    still_tail: Option<Interval>,
+    /// The stream's rate, Hz (the still merge's speeds).
+    rate_hz: f64,
     /// Segments after the final ones as the candidates known so far give them.
     pending: Vec<Interval>,
     pending_key: (usize, usize, usize),
@@ -199,6 +210,8 @@ impl OnlineSegmenter {
             raw_final: Vec::new(),
             refined: 0,
             tail: None,
+            still_tail: None,
+            rate_hz: if rate_hz.is_finite() && rate_hz > 0.0 { rate_hz } else { crate::pipeline::NOMINAL_RATE_HZ },
             pending: Vec::new(),
             pending_key: (0, 0, 0),
             memo: HashMap::new(),
@@ -250,6 +263,9 @@ impl OnlineSegmenter {
         self.end = contours.end;
         self.merge_part(&ec, &sc);
         if let Some(t) = self.tail.take() {
+            self.push_settled(t);
+        }
+        if let Some(t) = self.still_tail.take() {
             self.push_final(t);
         }
         self.refine_finals(true);
@@ -556,11 +572,11 @@ impl OnlineSegmenter {
         self.start_cand_rows.drain(..ns);
         self.end_ptr -= ne.min(self.end_ptr);
         self.start_ptr -= ns.min(self.start_ptr);
-        let before = (self.final_segments.len(), self.raw_final.len(), self.tail);
+        let before = (self.final_segments.len(), self.raw_final.len(), self.tail, self.still_tail);
         let reported = self.merge_part(&ends, &starts);
         self.delays.extend(reported.iter().map(|s| self.n.saturating_sub(s.end_frame)));
         self.committed = cut;
-        if (self.final_segments.len(), self.raw_final.len(), self.tail) != before {
+        if (self.final_segments.len(), self.raw_final.len(), self.tail, self.still_tail) != before {
             self.revision += 1;
         }
     }
@@ -595,9 +611,26 @@ impl OnlineSegmenter {
             self.tail = list.pop();
         }
         for s in list {
-            self.push_final(s);
+            self.push_settled(s);
         }
         part
+    }
+
+    /// A segment out of the neighbour merge: folded into the still merge (module docs,
+    /// step 7), or final when that is off.
+    fn push_settled(&mut self, s: Interval) {
+        let Some(sm) = self.resolved.segment.still_merge else {
+            self.push_final(s);
+            return;
+        };
+        match self.still_tail.take() {
+            Some(t) if still::still_across(&self.points, self.rate_hz, t, s, &sm) => self.still_tail = Some(t.hull(&s)),
+            Some(t) => {
+                self.push_final(t);
+                self.still_tail = Some(s);
+            }
+            None => self.still_tail = Some(s),
+        }
     }
 
     /// The pending segments: the merges run on every candidate known so far after the last
@@ -615,6 +648,10 @@ impl OnlineSegmenter {
         let (_, mut list) = self.merged(self.tail, &ends, &starts, &mut memo);
         self.memo = memo;
         let p = self.resolved.segment;
+        if let Some(sm) = &p.still_merge {
+            let all: Vec<Interval> = self.still_tail.into_iter().chain(list).collect();
+            list = still::merge_still(all, &self.points, self.rate_hz, sm);
+        }
         if p.refine_frames > 0 {
             // The finals not refined yet, then the pending ones, refined as offline.
             let mut all: Vec<Interval> = self.raw_final[self.refined..].to_vec();

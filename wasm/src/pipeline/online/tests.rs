@@ -3,6 +3,7 @@
 use super::*;
 use crate::pipeline::{segment_points, Method};
 use crate::segmentation::segment::OverlapRule;
+use crate::segmentation::still::SpeedFrame;
 
 /// 15-D points: rests, holds and ramps of various lengths with a little deterministic
 /// wobble, so bands, gaps and merges all occur.
@@ -60,6 +61,12 @@ fn param_variants() -> Vec<Params> {
     // The agreed part of a refused pair (docs/method.md §4 step 4), short and long.
     v.push(Params { keep_agreed_frames: Some(1), ..Params::for_method(Method::Paper) });
     v.push(Params { keep_agreed_frames: Some(6), reprojection_threshold: 0.99, ..Params::default() });
+    // The still merge (docs/method.md §4 step 4), in both frames, with and without the
+    // neighbour merge before it.
+    v.push(Params { still_merge_mm_s: Some(150.0), ..Params::default() });
+    v.push(Params { still_merge_mm_s: Some(400.0), still_merge_frame: Some(SpeedFrame::Hand), still_merge_window_frames: Some(10), ..Params::default() });
+    v.push(Params { still_merge_mm_s: Some(1000.0), merge_neighbours_density: Some(0.0), ..Params::default() });
+    v.push(Params { still_merge_mm_s: Some(1000.0), still_merge_frame: Some(SpeedFrame::Hand), ..Params::for_method(Method::PaperNr) });
     v
 }
 
