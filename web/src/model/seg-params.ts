@@ -43,6 +43,10 @@ function methodTitle(method: Method): string {
   if (typeof seg.keep_agreed_frames === 'number' && seg.keep_agreed_frames > 0) {
     extras.push(`the common part of a pair reprojection refuses (≥ ${seg.keep_agreed_frames} frames at 60 Hz)`);
   }
+  const still = seg.still_merge as { speed_mm_s?: unknown; frame?: unknown } | null | undefined;
+  if (still && typeof still.speed_mm_s === 'number') {
+    extras.push(`the merge of touching segments where the ${still.frame === 'hand' ? 'fingers are' : 'hand is'} still at the cut (< ${still.speed_mm_s} mm/s)`);
+  }
   if (p.reprojection !== paper.reprojection) extras.push(p.reprojection ? 'reprojection' : 'no reprojection');
   return `the paper plus ${andList(extras)}${ours}`;
 }
