@@ -3,7 +3,8 @@ import {
   COUNT_PLAN, coreParamsJson, defaultParams, formOf, FULL_LISTS_MAX_FRAMES, kdTreeMaxOffsets, methodChoices, methodOffsets, methodReprojection, overallProgress,
   parseOffsets, searchRadiusMm, segmentationKey, stagePlan, validateForm, type ParamForm, type SegParams,
 } from './seg-params';
-import { FAKE_HANDSEG_OFFSETS, FAKE_PAPER_OFFSETS, installFakePresets } from './test-presets';
+import { installPresets, parseMethodPresets } from './presets';
+import { FAKE_HANDSEG_OFFSETS, FAKE_PAPER_OFFSETS, fakePresetsJson, installFakePresets } from './test-presets';
 
 // The made-up presets (model/test-presets.ts): paper ±5, handseg ±9, R 3.5, B 3, threshold
 // 0.9, the kd-tree up to 7 offsets. The real ones are checked in web/src/wasm/presets-core.test.ts.
@@ -38,6 +39,21 @@ describe('the defaults and the method presets', () => {
       { value: 'paper', label: 'paper', title: 'the paper’s method with the reprojection test (§4.3)' },
       { value: 'paper-nr', label: 'paper-nr', title: 'the paper’s method without reprojection' },
     ]);
+  });
+
+  it('title a preset that merges where the hand is still', () => {
+    const doc = JSON.parse(fakePresetsJson()) as { methods: { method: string; resolved: { segment: Record<string, unknown> } }[] };
+    const hs = doc.methods.find((m) => m.method === 'handseg');
+    if (!hs) throw new Error('the fake presets have no handseg');
+    hs.resolved.segment.still_merge = { speed_mm_s: 7, frame: 'hand', window_frames: 6 };
+    installPresets(parseMethodPresets(JSON.stringify(doc)));
+    try {
+      expect(methodChoices()[0]?.title).toBe(
+        'the paper plus a wider stacking (±9 frames), inner contours, the neighbour merge and the merge of touching segments where the fingers are still at the cut (< 7 mm/s) (our default)',
+      );
+    } finally {
+      installFakePresets();
+    }
   });
 });
 
