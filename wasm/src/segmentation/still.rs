@@ -146,16 +146,14 @@ fn largest_eigenvector(mut m: [[f64; 4]; 4]) -> [f64; 4] {
                 let t = if theta == 0.0 { 1.0 } else { t };
                 let c = 1.0 / (t * t + 1.0).sqrt();
                 let s = t * c;
-                for k in 0..4 {
-                    let (mkp, mkq) = (m[k][p], m[k][q]);
-                    m[k][p] = c * mkp - s * mkq;
-                    m[k][q] = s * mkp + c * mkq;
+                for row in m.iter_mut() {
+                    let (mkp, mkq) = (row[p], row[q]);
+                    row[p] = c * mkp - s * mkq;
+                    row[q] = s * mkp + c * mkq;
                 }
-                for k in 0..4 {
-                    let (mpk, mqk) = (m[p][k], m[q][k]);
-                    m[p][k] = c * mpk - s * mqk;
-                    m[q][k] = s * mpk + c * mqk;
-                }
+                let (rp, rq) = (m[p], m[q]);
+                m[p] = std::array::from_fn(|k| c * rp[k] - s * rq[k]);
+                m[q] = std::array::from_fn(|k| s * rp[k] + c * rq[k]);
                 for row in v.iter_mut() {
                     let (vp, vq) = (row[p], row[q]);
                     row[p] = c * vp - s * vq;
@@ -307,7 +305,7 @@ mod tests {
         // Motion outside [a.start, b.end) does not count.
         let pose = |i: usize| if i < 10 { i as f64 * 0.1 } else { 1.0 };
         let pts = trial((0..80).map(|i| (pose(i), 0.0)));
-        let segs = vec![Interval::new(12, 20), Interval::new(20, 80)];
+        let segs = [Interval::new(12, 20), Interval::new(20, 80)];
         assert_eq!(peak_speed_at_cut_mm_s(&pts, 60.0, segs[0], segs[1], &P), 0.0);
     }
 }
