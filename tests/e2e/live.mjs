@@ -215,9 +215,9 @@ test('live: a disconnect mid-stream keeps every sample received', async ({ page,
 });
 
 test('live: the live worker runs out of memory mid-recording: replaced, the user told, the recording saved from its stored chunks', async ({ page, url, context }) => {
-  // At 30 records a second the source (≈ 5 s at 60 Hz) streams for ≈ 10 s: time for the
+  // At 20 records a second the source (≈ 5 s at 60 Hz) streams for ≈ 16 s: time for the
   // crash, the recovery and a new recording before the stream ends, also under load.
-  await context.addInitScript(fakeSerial, fake({ rateHz: 30 }));
+  await context.addInitScript(fakeSerial, fake({ rateHz: 20 }));
   await openLive(page, url);
   await connectAndRecord(page);
   await page.waitForFunction(() => window.__handsegLive.state().nFrames > 60 && window.__handsegLive.state().storedChunks > 0, null, { timeout: 30000 });
