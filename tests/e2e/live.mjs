@@ -215,7 +215,7 @@ test('live: a disconnect mid-stream keeps every sample received', async ({ page,
 });
 
 test('live: the live worker runs out of memory mid-recording: replaced, the user told, the recording saved from its stored chunks', async ({ page, url, context }) => {
-  // At 20 records a second the source (≈ 5 s at 60 Hz) streams for ≈ 16 s: time for the
+  // At 20 records a second the source (≈ 5 s at 60 Hz) streams for ≈ 14 s: time for the
   // crash, the recovery and a new recording before the stream ends, also under load.
   await context.addInitScript(fakeSerial, fake({ rateHz: 20 }));
   await openLive(page, url);
