@@ -49,7 +49,7 @@ pub const DEADBAND_STEPS: i64 = 4;
 /// A reading more than a dead band (and a step) behind its signal mostly moves one dead
 /// band towards it; it catches up at once with chance [`CATCH_UP_P`] per frame, and always
 /// from [`JUMP_STEPS`] behind. In the real recordings a change of exactly 6 grid steps is
-/// 2 of 1 411 isolated finger-MCP changes (one with no change the frame before or after),
+/// 2 of 1 411 isolated finger-MCP changes (isolated: no change the frame before or after),
 /// while fast motion runs in consecutive changes of 4–5 steps broken by jumps of 9 or more.
 /// Snapping to the signal on every exceedance gives 6–8-step changes wherever a joint
 /// moves at 2–4 steps a frame (0.08–0.17 of the fingers' changes against 0.03–0.06 real).
