@@ -22,9 +22,10 @@
 //! - **Clock**: the glove is read on the ticks of a 15.625 ms clock (64 Hz, the Windows
 //!   timer), 60 times a second, and each sample is stamped with its tick truncated to ms.
 //!   That gives the real files' steps of 15 and 16 ms and, every 14–15 frames, one of
-//!   31–32 ms (≈ 6.8 % of steps). Those long steps span two ticks of motion: in the real
-//!   recordings a sensor changes by 9 or more grid steps 7–20 times as often across a
-//!   31–32 ms step as across a 15–16 ms one, and by one dead band about twice as often.
+//!   31–32 ms (≈ 6.8 % of steps). Those long steps span two ticks of motion: over the five
+//!   real recordings a sensor changes by 9 or more grid steps 7.6 times as often across a
+//!   31–32 ms step as across a 15–16 ms one (5.6–20 times in four of them; `04_ex01`, with
+//!   20 long steps, shows no difference), and by one dead band 1.3–2.0 times as often.
 //!   So a sample is taken at its tick, not at an even 60 Hz time. Real losses beyond that
 //!   are rarer ([`DROP_P`]).
 use super::postures::{dip_from_pip, col, Posture, ABDUCTION_COUPLING};
