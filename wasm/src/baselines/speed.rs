@@ -14,6 +14,7 @@
 //! moving and moving runs shorter than 4 frames as still (so a single noisy frame does not
 //! cut). The first and last run are kept whatever their length.
 use crate::base::interval::Interval;
+use crate::base::smooth::smooth;
 use crate::kinematics::features::{self, POINT_DIM};
 use crate::kinematics::hand_model::{self, HandModel, WristMode, FEATURE_JOINTS, N_JOINTS, ROOT};
 use crate::segmentation::method::{MethodInput, MethodOutput, Needs, SegmentMethod};
@@ -75,22 +76,6 @@ pub fn points_speed_mm_s(points_mm: &[f64], rate_hz: f64) -> Vec<f64> {
     speed
 }
 
-/// Centred moving average over `window` frames (shrinking at the borders).
-pub fn smooth(values: &[f64], window: usize) -> Vec<f64> {
-    let half = window.max(1) / 2;
-    let n = values.len();
-    let mut prefix = vec![0.0; n + 1];
-    for i in 0..n {
-        prefix[i + 1] = prefix[i] + values[i];
-    }
-    (0..n)
-        .map(|i| {
-            let (a, b) = (i.saturating_sub(half), (i + half + 1).min(n));
-            (prefix[b] - prefix[a]) / (b - a) as f64
-        })
-        .collect()
-}
-
 /// Runs of equal state: `(still, start, end)` half-open.
 fn runs(still: &[bool]) -> Vec<(bool, usize, usize)> {
     let mut out: Vec<(bool, usize, usize)> = Vec::new();
@@ -145,13 +130,6 @@ impl SegmentMethod for SpeedParams {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn smoothing_averages_a_centred_window() {
-        assert_eq!(smooth(&[0.0, 3.0, 0.0, 0.0], 3), vec![1.5, 1.0, 1.0, 0.0]);
-        assert_eq!(smooth(&[1.0, 2.0], 1), vec![1.0, 2.0]);
-        assert!(smooth(&[], 5).is_empty());
-    }
 
     #[test]
     fn still_runs_become_segments_and_short_blips_are_ignored() {

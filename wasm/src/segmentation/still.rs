@@ -25,6 +25,7 @@
 //! every point by the wrist's rotation about the wrist joint (docs/method.md §2), which is
 //! exactly such a rotation, so `hand` measures no speed for a wrist turn alone.
 use crate::base::interval::Interval;
+use crate::base::smooth::smooth;
 use crate::kinematics::features::POINT_DIM;
 use serde::{Deserialize, Serialize};
 
@@ -190,16 +191,7 @@ pub fn peak_speed_at_cut_mm_s(points_mm: &[f64], rate_hz: f64, a: Interval, b: I
     let v0 = c0.saturating_sub(h).max(lo + 1);
     let v1 = (c1 + h).min(hi);
     let speed: Vec<f64> = (v0..v1).map(|j| step_mm(points_mm, j, p.frame) * rate_hz).collect();
-    let mut prefix = vec![0.0; speed.len() + 1];
-    for (k, s) in speed.iter().enumerate() {
-        prefix[k + 1] = prefix[k] + s;
-    }
-    (c0..c1)
-        .map(|j| {
-            let (x, y) = (j.saturating_sub(h).max(v0) - v0, (j + h + 1).min(v1) - v0);
-            (prefix[y] - prefix[x]) / (y - x) as f64
-        })
-        .fold(0.0, f64::max)
+    smooth(&speed, 2 * h + 1)[c0 - v0..c1 - v0].iter().copied().fold(0.0, f64::max)
 }
 
 /// Whether `a` and `b` (consecutive, `a` first) touch and the hand is still at the cut

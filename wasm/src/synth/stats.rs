@@ -4,7 +4,8 @@
 //! steps, and how well the database's derived-column rules hold.
 use super::postures::{col, dip_from_pip, ABDUCTION_COUPLING};
 use super::sensor::GRID_STEP_RAD;
-use crate::baselines::speed::{feature_speed_mm_s, smooth};
+use crate::base::smooth::smooth;
+use crate::baselines::speed::feature_speed_mm_s;
 use crate::io::graspdb14::{Annotation, Trial, N_SENSORS};
 use crate::kinematics::hand_model::{HandModel, WristMode};
 
