@@ -15,7 +15,7 @@ use crate::io::graspdb14::{ParseError, Trial, N_SENSORS};
 use crate::kinematics::features::points_from_joints;
 use crate::kinematics::hand_model::{HandModel, WristMode, FEATURE_JOINTS, N_JOINTS};
 use crate::pipeline::online::OnlineSegmenter;
-use crate::pipeline::{Params, PipelineError, Wrist};
+use crate::pipeline::{Params, PipelineError};
 
 /// A live glove stream (module docs).
 pub struct LiveCapture {
@@ -43,10 +43,7 @@ impl LiveCapture {
             return Err(GloveError(format!("the calibration is for {:?}, not {protocol:?}", calibration.protocol)));
         }
         let online = OnlineSegmenter::new(params).map_err(|e| GloveError(e.to_string()))?;
-        let wrist = match params.wrist {
-            Wrist::Full => WristMode::Full,
-            Wrist::FixedRoot => WristMode::FixedRoot,
-        };
+        let wrist = params.wrist.mode();
         Ok(LiveCapture {
             n_channels: layout::channel_names(&protocol).len(),
             decoder: protocol.decoder()?,

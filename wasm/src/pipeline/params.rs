@@ -31,7 +31,7 @@ pub enum Search {
 }
 
 /// The wrist mode of the hand model (docs/method.md §2), serde-friendly.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Wrist {
     /// Wrist flexion and abduction applied (default).
@@ -39,15 +39,23 @@ pub enum Wrist {
     Full,
     /// Wrist rotations skipped.
     FixedRoot,
+    /// Wrist angles multiplied by this weight, strictly between 0 and 1 (docs/method.md §8,
+    /// "The wrist's weight").
+    Weighted(f64),
 }
 
 impl Wrist {
-    /// `full` or `fixed-root`.
+    /// `full`, `fixed-root`, or a weight in [0, 1] (0 is `fixed-root`, 1 is `full`).
     pub fn parse(name: &str) -> Option<Wrist> {
         match name {
             "full" => Some(Wrist::Full),
             "fixed-root" => Some(Wrist::FixedRoot),
-            _ => None,
+            _ => match name.parse::<f64>() {
+                Ok(w) if w == 0.0 => Some(Wrist::FixedRoot),
+                Ok(w) if w == 1.0 => Some(Wrist::Full),
+                Ok(w) if w > 0.0 && w < 1.0 => Some(Wrist::Weighted(w)),
+                _ => None,
+            },
         }
     }
 
@@ -56,6 +64,7 @@ impl Wrist {
         match self {
             Wrist::Full => WristMode::Full,
             Wrist::FixedRoot => WristMode::FixedRoot,
+            Wrist::Weighted(w) => WristMode::Weighted(w),
         }
     }
 }
@@ -224,6 +233,11 @@ impl Params {
         }
         if self.offsets().is_empty() {
             return Err(PipelineError::Params("the offset list is empty".into()));
+        }
+        if let Wrist::Weighted(w) = self.wrist {
+            if !(w >= 0.0 && w <= 1.0) {
+                return Err(PipelineError::Params(format!("wrist weight {w} is not in [0, 1]")));
+            }
         }
         if let Some(f) = self.refine_radius {
             if !(f.is_finite() && f > 0.0) {

@@ -37,6 +37,22 @@ fn presets_and_overrides() {
 }
 
 #[test]
+fn wrist_modes_parse_and_a_weight_out_of_range_is_refused() {
+    assert_eq!(Wrist::parse("full"), Some(Wrist::Full));
+    assert_eq!(Wrist::parse("fixed-root"), Some(Wrist::FixedRoot));
+    assert_eq!(Wrist::parse("0.75"), Some(Wrist::Weighted(0.75)));
+    assert_eq!(Wrist::parse("1"), Some(Wrist::Full));
+    assert_eq!(Wrist::parse("0"), Some(Wrist::FixedRoot));
+    for bad in ["1.5", "-0.1", "NaN", "half"] {
+        assert_eq!(Wrist::parse(bad), None, "{bad}");
+    }
+    let p: Params = serde_json::from_str(r#"{"wrist": {"weighted": 0.5}}"#).unwrap();
+    assert_eq!(p.wrist.mode(), crate::kinematics::hand_model::WristMode::Weighted(0.5));
+    let bad = Params { wrist: Wrist::Weighted(f64::NAN), ..Params::default() };
+    assert!(bad.check().unwrap_err().to_string().contains("wrist weight"));
+}
+
+#[test]
 fn synthetic_points_give_rest_hold_rest() {
     let pts = rest_move_hold_points();
     let n = pts.len() / POINT_DIM;

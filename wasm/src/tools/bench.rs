@@ -7,7 +7,7 @@
 //! (±0.01 rad) so that copies are not exact duplicates of one another.
 use crate::kinematics::features::{self, POINT_DIM};
 use crate::kinematics::hand_model::{self, HandModel};
-use crate::pipeline::{Params, PipelineError, Search, SegmentationJob, Stage, Wrist};
+use crate::pipeline::{Params, PipelineError, Search, SegmentationJob, Stage};
 use serde::{Deserialize, Serialize};
 
 /// Timings (ms) of one run of the pipeline.
@@ -70,10 +70,7 @@ pub fn long_trial_angles(sources: &[&[f64]], n_frames: usize) -> Vec<f64> {
 pub fn bench_run(angles_rad: &[f64], model: &HandModel, params: &Params, search: Search, now_ms: &mut dyn FnMut() -> f64) -> Result<BenchRow, PipelineError> {
     let params = Params { search, ..params.clone() };
     let t0 = now_ms();
-    let mode = match params.wrist {
-        Wrist::Full => hand_model::WristMode::Full,
-        Wrist::FixedRoot => hand_model::WristMode::FixedRoot,
-    };
+    let mode = params.wrist.mode();
     let joints = hand_model::trial_joint_positions_mm(model, angles_rad, mode);
     let points = features::points_from_joints(&joints, hand_model::N_JOINTS, &hand_model::FEATURE_JOINTS, 0)?;
     let t1 = now_ms();

@@ -6,9 +6,9 @@
 //! VmHWM / RSS there, the browser the WASM memory size).
 use crate::io::graspdb14::N_SENSORS;
 use crate::kinematics::features::points_from_joints;
-use crate::kinematics::hand_model::{HandModel, WristMode, FEATURE_JOINTS, N_JOINTS};
+use crate::kinematics::hand_model::{HandModel, FEATURE_JOINTS, N_JOINTS};
 use crate::pipeline::online::OnlineSegmenter;
-use crate::pipeline::{Params, PipelineError, Wrist};
+use crate::pipeline::{Params, PipelineError};
 use serde::{Deserialize, Serialize};
 
 /// Time per frame over a span of frames (µs).
@@ -87,10 +87,7 @@ pub fn bench_online(
     now_ms: &mut dyn FnMut() -> f64,
     on_minute: &mut dyn FnMut(usize),
 ) -> Result<OnlineBenchReport, PipelineError> {
-    let mode = match params.wrist {
-        Wrist::Full => WristMode::Full,
-        Wrist::FixedRoot => WristMode::FixedRoot,
-    };
+    let mode = params.wrist.mode();
     let per_minute = frames_per_minute.max(1);
     let mut online = OnlineSegmenter::new(params)?;
     let mut joints = vec![0.0; N_JOINTS * 3];

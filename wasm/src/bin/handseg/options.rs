@@ -63,7 +63,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--offsets" => p.offsets = Some(handseg::kinematics::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--offsets: {e}"))?),
             "--wrist" => {
                 let v = val(&mut k)?;
-                p.wrist = Wrist::parse(&v).ok_or(format!("--wrist: '{v}' is not full or fixed-root"))?;
+                p.wrist = Wrist::parse(&v).ok_or(format!("--wrist: '{v}' is not full, fixed-root or a weight between 0 and 1"))?;
             }
             "--search" => {
                 let v = val(&mut k)?;

@@ -17,7 +17,8 @@
 //! - Order: sensor order ([`SENSOR_TO_JOINT`]): per chain the flexions (thumb roll
 //!   first), then that chain's MCP abduction; the wrist flexion, then abduction, last.
 //!   I-AA and P-Arch are not applied; MI-AA abducts the index (the middle never abducts).
-//! - [`WristMode::Full`] applies the wrist rotations, [`WristMode::FixedRoot`] skips them.
+//! - [`WristMode::Full`] applies the wrist rotations, [`WristMode::FixedRoot`] skips them,
+//!   [`WristMode::Weighted`] applies a fraction of them.
 use crate::io::graspdb14::{ParseError, N_SENSORS};
 
 /// Joints of the GraspDB14 skeleton: the root, 4 thumb joints and 5 per finger.
@@ -145,13 +146,16 @@ pub const SENSOR_TO_JOINT: [Option<(usize, Axis)>; N_SENSORS] = [
 
 /// Whether the wrist rotations (W-FE, W-AA) are applied (the tools offer both; the
 /// paper does not say which it used).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum WristMode {
     /// Wrist flexion and abduction rotate the whole hand about the root (default).
     #[default]
     Full,
     /// The wrist sensors are ignored: the hand stays in the root's frame.
     FixedRoot,
+    /// The wrist angles multiplied by this weight (0 < w < 1: between the two above; a
+    /// wrist turn moves the finger points by that fraction of its full distance).
+    Weighted(f64),
 }
 
 type Vec3 = [f64; 3];
@@ -292,10 +296,13 @@ impl HandModel {
         let mut frames = self.frames;
         for (s, step) in SENSOR_TO_JOINT.iter().enumerate() {
             let Some((j, axis)) = *step else { continue };
-            if j == ROOT && mode == WristMode::FixedRoot {
-                continue;
-            }
-            let value = angles_rad.get(s).copied().unwrap_or(0.0);
+            let weight = match mode {
+                _ if j != ROOT => 1.0,
+                WristMode::Full => 1.0,
+                WristMode::FixedRoot => continue,
+                WristMode::Weighted(w) => w,
+            };
+            let value = weight * angles_rad.get(s).copied().unwrap_or(0.0);
             if value == 0.0 {
                 continue;
             }

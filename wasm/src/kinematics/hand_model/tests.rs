@@ -118,6 +118,22 @@ fn wrist_flexion_moves_everything_unless_the_root_is_fixed() {
 }
 
 #[test]
+fn a_weighted_wrist_turns_the_hand_by_that_fraction_of_its_angles() {
+    let pose = [(1, -0.4), (8, -0.9), (13, -0.7), (21, -0.6), (22, 0.3)];
+    let scaled = |w: f64| -> Vec<(usize, f64)> { pose.iter().map(|&(s, v)| (s, if s >= 21 { w * v } else { v })).collect() };
+    for w in [0.25, 0.5, 0.75] {
+        let got = fk(&pose, WristMode::Weighted(w));
+        let want = fk(&scaled(w), WristMode::Full);
+        assert!(got.iter().zip(&want).all(|(a, b)| close(*a, *b)), "w = {w}");
+        // The fingers' own rotations are untouched: it differs from full and from fixed-root.
+        assert!(!close(got[14], fk(&pose, WristMode::Full)[14]));
+        assert!(!close(got[14], fk(&pose, WristMode::FixedRoot)[14]));
+    }
+    assert_eq!(fk(&pose, WristMode::Weighted(1.0)), fk(&pose, WristMode::Full));
+    assert_eq!(fk(&pose, WristMode::Weighted(0.0)), fk(&pose, WristMode::FixedRoot));
+}
+
+#[test]
 fn thumb_roll_turns_the_thumb_about_y_through_th_tmc() {
     // T-TMCJ = −π/2: +π/2 about y through (27, −31, 0): (dx, dy, 0) → (0, dy, −dx).
     let p = fk(&[(0, -FRAC_PI_2)], WristMode::Full);
