@@ -16,7 +16,7 @@ A cut's time is the middle between the two frames it separates, from each trial'
 Printed per set: the share of trials with the same number of cuts and the share whose cuts are
 all within 33 ms. Not part of `npm test`; about a minute.
 
-    bench/.venv/bin/python bench/accuracy/stability.py --handseg wasm/target/release/handseg
+    bench/.venv/bin/python bench/accuracy/stability.py --handseg wasm/target/release/handseg [--method M] [--options "…"]
 """
 import argparse
 import json
@@ -52,9 +52,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--handseg', required=True)
     ap.add_argument('--method', default='handseg')
+    ap.add_argument('--options', default='', help='more `handseg segment` options, e.g. "--refine 0"')
     ap.add_argument('--every', type=int, default=5, help='every k-th generated trial of each person (default 5: 120 trials)')
     a = ap.parse_args()
-    args = ['--method', a.method]
+    args = ['--method', a.method, *a.options.split()]
     work = tempfile.mkdtemp(prefix='handseg-stability-')
     gen = os.path.join(work, 'generated')
     subprocess.run([a.handseg, 'generate', '--out', gen, '--subjects', '3', '--setup', 'both', '--seed', '11'],
@@ -62,7 +63,7 @@ def main():
     sets = {'graspdb14': data.graspdb14(), 'ninapro-trials': data.ninapro_trials(),
             'generated': data.generated(gen, 11, every=a.every)}
     kinds = ['regrid'] + [f'{v}-{r}' for r in RATES for v in ('direct', 'via60')]
-    print(f'{a.method}: cuts of the re-sampled trial against the recorded one (same number of cuts / all within 33 ms)')
+    print(f'{" ".join(args)}: cuts of the re-sampled trial against the recorded one (same number of cuts / all within 33 ms)')
     print('| set | trials | ' + ' | '.join(kinds) + ' |')
     print('|---|---|' + '---|' * len(kinds))
     for name, sources in sets.items():
