@@ -167,6 +167,13 @@ impl SegmentationJob {
         if let Some(bad) = points_mm.iter().find(|v| !v.is_finite()) {
             return Err(PipelineError::Features(FeatureError(format!("feature value {bad} is not finite"))));
         }
+        let smoothed;
+        let points_mm = if params.smooth_frames > 1 {
+            smoothed = smooth_points(points_mm, params.smooth_frames);
+            &smoothed[..]
+        } else {
+            points_mm
+        };
         let dim = POINT_DIM * params.offsets().len();
         let n_frames = points_mm.len() / POINT_DIM;
         let radius_mm = search_radius_mm(params.radius_const_mm, dim);
@@ -333,6 +340,20 @@ impl SegmentationJob {
             _ => unreachable!("a finished job holds its segmentation"),
         }
     }
+}
+
+/// Each of the 15 coordinates of frame-major `n × 15` points averaged over a centred window
+/// of `window` frames ([`crate::base::smooth::smooth`]).
+fn smooth_points(points_mm: &[f64], window: usize) -> Vec<f64> {
+    let n = points_mm.len() / POINT_DIM;
+    let mut out = vec![0.0; points_mm.len()];
+    for d in 0..POINT_DIM {
+        let column: Vec<f64> = (0..n).map(|i| points_mm[i * POINT_DIM + d]).collect();
+        for (i, v) in crate::base::smooth::smooth(&column, window).into_iter().enumerate() {
+            out[i * POINT_DIM + d] = v;
+        }
+    }
+    out
 }
 
 /// GraspDB14's nominal sample rate (docs/method.md §1), used where no trial gives one.

@@ -126,6 +126,10 @@ pub struct Params {
     /// The still merge's window W, frames at 60 Hz (searched on either side of the cut,
     /// smoothing over `2·⌈W/2⌉ + 1` frames, touching within `W / 3`); `None`: the preset's.
     pub still_merge_window_frames: Option<usize>,
+    /// Centred moving average of the 15-D points over this many frames at 60 Hz before
+    /// anything else (0 or 1 = off; docs/method.md §4, "Lengths in time"). Offline only: the
+    /// online segmentation refuses it.
+    pub smooth_frames: usize,
     /// Overlap union reading for scores (paper §6.2).
     pub overlap_reading: OverlapReading,
     /// Parameters of the `voegele` method (defaults documented as ours there).
@@ -157,6 +161,7 @@ impl Default for Params {
             still_merge_mm_s: None,
             still_merge_frame: None,
             still_merge_window_frames: None,
+            smooth_frames: 0,
             overlap_reading: OverlapReading::BestIou,
             voegele: VoegeleParams::default(),
             speed: SpeedParams::default(),

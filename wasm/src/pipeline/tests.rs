@@ -73,6 +73,37 @@ fn synthetic_points_give_rest_hold_rest() {
 }
 
 #[test]
+fn smoothing_segments_the_averaged_points_and_only_offline() {
+    // A step signal like a glove's dead band: the hold's points flicker by 6 mm.
+    let mut pts = rest_move_hold_points();
+    for (i, v) in pts.iter_mut().enumerate() {
+        let frame = i / POINT_DIM;
+        if (100..180).contains(&frame) && frame % 3 == 0 {
+            *v += 6.0;
+        }
+    }
+    let n = pts.len() / POINT_DIM;
+    // The oracle: every coordinate averaged over 5 frames by hand (shrinking at the ends).
+    let mut averaged = vec![0.0; pts.len()];
+    for i in 0..n {
+        let (a, b) = (i.saturating_sub(2), (i + 3).min(n));
+        for d in 0..POINT_DIM {
+            averaged[i * POINT_DIM + d] = (a..b).map(|j| pts[j * POINT_DIM + d]).sum::<f64>() / (b - a) as f64;
+        }
+    }
+    let smooth = Params { smooth_frames: 5, ..Params::default() };
+    let got = segment_points(&pts, &smooth).unwrap();
+    let want = segment_points(&averaged, &Params::default()).unwrap();
+    assert_eq!(got.segments(), want.segments());
+    assert_ne!(segment_points(&pts, &Params::default()).unwrap().contours_flat(), got.contours_flat());
+    // Lengths in time: 5 frames at 60 Hz are 3 at 30 Hz and 10 at 120 Hz.
+    assert_eq!(smooth.at_rate(30.0).smooth_frames, 3);
+    assert_eq!(smooth.at_rate(120.0).smooth_frames, 10);
+    let err = crate::pipeline::online::OnlineSegmenter::new(&smooth).err().unwrap();
+    assert!(err.to_string().contains("not available in the online segmentation"), "{err}");
+}
+
+#[test]
 fn baselines_run_through_the_same_pipeline() {
     let pts = rest_move_hold_points();
     let n = pts.len() / POINT_DIM;

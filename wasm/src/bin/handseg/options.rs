@@ -106,6 +106,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
                 p.still_merge_frame = Some(SpeedFrame::parse(&v).ok_or(format!("--still-frame: '{v}' is not forearm or hand"))?);
             }
             "--still-window" => p.still_merge_window_frames = Some(number(&val(&mut k)?, name)?),
+            "--smooth" => p.smooth_frames = number(&val(&mut k)?, name)?,
             "--voegele-growth" => {
                 let v = val(&mut k)?;
                 p.voegele.growth = match v.as_str() {

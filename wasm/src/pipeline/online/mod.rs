@@ -173,6 +173,9 @@ impl OnlineSegmenter {
     /// [`crate::pipeline::segment_points_at`] at that rate.
     pub fn new_at(params: &Params, rate_hz: f64) -> Result<OnlineSegmenter, PipelineError> {
         params.check()?;
+        if params.smooth_frames > 1 {
+            return Err(PipelineError::Params("smoothing the points (smooth_frames) is not available in the online segmentation".into()));
+        }
         let params = &params.at_rate(rate_hz);
         let omax = params.offsets().iter().copied().max().unwrap_or(0);
         let omin = params.offsets().iter().copied().min().unwrap_or(0);
