@@ -344,7 +344,6 @@ def failure_classes(rows, sweep_rows):
     return out
 
 
-RATE_SAME_S = 0.0334  # "the same cuts": the same number, each within 33 ms (two frames at 60 Hz)
 
 
 def rate_invariance(rows):
@@ -368,7 +367,7 @@ def rate_invariance(rows):
             d['count'] += 1
             dt = [abs(x - y) for x, y in zip(a, b)]
             d['dt'] += dt
-            d['same'] += all(x <= RATE_SAME_S for x in dt)
+            d['same'] += all(x <= measures.RATE_SAME_S for x in dt)
     out = {}
     for s, ms in acc.items():
         for m, ks in ms.items():

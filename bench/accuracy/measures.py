@@ -96,6 +96,15 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
 # labels do not split a movement into go / hold / return (a correct segmentation has about
 # twice the reference's cuts), the score is the rests': mean best IoU of the labelled rests
 # minus 0.5 per second of mean rest-boundary error.
+RATE_SAME_S = 0.0334  # "the same cuts": the same number, each within 33 ms (two frames at 60 Hz)
+
+
+def same_cuts(a, b):
+    """Two cut lists (times, s): (the same number of cuts, and each within RATE_SAME_S)."""
+    n = len(a) == len(b)
+    return n, n and all(abs(x - y) <= RATE_SAME_S for x, y in zip(a, b))
+
+
 SCORE_CL_PER_S = 0.5
 SCORE_CUT = 0.05
 

@@ -30,9 +30,9 @@ sys.path.insert(0, HERE)
 
 import data  # noqa: E402
 import graspio  # noqa: E402
+import measures  # noqa: E402
 import perturb  # noqa: E402
 
-SAME_S = 0.033
 RATES = (30, 100, 120)
 
 
@@ -44,10 +44,6 @@ def cut_times(handseg, args, tr, folder, tag):
     return [0.5 * (t[c - 1] + t[c]) for c in json.loads(out.stdout)['cuts']]
 
 
-def same(a, b):
-    return len(a) == len(b), len(a) == len(b) and all(abs(x - y) <= SAME_S for x, y in zip(a, b))
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--handseg', required=True)
@@ -56,12 +52,16 @@ def main():
     ap.add_argument('--every', type=int, default=5, help='every k-th generated trial of each person (default 5: 120 trials)')
     a = ap.parse_args()
     args = ['--method', a.method, *a.options.split()]
-    work = tempfile.mkdtemp(prefix='handseg-stability-')
+    with tempfile.TemporaryDirectory(prefix='handseg-stability-') as work:
+        report(a.handseg, args, work, a.every)
+
+
+def report(handseg, args, work, every):
     gen = os.path.join(work, 'generated')
-    subprocess.run([a.handseg, 'generate', '--out', gen, '--subjects', '3', '--setup', 'both', '--seed', '11'],
+    subprocess.run([handseg, 'generate', '--out', gen, '--subjects', '3', '--setup', 'both', '--seed', '11'],
                    capture_output=True, check=True)
     sets = {'graspdb14': data.graspdb14(), 'ninapro-trials': data.ninapro_trials(),
-            'generated': data.generated(gen, 11, every=a.every)}
+            'generated': data.generated(gen, 11, every=every)}
     kinds = ['regrid'] + [f'{v}-{r}' for r in RATES for v in ('direct', 'via60')]
     print(f'{" ".join(args)}: cuts of the re-sampled trial against the recorded one (same number of cuts / all within 33 ms)')
     print('| set | trials | ' + ' | '.join(kinds) + ' |')
@@ -73,16 +73,16 @@ def main():
         counts = {k: [0, 0] for k in kinds}
         for i, src in enumerate(sources):
             tr = src.load()
-            base = cut_times(a.handseg, args, tr, work, f'{name}{i}')
+            base = cut_times(handseg, args, tr, work, f'{name}{i}')
             variants = {'regrid': perturb.resample(tr, 60)[0]}
             for r in RATES:
                 at_r = perturb.resample(tr, r)[0]
                 variants[f'direct-{r}'] = at_r
                 variants[f'via60-{r}'] = perturb.resample(at_r, 60)[0]
             for k, v in variants.items():
-                n, c = same(base, cut_times(a.handseg, args, v, work, f'{name}{i}-{k}'))
-                counts[k][0] += n
-                counts[k][1] += c
+                same_count, same_cuts = measures.same_cuts(base, cut_times(handseg, args, v, work, f'{name}{i}-{k}'))
+                counts[k][0] += same_count
+                counts[k][1] += same_cuts
         n = len(sources)
         cells = [f'{100 * x / n:.0f} / {100 * y / n:.0f} %' for x, y in (counts[k] for k in kinds)]
         print(f'| {name} | {n} | ' + ' | '.join(cells) + ' |')

@@ -240,7 +240,7 @@ impl Params {
             return Err(PipelineError::Params("the offset list is empty".into()));
         }
         if let Wrist::Weighted(w) = self.wrist {
-            if !(w >= 0.0 && w <= 1.0) {
+            if !(0.0..=1.0).contains(&w) {
                 return Err(PipelineError::Params(format!("wrist weight {w} is not in [0, 1]")));
             }
         }
