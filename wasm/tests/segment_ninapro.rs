@@ -86,8 +86,11 @@ fn a_rest_split_by_drift_is_merged_on_real_sequences() {
     for (subject, movement, split, speed_mm_s) in [(3, "ring-flexion", 1, 6.0), (2, "middle-flexion", 7, 8.0)] {
         let Some((trial, rests)) = sequence(subject, movement) else { return };
         let model = HandModel::graspdb14_default();
-        let plain = segment_trial(&trial, &model, &Params::default()).unwrap();
-        let still = segment_trial(&trial, &model, &Params { still_merge_mm_s: Some(speed_mm_s), ..Params::default() }).unwrap();
+        // At R fixed (4.25 mm): the radius adapted to the trial (0.9 R on these calm
+        // sequences) keeps the first of these rests whole without the merge.
+        let fixed = Params::default().with_fixed_radius();
+        let plain = segment_trial(&trial, &model, &fixed).unwrap();
+        let still = segment_trial(&trial, &model, &Params { still_merge_mm_s: Some(speed_mm_s), ..fixed.clone() }).unwrap();
         let (a, b) = (plain.segments(), still.segments());
         let what = format!("S{subject} {movement}");
         assert_eq!(rests.len(), 11, "{what}: {rests:?}");

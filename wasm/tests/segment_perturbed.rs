@@ -129,10 +129,10 @@ fn a_cropped_edge_rest_is_found() {
         let e = evaluate(&t, &a, &params);
         assert_rest_grasp_rest(&e, &a, &format!("first rest {first:?}, last rest {last:?} frames"));
     }
-    // The preset before border candidates and refinement lost the first rest cropped to
-    // 0.35 s (no start-list candidate: docs/method.md §4 step 3).
+    // The preset before border candidates, refinement and the adapted radius lost the first
+    // rest cropped to 0.35 s (no start-list candidate: docs/method.md §4 step 3).
     let (t, a) = crop_rests(&trial, &annotation, Some(21), None);
-    let old = Params { border_candidates: Some(false), refine_frames: Some(0), ..Params::default() };
+    let old = Params { border_candidates: Some(false), refine_frames: Some(0), ..Params::default().with_fixed_radius() };
     let e = evaluate(&t, &a, &old);
     assert!(e.segments[0].start_frame > 0, "{:?}", e.segments);
 }

@@ -205,7 +205,10 @@ fn handseg_keeps_the_grasp_of_04_ex01_whole() {
     let paper = segment_trial(&trial, &model, &Params::for_method(Method::Paper)).unwrap();
     assert_eq!(paper.segments(), [Interval::new(0, 32), Interval::new(74, 126), Interval::new(126, 143), Interval::new(223, 276)]);
     let ours = segment_trial(&trial, &model, &Params::for_method(Method::Handseg)).unwrap();
-    assert_eq!(ours.segments(), [Interval::new(0, 34), Interval::new(74, 142), Interval::new(215, 276)]);
+    assert_eq!(ours.segments(), [Interval::new(0, 34), Interval::new(74, 140), Interval::new(227, 276)]);
+    // At R fixed (4.25 mm) the final rest starts earlier, while the hand still opens.
+    let fixed = segment_trial(&trial, &model, &Params::for_method(Method::Handseg).with_fixed_radius()).unwrap();
+    assert_eq!(fixed.segments(), [Interval::new(0, 34), Interval::new(74, 142), Interval::new(215, 276)]);
 }
 
 #[test]

@@ -209,7 +209,8 @@ pub struct ViewSummary {
     pub search: Search,
     /// Stacked dimension N.
     pub dim: usize,
-    /// R in mm.
+    /// R in mm, as the segmentation used it (adapted to the trial where the method adapts
+    /// it: docs/method.md §4).
     pub radius_const_mm: f64,
     /// r = R·√N in mm.
     pub radius_mm: f64,
@@ -257,7 +258,7 @@ impl ViewResult {
             method: self.params.method.name(),
             search: self.params.search,
             dim: self.seg.dim,
-            radius_const_mm: self.params.radius_const_mm,
+            radius_const_mm: self.seg.radius_mm / (self.seg.dim as f64).sqrt(),
             radius_mm: self.seg.radius_mm,
             segments: self.seg.segments().iter().map(|s| [s.start_frame, s.end_frame]).collect(),
             cuts: self.seg.cuts(),

@@ -2,6 +2,7 @@
 //! [`segment_trial`]), and what it produces ([`Segmentation`]).
 use super::method::{Implementation, Method};
 use super::params::{Params, PipelineError, Resolved, Search, Wrist};
+use super::radius::adapted_radius_const_mm;
 use crate::base::cuts::segments_to_cuts;
 use crate::base::interval::Interval;
 use crate::baselines::voegele::VoegeleTrace;
@@ -140,6 +141,9 @@ pub struct SegmentationJob {
     resolved: Resolved,
     offsets: Vec<i32>,
     dim: usize,
+    /// R as this trial's segmentation uses it (adapted to the trial where the method adapts
+    /// it, `crate::pipeline::radius`), mm.
+    radius_const_mm: f64,
     radius_mm: f64,
     n_frames: usize,
     state: JobState,
@@ -173,6 +177,13 @@ impl SegmentationJob {
             &smoothed[..]
         } else {
             points_mm
+        };
+        let adapted;
+        let params = if params.radius_adapt_gain() > 0.0 {
+            adapted = Params { radius_const_mm: adapted_radius_const_mm(params, points_mm, rate_hz), ..params.with_fixed_radius() };
+            &adapted
+        } else {
+            params
         };
         let dim = POINT_DIM * params.offsets().len();
         let n_frames = points_mm.len() / POINT_DIM;
@@ -214,6 +225,7 @@ impl SegmentationJob {
             resolved: params.resolved(),
             offsets: params.offsets().to_vec(),
             dim,
+            radius_const_mm: params.radius_const_mm,
             radius_mm,
             n_frames,
             state,
@@ -230,6 +242,13 @@ impl SegmentationJob {
     /// Number of frames of the trial.
     pub fn n_frames(&self) -> usize {
         self.n_frames
+    }
+
+    /// R in mm as this segmentation uses it: `params.radius_const_mm`, or the radius adapted
+    /// to the trial (`crate::pipeline::radius`). Other parameters resolved for this job
+    /// (as [`SegmentationJob::segments_with`] takes them) must use it.
+    pub fn radius_const_mm(&self) -> f64 {
+        self.radius_const_mm
     }
 
     /// Where the job stands, without working.

@@ -76,6 +76,7 @@ impl Method {
             still_merge_mm_s: None,
             still_merge_frame: SpeedFrame::Forearm,
             still_merge_window_frames: STILL_MERGE_WINDOW_FRAMES,
+            radius_adapt_gain: 0.0,
         };
         match self {
             Method::Paper | Method::Voegele | Method::Speed => paper,
@@ -95,6 +96,7 @@ impl Method {
                 still_merge_mm_s: HANDSEG_STILL_MERGE_MM_S,
                 still_merge_frame: HANDSEG_STILL_MERGE_FRAME,
                 still_merge_window_frames: STILL_MERGE_WINDOW_FRAMES,
+                radius_adapt_gain: HANDSEG_RADIUS_ADAPT_GAIN,
             },
         }
     }
@@ -132,6 +134,8 @@ pub struct Preset {
     pub still_merge_frame: SpeedFrame,
     /// The still merge's window, frames at 60 Hz.
     pub still_merge_window_frames: usize,
+    /// Gain of the radius adapted to the trial's still spread (0 = off; docs/method.md §4).
+    pub radius_adapt_gain: f64,
 }
 
 /// The `handseg` preset (docs/method.md §8, beyond the paper): the paper's method
@@ -158,6 +162,7 @@ const HANDSEG_REFINE_RADIUS: f64 = 0.4;
 const HANDSEG_KEEP_AGREED_FRAMES: usize = 20;
 const HANDSEG_STILL_MERGE_MM_S: Option<f64> = None;
 const HANDSEG_STILL_MERGE_FRAME: SpeedFrame = SpeedFrame::Forearm;
+const HANDSEG_RADIUS_ADAPT_GAIN: f64 = 0.8;
 /// The still merge's window W at 60 Hz for every preset (0.1 s: searched on either side
 /// of the cut; smoothing over 7 frames; touching within 2 frames).
 const STILL_MERGE_WINDOW_FRAMES: usize = 6;

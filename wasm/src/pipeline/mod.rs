@@ -21,6 +21,7 @@ mod method;
 pub mod online;
 mod params;
 pub mod presets;
+pub mod radius;
 pub mod rate;
 #[cfg(test)]
 mod tests;

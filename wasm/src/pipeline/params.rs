@@ -130,6 +130,16 @@ pub struct Params {
     /// anything else (0 or 1 = off; docs/method.md §4, "Lengths in time"). Offline only: the
     /// online segmentation refuses it.
     pub smooth_frames: usize,
+    /// Adapt R to the trial's still spread (docs/method.md §4, "The radius adapted to the
+    /// trial"): the segmentation's R becomes this gain times the spread (mm), held within
+    /// [`Params::radius_adapt_min`]·R and [`Params::radius_adapt_max`]·R; `Some(0.0)` = off
+    /// (R as given); `None`: the preset's (1 for `handseg`, off for the others). Offline
+    /// only: the online segmentation runs at R as given.
+    pub radius_adapt_gain: Option<f64>,
+    /// The adapted R's floor, a multiple of R. Default 0.9.
+    pub radius_adapt_min: f64,
+    /// The adapted R's ceiling, a multiple of R. Default 1.75.
+    pub radius_adapt_max: f64,
     /// Overlap union reading for scores (paper §6.2).
     pub overlap_reading: OverlapReading,
     /// Parameters of the `voegele` method (defaults documented as ours there).
@@ -162,6 +172,9 @@ impl Default for Params {
             still_merge_frame: None,
             still_merge_window_frames: None,
             smooth_frames: 0,
+            radius_adapt_gain: None,
+            radius_adapt_min: 0.9,
+            radius_adapt_max: 1.75,
             overlap_reading: OverlapReading::BestIou,
             voegele: VoegeleParams::default(),
             speed: SpeedParams::default(),
@@ -194,6 +207,16 @@ impl Params {
             Some(o) => o,
             None => self.method.preset().offsets,
         }
+    }
+
+    /// The radius adaptation's gain: the given one, or the preset's; 0 = off.
+    pub fn radius_adapt_gain(&self) -> f64 {
+        self.radius_adapt_gain.unwrap_or(self.method.preset().radius_adapt_gain)
+    }
+
+    /// These parameters with R fixed as given (the radius adaptation off).
+    pub fn with_fixed_radius(&self) -> Params {
+        Params { radius_adapt_gain: Some(0.0), ..self.clone() }
     }
 
     /// Applies the method preset ([`Method::preset`]) to the fields left `None`.
@@ -235,6 +258,17 @@ impl Params {
     pub fn check(&self) -> Result<(), PipelineError> {
         if !(self.radius_const_mm.is_finite() && self.radius_const_mm > 0.0) {
             return Err(PipelineError::Params(format!("radius constant R = {} mm must be a positive number", self.radius_const_mm)));
+        }
+        if let Some(g) = self.radius_adapt_gain {
+            if !(g.is_finite() && g >= 0.0) {
+                return Err(PipelineError::Params(format!("radius adaptation gain {g} must be a non-negative number")));
+            }
+        }
+        if !(self.radius_adapt_min.is_finite() && self.radius_adapt_max.is_finite() && 0.0 < self.radius_adapt_min && self.radius_adapt_min <= self.radius_adapt_max) {
+            return Err(PipelineError::Params(format!(
+                "adapted radius range {} … {} (multiples of R) is not an ordered pair of positive numbers",
+                self.radius_adapt_min, self.radius_adapt_max
+            )));
         }
         if self.offsets().is_empty() {
             return Err(PipelineError::Params("the offset list is empty".into()));

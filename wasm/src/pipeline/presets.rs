@@ -19,7 +19,9 @@
 //!       "uses_contours": true,            // false for the baselines
 //!       "offsets": [-6, -1, 0, 1, 6],     // time stacking, frames (paper §4.1, §6.2)
 //!       "reprojection": true,             // paper §4.3
-//!       "radius_const_mm": 4.25,          // R; search radius r = R·√N (paper §4.2)
+//!       "radius_const_mm": 4.25,          // R; search radius r = R·√N (paper §4.2); with
+//!                                         // params.radius_adapt_gain > 0 (handseg) the
+//!                                         // trial's R derives from it (docs/method.md §4)
 //!       "stacked_dim": 75,                // N = point_dim × offsets
 //!       "search_radius_mm": 36.80…,       // r for these offsets
 //!       "ignoreband_frames": 4,           // B (paper §4.2)
@@ -59,6 +61,7 @@ pub fn explicit_params(method: Method) -> Params {
         border_candidates: Some(preset.border_candidates),
         refine_frames: Some(preset.refine_frames),
         refine_radius: Some(preset.refine_radius),
+        radius_adapt_gain: Some(preset.radius_adapt_gain),
         ..Params::for_method(method)
     }
 }

@@ -107,6 +107,9 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             }
             "--still-window" => p.still_merge_window_frames = Some(number(&val(&mut k)?, name)?),
             "--smooth" => p.smooth_frames = number(&val(&mut k)?, name)?,
+            "--radius-adapt" => p.radius_adapt_gain = Some(number(&val(&mut k)?, name)?),
+            "--radius-adapt-min" => p.radius_adapt_min = number(&val(&mut k)?, name)?,
+            "--radius-adapt-max" => p.radius_adapt_max = number(&val(&mut k)?, name)?,
             "--voegele-growth" => {
                 let v = val(&mut k)?;
                 p.voegele.growth = match v.as_str() {

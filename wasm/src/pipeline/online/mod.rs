@@ -176,7 +176,8 @@ impl OnlineSegmenter {
         if params.smooth_frames > 1 {
             return Err(PipelineError::Params("smoothing the points (smooth_frames) is not available in the online segmentation".into()));
         }
-        let params = &params.at_rate(rate_hz);
+        // The radius adapted to the trial needs the whole trial: a stream runs at R as given.
+        let params = &params.with_fixed_radius().at_rate(rate_hz);
         let omax = params.offsets().iter().copied().max().unwrap_or(0);
         let omin = params.offsets().iter().copied().min().unwrap_or(0);
         let radius_mm = search_radius_mm(params.radius_const_mm, POINT_DIM * params.offsets().len());
