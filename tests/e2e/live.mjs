@@ -4,7 +4,7 @@
 // core — once it receives the start command `S`, in chunks cut at random byte offsets. The
 // recording must land in the library with the source's samples (within the 8-bit
 // quantisation: half a count of each sensor's gain), and its online segmentation must equal
-// the workbench's offline segmentation of the saved trial. A mid-stream disconnect and a
+// the workbench's offline segmentation of the saved trial at R as given. A mid-stream disconnect and a
 // reload keep what was received; axe-core finds nothing serious on the page; without Web
 // Serial the page says so.
 import { readFileSync } from 'node:fs';
@@ -194,10 +194,15 @@ test('live: a fake glove streams a generated trial; the recording equals the sou
     .catch(async (e) => { throw new Error(`${e.message}\n    state ${JSON.stringify(await page.evaluate(() => window.__handseg.state()))}`); });
   await page.waitForFunction(() => ['done', 'counting'].includes(window.__handseg.seg().status), null, { timeout: 60000 })
     .catch(async (e) => { throw new Error(`${e.message}\n    seg ${JSON.stringify(await page.evaluate(() => window.__handseg.seg()))}`); });
+  // Live, R is as given (the radius adapted to the trial needs the whole trial): offline the
+  // same with the adaptation off.
+  const adapted = await page.evaluate(() => window.__handseg.seg().key);
+  await page.locator('input[name=adapt-radius]').uncheck();
+  await page.waitForFunction((k) => { const g = window.__handseg.seg(); return g.key !== k && g.key !== null && ['done', 'counting'].includes(g.status); }, adapted, { timeout: 60000 });
   const offline = (await page.evaluate(() => window.__handseg.seg().segments)).map((x) => `${x.startFrame}-${x.endFrame}`).join(' ');
   const online = s.segments.map((x) => `${x.startFrame}-${x.endFrame}`).join(' ');
   assert(offline === online, `online ${online}\n    offline ${offline}`);
-  console.log(`    segments: ${s.segments.length} online = offline`);
+  console.log(`    segments: ${s.segments.length} online = offline at R as given`);
 });
 
 test('live: a disconnect mid-stream keeps every sample received', async ({ page, url, context }) => {

@@ -14,6 +14,7 @@ describe('the method presets document', () => {
     expect(p.methods.map((m) => m.method)).toEqual(['paper', 'paper-nr', 'handseg', 'voegele', 'speed']);
     expect(p.defaults).toEqual({
       method: 'handseg', radiusConstMm: 3.5, ignorebandFrames: 3, offsets: null, reprojection: null, reprojectionThreshold: 0.9, wrist: 'full', search: 'band',
+      radiusAdaptRange: [0.85, 1.6],
     });
     installPresets(p);
     const h = methodPreset('handseg');

@@ -35,6 +35,8 @@ export interface MethodPreset {
   resolved: { maxGap: number; monotone: string; segment: Readonly<Record<string, unknown>> };
   /** `pipeline::Params` with every preset field explicit (the core's serde form, sent back as is). */
   params: Readonly<Record<string, unknown>>;
+  /** Gain of R adapted to the trial's still spread (`params.radius_adapt_gain`, docs/method.md §4); 0: R as given. */
+  radiusAdaptGain: number;
 }
 
 /** What `pipeline::Params::default()` holds (the fields the panel shows); null: the method's preset decides. */
@@ -47,6 +49,8 @@ export interface PresetDefaults {
   reprojectionThreshold: number;
   wrist: string;
   search: string;
+  /** The adapted R's floor and ceiling, multiples of R (null in documents without them). */
+  radiusAdaptRange: [number, number] | null;
 }
 
 /** The document `method_presets_json()` returns (`handseg-method-presets/1`). */
@@ -142,7 +146,13 @@ function preset(v: unknown, pointDim: number, where: string): MethodPreset {
       segment: object(resolved.segment, `${where}.resolved.segment`),
     },
     params: object(o.params, `${where}.params`),
+    radiusAdaptGain: 0,
   };
+  const gain = p.params.radius_adapt_gain;
+  if (gain !== undefined && gain !== null) {
+    if (typeof gain !== 'number' || !(gain >= 0)) throw new PresetsError(`${where}.params.radius_adapt_gain: expected a number ≥ 0, got ${describe(gain)}`);
+    p.radiusAdaptGain = gain;
+  }
   if (p.stackedDim !== pointDim * p.offsets.length) {
     throw new PresetsError(`${where}.stacked_dim: ${p.stackedDim} is not point_dim ${pointDim} × ${p.offsets.length} offsets`);
   }
@@ -179,6 +189,7 @@ export function parseMethodPresets(text: string): MethodPresets {
       reprojectionThreshold: num(d, 'reprojection_threshold', 'defaults'),
       wrist: str(d, 'wrist', 'defaults'),
       search: str(d, 'search', 'defaults'),
+      radiusAdaptRange: d.radius_adapt_min === undefined ? null : [num(d, 'radius_adapt_min', 'defaults'), num(d, 'radius_adapt_max', 'defaults')],
     },
     methods,
   };

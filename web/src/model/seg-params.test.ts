@@ -1,6 +1,6 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import {
-  COUNT_PLAN, coreParamsJson, defaultParams, formOf, FULL_LISTS_MAX_FRAMES, kdTreeMaxOffsets, methodChoices, methodOffsets, methodReprojection, overallProgress,
+  COUNT_PLAN, coreParamsJson, defaultParams, formOf, FULL_LISTS_MAX_FRAMES, kdTreeMaxOffsets, methodAdaptRadius, methodChoices, methodOffsets, methodReprojection, overallProgress,
   parseOffsets, searchRadiusMm, segmentationKey, stagePlan, validateForm, type ParamForm, type SegParams,
 } from './seg-params';
 import { installPresets, parseMethodPresets } from './presets';
@@ -20,8 +20,15 @@ describe('the defaults and the method presets', () => {
   it('come from the installed presets', () => {
     expect(DEFAULT_PARAMS).toEqual({
       method: 'handseg', radiusConstMm: 3.5, ignorebandFrames: 3, offsets: FAKE_HANDSEG_OFFSETS, reprojection: true,
-      reprojectionThreshold: 0.9, wrist: 'full', search: 'band',
+      reprojectionThreshold: 0.9, wrist: 'full', search: 'band', adaptRadius: true,
     });
+    expect([methodAdaptRadius('paper'), methodAdaptRadius('paper-nr'), methodAdaptRadius('handseg')]).toEqual([false, false, true]);
+    // The adaptation goes to the core only where it differs from the method's preset.
+    const json = (p: Partial<SegParams>) => JSON.parse(coreParamsJson({ ...DEFAULT_PARAMS, ...p })) as Record<string, unknown>;
+    expect(json({}).radius_adapt_gain).toBeUndefined();
+    expect(json({ adaptRadius: false }).radius_adapt_gain).toBe(0);
+    expect(json({ method: 'paper', adaptRadius: false }).radius_adapt_gain).toBeUndefined();
+    expect(json({ method: 'paper', adaptRadius: true }).radius_adapt_gain).toBe(0.7);
     expect(methodOffsets('paper')).toEqual(FAKE_PAPER_OFFSETS);
     expect(methodOffsets('handseg')).toEqual(FAKE_HANDSEG_OFFSETS);
     expect([methodReprojection('paper'), methodReprojection('paper-nr'), methodReprojection('handseg')]).toEqual([true, false, true]);
@@ -35,7 +42,7 @@ describe('the defaults and the method presets', () => {
 
   it('title the methods from their presets', () => {
     expect(methodChoices()).toEqual([
-      { value: 'handseg', label: 'handseg', title: 'the paper plus a wider stacking (±9 frames), inner contours and the neighbour merge (our default)' },
+      { value: 'handseg', label: 'handseg', title: 'the paper plus a wider stacking (±9 frames), inner contours, the neighbour merge and R adapted to the trial (our default)' },
       { value: 'paper', label: 'paper', title: 'the paper’s method with the reprojection test (§4.3)' },
       { value: 'paper-nr', label: 'paper-nr', title: 'the paper’s method without reprojection' },
     ]);
@@ -49,7 +56,7 @@ describe('the defaults and the method presets', () => {
     installPresets(parseMethodPresets(JSON.stringify(doc)));
     try {
       expect(methodChoices()[0]?.title).toBe(
-        'the paper plus a wider stacking (±9 frames), inner contours, the neighbour merge and the merge of touching segments where the fingers are still at the cut (< 7 mm/s) (our default)',
+        'the paper plus a wider stacking (±9 frames), inner contours, the neighbour merge, R adapted to the trial and the merge of touching segments where the fingers are still at the cut (< 7 mm/s) (our default)',
       );
     } finally {
       installFakePresets();
@@ -108,10 +115,11 @@ describe('the parameter form', () => {
 
 describe('core parameters', () => {
   it('are the snake_case JSON of pipeline::Params', () => {
-    expect(JSON.parse(coreParamsJson({ ...DEFAULT_PARAMS, method: 'paper-nr', wrist: 'fixed-root', search: 'kd-tree' }))).toEqual({
+    expect(JSON.parse(coreParamsJson({ ...DEFAULT_PARAMS, method: 'paper-nr', wrist: 'fixed-root', search: 'kd-tree', adaptRadius: false }))).toEqual({
       method: 'paper-nr', radius_const_mm: 3.5, ignoreband_frames: 3, offsets: FAKE_HANDSEG_OFFSETS, wrist: 'fixed-root',
       search: 'kd-tree', reprojection: true, reprojection_threshold: 0.9,
     });
+    expect(segmentationKey('t#1', DEFAULT_PARAMS)).not.toBe(segmentationKey('t#1', { ...DEFAULT_PARAMS, adaptRadius: false }));
     expect(segmentationKey('t#1', DEFAULT_PARAMS)).not.toBe(segmentationKey('t#1', { ...DEFAULT_PARAMS, radiusConstMm: 5 }));
     expect(segmentationKey('t#1', DEFAULT_PARAMS)).not.toBe(segmentationKey('t#2', DEFAULT_PARAMS));
   });

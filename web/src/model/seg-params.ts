@@ -37,6 +37,7 @@ function methodTitle(method: Method): string {
   }
   if (p.resolved.monotone !== paper.resolved.monotone) extras.push(`${p.resolved.monotone} contours`);
   if (p.mergeNeighboursDensity !== null) extras.push('the neighbour merge');
+  if (p.radiusAdaptGain > 0) extras.push('R adapted to the trial');
   const seg = p.resolved.segment;
   if (seg.border_candidates === true) extras.push('border candidates');
   if (typeof seg.refine_frames === 'number' && seg.refine_frames > 0) extras.push(`border refinement (${seg.refine_frames} frames at 60 Hz)`);
@@ -77,6 +78,8 @@ export interface SegParams {
   reprojectionThreshold: number;
   wrist: WristMode;
   search: Search;
+  /** R adapted to the trial's still spread (docs/method.md §4), or R as given. */
+  adaptRadius: boolean;
 }
 
 /** The time-stacking default of each method: its preset's offsets (the core's `Params::offsets`). */
@@ -87,6 +90,17 @@ export function methodOffsets(method: Method): number[] {
 /** The reprojection default of each method (its preset's). */
 export function methodReprojection(method: Method): boolean {
   return methodPreset(method).reprojection;
+}
+
+/** Whether a method's preset adapts R to the trial. */
+export function methodAdaptRadius(method: Method): boolean {
+  return methodPreset(method).radiusAdaptGain > 0;
+}
+
+/** The gain `adaptRadius` asks for: the method's own, or for a method that does not adapt, the largest preset's. */
+function adaptGain(method: Method): number {
+  const own = methodPreset(method).radiusAdaptGain;
+  return own > 0 ? own : Math.max(0, ...presets().methods.map((m) => m.radiusAdaptGain));
 }
 
 function unknown(what: string, value: string): never {
@@ -114,6 +128,7 @@ export function defaultParams(): SegParams {
     reprojectionThreshold: d.reprojectionThreshold,
     wrist: d.wrist === 'fixed-root' || d.wrist === 'full' ? d.wrist : unknown('wrist mode', d.wrist),
     search: SEARCHES.find((s) => s.value === d.search)?.value ?? unknown('search', d.search),
+    adaptRadius: methodAdaptRadius(d.method),
   };
 }
 
@@ -159,13 +174,14 @@ export interface ParamForm {
   threshold: string;
   wrist: WristMode;
   search: Search;
+  adaptRadius: boolean;
 }
 
 /** The form showing `p`. */
 export function formOf(p: SegParams): ParamForm {
   return {
     method: p.method, radius: String(p.radiusConstMm), ignoreband: String(p.ignorebandFrames), offsets: formatOffsets(p.offsets),
-    reprojection: p.reprojection, threshold: String(p.reprojectionThreshold), wrist: p.wrist, search: p.search,
+    reprojection: p.reprojection, threshold: String(p.reprojectionThreshold), wrist: p.wrist, search: p.search, adaptRadius: p.adaptRadius,
   };
 }
 
@@ -228,16 +244,20 @@ export function validateForm(form: ParamForm, nFrames: number): { params: SegPar
     params: {
       method: form.method, radiusConstMm: r ?? 0, ignorebandFrames: b ?? 0, offsets: 'offsets' in o ? o.offsets : [],
       reprojection: form.reprojection, reprojectionThreshold: form.reprojection ? (t ?? fallback) : (t !== null && t > 0 && t <= 1 ? t : fallback),
-      wrist: form.wrist, search: form.search,
+      wrist: form.wrist, search: form.search, adaptRadius: form.adaptRadius,
     },
   };
 }
 
-/** The JSON the core's `pipeline::Params` reads (snake_case, kebab-case enums). */
+/**
+ * The JSON the core's `pipeline::Params` reads (snake_case, kebab-case enums). The radius
+ * adaptation is sent only where it differs from the method's preset.
+ */
 export function coreParamsJson(p: SegParams): string {
   return JSON.stringify({
     method: p.method, radius_const_mm: p.radiusConstMm, ignoreband_frames: p.ignorebandFrames, offsets: p.offsets,
     wrist: p.wrist, search: p.search, reprojection: p.reprojection, reprojection_threshold: p.reprojectionThreshold,
+    ...(p.adaptRadius === methodAdaptRadius(p.method) ? {} : { radius_adapt_gain: p.adaptRadius ? adaptGain(p.method) : 0 }),
   });
 }
 

@@ -16,7 +16,7 @@ function method(name: string, offsets: readonly number[], reprojection: boolean,
     stacked_dim: 15 * offsets.length, search_radius_mm: 3.5 * Math.sqrt(15 * offsets.length), ignoreband_frames: 3, reprojection_threshold: 0.9,
     merge_neighbours_density: merge,
     resolved: { max_gap: 0, monotone, segment: { ignoreband_frames: 3, reprojection, reprojection_threshold: 0.9 } },
-    params: { method: name, offsets, reprojection, monotone },
+    params: { method: name, offsets, reprojection, monotone, radius_adapt_gain: (over.radius_adapt_gain as number | undefined) ?? 0 },
   };
 }
 
@@ -25,10 +25,10 @@ export function fakePresetsJson(over: Record<string, unknown> = {}): string {
   return JSON.stringify({
     format: 'handseg-method-presets/1', default_method: 'handseg', point_dim: 15, kd_tree_dims: [15, 30, 45, 60, 75, 90, 105],
     nominal_rate_hz: 50,
-    defaults: { method: 'handseg', radius_const_mm: 3.5, ignoreband_frames: 3, offsets: null, reprojection: null, reprojection_threshold: 0.9, wrist: 'full', search: 'band' },
+    defaults: { method: 'handseg', radius_const_mm: 3.5, ignoreband_frames: 3, offsets: null, reprojection: null, reprojection_threshold: 0.9, wrist: 'full', search: 'band', radius_adapt_min: 0.85, radius_adapt_max: 1.6 },
     methods: [
       method('paper', FAKE_PAPER_OFFSETS, true), method('paper-nr', FAKE_PAPER_OFFSETS, false),
-      method('handseg', FAKE_HANDSEG_OFFSETS, true, { merge_neighbours_density: 0.7, monotone: 'inner' }),
+      method('handseg', FAKE_HANDSEG_OFFSETS, true, { merge_neighbours_density: 0.7, monotone: 'inner', radius_adapt_gain: 0.7 }),
       method('voegele', FAKE_PAPER_OFFSETS, true), method('speed', FAKE_PAPER_OFFSETS, true),
     ],
     ...over,

@@ -3,9 +3,9 @@
 // after a short pause; a progress bar with Cancel while the worker computes; the result
 // (segments, cuts, populated fraction) and the paper §6.2 measures against the set chosen
 // under "Score against" (its control is put in by the workbench), as the core computed them.
-import { methodPreset } from '../model/presets';
+import { methodPreset, presets } from '../model/presets';
 import {
-  formatOffsets, formOf, methodChoices, methodOffsets, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
+  formatOffsets, formOf, methodChoices, methodOffsets, methodAdaptRadius, methodReprojection, searchRadiusMm, SEARCHES, stackedDim, validateForm,
   type FieldError, type Method, type ParamForm, type Search, type SegParams,
 } from '../model/seg-params';
 import type { SegResult, SegScores } from '../model/segmentation';
@@ -44,6 +44,7 @@ export class SegPanel {
   private readonly ignoreband: HTMLInputElement;
   private readonly offsets: HTMLInputElement;
   private readonly reprojection: HTMLInputElement;
+  private readonly adaptRadius: HTMLInputElement;
   private readonly threshold: HTMLInputElement;
   private readonly radiusNote: HTMLElement;
   private readonly errorsBox: HTMLElement;
@@ -77,6 +78,11 @@ export class SegPanel {
     this.offsets = input('offsets', `Time-stacking offsets in frames at 60 Hz, comma separated (paper: ${formatOffsets(paper.offsets)})`, 14);
     this.threshold = input('threshold', `A merged square must be at least this populated (paper: ${paper.reprojectionThreshold})`, 4);
     this.reprojection = h('input', { type: 'checkbox', name: 'reprojection' });
+    const range = presets().defaults.radiusAdaptRange;
+    this.adaptRadius = h('input', {
+      type: 'checkbox', name: 'adapt-radius',
+      title: `R follows how still the trial's hand is (its still spread), ${range ? `within ${range[0]}–${range[1]} × R` : 'around R'}: a calm hand is searched tighter, a restless one wider (docs/method.md §4). Offline only: a live glove runs at R as given.`,
+    });
     this.radiusNote = h('span', { class: 'note' });
     this.errorsBox = h('ul', { class: 'field-errors', role: 'alert', hidden: true });
 
@@ -98,6 +104,7 @@ export class SegPanel {
         field('Search', this.search),
         field('Wrist', this.wrist),
         field('R', this.radius, 'mm', this.radiusNote),
+        h('label', { class: 'field check' }, this.adaptRadius, h('span', { class: 'name' }, 'R adapted to the trial')),
         field('B', this.ignoreband, 'frames @ 60 Hz', null, at60),
         field('Offsets', this.offsets, 'frames @ 60 Hz', null, at60),
         h('label', { class: 'field check' }, this.reprojection, h('span', { class: 'name' }, 'Reprojection')),
@@ -108,10 +115,11 @@ export class SegPanel {
     this.method.addEventListener('change', () => {
       // A method brings its own reprojection and offsets (its preset's, from the core).
       this.reprojection.checked = methodReprojection(this.method.value as Method);
+      this.adaptRadius.checked = methodAdaptRadius(this.method.value as Method);
       this.offsets.value = formatOffsets(methodOffsets(this.method.value as Method));
       this.apply(0);
     });
-    for (const el of [this.search, this.wrist, this.reprojection]) el.addEventListener('change', () => this.apply(0));
+    for (const el of [this.search, this.wrist, this.reprojection, this.adaptRadius]) el.addEventListener('change', () => this.apply(0));
     for (const el of [this.radius, this.ignoreband, this.offsets, this.threshold]) {
       el.addEventListener('input', () => this.apply(APPLY_DELAY_MS));
       el.addEventListener('change', () => this.apply(0));
@@ -130,6 +138,7 @@ export class SegPanel {
     this.ignoreband.value = f.ignoreband;
     this.offsets.value = f.offsets;
     this.reprojection.checked = f.reprojection;
+    this.adaptRadius.checked = f.adaptRadius;
     this.threshold.value = f.threshold;
     this.last = JSON.stringify(p);
     this.check();
@@ -150,7 +159,7 @@ export class SegPanel {
     return {
       method: this.method.value as Method, radius: this.radius.value, ignoreband: this.ignoreband.value, offsets: this.offsets.value,
       reprojection: this.reprojection.checked, threshold: this.threshold.value, wrist: this.wrist.value as WristMode,
-      search: this.search.value as Search,
+      search: this.search.value as Search, adaptRadius: this.adaptRadius.checked,
     };
   }
 
@@ -171,7 +180,11 @@ export class SegPanel {
     this.threshold.disabled = !this.reprojection.checked;
     if ('params' in v) {
       const p = v.params;
-      this.radiusNote.textContent = `r = R·√N = ${searchRadiusMm(p.radiusConstMm, p.offsets).toFixed(1)} mm (N = ${stackedDim(p.offsets)})`;
+      const range = presets().defaults.radiusAdaptRange;
+      const r = (f: number) => searchRadiusMm(f * p.radiusConstMm, p.offsets).toFixed(1);
+      this.radiusNote.textContent = p.adaptRadius && range
+        ? `r = R·√N = ${r(range[0])}–${r(range[1])} mm by the trial (N = ${stackedDim(p.offsets)})`
+        : `r = R·√N = ${r(1)} mm (N = ${stackedDim(p.offsets)})`;
       return p;
     }
     return null;

@@ -55,7 +55,9 @@ describe('the front end reads the core\'s presets', () => {
     expect(d).toEqual({
       method: 'handseg', radiusConstMm: preset.radius_const_mm, ignorebandFrames: preset.ignoreband_frames, offsets: preset.offsets,
       reprojection: preset.reprojection, reprojectionThreshold: preset.reprojection_threshold, wrist: raw.defaults.wrist, search: raw.defaults.search,
+      adaptRadius: (preset.params as { radius_adapt_gain: number }).radius_adapt_gain > 0,
     });
+    expect((preset.params as { radius_adapt_gain: number }).radius_adapt_gain).toBeGreaterThan(0);
     // `Params::default()` leaves the offsets and reprojection to the preset; its scalars are the preset's.
     expect([raw.defaults.offsets, raw.defaults.reprojection]).toEqual([null, null]);
     expect([raw.defaults.radius_const_mm, raw.defaults.ignoreband_frames, raw.defaults.reprojection_threshold])

@@ -7,7 +7,7 @@ import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { CoreError, CoreTrial, loadCoreSync, methodPresets, type CoreSegmentation } from './core';
 import { installPresets } from '../model/presets';
-import { coreParamsJson, defaultParams, methodOffsets, type SegParams } from '../model/seg-params';
+import { coreParamsJson, defaultParams, methodAdaptRadius, methodOffsets, type SegParams } from '../model/seg-params';
 
 const REAL = new URL('../../../../shared/data/graspdb14/', import.meta.url);
 const TRIAL = '01_11_ex03-rad-004-grasp-su04.txt';
@@ -26,7 +26,8 @@ function nativeCli(): string | null {
  * some, as the panel does), then counts the populated cells (unless `count` is false). */
 function segment(t: CoreTrial, p: Partial<SegParams> = {}, count = true, rows = 37): { seg: CoreSegmentation; stages: string[] } {
   const d = defaultParams();
-  const job = t.segmentJob(coreParamsJson({ ...d, offsets: methodOffsets(p.method ?? d.method), ...p }));
+  const m = p.method ?? d.method;
+  const job = t.segmentJob(coreParamsJson({ ...d, offsets: methodOffsets(m), adaptRadius: methodAdaptRadius(m), ...p }));
   const stages: string[] = [];
   for (;;) {
     const done = job.step(rows);
