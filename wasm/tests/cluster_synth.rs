@@ -51,10 +51,8 @@ fn generated_people_cluster_by_object() {
             // Known classes: the trials that are grouped are grouped by object.
             assert_eq!(s.classes, 11);
             assert!(s.purity >= 0.9 && s.precision >= 0.85, "su{subject:02} {criterion:?}: {s:?}");
-            // At least 20 of the 55 grouped, in 7–16 clusters (the fewest: subject 1 by area,
-            // 20 trials in 7 clusters; docs/method.md §6, Table 3).
-            assert!(s.found >= 20 && s.f1 >= 0.75 && s.ari > 0.3, "su{subject:02} {criterion:?}: {s:?}");
-            assert!((7..=16).contains(&s.clusters), "su{subject:02} {criterion:?}: {s:?}");
+            assert!(s.found >= 25 && s.f1 >= 0.75 && s.ari > 0.3, "su{subject:02} {criterion:?}: {s:?}");
+            assert!((8..=16).contains(&s.clusters), "su{subject:02} {criterion:?}: {s:?}");
             // Every cluster of the Fig. 7 matrix holds mostly its majority class.
             let m = class_cluster_matrix(&r.trial_cluster, classes).unwrap();
             let n_cols = m.clusters.len();
