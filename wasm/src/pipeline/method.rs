@@ -147,7 +147,8 @@ pub struct Preset {
 /// and each border refined from the unstacked points over up to 10 frames at 0.4·R·√15
 /// (the stacking moves a square's border inwards by up to its outer offset), and where
 /// reprojection refuses a pair, the pair's common part of at least 20 frames kept (a held
-/// posture that drifts is not lost). Checked by leave-one-person-out selections over
+/// posture that drifts is not lost), and R adapted to how still the trial's hand is (a calm
+/// hand searched tighter, a restless one wider). Checked by leave-one-person-out selections over
 /// generated and real people with every perturbation of the accuracy suite
 /// (bench/accuracy/README.md; figures and the choice in docs/method.md §8).
 pub const HANDSEG_OFFSETS: [i32; 5] = [-8, -1, 0, 1, 8];
@@ -162,6 +163,8 @@ const HANDSEG_REFINE_RADIUS: f64 = 0.4;
 const HANDSEG_KEEP_AGREED_FRAMES: usize = 20;
 const HANDSEG_STILL_MERGE_MM_S: Option<f64> = None;
 const HANDSEG_STILL_MERGE_FRAME: SpeedFrame = SpeedFrame::Forearm;
+/// R = 0.8 × the trial's still spread, within 0.9–1.75 × R (`crate::pipeline::radius`;
+/// the floor and ceiling are [`Params`] defaults).
 const HANDSEG_RADIUS_ADAPT_GAIN: f64 = 0.8;
 /// The still merge's window W at 60 Hz for every preset (0.1 s: searched on either side
 /// of the cut; smoothing over 7 frames; touching within 2 frames).

@@ -133,7 +133,7 @@ pub struct Params {
     /// Adapt R to the trial's still spread (docs/method.md §4, "The radius adapted to the
     /// trial"): the segmentation's R becomes this gain times the spread (mm), held within
     /// [`Params::radius_adapt_min`]·R and [`Params::radius_adapt_max`]·R; `Some(0.0)` = off
-    /// (R as given); `None`: the preset's (1 for `handseg`, off for the others). Offline
+    /// (R as given); `None`: the preset's (0.8 for `handseg`, off for the others). Offline
     /// only: the online segmentation runs at R as given.
     pub radius_adapt_gain: Option<f64>,
     /// The adapted R's floor, a multiple of R. Default 0.9.

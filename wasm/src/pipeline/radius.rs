@@ -1,13 +1,14 @@
 //! The radius adapted to the trial (docs/method.md §4, "The radius adapted to the trial").
 //!
 //! People hold a rest or a grasp with very different steadiness: over a sixth of a second,
-//! the calmer quarter of a trial's frames moves its 15-D points by 1–2 mm in the real
-//! annotated GraspDB14 trial and in NinaPro, by 5–9 mm in a restless real transport and in
-//! most generated trials. A fixed R suits one kind and splits (or merges) the other. With
+//! the calmer quarter of a trial's frames moves its 15-D points by 1.5 mm in the real
+//! annotated GraspDB14 trial and by 0–4 mm in the NinaPro trials, by 5–9 mm in a restless
+//! real transport and in most generated trials. A fixed R suits one kind and splits (or merges) the other. With
 //! a gain K > 0 ([`Params::radius_adapt_gain`]) the segmentation's R becomes
 //! `K · spread` (mm), `spread` = [`still_spread_mm`], held within `radius_adapt_min · R` and
-//! `radius_adapt_max · R` (0.8 and 1.5: 3.4–6.4 mm at R = 4.25), and r = R·√N as always
-//! (docs/method.md §3).
+//! `radius_adapt_max · R` (0.9 and 1.75: 3.8–7.4 mm at R = 4.25), and r = R·√N as always
+//! (docs/method.md §3). The gains, floors and ceilings compared with people left out are in
+//! docs/method.md §8.
 use super::params::Params;
 use super::rate::{rate_factor, window_at};
 use crate::kinematics::features::POINT_DIM;
