@@ -38,8 +38,9 @@ test('the SSSM of the annotated trial: paper colours, hover readout, click seeks
   await segmented(page, t.n);
   const s = await seg(page);
   assert(s.method === 'handseg' && s.segments.length >= 2, `segments ${JSON.stringify(s.segments)}`);
-  // 16.1 % as `handseg segment --search kd-tree` prints for the handseg preset (±8 stacking).
-  if (t.real) assert(s.cuts.length === 4 && Math.abs(s.populatedFraction - 0.1613) < 0.001, `real trial: ${s.cuts} cuts, populated ${s.populatedFraction}`);
+  // 14.8 % as `handseg segment --search kd-tree` prints for the handseg preset (±8 stacking,
+  // R adapted to this calm trial: its floor, 0.9 × 4.25 mm).
+  if (t.real) assert(s.cuts.length === 4 && Math.abs(s.populatedFraction - 0.1480) < 0.001, `real trial: ${s.cuts} cuts, populated ${s.populatedFraction}`);
   // Non-uniform pixels: empty cells blue and populated cells grey both present.
   await page.waitForTimeout(150);
   const px = await page.evaluate(() => window.__handseg.sssmPixels());
@@ -47,7 +48,9 @@ test('the SSSM of the annotated trial: paper colours, hover readout, click seeks
   // Hover reads (i, j, distance, in radius), 1-based like the rest of the UI.
   const p = await cellPoint(page, 20, 150);
   await page.mouse.move(p.x, p.y);
-  await page.waitForFunction(() => /^row i 21 · column j 151 · d = [\d.]+ mm · (within|outside) r = 36\.8 mm$/.test(document.querySelector('.sssm-readout')?.textContent ?? ''));
+  await page.waitForFunction(() => /^row i 21 · column j 151 · d = [\d.]+ mm · (within|outside) r = [\d.]+ mm$/.test(document.querySelector('.sssm-readout')?.textContent ?? ''));
+  // The segmentation's own r: R adapted to the real trial is its floor, 0.9 × 4.25 mm, r = R·√75.
+  if (t.real) assert(/r = 33\.1 mm$/.test(await page.locator('.sssm-readout').innerText()), 'readout r of the adapted R');
   const diag = await cellPoint(page, 100, 101);
   await page.mouse.move(diag.x, diag.y);
   await page.waitForFunction(() => /^row i 101 · column j 102 · d = [\d.]+ mm · within r/.test(document.querySelector('.sssm-readout')?.textContent ?? ''));
@@ -118,7 +121,7 @@ test('changing R recomputes in the worker with progress; bad offsets are explain
   assert(wide.progressEvents > 0, 'progress was reported');
   assert(wide.populatedFraction > first.populatedFraction, `populated ${first.populatedFraction} → ${wide.populatedFraction}`);
   assert(/populated \d+\.\d %/.test(await page.locator('.seg-result').innerText()), 'populated fraction shown');
-  assert(/r = R·√N = 47\.6 mm \(N = 75\)/.test(await page.locator('.seg-panel .note').innerText()), 'r = R·√N shown');
+  assert(/r = R·√N = 42\.9–83\.4 mm by the trial \(N = 75\)/.test(await page.locator('.seg-panel .note').innerText()), 'r = R·√N range shown');
   // A bad offset list says what is wrong and does not recompute.
   await page.fill('input[name=offsets]', '-6,-1,,1');
   await page.locator('.field-errors li').waitFor();
@@ -138,6 +141,8 @@ test('changing R recomputes in the worker with progress; bad offsets are explain
   await page.selectOption('select[name=method]', 'paper-nr');
   await page.waitForFunction(() => window.__handseg.seg().method === 'paper-nr' && window.__handseg.seg().status === 'done');
   assert(!(await page.isChecked('input[name=reprojection]')), 'paper-nr: reprojection off');
+  assert(!(await page.isChecked('input[name=adapt-radius]')), 'paper-nr: R as given');
+  assert(/r = R·√N = 36\.8 mm \(N = 75\)/.test(await page.locator('.seg-panel .note').innerText()), 'paper-nr: one r shown');
   assert((await page.locator('.lane-label.seg').innerText()) === 'paper-nr', 'lane labelled with the method');
 });
 
