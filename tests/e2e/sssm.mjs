@@ -51,6 +51,7 @@ test('the SSSM of the annotated trial: paper colours, hover readout, click seeks
   await page.waitForFunction(() => /^row i 21 · column j 151 · d = [\d.]+ mm · (within|outside) r = [\d.]+ mm$/.test(document.querySelector('.sssm-readout')?.textContent ?? ''));
   // The segmentation's own r: R adapted to the real trial is its floor, 0.9 × 4.25 mm, r = R·√75.
   if (t.real) assert(/r = 33\.1 mm$/.test(await page.locator('.sssm-readout').innerText()), 'readout r of the adapted R');
+  if (t.real) assert((await page.locator('.seg-result .radius').innerText()) === 'R = 3.83 mm, r = 33.1 mm', 'the result names the R it used');
   const diag = await cellPoint(page, 100, 101);
   await page.mouse.move(diag.x, diag.y);
   await page.waitForFunction(() => /^row i 101 · column j 102 · d = [\d.]+ mm · within r/.test(document.querySelector('.sssm-readout')?.textContent ?? ''));

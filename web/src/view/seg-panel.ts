@@ -238,7 +238,9 @@ export class SegPanel {
     this.resultLine.replaceChildren(
       h('strong', { title: SEGMENTS_TITLE }, `${n} segment${n === 1 ? '' : 's'}`),
       ' · ', h('span', { class: 'cuts', title: CUTS_TITLE }, `${c} cut${c === 1 ? '' : 's'}`), ' · ',
-      h('span', { class: 'populated', title: 'share of the SSSM’s cells within the search radius r' }, pf), ` · r = ${r.radiusMm.toFixed(1)} mm${ms}`);
+      h('span', { class: 'populated', title: 'share of the SSSM’s cells within the search radius r' }, pf), ' · ',
+      h('span', { class: 'radius', title: 'the search radius this segmentation used: r = R·√N, with R adapted to the trial where the panel says so' },
+        `R = ${r.radiusConstMm.toFixed(2)} mm, r = ${r.radiusMm.toFixed(1)} mm`), ms);
   }
 
   /**
