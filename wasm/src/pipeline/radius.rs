@@ -118,4 +118,23 @@ mod tests {
         assert_eq!(adapted_radius_const_mm(&preset(Method::Paper), &pts, 60.0), 4.0);
         assert_eq!(adapted_radius_const_mm(&preset(Method::Handseg).with_fixed_radius(), &pts, 60.0), 4.0);
     }
+
+    #[test]
+    fn bad_adaptation_parameters_are_refused() {
+        let ok = Params::default();
+        assert!(ok.check().is_ok());
+        for bad in [
+            Params { radius_adapt_gain: Some(-0.5), ..ok.clone() },
+            Params { radius_adapt_gain: Some(f64::NAN), ..ok.clone() },
+            Params { radius_adapt_min: 2.0, radius_adapt_max: 1.5, ..ok.clone() },
+            Params { radius_adapt_min: 0.0, ..ok.clone() },
+            Params { radius_adapt_max: f64::INFINITY, ..ok.clone() },
+        ] {
+            let e = bad.check().unwrap_err().to_string();
+            assert!(e.contains("radius"), "{e}");
+        }
+        // Off, the gain is 0 whatever the preset.
+        assert_eq!(ok.with_fixed_radius().radius_adapt_gain(), 0.0);
+        assert_eq!(ok.radius_adapt_gain(), 0.8);
+    }
 }
