@@ -192,9 +192,7 @@ impl SweepJob {
                 continue;
             }
             let params = cell_params(&self.base, r, b, rp);
-            // The shared job's R, adapted to the trial where the method adapts it.
-            let resolved = |job: &SegmentationJob| Params { radius_const_mm: job.radius_const_mm(), ..params.with_fixed_radius() }.at_rate(t.rate_hz).resolved().segment;
-            let segments = match shared.as_ref().and_then(|job| job.segments_with(&resolved(job), &mut memo)) {
+            let segments = match shared.as_ref().and_then(|job| job.segments_with(&params, &mut memo)) {
                 Some(s) => s,
                 None => evaluate::evaluate_trial(&t.trial, &t.annotation, &self.model, &params)?.segments,
             };

@@ -258,7 +258,7 @@ impl ViewResult {
             method: self.params.method.name(),
             search: self.params.search,
             dim: self.seg.dim,
-            radius_const_mm: self.seg.radius_mm / (self.seg.dim as f64).sqrt(),
+            radius_const_mm: self.seg.radius_const_mm,
             radius_mm: self.seg.radius_mm,
             segments: self.seg.segments().iter().map(|s| [s.start_frame, s.end_frame]).collect(),
             cuts: self.seg.cuts(),

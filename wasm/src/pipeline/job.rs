@@ -11,7 +11,7 @@ use crate::kinematics::features::{self, FeatureError, POINT_DIM};
 use crate::kinematics::hand_model::{self, HandModel};
 use crate::segmentation::method::{segment_contours_with_points, MethodInput, Needs};
 use crate::segmentation::neighbours::{search_radius_mm, NeighbourSearch, SearchMethod, KD_TREE_DIMS};
-use crate::segmentation::segment::{FramePoints, SegmentParams, SegmentTrace};
+use crate::segmentation::segment::{FramePoints, SegmentTrace};
 use crate::segmentation::sssm::{Contours, Sssm};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -53,6 +53,9 @@ pub struct Segmentation {
     /// The time-stacking offsets used, in frames at the trial's rate (the parameters'
     /// offsets are frames at 60 Hz: docs/method.md §4, "Lengths in time").
     pub offsets: Vec<i32>,
+    /// R in mm as this segmentation used it: `params.radius_const_mm`, or the radius adapted to
+    /// the trial (`crate::pipeline::radius`).
+    pub radius_const_mm: f64,
     /// Search radius r = R·√N in mm.
     pub radius_mm: f64,
     /// The SSSM (lists or banded).
@@ -244,13 +247,6 @@ impl SegmentationJob {
         self.n_frames
     }
 
-    /// R in mm as this segmentation uses it: `params.radius_const_mm`, or the radius adapted
-    /// to the trial (`crate::pipeline::radius`). Other parameters resolved for this job
-    /// (as [`SegmentationJob::segments_with`] takes them) must use it.
-    pub fn radius_const_mm(&self) -> f64 {
-        self.radius_const_mm
-    }
-
     /// Where the job stands, without working.
     pub fn progress(&self) -> Progress {
         match &self.state {
@@ -300,6 +296,7 @@ impl SegmentationJob {
                     resolved: self.resolved,
                     dim: self.dim,
                     offsets: self.offsets.clone(),
+                    radius_const_mm: self.radius_const_mm,
                     radius_mm: self.radius_mm,
                     sssm,
                     contours,
@@ -318,14 +315,17 @@ impl SegmentationJob {
         self.implementation.segment(&input)
     }
 
-    /// The segments with other contour-to-segment parameters `p` (ignoreband,
-    /// reprojection, merges; paper §4.3; lengths in frames at the job's rate, as
-    /// [`Params::at_rate`] gives them) once the job's contours are done (stage
-    /// [`Stage::Segments`], a method that uses contours); None otherwise. The contours and
-    /// the neighbour search depend on R only, so the parameter sweep (`evaluation::sweep`,
-    /// paper §6.1) shares them across B and reprojection. `memo` caches the populated-square
-    /// tests (keyed by square and threshold; valid for this job's SSSM only).
-    pub fn segments_with(&self, p: &SegmentParams, memo: &mut HashMap<(Interval, u64), bool>) -> Option<Vec<Interval>> {
+    /// The segments for the contour and segment choices of `params` (candidates,
+    /// reprojection, merges; paper §4.3) once the job's contours are done (stage
+    /// [`Stage::Segments`], a method that uses contours); None otherwise. `params` is resolved
+    /// at the job's rate and with the job's R (adapted to the trial where the method adapts it,
+    /// `crate::pipeline::radius`), so only the choices after the contours come from it. The
+    /// contours and the neighbour search depend on R only, so the parameter sweep
+    /// (`evaluation::sweep`, paper §6.1) shares them across B and reprojection. `memo` caches
+    /// the populated-square tests (keyed by square and threshold; valid for this job's SSSM
+    /// only).
+    pub fn segments_with(&self, params: &Params, memo: &mut HashMap<(Interval, u64), bool>) -> Option<Vec<Interval>> {
+        let p = &Params { radius_const_mm: self.radius_const_mm, ..params.with_fixed_radius() }.at_rate(self.rate_hz).resolved().segment;
         match &self.state {
             JobState::Segments { sssm, contours } if self.method.uses_contours() => {
                 let points = (!self.points_mm.is_empty()).then_some(FramePoints { points_mm: &self.points_mm, rate_hz: self.rate_hz });
