@@ -80,6 +80,9 @@ pub struct Params {
     pub radius_const_mm: f64,
     /// Ignoreband B in frames (paper §4.2). Default 4.
     pub ignoreband_frames: usize,
+    /// The span a contour jump is measured over, frames at 60 Hz (paper §4.2: 1, consecutive
+    /// rows; docs/method.md §4, "Lengths in time"). Default 1.
+    pub ignoreband_span_frames: usize,
     /// Time-stacking offsets in frames (paper §4.1); `None`: the preset's (−6, −1, 0, 1, 6
     /// for `paper`/`paper-nr`, paper §6.2; −8, −1, 0, 1, 8 for `handseg`). Read them
     /// through [`Params::offsets`].
@@ -154,6 +157,7 @@ impl Default for Params {
             method: Method::default(),
             radius_const_mm: 4.25,
             ignoreband_frames: 4,
+            ignoreband_span_frames: 1,
             offsets: None,
             wrist: Wrist::Full,
             search: Search::Band,
@@ -240,6 +244,7 @@ impl Params {
             monotone: self.monotone.unwrap_or(preset.monotone),
             segment: SegmentParams {
                 ignoreband_frames: self.ignoreband_frames,
+                ignoreband_span_rows: self.ignoreband_span_frames,
                 overlap_rule: self.overlap_rule.unwrap_or(preset.overlap_rule),
                 reprojection: self.reprojection.unwrap_or(preset.reprojection),
                 reprojection_threshold: self.reprojection_threshold,
@@ -269,6 +274,9 @@ impl Params {
                 "adapted radius range {} … {} (multiples of R) is not an ordered pair of positive numbers",
                 self.radius_adapt_min, self.radius_adapt_max
             )));
+        }
+        if self.ignoreband_span_frames == 0 {
+            return Err(PipelineError::Params("the ignoreband's span must be at least one frame".into()));
         }
         if self.offsets().is_empty() {
             return Err(PipelineError::Params("the offset list is empty".into()));

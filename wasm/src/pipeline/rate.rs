@@ -1,5 +1,6 @@
 //! Lengths in time (docs/method.md §4, "Lengths in time"): every length a method takes in
-//! frames — the stacking offsets (paper §4.1), the ignoreband (paper §4.2), the gap
+//! frames — the stacking offsets (paper §4.1), the ignoreband and the span its contour jumps
+//! are taken over (paper §4.2; a window), the gap
 //! tolerance, the minimum segment length, the border refinement's window, the least agreed part,
 //! the still merge's window and the baselines' windows — is given as
 //! **frames at 60 Hz** (GraspDB14's rate, where the paper chose them) and turned here into
@@ -102,6 +103,7 @@ impl Params {
         let mut p = self.clone();
         p.offsets = Some(offsets_at(self.offsets(), s));
         p.ignoreband_frames = frames_at(self.ignoreband_frames, s);
+        p.ignoreband_span_frames = window_at(self.ignoreband_span_frames, s);
         p.max_gap = Some(frames_at(resolved.max_gap, s));
         p.min_segment_frames = Some(frames_at(seg.min_segment_frames, s));
         p.refine_frames = Some(frames_at(seg.refine_frames, s));
@@ -155,10 +157,11 @@ mod tests {
     fn every_length_scales() {
         let p = Params::default().at_rate(30.0);
         assert_eq!(p.offsets(), [-4, -1, 0, 1, 4]);
-        assert_eq!(p.ignoreband_frames, 2);
+        assert_eq!((p.ignoreband_frames, p.ignoreband_span_frames), (2, 1));
         let p = Params::default().at_rate(120.0);
         assert_eq!(p.offsets(), [-16, -2, 0, 2, 16]);
-        assert_eq!(p.ignoreband_frames, 8);
+        assert_eq!((p.ignoreband_frames, p.ignoreband_span_frames), (8, 2));
+        assert_eq!(Params::default().at_rate(100.0).resolved().segment.ignoreband_span_rows, 2);
         assert_eq!((p.speed.smooth_frames, p.speed.min_still_frames, p.speed.min_moving_frames), (18, 16, 8));
         let v = p.voegele.resolved();
         assert_eq!((v.band_frames, v.stall_frames, v.min_mass), (30, 20, 512));

@@ -8,7 +8,13 @@
 //!   `e_i − e_{i−1} > B`; with the lower contour `s`, scanned back to front, row `i` gives
 //!   `[s_i, i]` when `s_{i+1} − s_i > B`. At the borders the virtual neighbours are
 //!   `e_{−1} = −1` and `s_n = n` (a square that starts at frame 0 is a jump from "nothing"),
-//!   so a rest at the very start or end of a trial appears in both lists.
+//!   so a rest at the very start or end of a trial appears in both lists. The jump is taken
+//!   over `k` rows (`ignoreband_span_rows`, 1 in the paper): `e_i − e_{i−k} > B` and
+//!   `s_{i+k} − s_i > B`, the window clipped at the trial's first and last row (row 0 still
+//!   compares with `e_{−1}`, row `n − 1` with `s_n`). A trial at 120 Hz takes `k = 2`, the
+//!   rows one frame at 60 Hz spans: a jump the paper sees between two rows is spread over the
+//!   interpolated rows between them, each step within `B` (docs/method.md §4, "Lengths in
+//!   time").
 //! - **Overlap rule** (step 4, "overlap one another by more than half their widths"):
 //!   [`OverlapRule::Each`] (the overlap exceeds half of each width — the literal plural,
 //!   default) or [`OverlapRule::Smaller`] (half of the smaller width).
@@ -77,6 +83,9 @@ impl OverlapRule {
 pub struct SegmentParams {
     /// Ignoreband B in frames: contour jumps of at most B are ignored (paper: 4).
     pub ignoreband_frames: usize,
+    /// The rows a contour jump is measured over (paper: 1, consecutive rows; module docs,
+    /// "Candidates").
+    pub ignoreband_span_rows: usize,
     /// Which overlap counts as "more than half their widths".
     pub overlap_rule: OverlapRule,
     /// Check merges against the SSSM (the paper's extended merge step).
@@ -111,6 +120,7 @@ impl Default for SegmentParams {
     fn default() -> SegmentParams {
         SegmentParams {
             ignoreband_frames: 4,
+            ignoreband_span_rows: 1,
             overlap_rule: OverlapRule::Each,
             reprojection: true,
             reprojection_threshold: 0.95,
@@ -144,29 +154,44 @@ pub struct SegmentTrace {
 /// (inclusive frame indices, see [`crate::segmentation::sssm::Contours`]): `(end list, start list)`,
 /// each sorted by start frame, half-open.
 pub fn candidates(start: &[usize], end: &[usize], ignoreband_frames: usize) -> (Vec<Interval>, Vec<Interval>) {
-    candidates_with(start, end, ignoreband_frames, false)
+    candidates_with(start, end, ignoreband_frames, 1, false)
 }
 
-/// [`candidates`], with the trial's borders as candidate ends when `border` is set (module
-/// docs, "Border candidates").
-pub fn candidates_with(start: &[usize], end: &[usize], ignoreband_frames: usize, border: bool) -> (Vec<Interval>, Vec<Interval>) {
+/// The upper contour's value row `i` is compared with, over a span of `k` rows (module
+/// docs, "Candidates"): `e_{i−k}`, clipped to `e_0`, and `−1` for row 0.
+pub fn end_jump_base(end: &[usize], i: usize, k: usize) -> i64 {
+    match i {
+        0 => -1,
+        _ => end[i.saturating_sub(k.max(1))] as i64,
+    }
+}
+
+/// The lower contour's value row `i` is compared with, over a span of `k` rows (module
+/// docs, "Candidates"): `s_{i+k}`, clipped to `s_{n−1}`, and `n` for row `n − 1`.
+pub fn start_jump_base(start: &[usize], i: usize, k: usize) -> i64 {
+    let n = start.len();
+    if i + 1 >= n {
+        n as i64
+    } else {
+        start[(i + k.max(1)).min(n - 1)] as i64
+    }
+}
+
+/// [`candidates`], with the jump taken over `span_rows` rows and the trial's borders as
+/// candidate ends when `border` is set (module docs, "Candidates", "Border candidates").
+pub fn candidates_with(start: &[usize], end: &[usize], ignoreband_frames: usize, span_rows: usize, border: bool) -> (Vec<Interval>, Vec<Interval>) {
     let b = ignoreband_frames as i64;
-    let n = end.len();
     let mut from_end = Vec::new();
-    let mut prev = -1i64;
     for (i, &e) in end.iter().enumerate() {
-        if e as i64 - prev > b || (border && is_end_border_row(end, i, b)) {
+        if e as i64 - end_jump_base(end, i, span_rows) > b || (border && is_end_border_row(end, i, b)) {
             from_end.push(Interval::inclusive(i, e));
         }
-        prev = e as i64;
     }
     let mut from_start = Vec::new();
-    let mut next = n as i64;
-    for (i, &s) in start.iter().enumerate().rev() {
-        if next - s as i64 > b || (border && is_start_border_row(start, i, b)) {
+    for (i, &s) in start.iter().enumerate() {
+        if start_jump_base(start, i, span_rows) - s as i64 > b || (border && is_start_border_row(start, i, b)) {
             from_start.push(Interval::inclusive(s, i));
         }
-        next = s as i64;
     }
     from_start.sort();
     (from_end, from_start)
@@ -327,7 +352,7 @@ pub fn segment_with_points(
     p: &SegmentParams,
     points: Option<FramePoints<'_>>,
 ) -> SegmentTrace {
-    let (end_candidates, start_candidates) = candidates_with(start, end, p.ignoreband_frames, p.border_candidates);
+    let (end_candidates, start_candidates) = candidates_with(start, end, p.ignoreband_frames, p.ignoreband_span_rows, p.border_candidates);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
     let (end_merged, start_merged, mut segments) = merge_candidates(&end_candidates, &start_candidates, p.overlap_rule, p.keep_agreed_frames, &mut accept);
     if let Some(threshold) = p.merge_neighbours_density {
@@ -385,6 +410,33 @@ mod tests {
         let (e, s) = candidates(&start, &end, 5);
         assert_eq!(e, vec![iv(0, 6)]);
         assert_eq!(s, vec![iv(8, 14)]);
+    }
+
+    #[test]
+    fn a_jump_spread_over_interpolated_rows_needs_the_span() {
+        // The squares of `candidates_with_the_ignoreband` at twice the rate: each row's
+        // contour doubled (inclusive ends 2e + 1), every odd row the midpoint of its two
+        // neighbours, as interpolated frames give. B scales to 8; the inner jumps of 5 rows
+        // become 10 rows spread over two steps of 5.
+        let end60 = [5usize, 5, 5, 5, 5, 5, 7, 8, 13, 13, 13, 13, 13, 13];
+        let start60 = [0usize, 0, 0, 0, 0, 0, 5, 6, 8, 8, 8, 8, 8, 8];
+        let up = |c: &[usize], map: fn(usize) -> usize| -> Vec<usize> {
+            let even: Vec<usize> = c.iter().map(|&v| map(v)).collect();
+            (0..2 * c.len()).map(|r| if r % 2 == 0 || r + 1 == 2 * c.len() { even[r / 2] } else { (even[r / 2] + even[r / 2 + 1]) / 2 }).collect()
+        };
+        let end = up(&end60, |e| 2 * e + 1);
+        let start = up(&start60, |s| 2 * s);
+        assert_eq!(&end[10..18], &[11, 13, 15, 16, 17, 22, 27, 27]);
+        // Between consecutive rows only the border squares remain.
+        let (e, s) = candidates_with(&start, &end, 8, 1, false);
+        assert_eq!((e, s), (vec![iv(0, 12)], vec![iv(16, 28)]));
+        // Over two rows (one frame at the original rate) both squares are found again, the
+        // start-list one of the first square a row short.
+        let (e, s) = candidates_with(&start, &end, 8, 2, false);
+        assert_eq!(e, vec![iv(0, 12), iv(16, 28)]);
+        assert_eq!(s, vec![iv(0, 11), iv(16, 28)]);
+        // At the original rate a span of one row is the paper's rule.
+        assert_eq!(candidates_with(&start60, &end60, 4, 1, false), candidates(&start60, &end60, 4));
     }
 
     #[test]

@@ -44,6 +44,7 @@ pub const SEGMENTATION_OPTIONS: &str = "\
   --radius-adapt K       R = K x the trial's still spread in mm (handseg 0.8; 0 = R as given),
                          within --radius-adapt-min F and --radius-adapt-max F times R (0.9, 1.75)
   --ignoreband B         ignoreband in frames (default 4)
+  --ignoreband-span K    a contour jump is taken over K frames (default 1: consecutive rows)
   --offsets -6,-1,0,1,6  time-stacking offsets in frames (default: paper, paper-nr -6,-1,0,1,6;
                          handseg -8,-1,0,1,8)
   --wrist full|fixed-root  hand-model wrist mode (default full)

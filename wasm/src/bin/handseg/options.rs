@@ -60,6 +60,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             }
             "--radius" => p.radius_const_mm = number(&val(&mut k)?, name)?,
             "--ignoreband" => p.ignoreband_frames = number(&val(&mut k)?, name)?,
+            "--ignoreband-span" => p.ignoreband_span_frames = number(&val(&mut k)?, name)?,
             "--offsets" => p.offsets = Some(handseg::kinematics::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--offsets: {e}"))?),
             "--wrist" => {
                 let v = val(&mut k)?;

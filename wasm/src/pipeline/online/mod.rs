@@ -260,7 +260,7 @@ impl OnlineSegmenter {
         let contours = Contours::from_runs(self.raw_s.clone(), self.raw_e.clone(), self.resolved.monotone);
         debug_assert!(contours.start.starts_with(&self.start) && contours.end.starts_with(&self.end));
         let p = self.resolved.segment;
-        let (ec, sc) = segment::candidates_with(&contours.start, &contours.end, p.ignoreband_frames, p.border_candidates);
+        let (ec, sc) = segment::candidates_with(&contours.start, &contours.end, p.ignoreband_frames, p.ignoreband_span_rows, p.border_candidates);
         let keep = |v: Vec<Interval>, from: usize| -> Vec<Interval> { v.into_iter().filter(|iv| iv.start_frame >= from).collect() };
         let (ec, sc) = (keep(ec, self.committed), keep(sc, self.committed));
         self.start = contours.start;
@@ -480,19 +480,20 @@ impl OnlineSegmenter {
         }
         // Candidates (paper §4.2).
         let b = self.resolved.segment.ignoreband_frames as i64;
+        let k = self.resolved.segment.ignoreband_span_rows.max(1);
         // The end-list border candidate needs the last frame: it comes at the end
-        // (`finish`); the start-list one is row-local (segment::candidates_with).
+        // (`finish`); the start-list one is row-local (segment::candidates_with). A start-list
+        // jump needs the row `k` further on; the last rows wait for `finish`.
         let border = self.resolved.segment.border_candidates;
         for i in self.end_flags..self.end.len() {
-            let prev = if i == 0 { -1 } else { self.end[i - 1] as i64 };
-            if self.end[i] as i64 - prev > b {
+            if self.end[i] as i64 - segment::end_jump_base(&self.end, i, k) > b {
                 self.end_cands.push((i, self.end[i]));
             }
         }
         self.end_flags = self.end.len();
-        while self.start_flags + 1 < self.start.len() {
+        while self.start_flags + k < self.start.len() {
             let i = self.start_flags;
-            if self.start[i + 1] as i64 - self.start[i] as i64 > b || (border && segment::is_start_border_row(&self.start, i, b)) {
+            if self.start[i + k] as i64 - self.start[i] as i64 > b || (border && segment::is_start_border_row(&self.start, i, b)) {
                 self.start_cand_rows.push(i);
             }
             self.start_flags += 1;
