@@ -6,10 +6,11 @@
 // ../shared concatenated (`bench::long_trial_angles`). Prints the machine, one table and the
 // performance goals with what was reached.
 //
-//   npm run bench [-- --quick] [-- --frames 300,1000 --search band] [-- --compare]
-// --compare: also the `handseg` preset without border candidates, border refinement and the
-// agreed part (the earlier preset, docs/method.md §8) on the band search, measured in turn with
-// the default in the same run, and the ratio of their times.
+//   npm run bench [-- --quick] [-- --frames 300,1000 --search band] [-- --compare [earlier|fixed-radius]]
+// --compare: also a variant of the `handseg` preset on the band search, measured in turn with the
+// default in the same run, and the ratio of their times: `earlier` (the default) without border
+// candidates, border refinement and the agreed part (docs/method.md §8); `fixed-radius` with R
+// as given instead of adapted to the trial (docs/method.md §4).
 // Each row is the fastest of K runs (K falls with the trial length) after a warm-up: V8
 // compiles WASM in tiers, so the first calls of a new instance are slower than later ones.
 import { execFileSync, spawnSync } from 'node:child_process';
@@ -26,12 +27,27 @@ const FRAMES = opt('--frames', quick ? '300,1000,10000' : '300,1000,2000,10000,2
 const SEARCHES = opt('--search', 'band,kd-tree,brute-force').split(',');
 /** Full neighbour lists are O(n²) in time and memory: not beyond this length. */
 const MAX_FULL = Number(opt('--max-full-frames', quick ? '2000' : '10000'));
-const COMPARE = argv.includes('--compare');
-/** The earlier `handseg` preset: as the CLI's options (native) and as `Params` JSON (WASM). */
-const EARLIER = {
-  args: ['--border-candidates', 'off', '--refine', '0', '--keep-agreed', '0'],
-  params: '{"border_candidates":false,"refine_frames":0,"keep_agreed_frames":0}',
+/** The variants `--compare` can measure: as the CLI's options (native) and as `Params` JSON (WASM). */
+const VARIANTS = {
+  earlier: {
+    what: 'the earlier preset (border candidates, refinement and agreed parts off)',
+    args: ['--border-candidates', 'off', '--refine', '0', '--keep-agreed', '0'],
+    params: '{"border_candidates":false,"refine_frames":0,"keep_agreed_frames":0}',
+  },
+  'fixed-radius': {
+    what: 'R fixed at 4.25 mm (not adapted to the trial)',
+    args: ['--radius-adapt', '0'],
+    params: '{"radius_adapt_gain":0}',
+  },
 };
+const compareArg = opt('--compare', undefined);
+/** The variant `--compare` names (`earlier` when it names none), or null without `--compare`. */
+const compareName = !argv.includes('--compare') ? null : compareArg && !compareArg.startsWith('--') ? compareArg : 'earlier';
+const VARIANT = compareName === null ? null : VARIANTS[compareName];
+if (compareName !== null && !VARIANT) {
+  console.error(`--compare: unknown variant '${compareName}' (${Object.keys(VARIANTS).join(', ')})`);
+  process.exit(2);
+}
 
 const REAL = join(root, '..', 'shared', 'data', 'graspdb14');
 const SOURCES = ['01_11_ex03-rad-004-grasp-su04.txt', '01_ex01-rad-002-grasp-su01.txt', '04_ex01-rad-045-grasp-su03.txt',
@@ -70,7 +86,7 @@ sh('node', ['wasm/build-wasm.mjs'], { stdio: ['ignore', 'ignore', 'inherit'] });
 const bin = join(crate, 'target', 'release', 'handseg');
 
 // --- measurements --------------------------------------------------------------------------
-/** One row natively and in WASM; `variant` = EARLIER or null for the default parameters. */
+/** One row natively and in WASM; `variant` one of VARIANTS, or null for the default parameters. */
 function measure(frames, search, k, variant) {
   const native = JSON.parse(sh(bin, ['bench', '--json', '--frames', String(frames), '--search', search,
     '--repeat', String(k), '--max-full-frames', String(frames), ...(variant?.args ?? []), ...SOURCES]))[0];
@@ -88,10 +104,10 @@ for (const frames of FRAMES) {
     const { native, wasm } = measure(frames, search, k, null);
     rows.push({ frames, search, k, native, wasm });
     process.stderr.write(`  ${frames} ${search}: native ${native.total_ms.toFixed(1)} ms, WASM ${wasm.total_ms.toFixed(1)} ms\n`);
-    if (COMPARE && search === 'band') {
-      const earlier = measure(frames, search, k, EARLIER);
-      compared.push({ frames, k, now: { native, wasm }, earlier });
-      process.stderr.write(`  ${frames} ${search}, earlier preset: native ${earlier.native.total_ms.toFixed(1)} ms, WASM ${earlier.wasm.total_ms.toFixed(1)} ms\n`);
+    if (VARIANT && search === 'band') {
+      const other = measure(frames, search, k, VARIANT);
+      compared.push({ frames, k, now: { native, wasm }, other });
+      process.stderr.write(`  ${frames} ${search}, ${compareName}: native ${other.native.total_ms.toFixed(1)} ms, WASM ${other.wasm.total_ms.toFixed(1)} ms\n`);
     }
   }
 }
@@ -145,17 +161,17 @@ for (const f of full) {
 }
 for (const n of notes) console.log(`- ${n}`);
 
-// --- the default against the earlier preset (--compare) ------------------------------------
+// --- the default against a variant (--compare) ------------------------------------------------
 if (compared.length) {
   console.log('');
-  console.log('`handseg` (border candidates, refinement 10 frames, agreed parts of 20 frames) against the earlier preset (all three off), band search, total ms:');
+  console.log(`\`handseg\` against ${VARIANT.what}, band search, total ms:`);
   console.log('');
-  console.log('| frames | runs | default N | earlier N | ratio N | default W | earlier W | ratio W | segs default / earlier |');
+  console.log('| frames | runs | default N | variant N | ratio N | default W | variant W | ratio W | segs default / variant |');
   console.log('|---:|---:|---:|---:|---:|---:|---:|---:|---:|');
   for (const c of compared) {
-    const rn = c.now.native.total_ms / c.earlier.native.total_ms;
-    const rw = c.now.wasm.total_ms / c.earlier.wasm.total_ms;
-    console.log(`| ${c.frames.toLocaleString('en-US').replace(/,/g, ' ')} | ${c.k} | ${ms(c.now.native.total_ms)} | ${ms(c.earlier.native.total_ms)} | ${rn.toFixed(2)} | `
-      + `${ms(c.now.wasm.total_ms)} | ${ms(c.earlier.wasm.total_ms)} | ${rw.toFixed(2)} | ${c.now.native.segments} / ${c.earlier.native.segments} |`);
+    const rn = c.now.native.total_ms / c.other.native.total_ms;
+    const rw = c.now.wasm.total_ms / c.other.wasm.total_ms;
+    console.log(`| ${c.frames.toLocaleString('en-US').replace(/,/g, ' ')} | ${c.k} | ${ms(c.now.native.total_ms)} | ${ms(c.other.native.total_ms)} | ${rn.toFixed(2)} | `
+      + `${ms(c.now.wasm.total_ms)} | ${ms(c.other.wasm.total_ms)} | ${rw.toFixed(2)} | ${c.now.native.segments} / ${c.other.native.segments} |`);
   }
 }
