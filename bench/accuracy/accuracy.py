@@ -176,8 +176,10 @@ def score_items(items, candidates, ev, checks, peer_ev=None):
             m['score'] = measures.selection_score(m, it['set'])
             row.update(m)
             if it['kind'] == 'none' or it['kind'].startswith('rate-'):
-                # the cut times, for the rate-invariance check (a cut p lies between frames p−1 and p)
-                row['cut_s'] = [c / meta['rate_hz'] for c in r['cuts']]
+                # the cut times, for the rate-invariance check: a cut p lies between frames p−1
+                # and p, at the midpoint of their times (p − 0.5) / rate, as the Rust tests time
+                # it (p / rate would put a 30 Hz cut 8 ms later than the same cut at 60 Hz)
+                row['cut_s'] = [(c - 0.5) / meta['rate_hz'] for c in r['cuts']]
             if it['kind'] != 'none':
                 row['info'] = meta.get('info')
             rows.append(row)
