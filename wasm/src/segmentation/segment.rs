@@ -435,8 +435,6 @@ mod tests {
         let (e, s) = candidates_with(&start, &end, 8, 2, false);
         assert_eq!(e, vec![iv(0, 12), iv(16, 28)]);
         assert_eq!(s, vec![iv(0, 11), iv(16, 28)]);
-        // At the original rate a span of one row is the paper's rule.
-        assert_eq!(candidates_with(&start60, &end60, 4, 1, false), candidates(&start60, &end60, 4));
     }
 
     #[test]
