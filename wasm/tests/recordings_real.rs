@@ -6,17 +6,8 @@ mod common;
 use handseg::glove::import::{import_recording, import_recording_with, ImportOptions};
 use handseg::io::graspdb14::parse_trial;
 use handseg::io::recording::SourceFormat;
-use std::path::PathBuf;
 
-fn shared(dir: &str) -> Option<PathBuf> {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data").join(dir);
-    if p.is_dir() {
-        Some(p)
-    } else {
-        println!("skipped: {} not found", p.display());
-        None
-    }
-}
+use common::shared;
 
 #[test]
 fn ninapro_sessions_open_as_one_labelled_trial_at_100_hz() {

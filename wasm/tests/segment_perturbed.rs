@@ -192,28 +192,16 @@ fn a_resampled_trial_gives_the_same_cuts() {
     assert!((cut_time(&t, a.intervals[1].start_frame) - cut_time(&trial, annotation.intervals[1].start_frame)).abs() <= 1.0 / 30.0);
 }
 
-/// The 40 real NinaPro trials (`../shared/data/ninapro-db1/trials/`, 60 Hz), or None
-/// (printing `skipped:`) when they are absent.
+/// The 40 real NinaPro trials (`../shared/data/ninapro-db1/trials/`, 60 Hz) with their
+/// annotations, or None (printing `skipped:`) when they are absent.
 fn ninapro_trials() -> Option<Vec<(Trial, Annotation)>> {
-    let dir = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/data/ninapro-db1/trials");
-    if !dir.is_dir() {
-        println!("skipped: ../shared/data/ninapro-db1/trials not found");
-        return None;
-    }
-    let mut names: Vec<String> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).filter(|n| n.ends_with(".txt") && !n.ends_with("_annot.txt")).collect();
+    let dir = common::shared("ninapro-db1/trials")?;
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.unwrap().file_name().to_string_lossy().strip_suffix("_annot.txt").map(str::to_owned))
+        .collect();
     names.sort();
-    let read = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
-    Some(
-        names
-            .iter()
-            .map(|n| {
-                let trial = handseg::io::graspdb14::parse_trial(n, &read(n)).unwrap();
-                let a = n.replace(".txt", "_annot.txt");
-                let annotation = handseg::io::graspdb14::parse_annotation(&a, &read(&a), Some(trial.n_frames())).unwrap();
-                (trial, annotation)
-            })
-            .collect(),
-    )
+    Some(names.iter().map(|n| common::read_annotated(&dir, n)).collect())
 }
 
 #[test]

@@ -493,7 +493,7 @@ impl OnlineSegmenter {
         self.end_flags = self.end.len();
         while self.start_flags + k < self.start.len() {
             let i = self.start_flags;
-            if self.start[i + k] as i64 - self.start[i] as i64 > b || (border && segment::is_start_border_row(&self.start, i, b)) {
+            if segment::start_jump_base(&self.start, i, k) - self.start[i] as i64 > b || (border && segment::is_start_border_row(&self.start, i, b)) {
                 self.start_cand_rows.push(i);
             }
             self.start_flags += 1;
