@@ -109,6 +109,11 @@ fn cuts(e: &TrialEvaluation) -> Vec<usize> {
     handseg::base::cuts::segments_to_cuts(&e.segments, e.frames)
 }
 
+/// The times (s) of the cuts `params` makes in the trial.
+fn cut_times(trial: &Trial, annotation: &Annotation, params: &Params) -> Vec<f64> {
+    cuts(&evaluate(trial, annotation, params)).iter().map(|&p| cut_time(trial, p)).collect()
+}
+
 /// Each reference segment (rest, grasp, rest) matched by a computed one with IoU ≥ 0.5.
 fn assert_rest_grasp_rest(e: &TrialEvaluation, annotation: &Annotation, what: &str) {
     assert_eq!(e.scores.number_of_cuts, 4, "{what}: {:?}", e.segments);
@@ -171,12 +176,10 @@ fn a_resampled_trial_gives_the_same_cuts() {
     let Some((trial, annotation)) = common::annotated_trial() else { return };
     for method in [Method::Handseg, Method::Paper, Method::PaperNr] {
         let params = Params::for_method(method);
-        let at60 = evaluate(&trial, &annotation, &params);
-        let times60: Vec<f64> = cuts(&at60).iter().map(|&p| cut_time(&trial, p)).collect();
+        let times60 = cut_times(&trial, &annotation, &params);
         for rate in [30.0, 100.0, 120.0] {
             let (t, a) = resample(&trial, &annotation, rate);
-            let e = evaluate(&t, &a, &params);
-            let times: Vec<f64> = cuts(&e).iter().map(|&p| cut_time(&t, p)).collect();
+            let times = cut_times(&t, &a, &params);
             assert_eq!(times.len(), times60.len(), "{method:?} {rate} Hz: {times:?} vs {times60:?}");
             // paper-nr at 120 Hz starts the last rest 48 ms early: the jump taken over two rows
             // finds a candidate between two 60 Hz rows of the contour's gradual climb there.
@@ -213,13 +216,13 @@ fn real_ninapro_trials_at_higher_rates_keep_their_cuts() {
     let Some(trials) = ninapro_trials() else { return };
     assert_eq!(trials.len(), 40);
     let params = Params::default();
+    let at60: Vec<Vec<f64>> = trials.iter().map(|(t, a)| cut_times(t, a, &params)).collect();
     for (rate, least) in [(100.0, 30), (120.0, 34)] {
         let mut same = 0;
-        for (trial, annotation) in &trials {
-            let at60: Vec<f64> = cuts(&evaluate(trial, annotation, &params)).iter().map(|&p| cut_time(trial, p)).collect();
+        for ((trial, annotation), at60) in trials.iter().zip(&at60) {
             let (t, a) = resample(trial, annotation, rate);
-            let times: Vec<f64> = cuts(&evaluate(&t, &a, &params)).iter().map(|&p| cut_time(&t, p)).collect();
-            same += usize::from(times.len() == at60.len() && times.iter().zip(&at60).all(|(x, y)| (x - y).abs() <= 0.0334));
+            let times = cut_times(&t, &a, &params);
+            same += usize::from(times.len() == at60.len() && times.iter().zip(at60).all(|(x, y)| (x - y).abs() <= 0.0334));
         }
         println!("{rate} Hz: {same} of 40 trials keep their cuts");
         assert!(same >= least, "{rate} Hz: {same} of 40 trials keep their cuts (at least {least})");
