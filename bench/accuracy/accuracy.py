@@ -16,6 +16,8 @@ import subprocess
 import sys
 import time
 
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
@@ -338,6 +340,7 @@ def failure_classes(rows, sweep_rows):
                     k = str(1 + max(range(len(cl)), key=lambda i: cl[i]))
                     d['missed_cut'][k] = d['missed_cut'].get(k, 0) + 1
     out['rate_invariance'] = rate_invariance(rows)
+    out['per_reference_cut'] = per_reference_cut(rows)
     out['fewer_cuts_than_reference'] = {
         s: {m: {k: {'trials': d['n'], 'fewer_cuts_pct': round(100 * d['fewer'] / d['n'], 1), 'mean_cuts': round(d['cuts'] / d['n'], 3),
                     'fewer_with_edge_rest_lost': d['edge_rest_lost'], 'fewer_interior_merge': d['interior_merge'],
@@ -346,6 +349,29 @@ def failure_classes(rows, sweep_rows):
     return out
 
 
+
+
+def per_reference_cut(rows):
+    """Where a method loses its cut localisation: per reference cut of the four-cut sets (rest →
+    reach, grasp start, grasp end, start of the final rest) the mean |offset| of the closest
+    computed cut and the median signed offset (positive = late), both in frames at 60 Hz, so
+    the rates compare. {set: {method: {kind: {'trials', 'mean_abs_60', 'median_signed_60'}}}}."""
+    acc = {}
+    for r in rows:
+        off = r.get('cut_off_per_ref_cut')
+        if 'error' in r or not off or len(off) != 4:
+            continue
+        k = 60.0 / r['rate_hz']
+        acc.setdefault(r['set'], {}).setdefault(r['method'], {}).setdefault(r['kind'], []).append([x * k for x in off])
+    out = {}
+    for s, ms in acc.items():
+        for m, ks in ms.items():
+            for kind, offs in ks.items():
+                a = np.array(offs)
+                out.setdefault(s, {}).setdefault(m, {})[kind] = {
+                    'trials': len(offs), 'mean_abs_60': [round(float(x), 2) for x in np.abs(a).mean(axis=0)],
+                    'median_signed_60': [round(float(x), 1) for x in np.median(a, axis=0)]}
+    return out
 
 
 def rate_invariance(rows):
@@ -678,6 +704,23 @@ def failure_markdown(fc, names):
         lines.append('')
         lines.append('(in brackets: of the time-warped trials with fewer cuts, how many lost an edge rest — the first or last '
                      'labelled rest has no computed segment with IoU ≥ 0.5 — and how many merged an inner transition)')
+        lines.append('')
+    pc = fc.get('per_reference_cut', {})
+    if pc:
+        lines.append('**Per reference cut** — of the four-cut trials, the mean |offset| of the closest computed cut for '
+                     'cuts 1–4 (rest → reach, grasp start, grasp end, final rest), frames at 60 Hz; in brackets the '
+                     'median signed offsets (+ = late):')
+        lines.append('')
+        lines.append('| set × perturbation | ' + ' | '.join(names) + ' |')
+        lines.append('|---|' + '---|' * len(names))
+        for s, ms in pc.items():
+            for k in perturb.KINDS:
+                cells = [ms.get(m, {}).get(k) for m in names]
+                if not any(cells):
+                    continue
+                lines.append(f'| {s} × {k} | ' + ' | '.join(
+                    '–' if c is None else ' / '.join(f'{x:.1f}' for x in c['mean_abs_60'])
+                    + ' (' + ' '.join(f'{x:+.0f}' for x in c['median_signed_60']) + ')' for c in cells) + ' |')
         lines.append('')
     ri = fc.get('rate_invariance', {})
     if ri:

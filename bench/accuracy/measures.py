@@ -13,6 +13,8 @@ boundaries of the annotation's segments (labels starting with '.') inside (0, n)
 - cut localisation: per reference cut the distance in frames to the closest computed cut, the
   borders 0 and n counting as cuts; the trial's value is the mean (also in ms at the trial's
   nominal rate).
+  Per reference cut also the signed offset of that closest cut (computed − reference, frames;
+  positive = late), for the per-cut report.
 - number of cuts, and |cuts − reference cuts|.
 - rests (every labelled `.rest`): found = some computed *segment* (a square the method
   reported, not a transition) has IoU ≥ 0.5 with it; best IoU over computed segments; each
@@ -52,7 +54,8 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
     ref_iv = partition(ref_cuts, n)
     comp_iv = partition(cuts, n)
     ou = [max([iou(r, c) for c in comp_iv] + [0.0]) for r in ref_iv]
-    cl = [min(abs(r - c) for c in cuts + [0, n]) for r in ref_cuts]
+    closest = [min(cuts + [0, n], key=lambda c: (abs(r - c), c)) for r in ref_cuts]
+    cl = [abs(c - r) for r, c in zip(ref_cuts, closest)]
     segs = [(a - 1, b) for a, b in seg_1based]
     out = {
         'frames': n,
@@ -64,6 +67,7 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
         'ref_cuts': len(ref_cuts),
         'cuts_abs_err': abs(len(cuts) - len(ref_cuts)),
         'cut_loc_per_ref_cut': [int(x) for x in cl],
+        'cut_off_per_ref_cut': [int(c - r) for r, c in zip(ref_cuts, closest)],
     }
     rests = [(a, b) for a, b, lab in annotation if lab == '.rest']
     if rests:
