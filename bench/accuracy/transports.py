@@ -1,0 +1,100 @@
+"""Do the real uncontrolled transports stay rest → grasp → rest when perturbed?
+
+    bench/.venv/bin/python bench/accuracy/transports.py --handseg wasm/target/release/handseg
+
+GraspDB14's two real uncontrolled transports (`01_ex01`, `04_ex01`) have no reference
+annotation, only the requirement that a method finds a rest, a grasp and a rest in them
+(docs/method.md §8). This script perturbs them as the accuracy suite perturbs annotated trials
+(`perturb.py`: time-warped, smoothly time-warped, edge rests cropped, resampled, drift, dropped
+frames; seed 7), with `handseg`'s own three segments at 60 Hz as a pseudo-annotation that the
+perturbations move along, and asks each method for `segment --json`. A variant is **kept** when
+the method finds exactly three segments, each with IoU ≥ 0.5 against its moved pseudo-segment;
+otherwise it **lost** a segment (fewer than three), **split** one (more) or **moved** one (three,
+one of them elsewhere). Needs `../shared/data/graspdb14` (skips without it).
+"""
+import argparse
+import collections
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import graspio  # noqa: E402
+import measures  # noqa: E402
+import perturb  # noqa: E402
+
+TRANSPORTS = ['01_ex01-rad-002-grasp-su01.txt', '04_ex01-rad-045-grasp-su03.txt']
+METHODS = {'paper': ['--method', 'paper'], 'paper-nr': ['--method', 'paper-nr'], 'handseg': []}
+VARIANTS = {'timewarp': 20, 'warp-smooth': 20, 'crop-edge': 30, 'rate-30': 1, 'rate-100': 1, 'rate-120': 1,
+            'drift': 20, 'drop': 20}
+SEED = 7
+
+
+def segments(handseg, path, args):
+    """The method's segments as half-open 0-based intervals."""
+    r = subprocess.run([handseg, 'segment', path, '--json'] + args, capture_output=True, text=True, check=True)
+    return [(a - 1, b) for a, b in json.loads(r.stdout)['segments']]
+
+
+def verdict(found, pseudo):
+    if len(found) < 3:
+        return 'lost'
+    if len(found) > 3:
+        return 'split'
+    ok = all(measures.iou(p, f) >= measures.FOUND_IOU for p, f in zip(pseudo, found))
+    return 'kept' if ok else 'moved'
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--handseg', required=True)
+    ap.add_argument('--graspdb', default=os.path.join(HERE, '..', '..', '..', 'shared', 'data', 'graspdb14'))
+    ap.add_argument('--out', help='write the counts as JSON here')
+    a = ap.parse_args()
+    if not os.path.isdir(a.graspdb):
+        print(f'skipped: {a.graspdb} not found (the real GraspDB14 recordings)')
+        return
+    counts = collections.defaultdict(collections.Counter)
+    with tempfile.TemporaryDirectory() as tmp:
+        for name in TRANSPORTS:
+            path = os.path.join(a.graspdb, name)
+            tr = graspio.read(path, annotation=False)
+            s = segments(a.handseg, path, [])
+            if len(s) != 3:
+                sys.exit(f'{name}: handseg finds {len(s)} segments at 60 Hz, not rest → grasp → rest')
+            b = [0, s[0][1], s[1][0], s[1][1], s[2][0], tr.n]
+            labels = ['.rest', 'reach', '.grasp', 'retract', '.rest']
+            tr = tr.replace(annotation=[(b[k], b[k + 1], labels[k]) for k in range(5)])
+            for kind, n in VARIANTS.items():
+                for v in range(n):
+                    p, _ = perturb.apply(tr, kind, SEED, v)
+                    folder = os.path.join(tmp, f'{kind}-{v}')
+                    os.makedirs(folder, exist_ok=True)
+                    graspio.write(p, folder, name)
+                    pseudo = [(x, y) for x, y, lab in p.annotation if lab.startswith('.')]
+                    for m, args in METHODS.items():
+                        counts[(name[:7], kind, m)][verdict(segments(a.handseg, os.path.join(folder, name), args), pseudo)] += 1
+    print('Real uncontrolled transports, perturbed: kept rest → grasp → rest (%) [lost / split / moved]\n')
+    print('| transport × perturbation | variants | ' + ' | '.join(METHODS) + ' |')
+    print('|---|---|' + '---|' * len(METHODS))
+    for name in TRANSPORTS:
+        for kind, n in VARIANTS.items():
+            cells = []
+            for m in METHODS:
+                c = counts[(name[:7], kind, m)]
+                cells.append(f'{100 * c["kept"] / n:.0f} [{c["lost"]} / {c["split"]} / {c["moved"]}]')
+            print(f'| {name[:7]} × {kind} | {n} | ' + ' | '.join(cells) + ' |')
+    total = {m: sum(counts[(t[:7], k, m)]['kept'] for t in TRANSPORTS for k in VARIANTS) for m in METHODS}
+    n_all = len(TRANSPORTS) * sum(VARIANTS.values())
+    print('\nall ' + str(n_all) + ' variants: ' + ', '.join(f'{m} {100 * k / n_all:.0f} %' for m, k in total.items()))
+    if a.out:
+        with open(a.out, 'w') as f:
+            json.dump({'seed': SEED, 'variants': VARIANTS,
+                       'counts': {' '.join(k): dict(c) for k, c in sorted(counts.items())}}, f, indent=1)
+
+
+if __name__ == '__main__':
+    main()
