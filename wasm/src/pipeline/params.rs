@@ -11,6 +11,7 @@ use crate::segmentation::neighbours::{search_radius_mm, NeighbourError};
 use crate::segmentation::segment::{OverlapRule, SegmentParams};
 use crate::segmentation::sssm::Monotone;
 use crate::segmentation::still::{SpeedFrame, StillMerge};
+use super::radius::SPREAD_QUANTILE;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -143,6 +144,9 @@ pub struct Params {
     pub radius_adapt_min: f64,
     /// The adapted R's ceiling, a multiple of R. Default 1.75.
     pub radius_adapt_max: f64,
+    /// The share of frames whose lagged distance the still spread reads, 0 < q < 1
+    /// (`crate::pipeline::radius`). Default 0.25.
+    pub radius_adapt_quantile: f64,
     /// Overlap union reading for scores (paper §6.2).
     pub overlap_reading: OverlapReading,
     /// Parameters of the `voegele` method (defaults documented as ours there).
@@ -179,6 +183,7 @@ impl Default for Params {
             radius_adapt_gain: None,
             radius_adapt_min: 0.9,
             radius_adapt_max: 1.75,
+            radius_adapt_quantile: SPREAD_QUANTILE,
             overlap_reading: OverlapReading::BestIou,
             voegele: VoegeleParams::default(),
             speed: SpeedParams::default(),
@@ -273,6 +278,12 @@ impl Params {
             return Err(PipelineError::Params(format!(
                 "adapted radius range {} … {} (multiples of R) is not an ordered pair of positive numbers",
                 self.radius_adapt_min, self.radius_adapt_max
+            )));
+        }
+        if !(self.radius_adapt_quantile > 0.0 && self.radius_adapt_quantile < 1.0) {
+            return Err(PipelineError::Params(format!(
+                "the adapted radius's still-spread quantile {} must lie strictly between 0 and 1",
+                self.radius_adapt_quantile
             )));
         }
         if self.ignoreband_span_frames == 0 {

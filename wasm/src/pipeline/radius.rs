@@ -17,14 +17,15 @@ use crate::kinematics::features::POINT_DIM;
 /// offset: one stacked vector's half-width).
 pub const SPREAD_LAG_FRAMES: usize = 8;
 
-/// The share of frames whose displacement the spread reads (the calm quarter's upper end).
+/// The share of frames whose displacement the spread reads by default (the calm quarter's
+/// upper end; [`Params::radius_adapt_quantile`]).
 pub const SPREAD_QUANTILE: f64 = 0.25;
 
-/// The trial's still spread in mm: the [`SPREAD_QUANTILE`] quantile (linear between order
-/// statistics) over frames i of ‖p_{i+k} − p_i‖, the distance between the 15-D points
-/// (frame-major `n × 15`, mm) k = [`SPREAD_LAG_FRAMES`] frames at 60 Hz apart, scaled to
-/// `rate_hz`. `None` for a trial of at most k frames.
-pub fn still_spread_mm(points_mm: &[f64], rate_hz: f64) -> Option<f64> {
+/// The trial's still spread in mm: the `quantile` (linear between order statistics) over
+/// frames i of ‖p_{i+k} − p_i‖, the distance between the 15-D points (frame-major `n × 15`,
+/// mm) k = [`SPREAD_LAG_FRAMES`] frames at 60 Hz apart, scaled to `rate_hz`. `None` for a
+/// trial of at most k frames.
+pub fn still_spread_mm(points_mm: &[f64], rate_hz: f64, quantile: f64) -> Option<f64> {
     let n = points_mm.len() / POINT_DIM;
     let lag = window_at(SPREAD_LAG_FRAMES, rate_factor(rate_hz));
     if n <= lag {
@@ -37,7 +38,7 @@ pub fn still_spread_mm(points_mm: &[f64], rate_hz: f64) -> Option<f64> {
         })
         .collect();
     d.sort_by(f64::total_cmp);
-    let pos = SPREAD_QUANTILE * (d.len() - 1) as f64;
+    let pos = quantile.clamp(0.0, 1.0) * (d.len() - 1) as f64;
     let lo = pos.floor() as usize;
     let hi = (lo + 1).min(d.len() - 1);
     Some(d[lo] + (pos - lo as f64) * (d[hi] - d[lo]))
@@ -52,7 +53,7 @@ pub fn adapted_radius_const_mm(params: &Params, points_mm: &[f64], rate_hz: f64)
     if gain <= 0.0 {
         return r;
     }
-    match still_spread_mm(points_mm, rate_hz) {
+    match still_spread_mm(points_mm, rate_hz, params.radius_adapt_quantile) {
         Some(spread) => (gain * spread).clamp(params.radius_adapt_min * r, params.radius_adapt_max * r),
         None => r,
     }
@@ -81,25 +82,25 @@ mod tests {
         let steps: Vec<f64> = (0..200).map(|i| ((i * 37 % 11) as f64) * 0.3).collect();
         let pts = walk(&steps);
         let n = pts.len() / POINT_DIM;
-        let mut d: Vec<f64> = (0..n - 8).map(|i| (pts[(i + 8) * POINT_DIM] - pts[i * POINT_DIM]).abs()).collect();
-        d.sort_by(f64::total_cmp);
-        let pos = 0.25 * (d.len() - 1) as f64;
-        let want = d[pos as usize] + pos.fract() * (d[pos as usize + 1] - d[pos as usize]);
-        assert!((still_spread_mm(&pts, 60.0).unwrap() - want).abs() < 1e-9);
-        // At 120 Hz the lag is 16 frames.
-        let mut d16: Vec<f64> = (0..n - 16).map(|i| (pts[(i + 16) * POINT_DIM] - pts[i * POINT_DIM]).abs()).collect();
-        d16.sort_by(f64::total_cmp);
-        let pos = 0.25 * (d16.len() - 1) as f64;
-        let want = d16[pos as usize] + pos.fract() * (d16[pos as usize + 1] - d16[pos as usize]);
-        assert!((still_spread_mm(&pts, 120.0).unwrap() - want).abs() < 1e-9);
-        assert_eq!(still_spread_mm(&pts[..8 * POINT_DIM], 60.0), None);
+        let quantile = |lag: usize, q: f64| {
+            let mut d: Vec<f64> = (0..n - lag).map(|i| (pts[(i + lag) * POINT_DIM] - pts[i * POINT_DIM]).abs()).collect();
+            d.sort_by(f64::total_cmp);
+            let pos = q * (d.len() - 1) as f64;
+            d[pos as usize] + pos.fract() * (d[pos as usize + 1] - d[pos as usize])
+        };
+        for q in [SPREAD_QUANTILE, 0.1, 0.5] {
+            assert!((still_spread_mm(&pts, 60.0, q).unwrap() - quantile(8, q)).abs() < 1e-9, "{q}");
+            // At 120 Hz the lag is 16 frames.
+            assert!((still_spread_mm(&pts, 120.0, q).unwrap() - quantile(16, q)).abs() < 1e-9, "{q}");
+        }
+        assert_eq!(still_spread_mm(&pts[..8 * POINT_DIM], 60.0, SPREAD_QUANTILE), None);
     }
 
     #[test]
     fn the_radius_stays_between_floor_and_ceiling() {
         // 1 mm per frame: the spread is 8 mm.
         let pts = walk(&[1.0; 100]);
-        assert!((still_spread_mm(&pts, 60.0).unwrap() - 8.0).abs() < 1e-9);
+        assert!((still_spread_mm(&pts, 60.0, SPREAD_QUANTILE).unwrap() - 8.0).abs() < 1e-9);
         let p = |gain: f64| Params { radius_const_mm: 4.0, radius_adapt_gain: Some(gain), radius_adapt_min: 0.8, radius_adapt_max: 1.5, ..Params::default() };
         assert_eq!(adapted_radius_const_mm(&p(0.0), &pts, 60.0), 4.0);
         assert!((adapted_radius_const_mm(&p(0.6), &pts, 60.0) - 4.8).abs() < 1e-9);
@@ -129,6 +130,9 @@ mod tests {
             Params { radius_adapt_min: 2.0, radius_adapt_max: 1.5, ..ok.clone() },
             Params { radius_adapt_min: 0.0, ..ok.clone() },
             Params { radius_adapt_max: f64::INFINITY, ..ok.clone() },
+            Params { radius_adapt_quantile: 0.0, ..ok.clone() },
+            Params { radius_adapt_quantile: 1.0, ..ok.clone() },
+            Params { radius_adapt_quantile: f64::NAN, ..ok.clone() },
         ] {
             let e = bad.check().unwrap_err().to_string();
             assert!(e.contains("radius"), "{e}");

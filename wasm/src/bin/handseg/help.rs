@@ -42,7 +42,8 @@ pub const SEGMENTATION_OPTIONS: &str = "\
                          voegele = Vögele et al. 2014, speed = fingertip speed threshold
   --radius R             search radius constant R in mm, r = R*sqrt(N) (default 4.25)
   --radius-adapt K       R = K x the trial's still spread in mm (handseg 0.8; 0 = R as given),
-                         within --radius-adapt-min F and --radius-adapt-max F times R (0.9, 1.75)
+                         within --radius-adapt-min F and --radius-adapt-max F times R (0.9, 1.75);
+                         --radius-adapt-quantile Q: the spread's quantile of frames (0.25)
   --ignoreband B         ignoreband in frames (default 4)
   --ignoreband-span K    a contour jump is taken over K frames (default 1: consecutive rows)
   --offsets -6,-1,0,1,6  time-stacking offsets in frames (default: paper, paper-nr -6,-1,0,1,6;

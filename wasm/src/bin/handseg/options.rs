@@ -111,6 +111,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--radius-adapt" => p.radius_adapt_gain = Some(number(&val(&mut k)?, name)?),
             "--radius-adapt-min" => p.radius_adapt_min = number(&val(&mut k)?, name)?,
             "--radius-adapt-max" => p.radius_adapt_max = number(&val(&mut k)?, name)?,
+            "--radius-adapt-quantile" => p.radius_adapt_quantile = number(&val(&mut k)?, name)?,
             "--voegele-growth" => {
                 let v = val(&mut k)?;
                 p.voegele.growth = match v.as_str() {
