@@ -25,6 +25,7 @@ import data  # noqa: E402
 import measures  # noqa: E402
 import perturb  # noqa: E402
 import runner  # noqa: E402
+import transports  # noqa: E402
 
 ROOT = os.path.normpath(os.path.join(HERE, '..', '..'))
 FORMAT = 'handseg-accuracy/1'
@@ -621,7 +622,16 @@ def main():
         pool = [s for s in a.lopo_sets.split(',') if s]
         lopo_res = lopo(rows, [c for c in candidates if 'peer' not in c], pool, a.default if a.default in names else names[0], a.lopo_weight)
         md += ['## Leave-one-person-out selection', '', lopo_markdown(lopo_res, summ, set_order, names), '']
-    md += ['## Failure classes of the issue', '', failure_markdown(fc, names), '',
+    methods = {c['name']: c['args'] for c in candidates if 'peer' not in c}
+    tp = transports.probe(a.handseg, transports.GRASPDB, methods) if 'graspdb14' in sources and not a.smoke else None
+    if tp is not None:
+        log(f'probed the real transports: {len(transports.TRANSPORTS)} × {sum(transports.VARIANTS.values())} variants')
+    md += ['## Failure classes of the issue', '', failure_markdown(fc, names), '']
+    if tp is not None:
+        md += ['## The real uncontrolled transports, perturbed', '',
+               'Kept rest → grasp → rest (%) [variants with a segment lost / split / moved] (`transports.py`, README):', '',
+               transports.markdown(tp, list(methods)), '']
+    md += [
            f'Check: our overlap union / cut localisation / number of cuts equal `handseg evaluate`\'s on '
            f'{checks["unperturbed"]["rows"]} unperturbed trial runs (max |diff| {checks["unperturbed"]["max_abs_diff"]:.2g}) and '
            f'{checks["perturbed"]["rows"]} perturbed ones (max |diff| {checks["perturbed"]["max_abs_diff"]:.2g}).', '']
@@ -642,6 +652,7 @@ def main():
         'checks': checks,
         'summaries': [{'set': k[0], 'kind': k[1], 'method': k[2], **v} for k, v in sorted(summ.items())],
         'failure_classes': fc,
+        'real_transports': transports.as_json(tp) if tp is not None else None,
         'lopo': lopo_res,
         'crop_sweep_rows': sw,
     }

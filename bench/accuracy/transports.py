@@ -22,6 +22,7 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+import data  # noqa: E402
 import graspio  # noqa: E402
 import measures  # noqa: E402
 import perturb  # noqa: E402
@@ -31,6 +32,7 @@ METHODS = {'paper': ['--method', 'paper'], 'paper-nr': ['--method', 'paper-nr'],
 VARIANTS = {'timewarp': 20, 'warp-smooth': 20, 'crop-edge': 30, 'rate-30': 1, 'rate-100': 1, 'rate-120': 1,
             'drift': 20, 'drop': 20}
 SEED = 7
+GRASPDB = os.path.join(data.SHARED, 'graspdb14')
 
 
 def segments(handseg, path, args):
@@ -48,23 +50,19 @@ def verdict(found, pseudo):
     return 'kept' if ok else 'moved'
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('--handseg', required=True)
-    ap.add_argument('--graspdb', default=os.path.join(HERE, '..', '..', '..', 'shared', 'data', 'graspdb14'))
-    ap.add_argument('--out', help='write the counts as JSON here')
-    a = ap.parse_args()
-    if not os.path.isdir(a.graspdb):
-        print(f'skipped: {a.graspdb} not found (the real GraspDB14 recordings)')
-        return
+def probe(handseg, graspdb, methods):
+    """{(transport, perturbation, method): Counter of verdicts} for `methods` {name: CLI args}
+    (module docs); None when the real recordings are absent."""
+    if not os.path.isdir(graspdb):
+        return None
     counts = collections.defaultdict(collections.Counter)
     with tempfile.TemporaryDirectory() as tmp:
         for name in TRANSPORTS:
-            path = os.path.join(a.graspdb, name)
+            path = os.path.join(graspdb, name)
             tr = graspio.read(path, annotation=False)
-            s = segments(a.handseg, path, [])
+            s = segments(handseg, path, [])
             if len(s) != 3:
-                sys.exit(f'{name}: handseg finds {len(s)} segments at 60 Hz, not rest → grasp → rest')
+                raise SystemExit(f'{name}: handseg finds {len(s)} segments at 60 Hz, not rest → grasp → rest')
             b = [0, s[0][1], s[1][0], s[1][1], s[2][0], tr.n]
             labels = ['.rest', 'reach', '.grasp', 'retract', '.rest']
             tr = tr.replace(annotation=[(b[k], b[k + 1], labels[k]) for k in range(5)])
@@ -75,25 +73,46 @@ def main():
                     os.makedirs(folder, exist_ok=True)
                     graspio.write(p, folder, name)
                     pseudo = [(x, y) for x, y, lab in p.annotation if lab.startswith('.')]
-                    for m, args in METHODS.items():
-                        counts[(name[:7], kind, m)][verdict(segments(a.handseg, os.path.join(folder, name), args), pseudo)] += 1
-    print('Real uncontrolled transports, perturbed: kept rest → grasp → rest (%) [lost / split / moved]\n')
-    print('| transport × perturbation | variants | ' + ' | '.join(METHODS) + ' |')
-    print('|---|---|' + '---|' * len(METHODS))
+                    for m, args in methods.items():
+                        counts[(name[:7], kind, m)][verdict(segments(handseg, os.path.join(folder, name), args), pseudo)] += 1
+    return counts
+
+
+def markdown(counts, names):
+    """The probe's table: per transport × perturbation and method, kept % [lost / split / moved]."""
+    lines = ['| transport × perturbation | variants | ' + ' | '.join(names) + ' |', '|---|---|' + '---|' * len(names)]
     for name in TRANSPORTS:
         for kind, n in VARIANTS.items():
             cells = []
-            for m in METHODS:
+            for m in names:
                 c = counts[(name[:7], kind, m)]
                 cells.append(f'{100 * c["kept"] / n:.0f} [{c["lost"]} / {c["split"]} / {c["moved"]}]')
-            print(f'| {name[:7]} × {kind} | {n} | ' + ' | '.join(cells) + ' |')
-    total = {m: sum(counts[(t[:7], k, m)]['kept'] for t in TRANSPORTS for k in VARIANTS) for m in METHODS}
+            lines.append(f'| {name[:7]} × {kind} | {n} | ' + ' | '.join(cells) + ' |')
     n_all = len(TRANSPORTS) * sum(VARIANTS.values())
-    print('\nall ' + str(n_all) + ' variants: ' + ', '.join(f'{m} {100 * k / n_all:.0f} %' for m, k in total.items()))
+    kept = {m: sum(counts[(t[:7], k, m)]['kept'] for t in TRANSPORTS for k in VARIANTS) for m in names}
+    lines += ['', f'All {n_all} variants kept: ' + ', '.join(f'{m} {100 * k / n_all:.0f} %' for m, k in kept.items()) + '.']
+    return '\n'.join(lines)
+
+
+def as_json(counts):
+    return {'seed': SEED, 'variants': VARIANTS, 'counts': {' '.join(k): dict(c) for k, c in sorted(counts.items())}}
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--handseg', required=True)
+    ap.add_argument('--graspdb', default=GRASPDB)
+    ap.add_argument('--out', help='write the counts as JSON here')
+    a = ap.parse_args()
+    counts = probe(a.handseg, a.graspdb, METHODS)
+    if counts is None:
+        print(f'skipped: {a.graspdb} not found (the real GraspDB14 recordings)')
+        return
+    print('Real uncontrolled transports, perturbed: kept rest → grasp → rest (%) [lost / split / moved]\n')
+    print(markdown(counts, list(METHODS)))
     if a.out:
         with open(a.out, 'w') as f:
-            json.dump({'seed': SEED, 'variants': VARIANTS,
-                       'counts': {' '.join(k): dict(c) for k, c in sorted(counts.items())}}, f, indent=1)
+            json.dump(as_json(counts), f, indent=1)
 
 
 if __name__ == '__main__':
