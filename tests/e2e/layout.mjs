@@ -96,7 +96,7 @@ async function show(page, id) {
 /** The simulated glove streams the trial open in the workbench (afresh: a trial lasts seconds) until 150 frames are in. */
 async function stream(page) {
   if (await page.evaluate(() => window.__handsegLive.state().connected)) await page.getByRole('button', { name: 'Disconnect' }).click();
-  await page.getByRole('button', { name: 'Connect' }).click();
+  await page.getByRole('button', { name: 'Connect', exact: true }).click();
   await page.waitForFunction(() => window.__handsegLive.state().connected);
   await page.getByRole('button', { name: 'Start stream' }).click();
   await page.waitForFunction(() => window.__handsegLive.state().nFrames > 150 && window.__handsegLive.state().rateHz > 0, null, { timeout: 30000 });

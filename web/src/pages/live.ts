@@ -72,6 +72,8 @@ export class LivePage implements Page {
   private protocolLoaded = false;
   private readonly serial: SerialLike | null = webSerial();
   private connection: GloveConnection | null = null;
+  /** Counts Connect clicks, so a Disconnect that finishes closing after a new Connect leaves the new connection be. */
+  private connectAttempt = 0;
   private simulated: SimulatedPort | null = null;
   private streaming = false;
   private choice: ProtocolChoice = PROTOCOLS[0] as ProtocolChoice;
@@ -373,6 +375,7 @@ export class LivePage implements Page {
   // --- connection ------------------------------------------------------------------------
 
   private async connect(): Promise<void> {
+    this.connectAttempt += 1;
     await this.ready;
     const choice = this.choice;
     let port: SerialPortLike;
@@ -410,12 +413,17 @@ export class LivePage implements Page {
   private async disconnect(): Promise<void> {
     if (this.recording) await this.stopRecording('stopped');
     const c = this.connection;
+    const streaming = this.streaming;
+    const attempt = this.connectAttempt;
     this.connection = null;
+    this.streaming = false;
+    this.syncButtons();
     if (c) {
-      if (this.streaming) await c.write(new Uint8Array(this.info?.stop ?? [])).catch(() => {});
+      if (streaming) await c.write(new Uint8Array(this.info?.stop ?? [])).catch(() => {});
       await c.close();
     }
-    this.streaming = false;
+    // A Connect clicked while the port closed owns the page's state now.
+    if (this.connectAttempt !== attempt) return;
     this.simulated = null;
     this.statusLine.textContent = 'not connected';
     this.streamEnded();
