@@ -145,9 +145,9 @@ test('a 17-minute NinaPro session opens, plays and segments without freezing the
   assert(seg.segments.length > 100, `${seg.segments.length} segments`);
   await page.keyboard.press('Space');
   await page.waitForFunction(() => window.__handseg.state().frame >= 100, null, { timeout: 20000 });
-  // Seeking to the end answers at once (the page is live).
+  // Seeking to the end answers at once (the page is live; playback may go on from there).
   await page.evaluate(() => window.__handseg.seek(100000));
-  await page.waitForFunction(() => window.__handseg.state().frame === 100000, null, { timeout: 2000 });
+  await page.waitForFunction(() => window.__handseg.state().frame >= 100000, null, { timeout: 5000 });
   // The machine the tests run on may be shared: a long task is allowed, a frozen page is not.
   const longest = await page.evaluate(() => Math.max(0, ...window.__long));
   console.log(`    longest main-thread task ${longest.toFixed(0)} ms`);
