@@ -1,7 +1,7 @@
 //! The failure classes of the accuracy suite (bench/accuracy/README.md) as regression
 //! tests on the real annotated trial, perturbed here the way bench/accuracy/perturb.py
 //! perturbs it: a short rest at the trial's edge, a per-phase time warp, another sampling
-//! rate. The real recordings are kept beside the repository (never copied into it); when
+//! rate; the last also on the real NinaPro trials and the West & Hogan recordings. The real recordings are kept beside the repository (never copied into it); when
 //! they are absent these tests print `skipped:` and return.
 use handseg::evaluation::evaluate::{evaluate_trial, TrialEvaluation};
 use handseg::evaluation::measures::overlap_union_ratio;
@@ -227,4 +227,41 @@ fn real_ninapro_trials_at_higher_rates_keep_their_cuts() {
         println!("{rate} Hz: {same} of 40 trials keep their cuts");
         assert!(same >= least, "{rate} Hz: {same} of 40 trials keep their cuts (at least {least})");
     }
+}
+
+#[test]
+fn real_west_recordings_keep_most_cuts_between_60_and_120_hz() {
+    // A second real glove set, recorded at 33–172 Hz by seven people (`../shared/data/west-r2g`,
+    // docs/method.md §4, "Lengths in time"): each of the 35 recordings (four reach-and-grasp
+    // takes back to back) re-sampled to 60 and to 120 Hz. Trial by trial the cuts rarely all
+    // agree (a long hold splits where the rate decides), so this asserts the share of single
+    // cuts that keep a partner within 33 ms, and that the two rates cut about as often.
+    use handseg::glove::import::{import_recording_with, ImportOptions};
+    let Some(dir) = common::shared("west-r2g/raw") else { return };
+    let x = std::fs::read(dir.join("X_R2G_SUBJECTbyOBJECT_raw.mat")).unwrap();
+    let t = std::fs::read(dir.join("t_R2G_SUBJECTbyOBJECT_raw.mat")).unwrap();
+    let r = import_recording_with("X_R2G_SUBJECTbyOBJECT_raw.mat", &x, &[("t_R2G_SUBJECTbyOBJECT_raw.mat", &t)], &ImportOptions::default()).unwrap();
+    assert_eq!(r.trials.len(), 35);
+    let params = Params::default();
+    let (mut kept, mut all, mut cuts60, mut cuts120) = (0, 0, 0, 0);
+    for imported in &r.trials {
+        let mut trial = imported.trial.clone();
+        let t0 = trial.time_s[0];
+        trial.time_s.iter_mut().for_each(|s| *s -= t0);
+        let whole = Annotation { intervals: vec![AnnotatedInterval { start_frame: 0, end_frame: trial.n_frames(), label: ".take".into() }] };
+        let (a, wa) = resample(&trial, &whole, 60.0);
+        let (b, wb) = resample(&trial, &whole, 120.0);
+        let (ta, tb) = (cut_times(&a, &wa, &params), cut_times(&b, &wb, &params));
+        let near = |x: f64, ys: &[f64]| ys.iter().any(|y| (x - y).abs() <= 0.0334);
+        kept += ta.iter().filter(|&&x| near(x, &tb)).count() + tb.iter().filter(|&&x| near(x, &ta)).count();
+        all += ta.len() + tb.len();
+        cuts60 += ta.len();
+        cuts120 += tb.len();
+    }
+    let share = kept as f64 / all as f64;
+    println!("35 West recordings: {cuts60} cuts at 60 Hz, {cuts120} at 120 Hz, {:.1} % with a partner within 33 ms", 100.0 * share);
+    // 81 % and 487 / 533 cuts today; paper-nr keeps 76–83 % per group of rates (stability.py).
+    assert!(share >= 0.75, "{:.1} % of the cuts keep a partner within 33 ms (at least 75 %)", 100.0 * share);
+    let ratio = cuts120 as f64 / cuts60 as f64;
+    assert!((0.85..=1.15).contains(&ratio), "{cuts120} cuts at 120 Hz against {cuts60} at 60 Hz");
 }
