@@ -19,15 +19,15 @@ all within 33 ms.
 A second real set was recorded at other rates: West & Hogan's reach-and-grasp takes
 (`../shared/data/west-r2g/raw`, 7 people × 5 objects × 4 takes, 33–172 Hz as recorded, no
 labels; each take opens the hand, closes it on the object within 1–2 s and holds it to the
-take's end). Each take is segmented at its recorded stamps and re-sampled to 30, 60 and 120 Hz;
-a second table gives, per recorded rate, the same two shares for 60 Hz against the recording,
-for 30 and 120 Hz against 60 Hz (the requirement: the same cuts as at 60 Hz within 33 ms), the share of all
-cuts of either that have a cut of the other within 33 ms, and the median |Δt| of the paired
-cuts of the takes with the same number; then the
-share of takes whose last segment holds the grasp (it ends on the take's last frame and lasts
-at least 1 s) as recorded and at 60 Hz, and the median |Δt| of that segment's start between the
-two. Reading the MAT cells needs scipy (the peer
-harness's `bench/.venv`); without it or the folder the table says it skipped.
+take's end). Each take is segmented at its recorded stamps and re-sampled to 30, 60 and 120 Hz.
+A second table gives, per recorded rate, for 60 Hz against the recording and for 30 and 120 Hz
+against 60 Hz (the requirement: the same cuts as at 60 Hz within 33 ms): the same two shares,
+the share of all cuts of either that have a cut of the other within 33 ms, and the median |Δt|
+of the paired cuts of the takes with the same number; then the share of takes whose last
+segment holds the grasp (it ends on the take's last frame and lasts at least 1 s) as recorded
+and at 60 Hz, and the median |Δt| of that segment's start between the two. Reading the MAT
+cells needs scipy (the peer harness's `bench/.venv`); without it or the folder the table says
+it skipped.
 
 Not part of `npm test`; about two minutes.
 
@@ -36,6 +36,7 @@ Not part of `npm test`; about two minutes.
 import argparse
 import json
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -62,11 +63,15 @@ def segment(handseg, args, tr, folder, tag):
     return json.loads(out.stdout)
 
 
-def cut_times(handseg, args, tr, folder, tag, result=None):
-    """`handseg segment` on `tr`: its cuts as times (s) from the trial's own stamps."""
-    result = result or segment(handseg, args, tr, folder, tag)
+def times(tr, result):
+    """The cuts of a `segment --json` result as times (s) from the trial's own stamps."""
     t = tr.time_s
     return [0.5 * (t[c - 1] + t[c]) for c in result['cuts']]
+
+
+def cut_times(handseg, args, tr, folder, tag):
+    """`handseg segment` on `tr`: its cuts as times (s)."""
+    return times(tr, segment(handseg, args, tr, folder, tag))
 
 
 def hold_start(tr, result):
@@ -88,8 +93,7 @@ def matched(a, b):
 
 
 def median(values):
-    v = sorted(values)
-    return v[len(v) // 2] if len(v) % 2 else 0.5 * (v[len(v) // 2 - 1] + v[len(v) // 2]) if v else float('nan')
+    return statistics.median(values) if values else float('nan')
 
 
 def west_takes(folder=WEST):
@@ -131,36 +135,39 @@ def report_west(handseg, args, work):
     if isinstance(takes, str):
         print(f'| skipped: {takes} | | | ' + ' | ' * len(kinds))
         return
-    rows = {g: {'n': 0, 'cuts': 0, 'hold': [0, 0], 'dt': [], **{k: [0, 0, [], 0, 0] for k in kinds}} for *_, g in WEST_GROUPS}
+    rows = {g: {'n': 0, 'cuts': 0, 'hold': [0, 0], 'dt': [],
+                **{k: {'count': 0, 'same': 0, 'dt': [], 'near': 0, 'all': 0} for k in kinds}} for *_, g in WEST_GROUPS}
     for i, (rate, tr) in enumerate(takes):
-        g = next(name for lo, hi, name in WEST_GROUPS if lo <= rate < hi)
-        r = rows[g]
+        r = rows[next(name for lo, hi, name in WEST_GROUPS if lo <= rate < hi)]
         r['n'] += 1
-        got = {}
+        got = {}  # cut times and hold start per rate
         for key, v in (('rec', tr), (30, perturb.resample(tr, 30)[0]), (60, perturb.resample(tr, 60)[0]),
                        (120, perturb.resample(tr, 120)[0])):
             res = segment(handseg, args, v, work, f'west{i}-{key}')
-            got[key] = (cut_times(handseg, args, v, work, '', res), hold_start(v, res))
+            got[key] = (times(v, res), hold_start(v, res))
         for k, (x, y) in zip(kinds, (('rec', 60), (60, 30), (60, 120))):
-            same_count, same_cuts = measures.same_cuts(got[x][0], got[y][0])
-            r[k][0] += same_count
-            r[k][1] += same_cuts
+            a, b = got[x][0], got[y][0]
+            c = r[k]
+            same_count, same_cuts = measures.same_cuts(a, b)
+            c['count'] += same_count
+            c['same'] += same_cuts
             if same_count:
-                r[k][2] += [abs(a - b) for a, b in zip(got[x][0], got[y][0])]
-            hits, cuts = matched(got[x][0], got[y][0])
-            r[k][3] += hits
-            r[k][4] += cuts
+                c['dt'] += [abs(p - q) for p, q in zip(a, b)]
+            near, n_cuts = matched(a, b)
+            c['near'] += near
+            c['all'] += n_cuts
         r['cuts'] += len(got[60][0])
-        r['hold'][0] += got['rec'][1] is not None
-        r['hold'][1] += got[60][1] is not None
-        if got['rec'][1] is not None and got[60][1] is not None:
-            r['dt'].append(abs(got['rec'][1] - got[60][1]))
+        h_rec, h60 = got['rec'][1], got[60][1]
+        r['hold'][0] += h_rec is not None
+        r['hold'][1] += h60 is not None
+        if h_rec is not None and h60 is not None:
+            r['dt'].append(abs(h_rec - h60))
     for g, r in rows.items():
         n = r['n']
         if not n:
             continue
-        cells = [f'{100 * r[k][0] / n:.0f} / {100 * r[k][1] / n:.0f} / {100 * r[k][3] / max(r[k][4], 1):.0f} %'
-                 f' / {1000 * median(r[k][2]):.0f} ms' for k in kinds]
+        cells = [f'{100 * c["count"] / n:.0f} / {100 * c["same"] / n:.0f} / {100 * c["near"] / max(c["all"], 1):.0f} %'
+                 f' / {1000 * median(c["dt"]):.0f} ms' for c in (r[k] for k in kinds)]
         print(f'| {g} | {n} | {r["cuts"] / n:.1f} | ' + ' | '.join(cells) + f' | {100 * r["hold"][0] / n:.0f} / {100 * r["hold"][1] / n:.0f} %'
               f' | {1000 * median(r["dt"]):.0f} ms |')
 
