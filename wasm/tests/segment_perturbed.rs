@@ -260,7 +260,8 @@ fn real_west_recordings_keep_most_cuts_between_60_and_120_hz() {
     }
     let share = kept as f64 / all as f64;
     println!("35 West recordings: {cuts60} cuts at 60 Hz, {cuts120} at 120 Hz, {:.1} % with a partner within 33 ms", 100.0 * share);
-    // 81 % and 487 / 533 cuts today; paper-nr keeps 76–83 % per group of rates (stability.py).
+    // The default keeps 81 % with 487 / 533 cuts; paper-nr keeps 76–83 % per group of rates
+    // (docs/method.md §4, "Lengths in time").
     assert!(share >= 0.75, "{:.1} % of the cuts keep a partner within 33 ms (at least 75 %)", 100.0 * share);
     let ratio = cuts120 as f64 / cuts60 as f64;
     assert!((0.85..=1.15).contains(&ratio), "{cuts120} cuts at 120 Hz against {cuts60} at 60 Hz");
