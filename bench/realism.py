@@ -149,32 +149,34 @@ def resample(t: np.ndarray, x: np.ndarray, rate: float, mode: str) -> np.ndarray
     raise ValueError(mode)
 
 
-def load_west(d: Path, rate: float, mode: str, group_by: str, subjects=None, objects=None) -> list[Recording]:
+def west_recordings(d: Path):
+    """Yields (subject, object, takes) for the 35 West recordings in `d`, 1-based, each take a
+    (times s, n × 23 rad) pair: the time restarts at each take, so they are split there (a
+    one-frame jump between takes)."""
     from scipy.io import loadmat
 
     X = loadmat(d / "X_R2G_SUBJECTbyOBJECT_raw.mat")["X_R2G_SUBJECTbyOBJECT"]
     T = loadmat(d / "t_R2G_SUBJECTbyOBJECT_raw.mat")["t_R2G_SUBJECTbyOBJECT"]
-    out = []
     for s in range(X.shape[0]):
-        if subjects and s + 1 not in subjects:
-            continue
         for o in range(X.shape[1]):
-            if objects and o + 1 not in objects:
-                continue
             x = np.asarray(X[s, o], dtype=float)
             t = np.asarray(T[s, o], dtype=float).ravel()
             assert x.shape == (len(t), N_SENSORS), (s, o, x.shape, t.shape)
-            # The time restarts at each take: split there (a one-frame jump between takes).
             cuts = np.flatnonzero(np.diff(t) <= 0) + 1
-            segs, rates = [], []
-            for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(t)]):
-                if b - a < 3:
-                    continue
-                segs.append(resample(t[a:b], x[a:b], rate, mode))
-                rates.append((b - a - 1) / (t[b - 1] - t[a]))
-            name = f"west-s{s + 1}-o{o + 1}"
-            group = f"west-s{s + 1}" if group_by == "subject" else name
-            out.append(Recording(name, group, segs, {"subject": s + 1, "object": o + 1, "native_hz": float(np.mean(rates)), "takes": len(segs)}))
+            yield s + 1, o + 1, [(t[a:b], x[a:b]) for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(t)])]
+
+
+def load_west(d: Path, rate: float, mode: str, group_by: str, subjects=None, objects=None) -> list[Recording]:
+    out = []
+    for s, o, takes in west_recordings(d):
+        if (subjects and s not in subjects) or (objects and o not in objects):
+            continue
+        takes = [(t, x) for t, x in takes if len(t) >= 3]
+        segs = [resample(t, x, rate, mode) for t, x in takes]
+        rates = [(len(t) - 1) / (t[-1] - t[0]) for t, _ in takes]
+        name = f"west-s{s}-o{o}"
+        group = f"west-s{s}" if group_by == "subject" else name
+        out.append(Recording(name, group, segs, {"subject": s, "object": o, "native_hz": float(np.mean(rates)), "takes": len(segs)}))
     return out
 
 

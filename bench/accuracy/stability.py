@@ -97,31 +97,28 @@ def median(values):
 
 
 def west_takes(folder=WEST):
-    """[(recorded rate Hz, Trial)] of every West take (the time restarts between takes), or a
-    reason string when they cannot be read."""
+    """[(recorded rate Hz, Trial)] of every West take of at least 60 rows (bench/realism.py
+    reads the recordings), or a reason string when they cannot be read."""
     if not os.path.isdir(folder):
         return f'{folder} not found'
     try:
-        from scipy.io import loadmat
+        import scipy.io  # noqa: F401
     except ImportError:
         return 'scipy not installed (npm run bench:peers makes bench/.venv with it)'
     import datetime as dt
     import numpy as np
-    X = loadmat(os.path.join(folder, 'X_R2G_SUBJECTbyOBJECT_raw.mat'))['X_R2G_SUBJECTbyOBJECT']
-    T = loadmat(os.path.join(folder, 't_R2G_SUBJECTbyOBJECT_raw.mat'))['t_R2G_SUBJECTbyOBJECT']
+    from pathlib import Path
+    sys.path.insert(0, os.path.dirname(HERE))
+    import realism
     out = []
-    for s in range(X.shape[0]):
-        for o in range(X.shape[1]):
-            x = np.asarray(X[s, o], dtype=float)
-            t = np.asarray(T[s, o], dtype=float).ravel()
-            restarts = np.flatnonzero(np.diff(t) <= 0) + 1
-            for k, (a, b) in enumerate(zip(np.r_[0, restarts], np.r_[restarts, len(t)])):
-                if b - a < 60:
-                    continue
-                tk = t[a:b] - t[a]
-                tr = graspio.Trial(f'west-s{s + 1}-o{o + 1}-take{k + 1}.txt', x[a:b], tk, dt.datetime(2024, 1, 1),
-                                   np.zeros(b - a, dtype=int), [(0, b - a, '.take')])
-                out.append(((b - a - 1) / tk[-1], tr))
+    for s, o, takes in realism.west_recordings(Path(folder)):
+        for k, (t, x) in enumerate(takes):
+            if len(t) < 60:
+                continue
+            tk = t - t[0]
+            tr = graspio.Trial(f'west-s{s}-o{o}-take{k + 1}.txt', x, tk, dt.datetime(2024, 1, 1),
+                               np.zeros(len(t), dtype=int), [(0, len(t), '.take')])
+            out.append(((len(t) - 1) / tk[-1], tr))
     return out
 
 
