@@ -178,17 +178,18 @@ fn generated_statistics_match_the_real_trials() {
     }
     assert!(g.speed_mm_s[0] < 1.0 && r.speed_mm_s[0] == 0.0, "{:?} vs {:?}", g.speed_mm_s, r.speed_mm_s);
 
-    // Ranges: the generated extremes come within 0.55 rad of the real ones on every
+    // Ranges: the generated extremes come within 0.6 rad of the real ones on every
     // column. Four real trials of three people fix the extremes loosely: they depend on
     // the grasp, and a person 2 sd from the learned rest spread (T-MCPJ: sd 0.24 rad)
-    // already shifts an extreme by 0.5 rad.
+    // already shifts an extreme by 0.5 rad; a trial whose PIP drift is scaled up 2.5
+    // times (`drift::COLUMN_SPREAD`) wanders 0.15 rad (sd) around a flexed grasp.
     // The wrist flexion is the exception: in uncontrolled transport the generated forearm
     // turns the object 1–3 more times (sd 0.15 rad each, added up), which reaches 0.65 rad
     // beyond the four real transports' −0.35…0 (docs/synthetic.md, "Known differences").
     for c in 0..N_SENSORS {
         let (rl, rh) = r.range_rad[c];
         let (gl, gh) = g.range_rad[c];
-        let tol = if c == col::W_FE { 0.7 } else { 0.55 };
+        let tol = if c == col::W_FE { 0.7 } else { 0.6 };
         assert!((gl - rl).abs() < tol && (gh - rh).abs() < tol, "column {c}: real {rl:.2}..{rh:.2}, generated {gl:.2}..{gh:.2}");
     }
 

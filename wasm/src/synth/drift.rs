@@ -44,6 +44,16 @@ pub fn drift_deadbands(c: usize) -> f64 {
     }
 }
 
+/// How much one column's drift differs between trials, as the `spread` of
+/// [`Rng::log_uniform_factor`]: each trial scales each column's drift sd by 0.10–2.5 (mean
+/// square 1, so the fitted [`drift_deadbands`] stay the average), and in one trial the
+/// thumb wanders while the little finger lies still, in the next the other way round.
+/// The real recordings differ column by column: against one drift sd per column for every
+/// trial, `04_ex01` and `10_ex01` move their ring and little PIPs and their wrist less,
+/// `02_i_r_ex02` its wrist more, `01_ex01` its thumb more (docs/synthetic.md, "The
+/// realism test").
+pub const COLUMN_SPREAD: f64 = 1.6;
+
 /// Dead band (rad) of column `c`: [`DEADBAND_STEPS`] grid steps (for the abductions, of
 /// the relative sensor that moves them).
 pub fn deadband_rad(c: usize) -> f64 {
@@ -146,7 +156,7 @@ impl Drift {
             }
             let wrist = c == col::W_FE || c == col::W_AA;
             let g = s.gain * if wrist { s.wrist_gain } else { 1.0 };
-            let sd = drift_deadbands(c) * deadband_rad(c) * g;
+            let sd = drift_deadbands(c) * deadband_rad(c) * g * rng.log_uniform_factor(COLUMN_SPREAD);
             let (lo, hi) = match c {
                 col::T_MCPJ | col::T_IPJ | col::W_FE | col::W_AA => (0.08, 0.3),
                 _ => (0.1, 0.4),

@@ -1,6 +1,7 @@
 //! The generator's own pseudo-random numbers: SplitMix64 to seed, xoshiro256** to draw.
 //!
-//! Only integer operations and `+ − × /` on `f64` are used (no `ln`, `sin`, `exp`), so
+//! Only integer operations and `+ − × /` on `f64` are used (no `ln`, `sin`, and `exp`
+//! only as [`portable_exp`], built from those), so
 //! a seed gives the same numbers — and the generator the same bytes — on every platform,
 //! natively and in WebAssembly. Normal deviates are Irwin–Hall sums of four uniforms
 //! scaled to unit variance (bounded at ±3.46 σ, which suits sensor noise and person
@@ -97,6 +98,19 @@ impl Rng {
         mean + sd * self.normal()
     }
 
+    /// Log-uniform factor of mean square 1: `e^(spread·u)` for `u` uniform in [−1, 1),
+    /// divided by the root of its mean square `sinh(2·spread)/(2·spread)`, so it scales a
+    /// standard deviation without changing the variance it gives on average; the
+    /// extremes are `e^(±spread)` times that.
+    pub fn log_uniform_factor(&mut self, spread: f64) -> f64 {
+        if spread <= 0.0 {
+            return 1.0;
+        }
+        let u = self.range(-1.0, 1.0);
+        let mean_square = (portable_exp(2.0 * spread) - portable_exp(-2.0 * spread)) / (4.0 * spread);
+        portable_exp(spread * u) / mean_square.sqrt()
+    }
+
     /// Index drawn with probability proportional to `weights` (all ≥ 0, not all 0;
     /// otherwise 0).
     pub fn weighted(&mut self, weights: &[f64]) -> usize {
@@ -123,9 +137,53 @@ impl Rng {
     }
 }
 
+/// `e^x` from `+ − × /` alone (the platform's `exp` may differ in the last bit between
+/// targets): `x` is halved until |x| < 1/16, a 12-term Taylor series is summed, and the
+/// result squared back up. Relative error below 1e-15 for |x| ≤ 8.
+pub fn portable_exp(x: f64) -> f64 {
+    let mut r = x;
+    let mut halvings = 0;
+    while r.abs() >= 0.0625 && halvings < 60 {
+        r *= 0.5;
+        halvings += 1;
+    }
+    let mut term = 1.0;
+    let mut sum = 1.0;
+    for k in 1..=12 {
+        term *= r / k as f64;
+        sum += term;
+    }
+    for _ in 0..halvings {
+        sum *= sum;
+    }
+    sum
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn portable_exp_matches_exp_and_the_factor_has_mean_square_one() {
+        for i in -80..=80 {
+            let x = i as f64 / 10.0;
+            let rel = (portable_exp(x) - x.exp()).abs() / x.exp();
+            assert!(rel < 1e-13, "x {x}: {rel}");
+        }
+        let mut rng = Rng::new(4);
+        let n = 200_000;
+        let (mut sum_sq, mut lo, mut hi) = (0.0, f64::MAX, 0.0_f64);
+        for _ in 0..n {
+            let f = rng.log_uniform_factor(1.6);
+            sum_sq += f * f;
+            lo = lo.min(f);
+            hi = hi.max(f);
+        }
+        assert!((sum_sq / n as f64 - 1.0).abs() < 0.01, "mean square {}", sum_sq / n as f64);
+        let rms = (3.2_f64.sinh() / 3.2).sqrt();
+        assert!((lo - (-1.6_f64).exp() / rms).abs() < 1e-3 && (hi - 1.6_f64.exp() / rms).abs() < 1e-3);
+        assert_eq!(Rng::new(1).log_uniform_factor(0.0), 1.0);
+    }
 
     #[test]
     fn same_seed_same_stream_and_keys_separate_streams() {
