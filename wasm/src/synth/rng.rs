@@ -139,7 +139,7 @@ impl Rng {
 
 /// `e^x` from `+ − × /` alone (the platform's `exp` may differ in the last bit between
 /// targets): `x` is halved until |x| < 1/16, a 12-term Taylor series is summed, and the
-/// result squared back up. Relative error below 1e-15 for |x| ≤ 8.
+/// result squared back up. Relative error below 1e-13 for |x| ≤ 8 (tested).
 pub fn portable_exp(x: f64) -> f64 {
     let mut r = x;
     let mut halvings = 0;
