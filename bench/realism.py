@@ -40,6 +40,7 @@ import datetime as _dt
 import hashlib
 import json
 import platform
+import shutil
 import subprocess
 import sys
 import time
@@ -500,12 +501,17 @@ def generated_dir(args, log) -> Path:
     if args.gen:
         return Path(args.gen)
     d = CACHE / f"gen-s{args.subjects}-{args.setup}-seed{args.gen_seed}"
-    if not (d / ".done").exists():
-        exe = find_handseg(args.handseg)
+    exe = find_handseg(args.handseg)
+    # The stamp names the binary's hash: a changed generator makes the trials again.
+    stamp = f"{exe}\n{hashlib.sha256(exe.read_bytes()).hexdigest()}\n"
+    done = d / ".done"
+    if not done.exists() or done.read_text() != stamp:
+        if d.exists():
+            shutil.rmtree(d)
         log(f"generating {d.name} with {exe} …")
         subprocess.run([str(exe), "generate", "--out", str(d), "--subjects", str(args.subjects), "--setup", args.setup,
                         "--seed", str(args.gen_seed)], check=True, stdout=subprocess.DEVNULL)
-        (d / ".done").write_text(str(exe) + "\n")
+        done.write_text(stamp)
     return d
 
 
