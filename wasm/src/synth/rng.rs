@@ -1,7 +1,7 @@
 //! The generator's own pseudo-random numbers: SplitMix64 to seed, xoshiro256** to draw.
 //!
-//! Only integer operations and `+ − × /` on `f64` are used (no `ln`, `sin`, and `exp`
-//! only as [`portable_exp`], built from those), so
+//! Only integer operations, `+ − × /` and `sqrt` on `f64` are used (no `ln` or `sin`;
+//! `exp` is [`portable_exp`], built from them), so
 //! a seed gives the same numbers — and the generator the same bytes — on every platform,
 //! natively and in WebAssembly. Normal deviates are Irwin–Hall sums of four uniforms
 //! scaled to unit variance (bounded at ±3.46 σ, which suits sensor noise and person
