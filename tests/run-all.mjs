@@ -11,6 +11,12 @@ import { fileURLToPath } from 'node:url';
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const totals = { passed: 0, failed: 0, skipped: 0 };
 const report = [];
+/** `suite: test — first line of its error`, printed again under the summary so a log cut in
+ * the middle still names what failed. */
+const failures = [];
+/** e2e tests that failed once and passed on their second run (`tests/e2e/harness.mjs`). */
+const flaky = [];
+const firstLine = (text) => String(text ?? '').trim().split('\n')[0].slice(0, 300);
 
 /** Runs a command, echoing its output, and resolves with { code, out }. */
 function run(cmd, args, env = {}) {
@@ -40,6 +46,7 @@ async function suite(name, fn) {
   } catch (e) {
     console.error(e);
     record(name, 0, 1, 0, (Date.now() - t0) / 1000, ` — ${e.message}`);
+    failures.push(`${name}: ${firstLine(e.message)}`);
   }
 }
 
@@ -54,6 +61,11 @@ await suite('rust', async (done) => {
   // count it as skipped, not passed.
   const skips = (out.match(/^skipped: /gm) ?? []).length;
   p -= skips; s += skips;
+  for (const m of out.matchAll(/^test (\S+) \.\.\. FAILED$/gm)) {
+    const name = m[1].split('::').at(-1);
+    const panic = out.match(new RegExp(`---- \\S*${name} stdout ----[\\s\\S]*?panicked at [^\\n]*\\n([^\\n]*)`));
+    failures.push(`rust: ${m[1]} — ${firstLine(panic?.[1] ?? 'see its output above')}`);
+  }
   if (code !== 0 && f === 0) f = 1; // did not compile, or a harness crashed
   done(p, f, s);
 });
@@ -77,6 +89,11 @@ await suite('unit', async (done) => {
   const skipped = (r.numPendingTests ?? 0) + (r.numTodoTests ?? 0);
   let failed = r.numFailedTests + (r.numFailedTestSuites ?? 0);
   if (code !== 0 && failed === 0) failed = 1;
+  for (const file of r.testResults ?? []) {
+    const failedTests = (file.assertionResults ?? []).filter((a) => a.status === 'failed');
+    for (const a of failedTests) failures.push(`unit: ${a.fullName} — ${firstLine(a.failureMessages?.[0])}`);
+    if (file.status === 'failed' && !failedTests.length) failures.push(`unit: ${file.name} — ${firstLine(file.message)}`);
+  }
   done(r.numPassedTests, failed, skipped);
 });
 
@@ -87,10 +104,14 @@ await suite('e2e', async (done) => {
   if (!last) throw new Error(`e2e printed no summary (exit ${code})`);
   let f = +last[2];
   if (code !== 0 && f === 0) f = 1;
+  for (const m of out.matchAll(/^failed: (.*)$/gm)) failures.push(`e2e: ${m[1]}`);
+  for (const m of out.matchAll(/^flaky: (.*)$/gm)) flaky.push(`e2e: ${m[1]}`);
   done(+last[1], f, +(last[3] ?? 0));
 });
 
 console.log('\n===== summary =====');
 for (const line of report) console.log(line);
+if (flaky.length) console.log(`passed on a second run:\n  ${flaky.join('\n  ')}`);
+if (failures.length) console.log(`failed:\n  ${failures.join('\n  ')}`);
 console.log(`${totals.passed} passed, ${totals.failed} failed, ${totals.skipped} skipped`);
 process.exit(totals.failed ? 1 : 0);

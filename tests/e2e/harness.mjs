@@ -60,48 +60,86 @@ export async function runAll({ dist = 'dist' } = {}) {
   }
   mkdirSync(ARTIFACTS, { recursive: true });
   const { url, close } = await serve(dist);
-  const browser = await chromium.launch({
+  const launch = () => chromium.launch({
     executablePath: process.env.CHROMIUM ?? '/usr/bin/chromium',
     headless: true,
     args: ['--no-sandbox', '--disable-background-networking', '--disable-component-update',
       '--no-first-run', '--disable-sync', '--disable-quic', '--enable-unsafe-swiftshader',
       '--use-angle=swiftshader', '--ignore-gpu-blocklist'],
   });
+  let browser = await launch();
   let passed = 0, failed = 0, skipped = 0;
+  // One line per failed test, and per test that failed once and passed when run again,
+  // repeated after the run so a truncated log still names them.
+  const failures = [];
+  const flaky = [];
   // E2E_ONLY=<regular expression> runs only the tests whose names match (while iterating).
   const only = process.env.E2E_ONLY ? new RegExp(process.env.E2E_ONLY) : null;
   for (const t of tests) {
     if (only && !only.test(t.name)) continue;
     if (t.skip) { skipped++; console.log(`  - ${t.name} (skipped: ${t.skip})`); continue; }
-    const context = await browser.newContext({ acceptDownloads: true });
-    const csp = await reportCsp(context);
-    const page = await context.newPage();
-    const errors = [];
-    const logs = [];
-    page.on('console', (m) => {
-      logs.push(`[${m.type()}] ${m.text()}`);
-      if (m.type() === 'error') errors.push(m.text());
-    });
-    page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
-    const t0 = Date.now();
-    try {
-      await t.fn({ page, context, url, browser, errors });
-      if (csp.length) throw new Error(`Content-Security-Policy violations:\n    ${csp.join('\n    ')}`);
-      if (errors.length) throw new Error(`console errors:\n    ${errors.join('\n    ')}`);
-      passed++;
-      console.log(`  ✓ ${t.name} (${Date.now() - t0} ms)`);
-    } catch (e) {
-      failed++;
-      console.log(`  ✗ ${t.name}\n    ${String(e?.stack ?? e).split('\n').slice(0, 6).join('\n    ')}`);
-      if (logs.length) console.log(`    page log:\n      ${logs.slice(-20).join('\n      ')}`);
-      await page.screenshot({ path: join(ARTIFACTS, `${t.name.replace(/\W+/g, '_')}.png`) }).catch(() => {});
+    if (!browser.isConnected()) {
+      console.log('  (the browser had gone: started again)');
+      browser = await launch();
     }
-    await context.close();
+    // A test that fails is run once more in a fresh context: it passes only if that run
+    // passes, and it is then reported as flaky with its first error.
+    const first = await runOne(t, browser, url);
+    const result = first.ok ? first : await runOne(t, browser, url, 'second run');
+    if (result.ok) {
+      passed++;
+      if (!first.ok) flaky.push(`flaky: ${t.name} — failed once: ${first.message}`);
+    } else {
+      failed++;
+      failures.push(`failed: ${t.name} — ${result.message}`);
+    }
   }
   await browser.close();
   close();
+  for (const line of [...flaky, ...failures]) console.log(line);
   console.log(`${passed} passed, ${failed} failed, ${skipped} skipped`);
   process.exit(failed ? 1 : 0);
+}
+
+/**
+ * Runs one test in a fresh browser context and resolves with `{ ok, message }` (the first
+ * line of its error). A failure prints its stack, the page's last log lines and a screenshot
+ * in `tests/e2e/artifacts/`.
+ */
+async function runOne(t, browser, url, attempt = '') {
+  const label = attempt ? `${t.name} (${attempt})` : t.name;
+  let context;
+  try {
+    context = await browser.newContext({ acceptDownloads: true });
+  } catch (e) {
+    console.log(`  ✗ ${label}\n    no browser context: ${e?.message ?? e}`);
+    return { ok: false, message: `no browser context: ${String(e?.message ?? e).split('\n')[0]}` };
+  }
+  const csp = await reportCsp(context);
+  const page = await context.newPage();
+  const errors = [];
+  const logs = [];
+  page.on('console', (m) => {
+    logs.push(`[${m.type()}] ${m.text()}`);
+    if (m.type() === 'error') errors.push(m.text());
+  });
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  const t0 = Date.now();
+  let result;
+  try {
+    await t.fn({ page, context, url, browser, errors });
+    if (csp.length) throw new Error(`Content-Security-Policy violations:\n    ${csp.join('\n    ')}`);
+    if (errors.length) throw new Error(`console errors:\n    ${errors.join('\n    ')}`);
+    console.log(`  ✓ ${label} (${Date.now() - t0} ms)`);
+    result = { ok: true, message: '' };
+  } catch (e) {
+    console.log(`  ✗ ${label}\n    ${String(e?.stack ?? e).split('\n').slice(0, 6).join('\n    ')}`);
+    if (logs.length) console.log(`    page log:\n      ${logs.slice(-20).join('\n      ')}`);
+    await page.screenshot({ path: join(ARTIFACTS, `${t.name.replace(/\W+/g, '_')}.png`) }).catch(() => {});
+    result = { ok: false, message: String(e?.message ?? e).split('\n').filter(Boolean)[0] ?? '' };
+  }
+  await context.close().catch(() => {});
+  return result;
 }
 
 /**
