@@ -1,6 +1,6 @@
 """Do the real uncontrolled transports stay rest → grasp → rest when perturbed?
 
-    bench/.venv/bin/python bench/accuracy/transports.py --handseg wasm/target/release/handseg
+    bench/.venv/bin/python bench/accuracy/transports.py --handseg wasm/target/release/handseg [--candidates FILE.json]
 
 GraspDB14's two real uncontrolled transports (`01_ex01`, `04_ex01`) have no reference
 annotation, only the requirement that a method finds a rest, a grasp and a rest in them
@@ -103,13 +103,19 @@ def main():
     ap.add_argument('--handseg', required=True)
     ap.add_argument('--graspdb', default=GRASPDB)
     ap.add_argument('--out', help='write the counts as JSON here')
+    ap.add_argument('--candidates', help='JSON list of named CLI-option sets (as the accuracy suite takes) '
+                    'instead of paper, paper-nr and handseg')
     a = ap.parse_args()
-    counts = probe(a.handseg, a.graspdb, METHODS)
+    methods = METHODS
+    if a.candidates:
+        with open(a.candidates) as f:
+            methods = {c['name']: c['args'] for c in json.load(f)}
+    counts = probe(a.handseg, a.graspdb, methods)
     if counts is None:
         print(f'skipped: {a.graspdb} not found (the real GraspDB14 recordings)')
         return
     print('Real uncontrolled transports, perturbed: kept rest → grasp → rest (%) [lost / split / moved]\n')
-    print(markdown(counts, list(METHODS)))
+    print(markdown(counts, list(methods)))
     if a.out:
         with open(a.out, 'w') as f:
             json.dump(as_json(counts), f, indent=1)

@@ -2,6 +2,7 @@
 //! [`segment_trial`]), and what it produces ([`Segmentation`]).
 use super::method::{Implementation, Method};
 use super::params::{Params, PipelineError, Resolved, Search, Wrist};
+use super::gaps::fill_gaps;
 use super::radius::adapted_radius_const_mm;
 use crate::base::cuts::segments_to_cuts;
 use crate::base::interval::Interval;
@@ -138,11 +139,14 @@ pub struct SegmentationJob {
     implementation: Implementation,
     /// The per-frame points, kept for the methods that need only them ([`Needs::Points`])
     /// and for the border refinement and the still merge (`crate::segmentation::refine`,
-    /// `crate::segmentation::still`); empty otherwise.
+    /// `crate::segmentation::still`) and the gap scale (`crate::pipeline::gaps`); empty
+    /// otherwise.
     points_mm: Vec<f64>,
     rate_hz: f64,
     resolved: Resolved,
     offsets: Vec<i32>,
+    /// The gap scale's offsets at the trial's rate (`crate::pipeline::gaps`); `None`: off.
+    gap_offsets: Option<Vec<i32>>,
     dim: usize,
     /// R as this trial's segmentation uses it (adapted to the trial where the method adapts
     /// it, `crate::pipeline::radius`), mm.
@@ -202,7 +206,8 @@ impl SegmentationJob {
         };
         let rate_hz = if rate_hz.is_finite() && rate_hz > 0.0 { rate_hz } else { NOMINAL_RATE_HZ };
         let seg = params.resolved().segment;
-        let reads_points = params.method.uses_contours() && (seg.refine_frames > 0 || seg.still_merge.is_some());
+        let gap_offsets = params.gap_offsets.clone().filter(|_| params.method.uses_contours());
+        let reads_points = params.method.uses_contours() && (seg.refine_frames > 0 || seg.still_merge.is_some() || gap_offsets.is_some());
         let kept_points = if needs == Needs::Points || reads_points { points_mm.to_vec() } else { Vec::new() };
         let state = match lists {
             // A method on the points alone needs no SSSM: the banded one (the points,
@@ -227,6 +232,7 @@ impl SegmentationJob {
             rate_hz,
             resolved: params.resolved(),
             offsets: params.offsets().to_vec(),
+            gap_offsets,
             dim,
             radius_const_mm: params.radius_const_mm,
             radius_mm,
@@ -310,9 +316,20 @@ impl SegmentationJob {
     }
 
     /// The segment stage of the job's method (the dispatch, [`Implementation::segment`]).
+    /// With the gap scale on, its segments are added to the trace's final segments.
     fn segments_of(&self, sssm: &Sssm, contours: &Contours) -> (SegmentTrace, Option<BaselineTrace>) {
         let input = MethodInput { points_mm: &self.points_mm, rate_hz: self.rate_hz, sssm, contours };
-        self.implementation.segment(&input)
+        let (mut trace, baseline) = self.implementation.segment(&input);
+        trace.segments = self.with_gap_scale(trace.segments, &self.resolved);
+        (trace, baseline)
+    }
+
+    /// `segments` with the gap scale's segments added (`crate::pipeline::gaps`), when it is on.
+    fn with_gap_scale(&self, segments: Vec<Interval>, resolved: &Resolved) -> Vec<Interval> {
+        match &self.gap_offsets {
+            Some(o) => fill_gaps(&self.points_mm, self.rate_hz, &segments, &self.offsets, o, self.radius_const_mm, resolved),
+            None => segments,
+        }
     }
 
     /// The segments for the contour and segment choices of `params` (candidates,
@@ -323,13 +340,14 @@ impl SegmentationJob {
     /// contours and the neighbour search depend on R only, so the parameter sweep
     /// (`evaluation::sweep`, paper §6.1) shares them across B and reprojection. `memo` caches
     /// the populated-square tests (keyed by square and threshold; valid for this job's SSSM
-    /// only).
+    /// only). The gap scale, if on, is the job's (its offsets are not read from `params`).
     pub fn segments_with(&self, params: &Params, memo: &mut HashMap<(Interval, u64), bool>) -> Option<Vec<Interval>> {
-        let p = &Params { radius_const_mm: self.radius_const_mm, ..params.with_fixed_radius() }.at_rate(self.rate_hz).resolved().segment;
+        let resolved = &Params { radius_const_mm: self.radius_const_mm, ..params.with_fixed_radius() }.at_rate(self.rate_hz).resolved();
         match &self.state {
             JobState::Segments { sssm, contours } if self.method.uses_contours() => {
                 let points = (!self.points_mm.is_empty()).then_some(FramePoints { points_mm: &self.points_mm, rate_hz: self.rate_hz });
-                Some(segment_contours_with_points(sssm, contours, p, memo, points).segments)
+                let segments = segment_contours_with_points(sssm, contours, &resolved.segment, memo, points).segments;
+                Some(self.with_gap_scale(segments, resolved))
             }
             _ => None,
         }

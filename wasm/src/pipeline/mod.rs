@@ -16,6 +16,7 @@
 //! picks a preset ([`Method::preset`]) for the choices the paper leaves open, and any field
 //! can override it; [`presets`] publishes the presets and defaults as one JSON document.
 //! [`online`] is the same segmentation frame by frame (a live glove).
+pub mod gaps;
 mod job;
 mod method;
 pub mod online;

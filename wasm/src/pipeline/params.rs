@@ -88,6 +88,10 @@ pub struct Params {
     /// for `paper`/`paper-nr`, paper §6.2; −8, −1, 0, 1, 8 for `handseg`). Read them
     /// through [`Params::offsets`].
     pub offsets: Option<Vec<i32>>,
+    /// Time-stacking offsets of a second, narrower scale run in the gaps between the
+    /// segments (frames at 60 Hz; `crate::pipeline::gaps`, docs/method.md §4, "The gap
+    /// scale"); `None`: off. Methods on the contours only.
+    pub gap_offsets: Option<Vec<i32>>,
     /// Hand-model wrist mode (docs/method.md §2). Default full.
     pub wrist: Wrist,
     /// How the SSSM is built. Default band. The `voegele` method needs full lists: with
@@ -163,6 +167,7 @@ impl Default for Params {
             ignoreband_frames: 4,
             ignoreband_span_frames: 1,
             offsets: None,
+            gap_offsets: None,
             wrist: Wrist::Full,
             search: Search::Band,
             reprojection: None,
@@ -291,6 +296,9 @@ impl Params {
         }
         if self.offsets().is_empty() {
             return Err(PipelineError::Params("the offset list is empty".into()));
+        }
+        if self.gap_offsets.as_ref().is_some_and(|o| o.is_empty()) {
+            return Err(PipelineError::Params("the gap scale's offset list is empty".into()));
         }
         if let Wrist::Weighted(w) = self.wrist {
             if !(0.0..=1.0).contains(&w) {

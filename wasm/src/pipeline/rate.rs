@@ -102,6 +102,7 @@ impl Params {
         let voegele = self.voegele.resolved();
         let mut p = self.clone();
         p.offsets = Some(offsets_at(self.offsets(), s));
+        p.gap_offsets = self.gap_offsets.as_ref().map(|o| offsets_at(o, s));
         p.ignoreband_frames = frames_at(self.ignoreband_frames, s);
         p.ignoreband_span_frames = window_at(self.ignoreband_span_frames, s);
         p.max_gap = Some(frames_at(resolved.max_gap, s));

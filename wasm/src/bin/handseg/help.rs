@@ -56,6 +56,7 @@ pub const SEGMENTATION_OPTIONS: &str = "\
   --overlap-rule each|smaller   --merge-density F (0 = off)   --min-length FRAMES
   --border-candidates on|off   --refine FRAMES (0 = off)   --refine-radius F (times R*sqrt(15))
   --keep-agreed FRAMES (where reprojection refuses a pair, keep its common part this long; 0 = off)
+  --gap-offsets LIST (a second, narrower stacking run in the gaps between segments, e.g. -4,-1,0,1,4; off)
   --still-merge MM_PER_S (merge touching segments where the hand's peak speed at the cut is below; 0 = off)
   --still-frame forearm|hand (the still merge's speed with or without the wrist's rotation)
   --still-window FRAMES (frames searched either side of the cut, 6)

@@ -173,6 +173,9 @@ impl OnlineSegmenter {
     /// [`crate::pipeline::segment_points_at`] at that rate.
     pub fn new_at(params: &Params, rate_hz: f64) -> Result<OnlineSegmenter, PipelineError> {
         params.check()?;
+        if params.gap_offsets.is_some() {
+            return Err(PipelineError::Params("the gap scale (gap_offsets) is not available in the online segmentation".into()));
+        }
         if params.smooth_frames > 1 {
             return Err(PipelineError::Params("smoothing the points (smooth_frames) is not available in the online segmentation".into()));
         }
