@@ -230,7 +230,16 @@ test('live: the live worker runs out of memory mid-recording: replaced, the user
   assert(worker, 'the live worker runs');
   // Its next message (a chunk) reserves memory until the core's allocator fails (faults.mjs).
   await worker.evaluate((a) => { self.__handsegExhaustMemory = a; }, { chunkMib: 1024, maxChunks: 8 });
-  await page.waitForFunction(() => [...document.querySelectorAll('.notice')].some((n) => /live worker stopped/.test(n.textContent ?? '')), null, { timeout: 30000 });
+  const armedAt = await liveState(page);
+  await page.waitForFunction(() => [...document.querySelectorAll('.notice')].some((n) => /live worker stopped/.test(n.textContent ?? '')), null, { timeout: 30000 })
+    .catch(async (e) => {
+      // Say where the stream stood, so a failure tells a stalled stream from a hook never run.
+      const now = await liveState(page);
+      const armed = await worker.evaluate(() => '__handsegExhaustMemory' in self).catch((x) => `unknown (${x.message})`);
+      const workers = page.workers().map((w) => w.url().split('/').pop()).join(', ');
+      throw new Error(`${e.message}\n    frames ${armedAt.nFrames} → ${now.nFrames}, chunks ${armedAt.storedChunks} → ${now.storedChunks}, ` +
+        `recording ${now.recording}, hook still armed: ${armed}, workers: ${workers}`);
+    });
   const notice = await page.evaluate(() => [...document.querySelectorAll('.notice')].map((n) => n.textContent ?? '').find((t) => /live worker stopped/.test(t)));
   console.log(`    notice: ${notice}`);
   assert(/out of memory/.test(notice) && /Lost: the live segmentation of recording 05_11_ex03-rad-001-grasp-su03\.txt/.test(notice), `names the lost job: ${notice}`);

@@ -7,9 +7,12 @@
 //! segments (or between one and the trial's edge). Each gap of at least two narrow windows is
 //! segmented again on its own frames with `gap_offsets` (same R, contour and merge choices),
 //! and what is found there is added: segments of at least one narrow window that touch no
-//! wide segment (a narrow square against a wide segment is that segment's own tail). The
-//! trial's borders are candidates only where the gap reaches them. The wide segments are
-//! never changed, so the scale can only add segments.
+//! wide segment (a narrow square against a wide segment is that segment's own tail) and are
+//! as still as the wide ones: their spread (mean distance of the 15-D points from their
+//! centroid, mm) at most `spread_ratio` × the median spread of the wide segments, so a slow
+//! stretch of a reach or a return, which makes a narrow square too, is left out. The trial's
+//! borders are candidates only where the gap reaches them. The wide segments are never
+//! changed, so the scale can only add segments.
 use super::params::Resolved;
 use crate::base::interval::Interval;
 use crate::kinematics::features::POINT_DIM;
@@ -31,7 +34,9 @@ pub fn window_frames(offsets: &[i32]) -> usize {
 /// `offsets` (the wide scale's) and `gap_offsets` are frames at the trial's rate;
 /// `radius_const_mm` is the segmentation's R (adapted to the trial where the method adapts
 /// it); `resolved` its choices at this rate. The least agreed part (docs/method.md §4 step 4),
-/// about one wide window, is scaled to the narrow window.
+/// about one wide window, is scaled to the narrow window. `spread_ratio`: see the module docs
+/// (not finite: no stillness test).
+#[allow(clippy::too_many_arguments)]
 pub fn fill_gaps(
     points_mm: &[f64],
     rate_hz: f64,
@@ -40,8 +45,16 @@ pub fn fill_gaps(
     gap_offsets: &[i32],
     radius_const_mm: f64,
     resolved: &Resolved,
+    spread_ratio: f64,
 ) -> Vec<Interval> {
     let n_frames = points_mm.len() / POINT_DIM;
+    let mut wide: Vec<f64> = segments.iter().map(|s| spread_mm(points_mm, *s)).collect();
+    wide.sort_by(f64::total_cmp);
+    let most_spread = match wide.len() {
+        0 => f64::INFINITY,
+        n if n % 2 == 1 => spread_ratio * wide[n / 2],
+        n => spread_ratio * 0.5 * (wide[n / 2 - 1] + wide[n / 2]),
+    };
     let window = window_frames(gap_offsets);
     let scale = window as f64 / window_frames(offsets) as f64;
     let radius_mm = search_radius_mm(radius_const_mm, POINT_DIM * gap_offsets.len());
@@ -68,7 +81,7 @@ pub fn fill_gaps(
         for s in found {
             let s = Interval::new(s.start_frame + gap.start_frame, s.end_frame + gap.start_frame);
             let touches_wide = (s.start_frame == gap.start_frame && !at_start) || (s.end_frame == gap.end_frame && !at_end);
-            if s.len() >= window && !touches_wide {
+            if s.len() >= window && !touches_wide && !(spread_mm(points_mm, s) > most_spread) {
                 out.push(s);
             }
         }
@@ -77,26 +90,36 @@ pub fn fill_gaps(
     out
 }
 
+/// Mean distance (mm) of the 15-D points of frames `s` from their centroid.
+pub fn spread_mm(points_mm: &[f64], s: Interval) -> f64 {
+    let pts = &points_mm[s.start_frame * POINT_DIM..s.end_frame * POINT_DIM];
+    let n = s.len().max(1) as f64;
+    let mut centre = [0.0; POINT_DIM];
+    for p in pts.chunks_exact(POINT_DIM) {
+        for (c, v) in centre.iter_mut().zip(p) {
+            *c += v / n;
+        }
+    }
+    pts.chunks_exact(POINT_DIM).map(|p| p.iter().zip(&centre).map(|(v, c)| (v - c) * (v - c)).sum::<f64>().sqrt()).sum::<f64>() / n
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::pipeline::{segment_points, Params};
 
-    /// 15-D points holding `pose` for `len` frames, then moving linearly to the next pose.
+    /// 15-D points (mm) holding each pose `v` for `hold` frames, then moving linearly to the
+    /// next one over `moving` frames; every coordinate jitters by up to 1 mm, as a glove's do.
     fn poses(spec: &[(f64, usize, usize)]) -> Vec<f64> {
-        let mut out = Vec::new();
+        let mut track = Vec::new();
         for w in 0..spec.len() {
             let (v, hold, moving) = spec[w];
-            for _ in 0..hold {
-                out.extend(std::iter::repeat(v).take(POINT_DIM));
-            }
+            track.extend(std::iter::repeat(v).take(hold));
             let next = spec.get(w + 1).map_or(v, |s| s.0);
-            for k in 0..moving {
-                let x = v + (next - v) * (k as f64 + 1.0) / (moving as f64 + 1.0);
-                out.extend(std::iter::repeat(x).take(POINT_DIM));
-            }
+            track.extend((0..moving).map(|k| v + (next - v) * (k as f64 + 1.0) / (moving as f64 + 1.0)));
         }
-        out
+        let jitter = |i: usize, d: usize| (i as f64 * 1.7 + d as f64 * 0.9).sin();
+        track.iter().enumerate().flat_map(|(i, x)| (0..POINT_DIM).map(move |d| x + jitter(i, d))).collect()
     }
 
     #[test]
@@ -114,13 +137,34 @@ mod tests {
         let base = Params { radius_adapt_gain: Some(0.0), ..Params::default() };
         let wide = segment_points(&pts, &base).unwrap().trace.segments;
         assert!(wide.iter().all(|s| s.start_frame >= 120 || s.end_frame <= 90), "{wide:?}");
-        let with_gap = segment_points(&pts, &Params { gap_offsets: Some(vec![-3, 0, 3]), ..base }).unwrap().trace.segments;
+        let gap = Params { gap_offsets: Some(vec![-3, 0, 3]), gap_spread_ratio: 1.25, ..base.clone() };
+        let with_gap = segment_points(&pts, &gap).unwrap().trace.segments;
         let hold = Interval::new(90, 102);
         assert_eq!(with_gap.len(), wide.len() + 1, "{with_gap:?}");
         let found = with_gap.iter().find(|s| s.overlap(&hold) > 0).expect("the hold is found");
         assert!(found.overlap(&hold) * 2 > hold.len(), "{found:?}");
         // The wide segments are kept as they were.
         assert!(wide.iter().all(|w| with_gap.contains(w)));
+        // Its spread (a frame of the moves on either side) is 1.1 × the rests': a tighter
+        // stillness test leaves it out.
+        let spread = spread_mm(&pts, *found) / spread_mm(&pts, wide[0]);
+        assert!((1.0..1.25).contains(&spread), "{spread}");
+        assert_eq!(segment_points(&pts, &Params { gap_spread_ratio: 1.0, ..gap }).unwrap().trace.segments, wide);
+    }
+
+    #[test]
+    fn a_slow_stretch_is_left_out_by_the_stillness_test() {
+        // Rest, a quick move, a slow drift of 4 mm per coordinate over 20 frames (too short for
+        // a square of the wide scale), a quick move back, rest: the drift makes a narrow
+        // square, but it is 1.7 × as spread as a rest.
+        let pts = poses(&[(0.0, 60, 15), (30.0, 0, 20), (34.0, 0, 15), (0.0, 60, 0)]);
+        let base = Params { radius_adapt_gain: Some(0.0), ..Params::default() };
+        let wide = segment_points(&pts, &base).unwrap().trace.segments;
+        let any = Params { gap_offsets: Some(vec![-3, 0, 3]), gap_spread_ratio: 0.0, ..base.clone() };
+        let found = segment_points(&pts, &any).unwrap().trace.segments;
+        assert!(found.len() > wide.len(), "{found:?}");
+        let still = Params { gap_spread_ratio: 1.25, ..any };
+        assert_eq!(segment_points(&pts, &still).unwrap().trace.segments, wide);
     }
 
     #[test]

@@ -147,6 +147,8 @@ pub struct SegmentationJob {
     offsets: Vec<i32>,
     /// The gap scale's offsets at the trial's rate (`crate::pipeline::gaps`); `None`: off.
     gap_offsets: Option<Vec<i32>>,
+    /// The gap scale's spread ratio (`Params::gap_spread_ratio`; 0 or below: no test).
+    gap_spread_ratio: f64,
     dim: usize,
     /// R as this trial's segmentation uses it (adapted to the trial where the method adapts
     /// it, `crate::pipeline::radius`), mm.
@@ -233,6 +235,7 @@ impl SegmentationJob {
             resolved: params.resolved(),
             offsets: params.offsets().to_vec(),
             gap_offsets,
+            gap_spread_ratio: params.gap_spread_ratio,
             dim,
             radius_const_mm: params.radius_const_mm,
             radius_mm,
@@ -327,7 +330,10 @@ impl SegmentationJob {
     /// `segments` with the gap scale's segments added (`crate::pipeline::gaps`), when it is on.
     fn with_gap_scale(&self, segments: Vec<Interval>, resolved: &Resolved) -> Vec<Interval> {
         match &self.gap_offsets {
-            Some(o) => fill_gaps(&self.points_mm, self.rate_hz, &segments, &self.offsets, o, self.radius_const_mm, resolved),
+            Some(o) => {
+                let ratio = if self.gap_spread_ratio > 0.0 { self.gap_spread_ratio } else { f64::INFINITY };
+                fill_gaps(&self.points_mm, self.rate_hz, &segments, &self.offsets, o, self.radius_const_mm, resolved, ratio)
+            },
             None => segments,
         }
     }

@@ -92,6 +92,10 @@ pub struct Params {
     /// segments (frames at 60 Hz; `crate::pipeline::gaps`, docs/method.md §4, "The gap
     /// scale"); `None`: off. Methods on the contours only.
     pub gap_offsets: Option<Vec<i32>>,
+    /// The gap scale keeps a segment only if its spread is at most this times the median
+    /// spread of the segments of the wide scale (`crate::pipeline::gaps`); 0 or below: no
+    /// such test. Default 1.
+    pub gap_spread_ratio: f64,
     /// Hand-model wrist mode (docs/method.md §2). Default full.
     pub wrist: Wrist,
     /// How the SSSM is built. Default band. The `voegele` method needs full lists: with
@@ -168,6 +172,7 @@ impl Default for Params {
             ignoreband_span_frames: 1,
             offsets: None,
             gap_offsets: None,
+            gap_spread_ratio: 1.0,
             wrist: Wrist::Full,
             search: Search::Band,
             reprojection: None,
@@ -296,6 +301,9 @@ impl Params {
         }
         if self.offsets().is_empty() {
             return Err(PipelineError::Params("the offset list is empty".into()));
+        }
+        if !self.gap_spread_ratio.is_finite() {
+            return Err(PipelineError::Params(format!("the gap scale's spread ratio {} must be a number", self.gap_spread_ratio)));
         }
         if self.gap_offsets.as_ref().is_some_and(|o| o.is_empty()) {
             return Err(PipelineError::Params("the gap scale's offset list is empty".into()));

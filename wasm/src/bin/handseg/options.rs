@@ -61,6 +61,7 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--radius" => p.radius_const_mm = number(&val(&mut k)?, name)?,
             "--ignoreband" => p.ignoreband_frames = number(&val(&mut k)?, name)?,
             "--ignoreband-span" => p.ignoreband_span_frames = number(&val(&mut k)?, name)?,
+            "--gap-spread" => p.gap_spread_ratio = number(&val(&mut k)?, name)?,
             "--gap-offsets" => p.gap_offsets = Some(handseg::kinematics::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--gap-offsets: {e}"))?),
             "--offsets" => p.offsets = Some(handseg::kinematics::features::parse_offsets(&val(&mut k)?).map_err(|e| format!("--offsets: {e}"))?),
             "--wrist" => {
