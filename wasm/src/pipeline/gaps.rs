@@ -1,5 +1,5 @@
 //! A second, narrower stacking scale in the gaps the segmentation leaves (docs/method.md §4,
-//! "The gap scale"; the "multi-scale stacking").
+//! "The gap scale": stacking at two scales).
 //!
 //! The wide stacking window (`handseg`: ±8 frames, 17-frame vectors) keeps long segments
 //! whole, but a posture held for less than about one window leaves no square: a grasp
@@ -35,7 +35,7 @@ pub fn window_frames(offsets: &[i32]) -> usize {
 /// `radius_const_mm` is the segmentation's R (adapted to the trial where the method adapts
 /// it); `resolved` its choices at this rate. The least agreed part (docs/method.md §4 step 4),
 /// about one wide window, is scaled to the narrow window. `spread_ratio`: see the module docs
-/// (not finite: no stillness test).
+/// (0 or below: no stillness test).
 #[allow(clippy::too_many_arguments)]
 pub fn fill_gaps(
     points_mm: &[f64],
@@ -51,6 +51,7 @@ pub fn fill_gaps(
     let mut wide: Vec<f64> = segments.iter().map(|s| spread_mm(points_mm, *s)).collect();
     wide.sort_by(f64::total_cmp);
     let most_spread = match wide.len() {
+        _ if spread_ratio <= 0.0 => f64::INFINITY,
         0 => f64::INFINITY,
         n if n % 2 == 1 => spread_ratio * wide[n / 2],
         n => spread_ratio * 0.5 * (wide[n / 2 - 1] + wide[n / 2]),
@@ -81,7 +82,7 @@ pub fn fill_gaps(
         for s in found {
             let s = Interval::new(s.start_frame + gap.start_frame, s.end_frame + gap.start_frame);
             let touches_wide = (s.start_frame == gap.start_frame && !at_start) || (s.end_frame == gap.end_frame && !at_end);
-            if s.len() >= window && !touches_wide && !(spread_mm(points_mm, s) > most_spread) {
+            if s.len() >= window && !touches_wide && spread_mm(points_mm, s) <= most_spread {
                 out.push(s);
             }
         }

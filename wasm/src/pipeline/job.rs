@@ -330,10 +330,7 @@ impl SegmentationJob {
     /// `segments` with the gap scale's segments added (`crate::pipeline::gaps`), when it is on.
     fn with_gap_scale(&self, segments: Vec<Interval>, resolved: &Resolved) -> Vec<Interval> {
         match &self.gap_offsets {
-            Some(o) => {
-                let ratio = if self.gap_spread_ratio > 0.0 { self.gap_spread_ratio } else { f64::INFINITY };
-                fill_gaps(&self.points_mm, self.rate_hz, &segments, &self.offsets, o, self.radius_const_mm, resolved, ratio)
-            },
+            Some(o) => fill_gaps(&self.points_mm, self.rate_hz, &segments, &self.offsets, o, self.radius_const_mm, resolved, self.gap_spread_ratio),
             None => segments,
         }
     }
