@@ -49,7 +49,7 @@ export interface PageHost {
   seek(frame: number): void;
   /** The workbench's playhead frame. */
   frame(): number;
-  /** A transient message at the bottom of the page. */
+  /** A message at the bottom of the page (`Notices`: `info` fades after 6 s, `warn` after 15 s). */
   notify(message: string, tone?: 'info' | 'warn'): void;
   /**
    * Colours the workbench's computed segments (timeline lane, SSSM squares) by `colour`

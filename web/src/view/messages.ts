@@ -38,33 +38,49 @@ export class ErrorList {
   }
 }
 
-/** One line of status at the bottom-right; `notify` replaces the previous one. */
+/** Most notices shown at once; a further one pushes the oldest out. */
+export const MAX_NOTICES = 3;
+
+/**
+ * Short notices at the bottom-right, newest last, each with its own time and a close button.
+ * A notice never hides the ones before it (a worker's crash notice naming what was lost stays
+ * when the recovery's notice follows); the same text again replaces its earlier copy. Clicks
+ * outside their buttons go through to the page underneath.
+ */
 export class Notices {
   readonly root: HTMLElement;
-  private timer = 0;
 
   constructor() {
     this.root = h('div', { class: 'notices', role: 'status', 'aria-live': 'polite' });
   }
 
-  /** Shows `text` for `ms` (0 = until replaced), with an optional action button. */
+  /**
+   * Shows `text` for `ms` (default 6 s, a warning 15 s; 0 = until closed or pushed out), with
+   * an optional action button.
+   */
   notify(text: string, opts: { ms?: number; action?: { label: string; run: () => void }; tone?: 'info' | 'warn' } = {}): void {
-    clearTimeout(this.timer);
     const items: (Node | string)[] = [h('span', {}, text)];
+    const notice = h('div', { class: `notice ${opts.tone ?? 'info'}` });
+    let timer = 0;
+    const remove = (): void => { clearTimeout(timer); notice.remove(); };
     if (opts.action) {
       const { label, run } = opts.action;
       const b = h('button', { type: 'button', class: 'link' }, label);
-      b.addEventListener('click', () => { this.clear(); run(); });
+      b.addEventListener('click', () => { remove(); run(); });
       items.push(b);
     }
-    this.root.replaceChildren(h('div', { class: `notice ${opts.tone ?? 'info'}` }, ...items));
-    const ms = opts.ms ?? 6000;
-    if (ms > 0) this.timer = window.setTimeout(() => this.clear(), ms);
+    const close = h('button', { type: 'button', class: 'notice-close', 'aria-label': 'Close this notice', title: 'Close' }, '✕');
+    close.addEventListener('click', remove);
+    notice.append(...items, close);
+    for (const old of [...this.root.children]) if (old.firstElementChild?.textContent === text) old.remove();
+    this.root.append(notice);
+    while (this.root.children.length > MAX_NOTICES) this.root.firstElementChild?.remove();
+    const ms = opts.ms ?? (opts.tone === 'warn' ? 15000 : 6000);
+    if (ms > 0) timer = window.setTimeout(remove, ms);
   }
 
-  /** Removes the notice. */
+  /** Removes every notice. */
   clear(): void {
-    clearTimeout(this.timer);
     this.root.replaceChildren();
   }
 }
