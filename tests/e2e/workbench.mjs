@@ -181,6 +181,25 @@ test('filter, sort and delete with undo', async ({ page, url }) => {
   assert(await row(page, '04_ex01-rad-002-grasp-su82.txt').count() === 1, 'undone deletion survives a reload');
 });
 
+test('notices stack: two deletions keep both Undo buttons; closing one leaves the other', async ({ page, url }) => {
+  await openApp(page, url);
+  const names = ['01_ex01-rad-001-grasp-su91.txt', '01_ex01-rad-002-grasp-su92.txt'];
+  await page.setInputFiles('input[type=file]', names.map((n, i) => file(n, trialText(40 + 10 * i))));
+  for (const n of names) await row(page, n).waitFor();
+  for (const n of names) {
+    await page.click(`button[aria-label="Delete ${n}"]`);
+    await page.waitForFunction((id) => !document.querySelector(`tr[data-id="${id}"]`), n);
+  }
+  const undo = page.locator('.notice', { hasText: 'Deleted' });
+  assert(await undo.count() === 2, `two deletion notices, ${await undo.count()} shown`);
+  // The first deletion's Undo still works after the second deletion's notice arrived.
+  await undo.filter({ hasText: names[0] }).getByRole('button', { name: 'Undo' }).click();
+  await row(page, names[0]).waitFor();
+  assert(await row(page, names[1]).count() === 0, 'only the first deletion is undone');
+  await page.locator('.notice', { hasText: names[1] }).getByRole('button', { name: 'Close this notice' }).click();
+  assert(await page.locator('.notice').count() === 0, 'no notice left');
+});
+
 test('the demo library is loaded on first start', async ({ page, url }) => {
   await openApp(page, url, { demo: true });
   const s = await state(page);
