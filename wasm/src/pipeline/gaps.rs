@@ -48,13 +48,14 @@ pub fn fill_gaps(
     spread_ratio: f64,
 ) -> Vec<Interval> {
     let n_frames = points_mm.len() / POINT_DIM;
-    let mut wide: Vec<f64> = segments.iter().map(|s| spread_mm(points_mm, *s)).collect();
-    wide.sort_by(f64::total_cmp);
-    let most_spread = match wide.len() {
-        _ if spread_ratio <= 0.0 => f64::INFINITY,
-        0 => f64::INFINITY,
-        n if n % 2 == 1 => spread_ratio * wide[n / 2],
-        n => spread_ratio * 0.5 * (wide[n / 2 - 1] + wide[n / 2]),
+    // The stillness test: at most `spread_ratio` × the wide segments' median spread.
+    let most_spread = if spread_ratio > 0.0 && !segments.is_empty() {
+        let mut wide: Vec<f64> = segments.iter().map(|s| spread_mm(points_mm, *s)).collect();
+        wide.sort_by(f64::total_cmp);
+        let n = wide.len();
+        spread_ratio * 0.5 * (wide[(n - 1) / 2] + wide[n / 2])
+    } else {
+        f64::INFINITY
     };
     let window = window_frames(gap_offsets);
     let scale = window as f64 / window_frames(offsets) as f64;
