@@ -240,13 +240,15 @@ fn grasp_target(person: &Person, feix_id: u32, seed: u64, rng: &mut Rng) -> Post
         };
         *x += style.gauss(0.0, sd_person) + rng.gauss(0.0, sd_trial);
     }
-    // Holding an object the glove reads ring and little spread and a little more wrist
-    // abduction than at rest, whatever the grasp (real 01_11_ex03 grasp: RM-AA +0.37,
-    // LR-AA +0.5, W-AA +0.06 rad from rest; 01_ex01: +0.23, +0.44, +0.02).
+    // Holding an object the glove reads ring and little spread and more wrist abduction
+    // than at rest, whatever the grasp (real 01_11_ex03 grasp: RM-AA +0.37, LR-AA +0.5,
+    // W-AA +0.06 rad from rest; 01_ex01: +0.23, +0.44, +0.02). The abduction's range is
+    // fitted to the three fitted recordings' W-AA over the whole trial, a median 0.043 rad
+    // above the first rest (docs/synthetic.md, "The realism test").
     let held = style.range(5.0, 20.0);
     d[13] += held;
     d[14] += 1.3 * held;
-    d[17] += style.range(0.0, 4.0);
+    d[17] += style.range(1.5, 5.5);
     let mut delta = postures::delta_rad(&d, 1.0);
     for c in 0..N_SENSORS {
         let a = match c {
