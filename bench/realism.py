@@ -480,12 +480,13 @@ def glove_stats(recs: list[Recording], dyn_rate: float) -> dict:
 
 
 def find_handseg(explicit: str | None) -> Path:
-    cands = [explicit, os.environ.get("HANDSEG"), ROOT / "wasm" / "target" / "release" / "handseg",
-             ROOT.parent / "target-before" / "release" / "handseg"]
-    for c in cands:
+    """`--handseg` or $HANDSEG; else the release CLI, always through cargo (a no-op when it is
+    current), as bench/accuracy.mjs does, so a stale binary never generates the trials."""
+    for c in [explicit, os.environ.get("HANDSEG")]:
         if c and Path(c).is_file() and os.access(c, os.X_OK):
             return Path(c)
-    subprocess.run(["cargo", "build", "--release", "--quiet", "--manifest-path", str(ROOT / "wasm" / "Cargo.toml")], check=True)
+    subprocess.run(["cargo", "build", "--release", "--quiet", "--features", "tools", "--bin", "handseg",
+                    "--manifest-path", str(ROOT / "wasm" / "Cargo.toml")], check=True)
     return ROOT / "wasm" / "target" / "release" / "handseg"
 
 
