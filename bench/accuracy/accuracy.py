@@ -159,14 +159,16 @@ def materialise(plan, sources, kinds, mat):
 
 # --- scoring ------------------------------------------------------------------------------
 
-def score_items(items, candidates, ev, checks, peer_ev=None):
-    """[{…item, method, measures…}] for every candidate × item."""
+def score_items(items, candidates, ev, checks, peer_ev=None, glove=None):
+    """[{…item, method, measures…}] for every candidate × item; `glove`: per item, whether the
+    glove agrees with each labelled rest (`runner.GloveRests`), or None."""
     rows = []
+    glove = glove or [None] * len(items)
     for c in candidates:
         t = time.time()
         peer = 'peer' in c
         results = peer_ev.evaluate(c['peer'], items) if peer else ev.evaluate(c['args'], items)
-        for it, r in zip(items, results):
+        for it, r, gl in zip(items, results, glove):
             meta = it['meta']
             row = {'set': it['set'], 'trial': it['trial'], 'person': it['person'], 'kind': it['kind'],
                    'variant': it['variant'], 'method': c['name']}
@@ -175,7 +177,7 @@ def score_items(items, candidates, ev, checks, peer_ev=None):
                 rows.append(row)
                 continue
             ann = [tuple(x) for x in meta['annotation']]
-            m = measures.trial_measures(ann, r['frames'], r['segments'], r['cuts'], meta['rate_hz'])
+            m = measures.trial_measures(ann, r['frames'], r['segments'], r['cuts'], meta['rate_hz'], gl)
             m['score'] = measures.selection_score(m, it['set'])
             row.update(m)
             if it['kind'] == 'none' or it['kind'].startswith('rate-'):
@@ -200,8 +202,8 @@ def score_items(items, candidates, ev, checks, peer_ev=None):
     return rows
 
 
-SIX2 = ['overlap_union', 'cut_loc_frames', 'cut_loc_ms', 'cuts', 'ref_cuts', 'cuts_abs_err']
-REST = ['rests_found', 'rest_bound_within_0.3s', 'rest_bound_within_0.4s', 'rest_bound_within_0.5s', 'rest_best_iou',
+SIX2 = ['overlap_union', 'cut_loc_frames', 'cut_loc_ms', 'cut_loc_matched_frames', 'cuts', 'ref_cuts', 'cuts_abs_err']
+REST = ['rests', 'rests_found', 'rests_glove_n', 'rests_glove_found_n', 'rest_bound_within_0.3s', 'rest_bound_within_0.4s', 'rest_bound_within_0.5s', 'rest_best_iou',
         'rest_bound_err_s', 'edge_rests_found', 'edge_rest_best_iou', 'inner_rests_found', 'score']
 
 
@@ -278,6 +280,30 @@ def overview(sets, kinds, summ, methods):
     return '\n'.join(lines) + '\n'
 
 
+def matched_overview(sets, kinds, summ, methods):
+    lines = ['| set × perturbation | ' + ' | '.join(methods) + ' |', '|---|' + '---|' * len(methods)]
+    for s in sets:
+        for k in kinds:
+            cells = []
+            for m in methods:
+                x = summ.get((s, k, m))
+                if not x or 'cut_loc_matched_frames' not in x:
+                    cells.append('–')
+                    continue
+                cells.append(f'{x["cut_loc_matched_frames"]["mean"]:.1f} / {x["cut_loc_frames"]["mean"]:.1f}')
+            if any(c != '–' for c in cells):
+                lines.append(f'| {s} × {k} | ' + ' | '.join(cells) + ' |')
+    return '\n'.join(lines) + '\n'
+
+
+def glove_share(x):
+    """Pooled share of the rests found among those the glove agrees with, and how many agree."""
+    n, found = x.get('rests_glove_n'), x.get('rests_glove_found_n')
+    if not n or not found or not n['mean']:
+        return None, None
+    return found['mean'] / n['mean'], n['mean'] * n['n']
+
+
 def rest_overview(sets, kinds, summ, methods):
     lines = ['| set × perturbation | ' + ' | '.join(methods) + ' |', '|---|' + '---|' * len(methods)]
     for s in sets:
@@ -289,10 +315,15 @@ def rest_overview(sets, kinds, summ, methods):
                     cells.append('–')
                     continue
                 b = x.get('rest_bound_within_0.4s', {}).get('mean')
+                g, _ = glove_share(x)
                 cells.append(f'{100 * x["rests_found"]["mean"]:.0f} % / {f(None if b is None else 100 * b, 0)} % / '
-                             f'{x["rest_best_iou"]["mean"]:.2f}')
+                             f'{x["rest_best_iou"]["mean"]:.2f} / {f(None if g is None else 100 * g, 1)} %')
             if any(c != '–' for c in cells):
-                lines.append(f'| {s} × {k} | ' + ' | '.join(cells) + ' |')
+                x = summ.get((s, k, methods[0]), {})
+                total = x.get('rests', {})
+                _, agree = glove_share(x)
+                share = f', glove agrees with {agree:.0f} of {total["mean"] * total["n"]:.0f}' if agree and total else ''
+                lines.append(f'| {s} × {k}{share} | ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines) + '\n'
 
 
@@ -597,7 +628,9 @@ def main():
     log(f'scoring {len(items)} trial variants × {len(candidates)} candidates…')
     checks = {'unperturbed': {'rows': 0, 'max_abs_diff': 0.0}, 'perturbed': {'rows': 0, 'max_abs_diff': 0.0},
               'frame_count_mismatch': 0}
-    rows = score_items(items, candidates, ev, checks, peer_ev)
+    log('checking the labelled rests against the glove…')
+    glove = runner.GloveRests(a.handseg, a.cache, log).flags(items)
+    rows = score_items(items, candidates, ev, checks, peer_ev, glove)
     sw = sweep_rows(sources, mat, ev, candidates, plan['crop_sweep_s'], peer_ev) if 'graspdb14' in sources else []
     summ = summaries(rows)
     names = [c['name'] for c in candidates]
@@ -609,7 +642,12 @@ def main():
           'Definitions: bench/accuracy/README.md.', '',
           '## Overview: mean overlap union / cut localisation (frames) / number of cuts', '',
           overview(set_order, kinds, summ, names), '',
-          '## Overview: rests found (IoU ≥ 0.5 with a computed segment) / rest boundaries within 0.4 s / mean best IoU of rests', '',
+          '## Overview: cut localisation matched one-to-one / to the closest cut (frames)', '',
+          'Matched: each computed cut serves at most one reference cut, so extra cuts do not help (README).', '',
+          matched_overview(set_order, kinds, summ, names), '',
+          '## Overview: rests found (IoU ≥ 0.5 with a computed segment) / rest boundaries within 0.4 s / mean best IoU of rests '
+          '/ rests found where the glove agrees with the label', '',
+          'The glove agrees with a labelled rest when the frames near its median posture make a run with IoU ≥ 0.5 with it (README).', '',
           rest_overview(set_order, kinds, summ, names), '', '## Per data set and perturbation', '']
     for s in set_order:
         for k in kinds:

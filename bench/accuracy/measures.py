@@ -12,7 +12,9 @@ boundaries of the annotation's segments (labels starting with '.') inside (0, n)
   value is the mean over its reference intervals.
 - cut localisation: per reference cut the distance in frames to the closest computed cut, the
   borders 0 and n counting as cuts; the trial's value is the mean (also in ms at the trial's
-  nominal rate).
+  nominal rate). Extra cuts only help it, so beside it the *matched* cut localisation: each
+  computed cut serves at most one reference cut (the order-preserving matching of least total
+  distance; a reference cut left without one takes its distance to the nearer border).
   Per reference cut also the signed offset of that closest cut (computed − reference, frames;
   positive = late), for the per-cut report.
 - number of cuts, and |cuts − reference cuts|.
@@ -21,6 +23,12 @@ boundaries of the annotation's segments (labels starting with '.') inside (0, n)
   rest boundary inside (0, n) is within tolerance when a computed cut lies within
   `tol_s` seconds (0.3, 0.4 — the primary — and 0.5 s). Edge rests (a rest starting at
   frame 0 or ending at n) are also reported apart.
+- whether the glove agrees with a rest's label ([`glove_rest_flags`]): NinaPro's rests are
+  labelled from the EMG, and the glove can still move in a labelled rest or be still well
+  before it starts. A rest counts as agreeing when the frames whose 15-D point lies within
+  GLOVE_REST_RADIUS_MM of the rest's median posture make a run with IoU ≥ 0.5 with it, so a
+  segmentation that finds that still run would find the rest. "Rests found where the glove
+  agrees" pools the found ones among those.
 """
 import numpy as np
 
@@ -46,9 +54,66 @@ def reference_cuts(annotation, n):
     return sorted({p for a, b, lab in annotation if lab.startswith('.') for p in (a, b) if 0 < p < n})
 
 
-def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
+# R·√15 at the paper's R = 4.25 mm: the stacked radius r = R·√N per frame (docs/method.md §3).
+GLOVE_REST_RADIUS_MM = 4.25 * 15 ** 0.5
+
+
+def matched_cut_loc(ref_cuts, cuts, n):
+    """Mean distance of each reference cut to its partner when every computed cut serves at most
+    one of them: the order-preserving matching of least total distance (on a line an optimal
+    matching never crosses), a reference cut without a partner taking its distance to the nearer
+    border (the borders serve any number)."""
+    m, k = len(ref_cuts), len(cuts)
+    if not m:
+        return 0.0
+    inf = float('inf')
+    # d[i][j]: least cost of the first i reference cuts with the first j computed cuts
+    d = [[inf] * (k + 1) for _ in range(m + 1)]
+    d[0] = [0.0] * (k + 1)
+    for i in range(1, m + 1):
+        r = ref_cuts[i - 1]
+        border = min(r, n - r)
+        for j in range(k + 1):
+            best = d[i - 1][j] + border
+            if j:
+                best = min(best, d[i][j - 1], d[i - 1][j - 1] + abs(r - cuts[j - 1]))
+            d[i][j] = best
+    return d[m][k] / m
+
+
+def glove_rest_flags(points_mm, rests, radius_mm=GLOVE_REST_RADIUS_MM):
+    """Per labelled rest `(start0, end0_excl)`, 1 when the glove agrees with the label (module docs):
+    the run of frames within `radius_mm` of the rest's median 15-D posture that holds most of the
+    rest's frames has IoU ≥ FOUND_IOU with it. `points_mm`: n × 15 array (mm)."""
+    x = np.asarray(points_mm, dtype=float)
+    n = len(x)
+    flags = []
+    for a, b in rests:
+        if b <= a or b > n:
+            flags.append(0)
+            continue
+        close = np.linalg.norm(x - np.median(x[a:b], axis=0), axis=1) <= radius_mm
+        best, run = (0, 0), 0
+        i = 0
+        while i < n:  # runs of close frames, and how much of the rest each holds
+            if not close[i]:
+                i += 1
+                continue
+            j = i
+            while j < n and close[j]:
+                j += 1
+            inside = max(0, min(j, b) - max(i, a))
+            if inside > run:
+                best, run = (i, j), inside
+            i = j
+        flags.append(int(run > 0 and iou((a, b), best) >= FOUND_IOU))
+    return flags
+
+
+def trial_measures(annotation, n, seg_1based, cuts, rate_hz, glove_flags=None):
     """`annotation`: [(start0, end0_excl, label)]; `seg_1based`: [[a, b]] inclusive;
-    `cuts`: computed cut positions; `rate_hz`: the trial's nominal rate."""
+    `cuts`: computed cut positions; `rate_hz`: the trial's nominal rate; `glove_flags`: per
+    labelled rest whether the glove agrees with it ([`glove_rest_flags`]), if known."""
     ref_cuts = reference_cuts(annotation, n)
     cuts = sorted(set(cuts))
     ref_iv = partition(ref_cuts, n)
@@ -63,6 +128,7 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
         'overlap_union': float(np.mean(ou)) if ou else 0.0,
         'cut_loc_frames': float(np.mean(cl)) if cl else 0.0,
         'cut_loc_ms': (float(np.mean(cl)) / rate_hz * 1000.0) if cl else 0.0,
+        'cut_loc_matched_frames': matched_cut_loc(ref_cuts, cuts, n),
         'cuts': len(cuts),
         'ref_cuts': len(ref_cuts),
         'cuts_abs_err': abs(len(cuts) - len(ref_cuts)),
@@ -84,6 +150,10 @@ def trial_measures(annotation, n, seg_1based, cuts, rate_hz):
             err = [min(abs(p - c) for c in cuts + [0, n]) / rate_hz for p in bounds]
             out['rest_bound_err_s'] = float(np.mean(err))
         out['rest_found_flags'] = [int(b >= FOUND_IOU) for b in best]
+        if glove_flags is not None and len(glove_flags) == len(rests):
+            out['rest_glove_flags'] = list(glove_flags)
+            out['rests_glove_n'] = sum(glove_flags)
+            out['rests_glove_found_n'] = sum(g and b >= FOUND_IOU for g, b in zip(glove_flags, best))
         edge = [(k, r) for k, r in enumerate(rests) if r[0] == 0 or r[1] == n]
         if edge:
             out['edge_rests_found'] = float(np.mean([best[k] >= FOUND_IOU for k, _ in edge]))

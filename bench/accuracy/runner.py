@@ -154,6 +154,44 @@ class Evaluator:
         self._eval_chunk(args, chunk[half:], new)
 
 
+class GloveRests:
+    """Per trial variant and labelled rest, whether the glove agrees with the label
+    (`measures.glove_rest_flags` on the 15-D points of `handseg features --json`). Cached in
+    `<cache>/glove-rests.jsonl`, keyed by the binary's hash, GLOVE_VERSION and the variant."""
+
+    GLOVE_VERSION = 1
+
+    def __init__(self, handseg, cache, log=print):
+        self.handseg = handseg
+        self.sha = sha(file_sha(handseg), str(self.GLOVE_VERSION), str(measures.GLOVE_REST_RADIUS_MM))
+        self.path = os.path.join(cache, 'glove-rests.jsonl')
+        self.log = log
+        self.results = read_results(self.path)
+
+    def flags(self, items):
+        """[[0/1 per labelled rest] or None] in the order of `items`."""
+        keys = [sha(self.sha, it['key'])[:24] for it in items]
+        todo = [(k, it) for k, it in zip(keys, items) if k not in self.results]
+        for start in range(0, len(todo), CHUNK):
+            chunk = todo[start:start + CHUNK]
+            cmd = [self.handseg, 'features', '--json', *[it['path'] for _, it in chunk]]
+            p = subprocess.run(cmd, capture_output=True, text=True)
+            lines = [line for line in p.stdout.splitlines() if line.strip()] if p.returncode == 0 else []
+            new = {}
+            for i, (k, it) in enumerate(chunk):
+                if len(lines) != len(chunk):
+                    new[k] = None
+                    continue
+                x = np.asarray(json.loads(lines[i])['values'], dtype=np.float64)
+                rests = [(a, b) for a, b, lab in it['meta']['annotation'] if lab == '.rest']
+                new[k] = measures.glove_rest_flags(x, rests)
+            if len(lines) != len(chunk):
+                self.log(f'  handseg features failed on {len(chunk)} trial variants: {p.stderr.strip()[:200]}')
+            append_results(self.path, new)
+            self.results.update(new)
+        return [self.results[k] for k in keys]
+
+
 class PeerEvaluator:
     """The Python peers of `bench/peers.py` (ClaSP, KernelCPD) on the same trial variants, in
     this process (its interpreter must have them: `bench/.venv`, made by `npm run bench:peers`).
