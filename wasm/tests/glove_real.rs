@@ -180,7 +180,7 @@ fn online_segmentation_equals_offline_on_real_trials() {
         let trial = load(&dir, name);
         for (k, params) in variants().into_iter().enumerate() {
             let points = trial_points_mm(&trial, &model, params.wrist).unwrap();
-            let offline = segment_points(&points, &params.with_fixed_radius()).unwrap();
+            let offline = segment_points(&points, &params.for_stream()).unwrap();
             let mut online = OnlineSegmenter::new(&params).unwrap();
             let mut reported = Vec::new();
             // Per offline segment: the last frame at which the online output lacked it.
@@ -267,7 +267,7 @@ fn a_simulated_glove_streams_a_real_trial_live_and_the_recording_segments_alike(
             let saved = live.trial(name, 60.0).unwrap();
             assert_eq!(saved.n_frames(), trial.n_frames());
             // Live, R is as given (the adapted radius needs the whole trial).
-            let offline = segment_trial(&saved, &model, &Params::default().with_fixed_radius()).unwrap();
+            let offline = segment_trial(&saved, &model, &Params::default().for_stream()).unwrap();
             assert_eq!(live.online().segments(), offline.segments(), "{name} {p:?}");
             if matches!(p, Protocol::Cyber8 { .. }) {
                 // The columns on the database grid come back exactly; the abductions within

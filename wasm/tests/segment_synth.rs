@@ -55,3 +55,34 @@ fn keeping_the_agreed_part_finds_drifting_holds() {
     assert!(found_default > found_without, "{found_default} vs {found_without}");
     assert!(ou_default > ou_without, "{ou_default} vs {ou_without}");
 }
+
+/// The short still parts (docs/method.md §4 step 4): where the moving hand breaks a grasp of an
+/// uncontrolled transport into squares whose agreed parts are shorter than 20 frames, the
+/// preset keeps the still ones, so fewer grasps are lost altogether and the cuts sit nearer
+/// the reference than without them.
+#[test]
+fn short_still_parts_find_grasps_the_agreed_part_loses() {
+    use handseg::io::graspdb14::reference_segments;
+    let plan = plan_database(&SynthConfig { subjects: 1, ..SynthConfig::default() });
+    let model = HandModel::graspdb14_default();
+    let trials: Vec<_> = (0..plan.len()).filter_map(|k| generate_trial(&plan, k)).collect();
+    let without = Params { short_agreed_frames: Some(0), ..Params::default() };
+    let (mut lost_default, mut lost_without) = (0, 0);
+    let (mut runs_default, mut runs_without) = (Vec::new(), Vec::new());
+    for t in &trials {
+        // The grasp: the reference's middle segment (rest, grasp, rest).
+        let refs = reference_segments(&t.annotation);
+        let Some(grasp) = refs.get(1) else { continue };
+        let d = evaluate_trial(&t.trial, &t.annotation, &model, &Params::default()).unwrap();
+        let w = evaluate_trial(&t.trial, &t.annotation, &model, &without).unwrap();
+        lost_default += usize::from(!d.segments.iter().any(|s| s.overlap(grasp) > 0));
+        lost_without += usize::from(!w.segments.iter().any(|s| s.overlap(grasp) > 0));
+        runs_default.push(d);
+        runs_without.push(w);
+    }
+    let (d, w) = (summarise(&runs_default), summarise(&runs_without));
+    println!("grasps lost: {lost_default} with short still parts, {lost_without} without; with {d:?}\nwithout {w:?}");
+    assert!(lost_default < lost_without, "{lost_default} vs {lost_without}");
+    assert!(d.cut_localisation.mean < w.cut_localisation.mean, "{d:?} vs {w:?}");
+    assert!(d.overlap_union.mean >= w.overlap_union.mean, "{d:?} vs {w:?}");
+}

@@ -204,7 +204,7 @@ mod tests {
         let saved = live.trial("live.txt", 60.0).unwrap();
         assert_eq!(saved.angles_rad, trial.angles_rad);
         assert_eq!(saved.switch, trial.switch);
-        let offline = segment_trial(&saved, &HandModel::graspdb14_default(), &Params::default().with_fixed_radius()).unwrap();
+        let offline = segment_trial(&saved, &HandModel::graspdb14_default(), &Params::default().for_stream()).unwrap();
         assert_eq!(live.online().segments(), offline.segments());
         assert_eq!(offline.segments().len(), 3, "{:?}", offline.segments());
         assert!(during >= 2, "rest and fist reported while streaming");

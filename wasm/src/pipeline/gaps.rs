@@ -19,6 +19,7 @@ use crate::kinematics::features::POINT_DIM;
 use crate::segmentation::method::segment_contours_with_points;
 use crate::segmentation::neighbours::search_radius_mm;
 use crate::segmentation::segment::FramePoints;
+use crate::segmentation::spread::spread_mm;
 use crate::segmentation::sssm::{Contours, Sssm};
 use std::collections::HashMap;
 
@@ -90,19 +91,6 @@ pub fn fill_gaps(
     }
     out.sort_by_key(|s| s.start_frame);
     out
-}
-
-/// Mean distance (mm) of the 15-D points of frames `s` from their centroid.
-pub fn spread_mm(points_mm: &[f64], s: Interval) -> f64 {
-    let pts = &points_mm[s.start_frame * POINT_DIM..s.end_frame * POINT_DIM];
-    let n = s.len().max(1) as f64;
-    let mut centre = [0.0; POINT_DIM];
-    for p in pts.chunks_exact(POINT_DIM) {
-        for (c, v) in centre.iter_mut().zip(p) {
-            *c += v / n;
-        }
-    }
-    pts.chunks_exact(POINT_DIM).map(|p| p.iter().zip(&centre).map(|(v, c)| (v - c) * (v - c)).sum::<f64>().sqrt()).sum::<f64>() / n
 }
 
 #[cfg(test)]

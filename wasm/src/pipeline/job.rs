@@ -209,7 +209,7 @@ impl SegmentationJob {
         let rate_hz = if rate_hz.is_finite() && rate_hz > 0.0 { rate_hz } else { NOMINAL_RATE_HZ };
         let seg = params.resolved().segment;
         let gap_offsets = params.gap_offsets.clone().filter(|_| params.method.uses_contours());
-        let reads_points = params.method.uses_contours() && (seg.refine_frames > 0 || seg.still_merge.is_some() || gap_offsets.is_some());
+        let reads_points = params.method.uses_contours() && (seg.refine_frames > 0 || seg.short_agreed_frames > 0 || seg.still_merge.is_some() || gap_offsets.is_some());
         let kept_points = if needs == Needs::Points || reads_points { points_mm.to_vec() } else { Vec::new() };
         let state = match lists {
             // A method on the points alone needs no SSSM: the banded one (the points,

@@ -73,6 +73,7 @@ impl Method {
             refine_frames: 0,
             refine_radius: 1.0,
             keep_agreed_frames: 0,
+            short_agreed_frames: 0,
             still_merge_mm_s: None,
             still_merge_frame: SpeedFrame::Forearm,
             still_merge_window_frames: STILL_MERGE_WINDOW_FRAMES,
@@ -93,6 +94,7 @@ impl Method {
                 refine_frames: HANDSEG_REFINE_FRAMES,
                 refine_radius: HANDSEG_REFINE_RADIUS,
                 keep_agreed_frames: HANDSEG_KEEP_AGREED_FRAMES,
+                short_agreed_frames: HANDSEG_SHORT_AGREED_FRAMES,
                 still_merge_mm_s: HANDSEG_STILL_MERGE_MM_S,
                 still_merge_frame: HANDSEG_STILL_MERGE_FRAME,
                 still_merge_window_frames: STILL_MERGE_WINDOW_FRAMES,
@@ -128,6 +130,9 @@ pub struct Preset {
     pub refine_radius: f64,
     /// Least length of a refused pair's common part that is kept (0 = off).
     pub keep_agreed_frames: usize,
+    /// Least length of a refused pair's shorter common part kept where nothing else was
+    /// found and it is as still as the segments (0 = off).
+    pub short_agreed_frames: usize,
     /// Still merge speed threshold, mm/s (`None`: off).
     pub still_merge_mm_s: Option<f64>,
     /// The frame the still merge measures the speed in.
@@ -147,7 +152,9 @@ pub struct Preset {
 /// and each border refined from the unstacked points over up to 10 frames at 0.4·R·√15
 /// (the stacking moves a square's border inwards by up to its outer offset), and where
 /// reprojection refuses a pair, the pair's common part of at least 20 frames kept (a held
-/// posture that drifts is not lost), and R adapted to how still the trial's hand is (a calm
+/// posture that drifts is not lost), a shorter one of at least 10 where no segment was
+/// found and it is as still as the segments (a grasp a moving hand breaks into short squares
+/// is found in part), and R adapted to how still the trial's hand is (a calm
 /// hand searched tighter, a restless one wider). Checked by leave-one-person-out selections over
 /// generated and real people with every perturbation of the accuracy suite
 /// (bench/accuracy/README.md; figures and the choice in docs/method.md §8).
@@ -161,6 +168,7 @@ const HANDSEG_BORDER_CANDIDATES: bool = true;
 const HANDSEG_REFINE_FRAMES: usize = 10;
 const HANDSEG_REFINE_RADIUS: f64 = 0.4;
 const HANDSEG_KEEP_AGREED_FRAMES: usize = 20;
+const HANDSEG_SHORT_AGREED_FRAMES: usize = 10;
 const HANDSEG_STILL_MERGE_MM_S: Option<f64> = None;
 const HANDSEG_STILL_MERGE_FRAME: SpeedFrame = SpeedFrame::Forearm;
 /// R = 0.8 × the trial's still spread, within 0.9–1.75 × R (`crate::pipeline::radius`;

@@ -128,6 +128,15 @@ pub struct Params {
     /// Keep a refused pair's common part of at least this many frames (0 = off;
     /// docs/method.md §4 step 4); `None`: the preset's.
     pub keep_agreed_frames: Option<usize>,
+    /// Where reprojection refuses a pair and its common part is shorter than
+    /// `keep_agreed_frames`, keep it when it is at least this many frames long (at 60 Hz),
+    /// no segment overlaps it and it is as still as the segments found (0 = off;
+    /// docs/method.md §4 step 4, "Short still parts"); `None`: the preset's (10 for `handseg`,
+    /// off for the others). Offline only: the online segmentation runs without it.
+    pub short_agreed_frames: Option<usize>,
+    /// A short still part's spread may be at most this times the median spread of the
+    /// segments found; 0 or below: no such test. Default 1.
+    pub short_agreed_spread: f64,
     /// Merge touching segments where the smoothed peak speed at the cut is below this,
     /// mm/s (`Some(0.0)` or below disables it; docs/method.md §4 step 4); `None`: the
     /// preset's.
@@ -186,6 +195,8 @@ impl Default for Params {
             refine_frames: None,
             refine_radius: None,
             keep_agreed_frames: None,
+            short_agreed_frames: None,
+            short_agreed_spread: 1.0,
             still_merge_mm_s: None,
             still_merge_frame: None,
             still_merge_window_frames: None,
@@ -238,6 +249,12 @@ impl Params {
         Params { radius_adapt_gain: Some(0.0), ..self.clone() }
     }
 
+    /// What a stream can run of these parameters: R fixed as given and no short still parts,
+    /// both of which read the whole trial (the online segmentation, docs/method.md §9).
+    pub fn for_stream(&self) -> Params {
+        Params { short_agreed_frames: Some(0), ..self.with_fixed_radius() }
+    }
+
     /// Applies the method preset ([`Method::preset`]) to the fields left `None`.
     pub fn resolved(&self) -> Resolved {
         let preset = self.method.preset();
@@ -269,6 +286,8 @@ impl Params {
                 refine_frames: self.refine_frames.unwrap_or(preset.refine_frames),
                 refine_radius_mm: search_radius_mm(self.radius_const_mm, POINT_DIM) * self.refine_radius.unwrap_or(preset.refine_radius),
                 keep_agreed_frames: self.keep_agreed_frames.unwrap_or(preset.keep_agreed_frames),
+                short_agreed_frames: self.short_agreed_frames.unwrap_or(preset.short_agreed_frames),
+                short_agreed_spread: self.short_agreed_spread,
                 still_merge,
             },
         }
@@ -304,6 +323,9 @@ impl Params {
         }
         if !self.gap_spread_ratio.is_finite() {
             return Err(PipelineError::Params(format!("the gap scale's spread ratio {} must be a number", self.gap_spread_ratio)));
+        }
+        if !self.short_agreed_spread.is_finite() {
+            return Err(PipelineError::Params(format!("the short still parts' spread ratio {} must be a number", self.short_agreed_spread)));
         }
         if self.gap_offsets.as_ref().is_some_and(|o| o.is_empty()) {
             return Err(PipelineError::Params("the gap scale's offset list is empty".into()));

@@ -109,6 +109,7 @@ impl Params {
         p.min_segment_frames = Some(frames_at(seg.min_segment_frames, s));
         p.refine_frames = Some(frames_at(seg.refine_frames, s));
         p.keep_agreed_frames = Some(frames_at(seg.keep_agreed_frames, s));
+        p.short_agreed_frames = Some(frames_at(seg.short_agreed_frames, s));
         let preset = self.method.preset();
         p.smooth_frames = window_at(self.smooth_frames, s);
         p.still_merge_window_frames = Some(window_at(self.still_merge_window_frames.unwrap_or(preset.still_merge_window_frames), s));

@@ -30,6 +30,13 @@
 //!   grasp whose posture drifts (its square is populated below 95 % as a whole, though both
 //!   lists found it). With the option the pair's common part is kept instead, when it is
 //!   at least that many frames long and its own square passes reprojection.
+//! - **Short still parts** (beyond the paper, `short_agreed_frames`, `short_agreed_spread`):
+//!   a refused pair whose common part is shorter than `keep_agreed_frames` but at least
+//!   `short_agreed_frames` long, its own square passing, is kept after the merges where no
+//!   segment overlaps it and its points are as still as the segments found (spread at most
+//!   `short_agreed_spread` × their median spread): a grasp the moving hand breaks into short
+//!   squares is found in part instead of lost, and a slow stretch of a reach or a return,
+//!   which moves more than the rests and grasps do, is not.
 //! - **Reprojection** (step 5, the "extended" merge): a merge is performed only if the hull
 //!   square `[a, b]²` is populated by at least `reprojection_threshold` (0.95),
 //!   `Σ_{i∈[a,b]} |S_i ∩ [a,b]| / (b − a + 1)²`, diagonal included.
@@ -108,6 +115,14 @@ pub struct SegmentParams {
     /// pair's common part when it is at least this many frames long and its square passes
     /// (beyond the paper; 0 = off, the pair is dropped; module docs).
     pub keep_agreed_frames: usize,
+    /// Where reprojection refuses a pair's hull and its common part is shorter than
+    /// `keep_agreed_frames`, keep the part when it is at least this many frames long, its
+    /// square passes, no segment overlaps it and it is as still as the segments found
+    /// (beyond the paper; 0 = off; module docs, "Short still parts"; needs the points).
+    pub short_agreed_frames: usize,
+    /// A short part is kept only if its spread is at most this times the median spread of
+    /// the segments ([`crate::segmentation::spread::spread_mm`]); 0 or below: no such test.
+    pub short_agreed_spread: f64,
     /// The one-frame radius of the border refinement, mm
     /// ([`crate::segmentation::refine`]).
     pub refine_radius_mm: f64,
@@ -130,6 +145,8 @@ impl Default for SegmentParams {
             refine_frames: 0,
             refine_radius_mm: 0.0,
             keep_agreed_frames: 0,
+            short_agreed_frames: 0,
+            short_agreed_spread: 1.0,
             still_merge: None,
         }
     }
@@ -267,6 +284,54 @@ pub fn merge_lists(a: &[Interval], b: &[Interval], rule: OverlapRule, keep_agree
     out
 }
 
+/// The common parts of the pairs across the two merged lists (`a`: end list, `b`: start
+/// list) that satisfy `rule`, whose hull `accept` refuses and whose common part is at least
+/// `least` frames long, shorter than `keep_agreed_frames` (when that is on: a longer part
+/// is a segment already) and accepted itself: the candidates of the short still parts
+/// (module docs), sorted.
+pub fn short_agreed_parts(a: &[Interval], b: &[Interval], rule: OverlapRule, keep_agreed_frames: usize, least: usize, accept: &mut dyn FnMut(Interval) -> bool) -> Vec<Interval> {
+    let mut out = Vec::new();
+    for p in a {
+        for q in b {
+            if p == q || !rule.holds(p, q) {
+                continue;
+            }
+            let common = p.intersection(q);
+            let short = keep_agreed_frames == 0 || common.len() < keep_agreed_frames;
+            if short && common.len() >= least.max(1) && !accept(p.hull(q)) && accept(common) {
+                out.push(common);
+            }
+        }
+    }
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// Adds to `segments` (sorted, disjoint) each of `parts` (sorted) that overlaps no segment
+/// (nor a part added before it) and whose spread is at most `ratio` × the median spread of
+/// `segments` (`ratio` ≤ 0: no such test); `spread(I)` is the spread of frames `I` in mm.
+/// With no segments there is nothing to be as still as, and nothing is added.
+pub fn add_still_parts(mut segments: Vec<Interval>, parts: &[Interval], ratio: f64, spread: &dyn Fn(Interval) -> f64) -> Vec<Interval> {
+    if segments.is_empty() || parts.is_empty() {
+        return segments;
+    }
+    let mut spreads: Vec<f64> = segments.iter().map(|&s| spread(s)).collect();
+    spreads.sort_by(f64::total_cmp);
+    let median = spreads[spreads.len() / 2];
+    for &c in parts {
+        if segments.iter().any(|s| s.overlap(&c) > 0) {
+            continue;
+        }
+        if ratio > 0.0 && spread(c) > ratio * median {
+            continue;
+        }
+        let at = segments.partition_point(|s| s.start_frame < c.start_frame);
+        segments.insert(at, c);
+    }
+    segments
+}
+
 /// Cuts overlapping sorted intervals at the middle of each overlap; drops intervals
 /// inside the previous one and empty ones.
 fn make_disjoint(list: Vec<Interval>) -> Vec<Interval> {
@@ -355,6 +420,10 @@ pub fn segment_with_points(
     let (end_candidates, start_candidates) = candidates_with(start, end, p.ignoreband_frames, p.ignoreband_span_rows, p.border_candidates);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
     let (end_merged, start_merged, mut segments) = merge_candidates(&end_candidates, &start_candidates, p.overlap_rule, p.keep_agreed_frames, &mut accept);
+    if let (true, Some(f)) = (p.short_agreed_frames > 0, points) {
+        let parts = short_agreed_parts(&end_merged, &start_merged, p.overlap_rule, p.keep_agreed_frames, p.short_agreed_frames, &mut accept);
+        segments = add_still_parts(segments, &parts, p.short_agreed_spread, &|iv| crate::segmentation::spread::spread_mm(f.points_mm, iv));
+    }
     if let Some(threshold) = p.merge_neighbours_density {
         segments = merge_neighbours(segments, populated, threshold);
     }
@@ -469,6 +538,28 @@ mod tests {
         assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 25, &mut inside), vec![], "shorter than asked");
         let mut no = |_: Interval| false;
         assert_eq!(merge_lists(&a, &b, OverlapRule::Each, 1, &mut no), vec![], "the part's own square must pass");
+    }
+
+    #[test]
+    fn short_still_parts_fill_where_nothing_was_found() {
+        // Two pairs reprojection refuses: [10,30)~[16,36) share 14 frames, [48,62)~[54,66)
+        // share 8; a third pair [0,8)~[0,8) is identical (a segment already).
+        let ends = [iv(0, 8), iv(10, 30), iv(48, 62)];
+        let starts = [iv(0, 8), iv(16, 36), iv(54, 66)];
+        let mut accept = |x: Interval| x.len() <= 14;
+        let parts = short_agreed_parts(&ends, &starts, OverlapRule::Each, 20, 6, &mut accept);
+        assert_eq!(parts, vec![iv(16, 30), iv(54, 62)]);
+        assert_eq!(short_agreed_parts(&ends, &starts, OverlapRule::Each, 20, 10, &mut accept), vec![iv(16, 30)], "shorter than asked");
+        assert_eq!(short_agreed_parts(&ends, &starts, OverlapRule::Each, 14, 6, &mut accept), vec![iv(54, 62)], "14 frames is an agreed part already");
+        // Added where no segment overlaps them and as still as the segments: a spread of 1 mm
+        // per frame of the interval's start, so [54,62) (54 mm) is restless against the
+        // median of [0,8) and [40,46) (40 mm) unless the test is off.
+        let spread = |x: Interval| x.start_frame as f64;
+        let segments = vec![iv(0, 8), iv(40, 46)];
+        assert_eq!(add_still_parts(segments.clone(), &parts, 1.0, &spread), vec![iv(0, 8), iv(16, 30), iv(40, 46)]);
+        assert_eq!(add_still_parts(segments.clone(), &parts, 0.0, &spread), vec![iv(0, 8), iv(16, 30), iv(40, 46), iv(54, 62)]);
+        assert_eq!(add_still_parts(vec![iv(0, 8), iv(20, 46)], &parts, 0.0, &spread), vec![iv(0, 8), iv(20, 46), iv(54, 62)], "overlaps a segment");
+        assert_eq!(add_still_parts(Vec::new(), &parts, 0.0, &spread), Vec::<Interval>::new(), "nothing to be as still as");
     }
 
     /// A symmetric picture: band |i − j| ≤ 1, full squares `blocks`, minus the `holes`

@@ -44,6 +44,9 @@ function methodTitle(method: Method): string {
   if (typeof seg.keep_agreed_frames === 'number' && seg.keep_agreed_frames > 0) {
     extras.push(`the common part of a pair reprojection refuses (≥ ${seg.keep_agreed_frames} frames at 60 Hz)`);
   }
+  if (typeof seg.short_agreed_frames === 'number' && seg.short_agreed_frames > 0) {
+    extras.push(`a shorter one (≥ ${seg.short_agreed_frames} frames) where nothing else was found, if as still as the segments`);
+  }
   const still = seg.still_merge as { speed_mm_s?: unknown; frame?: unknown } | null | undefined;
   if (still && typeof still.speed_mm_s === 'number') {
     extras.push(`the merge of touching segments where the ${still.frame === 'hand' ? 'fingers are' : 'hand is'} still at the cut (< ${still.speed_mm_s} mm/s)`);

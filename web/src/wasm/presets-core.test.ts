@@ -19,7 +19,7 @@ const SRC = join(dirname(fileURLToPath(import.meta.url)), '..');
 const DEMO = new URL('../../../data/demo/', import.meta.url);
 
 /** The core's document as it writes it (snake_case). */
-interface RawPreset { method: string; offsets: number[]; reprojection: boolean; radius_const_mm: number; ignoreband_frames: number; reprojection_threshold: number; resolved: { segment: { refine_frames: number; keep_agreed_frames: number } }; params: unknown }
+interface RawPreset { method: string; offsets: number[]; reprojection: boolean; radius_const_mm: number; ignoreband_frames: number; reprojection_threshold: number; resolved: { segment: { refine_frames: number; keep_agreed_frames: number; short_agreed_frames: number } }; params: unknown }
 let raw: { default_method: string; point_dim: number; kd_tree_dims: number[]; defaults: Record<string, unknown>; methods: RawPreset[] };
 let doc: MethodPresets;
 const rawPreset = (m: string): RawPreset => {
@@ -81,6 +81,7 @@ describe('the front end reads the core\'s presets', () => {
     const seg = rawPreset('handseg').resolved.segment;
     expect(titles.handseg).toContain(`border candidates, border refinement (${seg.refine_frames} frames at 60 Hz)`);
     expect(titles.handseg).toContain(`the common part of a pair reprojection refuses (≥ ${seg.keep_agreed_frames} frames at 60 Hz)`);
+    expect(titles.handseg).toContain(`a shorter one (≥ ${seg.short_agreed_frames} frames) where nothing else was found`);
     expect(titles.paper).not.toMatch(/border/);
     expect(titles.handseg).toMatch(/\(our default\)$/);
     expect(titles['paper-nr']).toMatch(/without reprojection/);

@@ -56,6 +56,8 @@ pub const SEGMENTATION_OPTIONS: &str = "\
   --overlap-rule each|smaller   --merge-density F (0 = off)   --min-length FRAMES
   --border-candidates on|off   --refine FRAMES (0 = off)   --refine-radius F (times R*sqrt(15))
   --keep-agreed FRAMES (where reprojection refuses a pair, keep its common part this long; 0 = off)
+  --short-agreed FRAMES (a shorter common part this long, kept where no segment is and as still as they are; 0 = off)
+  --short-agreed-spread F (keep a short part only if its spread is at most F x the segments' median; 0 = any; 1)
   --gap-offsets LIST (a second, narrower stacking run in the gaps between segments, e.g. -4,-1,0,1,4; off)
   --gap-spread F (keep a gap segment only if its spread is at most F x the segments' median; 0 = any; 1)
   --still-merge MM_PER_S (merge touching segments where the hand's peak speed at the cut is below; 0 = off)

@@ -102,6 +102,8 @@ pub fn parse_options(args: &[String]) -> Result<Options, String> {
             "--border-candidates" => p.border_candidates = Some(on_off(&val(&mut k)?, name)?),
             "--refine" => p.refine_frames = Some(number(&val(&mut k)?, name)?),
             "--keep-agreed" => p.keep_agreed_frames = Some(number(&val(&mut k)?, name)?),
+            "--short-agreed" => p.short_agreed_frames = Some(number(&val(&mut k)?, name)?),
+            "--short-agreed-spread" => p.short_agreed_spread = number(&val(&mut k)?, name)?,
             "--refine-radius" => p.refine_radius = Some(number(&val(&mut k)?, name)?),
             "--still-merge" => p.still_merge_mm_s = Some(number(&val(&mut k)?, name)?),
             "--still-frame" => {

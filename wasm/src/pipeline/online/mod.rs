@@ -179,8 +179,9 @@ impl OnlineSegmenter {
         if params.smooth_frames > 1 {
             return Err(PipelineError::Params("smoothing the points (smooth_frames) is not available in the online segmentation".into()));
         }
-        // The radius adapted to the trial needs the whole trial: a stream runs at R as given.
-        let params = &params.with_fixed_radius().at_rate(rate_hz);
+        // The radius adapted to the trial and the short still parts need the whole trial: a
+        // stream runs at R as given and without them.
+        let params = &params.for_stream().at_rate(rate_hz);
         let omax = params.offsets().iter().copied().max().unwrap_or(0);
         let omin = params.offsets().iter().copied().min().unwrap_or(0);
         let radius_mm = search_radius_mm(params.radius_const_mm, POINT_DIM * params.offsets().len());

@@ -76,7 +76,7 @@ fn online_equals_offline_at_other_rates() {
     let pts = motion(4);
     for rate in [30.0, 100.0, 120.0] {
         for params in param_variants() {
-            let offline = crate::pipeline::segment_points_at(&pts, rate, &params.with_fixed_radius()).unwrap();
+            let offline = crate::pipeline::segment_points_at(&pts, rate, &params.for_stream()).unwrap();
             let mut o = OnlineSegmenter::new_at(&params, rate).unwrap();
             for p in pts.chunks_exact(POINT_DIM) {
                 o.push_point(p).unwrap();
@@ -92,7 +92,7 @@ fn online_equals_offline_on_generated_motion() {
     for seed in 1..6 {
         let pts = motion(seed);
         for params in param_variants() {
-            let offline = segment_points(&pts, &params.with_fixed_radius()).unwrap();
+            let offline = segment_points(&pts, &params.for_stream()).unwrap();
             let (o, history) = online(&pts, &params);
             assert_eq!(o.segments(), offline.segments(), "seed {seed} {params:?}");
             assert_eq!(o.final_contours().0, &offline.contours.start[..]);
@@ -122,7 +122,7 @@ fn still_holds_like_the_gloves_dead_band() {
     }
     let pts: Vec<f64> = x.iter().flat_map(|&v| (0..POINT_DIM).map(move |d| v * (1.0 + 0.05 * d as f64))).collect();
     for params in param_variants() {
-        let offline = segment_points(&pts, &params.with_fixed_radius()).unwrap();
+        let offline = segment_points(&pts, &params.for_stream()).unwrap();
         let (o, _) = online(&pts, &params);
         assert_eq!(o.segments(), offline.segments(), "{params:?}");
         assert_eq!(o.final_contours().1, &offline.contours.end[..]);
@@ -198,7 +198,7 @@ fn edges_and_errors() {
     for n in [1, 3, 7, 12] {
         let pts = vec![1.0; n * POINT_DIM];
         let (o, _) = online(&pts, &params);
-        assert_eq!(o.segments(), segment_points(&pts, &params.with_fixed_radius()).unwrap().segments(), "{n} frames");
+        assert_eq!(o.segments(), segment_points(&pts, &params.for_stream()).unwrap().segments(), "{n} frames");
     }
     let mut o = OnlineSegmenter::new(&params).unwrap();
     assert!(o.push_point(&[0.0; 3]).is_err());
