@@ -6,11 +6,12 @@
 // ../shared concatenated (`bench::long_trial_angles`). Prints the machine, one table and the
 // performance goals with what was reached.
 //
-//   npm run bench [-- --quick] [-- --frames 300,1000 --search band] [-- --compare [earlier|fixed-radius]]
+//   npm run bench [-- --quick] [-- --frames 300,1000 --search band] [-- --compare [earlier|fixed-radius|short-off]]
 // --compare: also a variant of the `handseg` preset on the band search, measured in turn with the
 // default in the same run, and the ratio of their times: `earlier` (the default) without border
-// candidates, border refinement and the agreed part (docs/method.md §8); `fixed-radius` with R
-// as given instead of adapted to the trial (docs/method.md §4).
+// candidates, border refinement, the agreed and the short still parts (docs/method.md §8); `fixed-radius` with R
+// as given instead of adapted to the trial (docs/method.md §4); `short-off` without the short still
+// parts (docs/method.md §4 step 4).
 // Each row is the fastest of K runs (K falls with the trial length) after a warm-up: V8
 // compiles WASM in tiers, so the first calls of a new instance are slower than later ones.
 import { execFileSync, spawnSync } from 'node:child_process';
@@ -30,14 +31,19 @@ const MAX_FULL = Number(opt('--max-full-frames', quick ? '2000' : '10000'));
 /** The variants `--compare` can measure: as the CLI's options (native) and as `Params` JSON (WASM). */
 const VARIANTS = {
   earlier: {
-    what: 'the earlier preset (border candidates, refinement and agreed parts off)',
-    args: ['--border-candidates', 'off', '--refine', '0', '--keep-agreed', '0'],
-    params: '{"border_candidates":false,"refine_frames":0,"keep_agreed_frames":0}',
+    what: 'the earlier preset (border candidates, refinement, agreed and short still parts off)',
+    args: ['--border-candidates', 'off', '--refine', '0', '--keep-agreed', '0', '--short-agreed', '0'],
+    params: '{"border_candidates":false,"refine_frames":0,"keep_agreed_frames":0,"short_agreed_frames":0}',
   },
   'fixed-radius': {
     what: 'R fixed at 4.25 mm (not adapted to the trial)',
     args: ['--radius-adapt', '0'],
     params: '{"radius_adapt_gain":0}',
+  },
+  'short-off': {
+    what: 'without the short still parts',
+    args: ['--short-agreed', '0'],
+    params: '{"short_agreed_frames":0}',
   },
 };
 const compareArg = opt('--compare', undefined);
