@@ -59,6 +59,7 @@
 //!   (each only when wider than the ignoreband), so an edge square is found as an interior
 //!   one is.
 use crate::base::interval::Interval;
+use crate::segmentation::spread::spread_mm;
 use crate::segmentation::still::{self, StillMerge};
 use serde::{Deserialize, Serialize};
 
@@ -121,7 +122,7 @@ pub struct SegmentParams {
     /// (beyond the paper; 0 = off; module docs, "Short still parts"; needs the points).
     pub short_agreed_frames: usize,
     /// A short part is kept only if its spread is at most this times the median spread of
-    /// the segments ([`crate::segmentation::spread::spread_mm`]); 0 or below: no such test.
+    /// the segments ([`spread_mm`]); 0 or below: no such test.
     pub short_agreed_spread: f64,
     /// The one-frame radius of the border refinement, mm
     /// ([`crate::segmentation::refine`]).
@@ -420,9 +421,9 @@ pub fn segment_with_points(
     let (end_candidates, start_candidates) = candidates_with(start, end, p.ignoreband_frames, p.ignoreband_span_rows, p.border_candidates);
     let mut accept = |iv: Interval| !p.reprojection || populated(iv, p.reprojection_threshold);
     let (end_merged, start_merged, mut segments) = merge_candidates(&end_candidates, &start_candidates, p.overlap_rule, p.keep_agreed_frames, &mut accept);
-    if let (true, Some(f)) = (p.short_agreed_frames > 0, points) {
+    if let Some(f) = points.filter(|_| p.short_agreed_frames > 0) {
         let parts = short_agreed_parts(&end_merged, &start_merged, p.overlap_rule, p.keep_agreed_frames, p.short_agreed_frames, &mut accept);
-        segments = add_still_parts(segments, &parts, p.short_agreed_spread, &|iv| crate::segmentation::spread::spread_mm(f.points_mm, iv));
+        segments = add_still_parts(segments, &parts, p.short_agreed_spread, &|iv| spread_mm(f.points_mm, iv));
     }
     if let Some(threshold) = p.merge_neighbours_density {
         segments = merge_neighbours(segments, populated, threshold);
