@@ -263,37 +263,30 @@ def table(set_name, kind, summ, methods):
     return '\n'.join(lines)
 
 
-def overview(sets, kinds, summ, methods):
+def overview_table(sets, kinds, summ, methods, needs, cell, label):
+    """One row per set × perturbation with any result: `cell(summary)` per method (`–` where the
+    method has no summary or it lacks the `needs` key), the row named by `label(set, kind)`."""
     lines = ['| set × perturbation | ' + ' | '.join(methods) + ' |', '|---|' + '---|' * len(methods)]
     for s in sets:
         for k in kinds:
-            cells = []
-            for m in methods:
-                x = summ.get((s, k, m))
-                if not x:
-                    cells.append('–')
-                    continue
-                cells.append(f'{x["overlap_union"]["mean"]:.3f} / {x["cut_loc_frames"]["mean"]:.1f} / {x["cuts"]["mean"]:.2f}')
+            xs = [summ.get((s, k, m)) for m in methods]
+            cells = [cell(x) if x and needs in x else '–' for x in xs]
             if any(c != '–' for c in cells):
-                ref = summ.get((s, k, methods[0]), {}).get('ref_cuts', {}).get('mean')
-                lines.append(f'| {s} × {k} (ref {f(ref, 1)}) | ' + ' | '.join(cells) + ' |')
+                lines.append(f'| {label(s, k)} | ' + ' | '.join(cells) + ' |')
     return '\n'.join(lines) + '\n'
+
+
+def overview(sets, kinds, summ, methods):
+    def label(s, k):
+        ref = summ.get((s, k, methods[0]), {}).get('ref_cuts', {}).get('mean')
+        return f'{s} × {k} (ref {f(ref, 1)})'
+    return overview_table(sets, kinds, summ, methods, 'overlap_union', lambda x: (
+        f'{x["overlap_union"]["mean"]:.3f} / {x["cut_loc_frames"]["mean"]:.1f} / {x["cuts"]["mean"]:.2f}'), label)
 
 
 def matched_overview(sets, kinds, summ, methods):
-    lines = ['| set × perturbation | ' + ' | '.join(methods) + ' |', '|---|' + '---|' * len(methods)]
-    for s in sets:
-        for k in kinds:
-            cells = []
-            for m in methods:
-                x = summ.get((s, k, m))
-                if not x or 'cut_loc_matched_frames' not in x:
-                    cells.append('–')
-                    continue
-                cells.append(f'{x["cut_loc_matched_frames"]["mean"]:.1f} / {x["cut_loc_frames"]["mean"]:.1f}')
-            if any(c != '–' for c in cells):
-                lines.append(f'| {s} × {k} | ' + ' | '.join(cells) + ' |')
-    return '\n'.join(lines) + '\n'
+    return overview_table(sets, kinds, summ, methods, 'cut_loc_matched_frames', lambda x: (
+        f'{x["cut_loc_matched_frames"]["mean"]:.1f} / {x["cut_loc_frames"]["mean"]:.1f}'), lambda s, k: f'{s} × {k}')
 
 
 def glove_share(x):
@@ -305,26 +298,18 @@ def glove_share(x):
 
 
 def rest_overview(sets, kinds, summ, methods):
-    lines = ['| set × perturbation | ' + ' | '.join(methods) + ' |', '|---|' + '---|' * len(methods)]
-    for s in sets:
-        for k in kinds:
-            cells = []
-            for m in methods:
-                x = summ.get((s, k, m))
-                if not x or 'rests_found' not in x:
-                    cells.append('–')
-                    continue
-                b = x.get('rest_bound_within_0.4s', {}).get('mean')
-                g, _ = glove_share(x)
-                cells.append(f'{100 * x["rests_found"]["mean"]:.0f} % / {f(None if b is None else 100 * b, 0)} % / '
-                             f'{x["rest_best_iou"]["mean"]:.2f} / {f(None if g is None else 100 * g, 1)} %')
-            if any(c != '–' for c in cells):
-                x = summ.get((s, k, methods[0]), {})
-                total = x.get('rests', {})
-                _, agree = glove_share(x)
-                share = f', glove agrees with {agree:.0f} of {total["mean"] * total["n"]:.0f}' if agree and total else ''
-                lines.append(f'| {s} × {k}{share} | ' + ' | '.join(cells) + ' |')
-    return '\n'.join(lines) + '\n'
+    def cell(x):
+        b = x.get('rest_bound_within_0.4s', {}).get('mean')
+        g, _ = glove_share(x)
+        return (f'{100 * x["rests_found"]["mean"]:.0f} % / {f(None if b is None else 100 * b, 0)} % / '
+                f'{x["rest_best_iou"]["mean"]:.2f} / {f(None if g is None else 100 * g, 1)} %')
+
+    def label(s, k):
+        x = summ.get((s, k, methods[0]), {})
+        total = x.get('rests', {})
+        _, agree = glove_share(x)
+        return f'{s} × {k}' + (f', glove agrees with {agree:.0f} of {total["mean"] * total["n"]:.0f}' if agree and total else '')
+    return overview_table(sets, kinds, summ, methods, 'rests_found', cell, label)
 
 
 # --- the failure classes of the issue -------------------------------------------------------

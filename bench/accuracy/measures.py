@@ -93,20 +93,11 @@ def glove_rest_flags(points_mm, rests, radius_mm=GLOVE_REST_RADIUS_MM):
             flags.append(0)
             continue
         close = np.linalg.norm(x - np.median(x[a:b], axis=0), axis=1) <= radius_mm
-        best, run = (0, 0), 0
-        i = 0
-        while i < n:  # runs of close frames, and how much of the rest each holds
-            if not close[i]:
-                i += 1
-                continue
-            j = i
-            while j < n and close[j]:
-                j += 1
-            inside = max(0, min(j, b) - max(i, a))
-            if inside > run:
-                best, run = (i, j), inside
-            i = j
-        flags.append(int(run > 0 and iou((a, b), best) >= FOUND_IOU))
+        edges = np.flatnonzero(np.diff(np.concatenate(([0], close.astype(np.int8), [0]))))
+        runs = list(zip(edges[::2], edges[1::2]))  # half-open runs of close frames
+        inside = [max(0, min(j, b) - max(i, a)) for i, j in runs]
+        k = int(np.argmax(inside)) if runs else 0
+        flags.append(int(bool(runs) and inside[k] > 0 and iou((a, b), (int(runs[k][0]), int(runs[k][1]))) >= FOUND_IOU))
     return flags
 
 

@@ -154,6 +154,16 @@ class Evaluator:
         self._eval_chunk(args, chunk[half:], new)
 
 
+def features_json(handseg, paths, stacked=False):
+    """The 15-D points (or 75-D stacked vectors) of each trial, as `handseg features --json`
+    prints them (`[{'values': …}]` in the order of `paths`), or (None, the error)."""
+    cmd = [handseg, 'features', '--json', *(['--stacked'] if stacked else []), *paths]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    if p.returncode != 0:
+        return None, p.stderr.strip()
+    return [json.loads(line) for line in p.stdout.splitlines() if line.strip()], None
+
+
 class GloveRests:
     """Per trial variant and labelled rest, whether the glove agrees with the label
     (`measures.glove_rest_flags` on the 15-D points of `handseg features --json`). Cached in
@@ -174,19 +184,14 @@ class GloveRests:
         todo = [(k, it) for k, it in zip(keys, items) if k not in self.results]
         for start in range(0, len(todo), CHUNK):
             chunk = todo[start:start + CHUNK]
-            cmd = [self.handseg, 'features', '--json', *[it['path'] for _, it in chunk]]
-            p = subprocess.run(cmd, capture_output=True, text=True)
-            lines = [line for line in p.stdout.splitlines() if line.strip()] if p.returncode == 0 else []
+            feats, err = features_json(self.handseg, [it['path'] for _, it in chunk])
+            if feats is None or len(feats) != len(chunk):
+                self.log(f'  handseg features failed on {len(chunk)} trial variants: {(err or "")[:200]}')
+                feats = [None] * len(chunk)
             new = {}
-            for i, (k, it) in enumerate(chunk):
-                if len(lines) != len(chunk):
-                    new[k] = None
-                    continue
-                x = np.asarray(json.loads(lines[i])['values'], dtype=np.float64)
+            for (k, it), feat in zip(chunk, feats):
                 rests = [(a, b) for a, b, lab in it['meta']['annotation'] if lab == '.rest']
-                new[k] = measures.glove_rest_flags(x, rests)
-            if len(lines) != len(chunk):
-                self.log(f'  handseg features failed on {len(chunk)} trial variants: {p.stderr.strip()[:200]}')
+                new[k] = None if feat is None else measures.glove_rest_flags(np.asarray(feat['values'], dtype=np.float64), rests)
             append_results(self.path, new)
             self.results.update(new)
         return [self.results[k] for k in keys]
@@ -220,13 +225,6 @@ class PeerEvaluator:
         import importlib.util
         return all(importlib.util.find_spec(m) is not None for m in ('claspy', 'ruptures'))
 
-    def _features(self, paths, stacked):
-        cmd = [self.handseg, 'features', '--json', *(['--stacked'] if stacked else []), *paths]
-        p = subprocess.run(cmd, capture_output=True, text=True)
-        if p.returncode != 0:
-            return None, p.stderr.strip()
-        return [json.loads(line) for line in p.stdout.splitlines() if line.strip()], None
-
     def evaluate(self, config, items):
         """Like `Evaluator.evaluate`: [{'frames', 'segments' (1-based inclusive), 'cuts'}] or
         [{'error'}], in the order of `items`."""
@@ -236,7 +234,7 @@ class PeerEvaluator:
         for start in range(0, len(todo), CHUNK):
             chunk = todo[start:start + CHUNK]
             new = {}
-            feats, err = self._features([it['path'] for _, it in chunk], dim == 75)
+            feats, err = features_json(self.handseg, [it['path'] for _, it in chunk], dim == 75)
             if feats is None or len(feats) != len(chunk):
                 for k, _ in chunk:
                     new[k] = {'error': err or 'features returned another number of trials'}

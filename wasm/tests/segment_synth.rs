@@ -3,14 +3,18 @@
 use handseg::evaluation::evaluate::{evaluate_trial, summarise, TrialEvaluation};
 use handseg::kinematics::hand_model::HandModel;
 use handseg::pipeline::{Method, Params};
-use handseg::synth::{generate_trial, plan_database, SynthConfig};
+use handseg::synth::{generate_trial, plan_database, SynthTrial, SynthConfig};
+
+/// One generated person's trials (125 controlled and 75 uncontrolled transports, seed 1) and
+/// the database's hand model.
+fn one_person() -> (Vec<SynthTrial>, HandModel) {
+    let plan = plan_database(&SynthConfig { subjects: 1, ..SynthConfig::default() });
+    ((0..plan.len()).filter_map(|k| generate_trial(&plan, k)).collect(), HandModel::graspdb14_default())
+}
 
 #[test]
 fn handseg_beats_paper_on_generated_trials() {
-    // One generated person: 125 controlled and 75 uncontrolled transports.
-    let plan = plan_database(&SynthConfig { subjects: 1, ..SynthConfig::default() });
-    let model = HandModel::graspdb14_default();
-    let trials: Vec<_> = (0..plan.len()).filter_map(|k| generate_trial(&plan, k)).collect();
+    let (trials, model) = one_person();
     assert!(trials.len() >= 150, "{} trials", trials.len());
     let run = |method: Method| -> Vec<TrialEvaluation> {
         trials.iter().map(|t| evaluate_trial(&t.trial, &t.annotation, &model, &Params::for_method(method)).unwrap()).collect()
@@ -34,9 +38,7 @@ fn handseg_beats_paper_on_generated_trials() {
 fn keeping_the_agreed_part_finds_drifting_holds() {
     use handseg::base::interval::Interval;
     use handseg::io::graspdb14::reference_segments;
-    let plan = plan_database(&SynthConfig { subjects: 1, ..SynthConfig::default() });
-    let model = HandModel::graspdb14_default();
-    let trials: Vec<_> = (0..plan.len()).filter_map(|k| generate_trial(&plan, k)).collect();
+    let (trials, model) = one_person();
     let without = Params { keep_agreed_frames: Some(0), ..Params::default() };
     let iou = |a: &Interval, b: &Interval| a.overlap(b) as f64 / (a.end_frame.max(b.end_frame) - a.start_frame.min(b.start_frame)) as f64;
     let (mut found_default, mut found_without) = (0, 0);
@@ -63,9 +65,7 @@ fn keeping_the_agreed_part_finds_drifting_holds() {
 #[test]
 fn short_still_parts_find_grasps_the_agreed_part_loses() {
     use handseg::io::graspdb14::reference_segments;
-    let plan = plan_database(&SynthConfig { subjects: 1, ..SynthConfig::default() });
-    let model = HandModel::graspdb14_default();
-    let trials: Vec<_> = (0..plan.len()).filter_map(|k| generate_trial(&plan, k)).collect();
+    let (trials, model) = one_person();
     let without = Params { short_agreed_frames: Some(0), ..Params::default() };
     let (mut lost_default, mut lost_without) = (0, 0);
     let (mut runs_default, mut runs_without) = (Vec::new(), Vec::new());
